@@ -1,0 +1,90 @@
+// The `baton` command line: subcommands for the robot model, the demo and the benchmarks.
+
+#include <CLI/CLI.hpp>
+
+#include <unistd.h>
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+
+#include "baton/error.hpp"
+#include "commands.hpp"
+
+namespace baton::app {
+
+std::filesystem::path models_dir() {
+  if (const char* env = std::getenv("BATON_MODELS_DIR"); env && *env) return env;
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share" / "baton" / "models";
+    if (std::filesystem::exists(installed / "panda" / "panda.urdf", ec)) return installed;
+  }
+  return BATON_SOURCE_MODELS_DIR;
+}
+
+}  // namespace baton::app
+
+int main(int argc, char** argv) {
+  using namespace baton::app;
+  CLI::App app{"baton: constraint-based robot control and reactive human-robot handovers"};
+  app.set_version_flag("--version", std::string("baton ") + BATON_VERSION);
+  app.require_subcommand(1);
+
+  std::filesystem::path demo_out = "out/demo";
+  auto* demo_cmd = app.add_subcommand("demo", "The main job: runs the demonstration and reports");
+  demo_cmd->add_option("--out", demo_out, "Output folder")->capture_default_str();
+
+  ModelOptions model_options;
+  auto* model_cmd = app.add_subcommand(
+      "model", "Show a robot model: joints, limits, and a link's pose and Jacobian at q");
+  model_cmd->add_option("--urdf", model_options.urdf, "URDF file (default: the shipped Panda)")
+      ->check(CLI::ExistingFile);
+  model_cmd
+      ->add_option("--limits", model_options.limits,
+                   "Limits file with acceleration and jerk limits (YAML)")
+      ->check(CLI::ExistingFile);
+  model_cmd->add_option("--link", model_options.link, "Link whose pose to show");
+  model_cmd->add_option("--q", model_options.q, "Joint configuration [rad, m]")->expected(1, -1);
+  model_cmd->add_flag("--json", model_options.json, "Print JSON");
+
+  auto* bench_cmd = app.add_subcommand("bench", "Benchmarks");
+  bench_cmd->require_subcommand(1);
+  std::vector<std::string> qp_files;
+  int qp_repeats = 15;
+  bool qp_json = false;
+  auto* bench_qp_cmd = bench_cmd->add_subcommand(
+      "qp", "Solve QP instance files (gzip or plain) and report time and accuracy");
+  bench_qp_cmd->add_option("files", qp_files, "Instance files")
+      ->required()
+      ->check(CLI::ExistingFile);
+  bench_qp_cmd->add_option("--repeats", qp_repeats, "Solves per instance; the minimum is kept")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  bench_qp_cmd->add_flag("--json", qp_json, "Print JSON");
+
+  long control_cycles = 100000;
+  bool control_json = false;
+  auto* bench_control_cmd = bench_cmd->add_subcommand(
+      "control", "Time Controller::update() for the paper's reaching and passing specs");
+  bench_control_cmd->add_option("--cycles", control_cycles, "Cycles per spec")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  bench_control_cmd->add_flag("--json", control_json, "Print JSON");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (demo_cmd->parsed()) return demo(demo_out);
+    if (model_cmd->parsed()) return model(model_options);
+    if (bench_qp_cmd->parsed()) return bench_qp(qp_files, qp_repeats, qp_json);
+    if (bench_control_cmd->parsed()) return bench_control(control_cycles, control_json);
+  } catch (const baton::Error& e) {
+    std::cerr << e.what() << '\n';
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "baton: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,174 @@
+#pragma once
+// Compiled evaluation plans: a set of output expressions lowered once (setup time, allocates,
+// throws baton::Error) into a flat, topologically sorted instruction list with preallocated
+// storage; per cycle, evaluate() computes all output values and all their partial derivatives
+// w.r.t. the plan's variable columns in one forward sweep — noexcept, no allocation, no locks, no
+// I/O.
+//
+// Jacobian layout (columns in the order of the PlanBuilder's variable list; a column an output does
+// not depend on is 0):
+//   Output<double>   1 × n     ∂s/∂x
+//   Output<Vector3>  3 × n     ∂v/∂x
+//   Output<Matrix3>  3 × n     ω per column, ∂R/∂x_j = [ω_j]× R (reference frame)
+//   Output<Frame>    6 × n     rows 0–2 ∂p/∂x_j, rows 3–5 ω_j (geometric Jacobian, linear first)
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "baton/expr/expression.hpp"
+#include "baton/expr/types.hpp"
+
+namespace baton::expr {
+
+template <class T>
+struct Output {
+  int slot = -1;
+};  ///< typed handle to an output of a Plan
+template <class T>
+struct Input {
+  int slot = -1;
+};  ///< typed handle to an input channel of a Plan
+
+class Plan;
+
+/// Collects the variable columns and the outputs of a plan, then compiles it.
+class PlanBuilder {
+ public:
+  /// The derivative columns, in this order. Each must be a variable leaf (variable()), without
+  /// duplicates; throws baton::Error naming the offending entry otherwise.
+  explicit PlanBuilder(std::vector<ScalarExpr> variables);
+
+  Output<double> add(const ScalarExpr& e);
+  Output<Vector3> add(const VectorExpr& e);
+  Output<Matrix3> add(const RotationExpr& e);
+  Output<Frame> add(const FrameExpr& e);
+
+  /// Lowers the outputs into a Plan. Throws baton::Error if an output depends on a variable that
+  /// is not a column (naming it) or an input name is used with two types (naming it).
+  Plan compile() const;
+
+ private:
+  std::vector<ScalarExpr> variables_;
+  std::vector<detail::NodePtr> outputs_;
+};
+
+namespace detail {
+/// One instruction of a plan (an implementation detail; see src/expr/plan.cpp).
+struct Instruction {
+  std::uint16_t op = 0;
+  std::uint16_t nops = 0;    // operands with derivatives (columns of cmap)
+  std::int32_t ncols = 0;    // derivative columns of the result
+  std::int32_t out = 0;      // result index in its value pool
+  std::int32_t arg[3] = {};  // operand indices in their value pools
+  std::int32_t aux[2] = {};  // extra constants (pool indices) or small integers
+  std::int32_t axis = -1;    // joint fast paths: 0, 1, 2 for the unit axes x, y, z; -1 other
+  std::int32_t dout = 0;     // offset of the result's derivative block in the arena
+  std::int32_t cmap = 0;     // offset in the column map: [k * nops + j] = operand j's block
+};
+struct OutputSlot {
+  std::int32_t type = 0;   // 0 scalar, 1 vector, 2 rotation, 3 frame
+  std::int32_t value = 0;  // index in its value pool
+  std::int32_t rows = 0;   // derivative rows: 1, 3, 3 or 6
+  std::int32_t dnode = 0;  // the node's derivative block
+  std::int32_t ncols = 0;  // the node's columns
+  std::int32_t cols = 0;   // offset of the node's column list in Plan::columns_
+  std::int32_t jac = 0;    // offset of the dense rows × n Jacobian
+};
+struct InputSlot {
+  std::string name;
+  std::int32_t type = 0;
+  std::int32_t value = 0;
+};
+}  // namespace detail
+
+/// A compiled set of outputs. Copyable and movable (copies are independent).
+class Plan {
+ public:
+  using Jacobian1 = Eigen::Map<const Eigen::Matrix<double, 1, Eigen::Dynamic>>;
+  using Jacobian3 = Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>>;
+  using Jacobian6 = Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>>;
+
+  // --- setup-time helpers -------------------------------------------------------------------
+  int num_variables() const noexcept { return static_cast<int>(variable_names_.size()); }
+  std::span<const std::string> variable_names() const noexcept { return variable_names_; }
+  std::span<const VariableKind> variable_kinds() const noexcept { return variable_kinds_; }
+  /// The column of a variable, or -1 if it is not one of the plan's columns.
+  int column(const ScalarExpr& variable) const noexcept;
+  /// Per-cycle instructions (after constant folding, fusion and sharing).
+  int num_instructions() const noexcept { return static_cast<int>(cycle_.size()); }
+  /// Instructions evaluated once at compile (folded constant sub-trees).
+  int num_constant_instructions() const noexcept { return num_constant_instructions_; }
+  /// Size of the derivative arena [doubles] (a measure of the sparsity exploited).
+  int derivative_arena_size() const noexcept { return static_cast<int>(d_.size()); }
+
+  /// Input channel handles; throw baton::Error if the plan has no input of that name or it has
+  /// another type.
+  Input<double> input_scalar(std::string_view name) const;
+  Input<Vector3> input_vector(std::string_view name) const;
+  Input<Matrix3> input_rotation(std::string_view name) const;
+  Input<Frame> input_frame(std::string_view name) const;
+  bool has_input(std::string_view name) const noexcept;
+
+  // --- per cycle: noexcept, no allocation ---------------------------------------------------
+  /// Value of variable column `column` (0 ≤ column < num_variables(); unchecked).
+  void set_variable(int column, double value) noexcept { s_[var_slot_[column]] = value; }
+  /// All columns at once (values.size() must be num_variables(); unchecked). Pass contiguous
+  /// storage (a vector, or a head/segment of one): Eigen::Ref copies other expressions.
+  void set_variables(const Eigen::Ref<const Eigen::VectorXd>& values) noexcept;
+  void set_input(Input<double> in, double value) noexcept { s_[in.slot] = value; }
+  void set_input(Input<Vector3> in, const Vector3& value) noexcept { v_[in.slot] = value; }
+  /// R must be orthonormal (not checked).
+  void set_input(Input<Matrix3> in, const Matrix3& value) noexcept { r_[in.slot] = value; }
+  /// value.R must be orthonormal (not checked).
+  void set_input(Input<Frame> in, const Frame& value) noexcept { f_[in.slot] = value; }
+
+  /// Values and all partial derivatives of all outputs, in one sweep.
+  void evaluate() noexcept;
+
+  double value(Output<double> o) const noexcept { return s_[outs_[o.slot].value]; }
+  const Vector3& value(Output<Vector3> o) const noexcept { return v_[outs_[o.slot].value]; }
+  const Matrix3& value(Output<Matrix3> o) const noexcept { return r_[outs_[o.slot].value]; }
+  const Frame& value(Output<Frame> o) const noexcept { return f_[outs_[o.slot].value]; }
+
+  Jacobian1 jacobian(Output<double> o) const noexcept {
+    return Jacobian1(d_.data() + outs_[o.slot].jac, 1, num_variables());
+  }
+  Jacobian3 jacobian(Output<Vector3> o) const noexcept {
+    return Jacobian3(d_.data() + outs_[o.slot].jac, 3, num_variables());
+  }
+  Jacobian3 jacobian(Output<Matrix3> o) const noexcept {
+    return Jacobian3(d_.data() + outs_[o.slot].jac, 3, num_variables());
+  }
+  Jacobian6 jacobian(Output<Frame> o) const noexcept {
+    return Jacobian6(d_.data() + outs_[o.slot].jac, 6, num_variables());
+  }
+
+ private:
+  friend class PlanBuilder;
+  friend struct Compiler;
+  void run(const std::vector<detail::Instruction>& list) noexcept;
+  int find_input(std::string_view name, int type, const char* what) const;
+
+  std::vector<std::string> variable_names_;
+  std::vector<VariableKind> variable_kinds_;
+  std::vector<detail::NodePtr> variable_nodes_;
+  std::vector<std::int32_t> var_slot_;
+  std::vector<detail::InputSlot> inputs_;
+  std::vector<detail::OutputSlot> outs_;
+  std::vector<detail::Instruction> cycle_;
+  int num_constant_instructions_ = 0;
+  std::vector<std::int32_t> cmap_;
+  std::vector<std::int32_t> columns_;
+  // value pools; the derivative arena (also holds the dense output Jacobians)
+  std::vector<double> s_;
+  std::vector<Vector3> v_;
+  std::vector<Matrix3> r_;
+  std::vector<Frame> f_;
+  std::vector<double> d_;
+};
+
+}  // namespace baton::expr

@@ -1,0 +1,68 @@
+#pragma once
+// Parameters of the handover skill, with the paper's values as defaults (Table 1, §3.2–3.4, §4),
+// loadable from YAML (docs/handover.md lists every key). Loading throws baton::Error naming the
+// file and the key for an unknown key or an out-of-range value.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <string_view>
+
+#include "baton/expr/types.hpp"
+#include "baton/handover/phases.hpp"
+
+namespace baton::handover {
+
+/// The intent region: the part of a sphere of `radius` around `center` in front of the robot
+/// (x ≥ 0 in the workspace frame) and above `center` (z ≥ 0): the paper's quarter sphere.
+struct Workspace {
+  expr::Vector3 center = {0.0, 0.0, 0.0};  ///< [m] in {w}
+  double yaw = 0.0;                        ///< rotation of the workspace frame about z [rad]
+  double radius = 0.8;                     ///< [m] (§4.2)
+  double hysteresis = 0.03;                ///< leaving needs this far outside [m]
+
+  /// Whether p (in {w}) is inside the region grown by `margin` [m] (negative: shrunk).
+  bool contains(const expr::Vector3& p, double margin = 0.0) const noexcept;
+};
+
+struct Parameters {
+  ReachingParameters reaching;      ///< eq. 5–8; Table 1 gains
+  PassingParameters passing;        ///< eq. 9–12; Table 1 gains, C_f⁻¹, C_m⁻¹, F_des
+  RetractingParameters retracting;  ///< §3.4; gain 3
+  Workspace workspace;
+
+  double reach_speed = 0.4;           ///< mean tool speed of a reaching trajectory [m/s]
+  double reach_min_duration = 1.0;    ///< [s]
+  double retract_speed = 0.6;         ///< mean speed of the fastest joint when retracting [rad/s]
+  double retract_min_duration = 1.5;  ///< [s]
+  double object_lost_timeout = 0.5;   ///< tracker silent this long while reaching → idle [s]
+
+  double contact_threshold = 1.0;       ///< filtered contact force that starts passing [N] (§4.2)
+  double release_threshold = 2.0;       ///< hand closed and force below → retract [N] (§4.2)
+  double give_release_threshold = 5.0;  ///< the person's pull that makes the robot open [N]
+  double filter_cutoff = 5.0;           ///< wrench low-pass cut-off [Hz] (§4.1)
+  double passing_timeout = 8.0;  ///< passing without release this long → open and retract [s]
+  double hand_mass = 0.5;        ///< [kg], removed from the wrench
+  double object_mass = 0.2;      ///< [kg], removed once the robot holds the object
+  double gravity = 9.81;         ///< [m/s²]
+
+  bool robot_to_human = true;  ///< present the object and hand it back after retracting
+
+  /// Joint configuration the robot retracts to with the object, and rests at [rad].
+  Eigen::VectorXd retract_configuration;
+  Eigen::VectorXd rest_configuration;
+  /// Pose at which the robot presents the object to the person ({obj} of the held rod, in {w}).
+  expr::Frame present_pose;
+
+  /// The defaults (the paper's values; configurations and presenting pose for the Panda).
+  Parameters();
+
+  /// Throws baton::Error naming the parameter if a value is out of range (`source` names the file).
+  void validate(std::string_view source = "parameters") const;
+};
+
+/// Reads a YAML parameter file over the defaults; keys not given keep their defaults.
+Parameters load_parameters(const std::filesystem::path& file);
+/// The same from a YAML text; `source` names it in errors.
+Parameters parse_parameters(std::string_view yaml, std::string_view source = "<string>");
+
+}  // namespace baton::handover

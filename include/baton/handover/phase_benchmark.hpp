@@ -1,0 +1,53 @@
+#pragma once
+// Reference workloads for timing one control cycle: the paper's reaching spec (eq. 5–8) and
+// passing spec (eq. 9–12), each with the joint-limit box, on the Panda, driven along a realistic
+// closed-loop motion (q += q̇·dt). Used by bench/bench_handover_phases.cpp and `baton bench
+// control`.
+
+#include <filesystem>
+#include <memory>
+
+#include "baton/control/controller.hpp"
+#include "baton/handover/phases.hpp"
+#include "baton/model/robot_model.hpp"
+
+namespace baton::handover {
+
+/// One of the two workloads. Setup allocates; step() only writes inputs and calls update().
+class PhaseBenchmark {
+ public:
+  enum class Phase { reaching, passing };
+
+  PhaseBenchmark(const std::filesystem::path& models_dir, Phase phase);
+  ~PhaseBenchmark();
+
+  /// Restarts the motion at the ready pose.
+  void reset() noexcept;
+  /// Writes this cycle's inputs: the object's motion and the re-planning for reaching, a person's
+  /// varying pull for passing (the application's work, not timed as part of update()).
+  void prepare() noexcept;
+  /// Runs Controller::update() and integrates q. Returns its status.
+  control::Status update() noexcept;
+  /// prepare() and update().
+  control::Status step() noexcept {
+    prepare();
+    return update();
+  }
+
+  const control::Controller& controller() const noexcept { return *controller_; }
+  const Eigen::VectorXd& q() const noexcept { return q_; }
+
+ private:
+  struct Inputs;
+  Phase phase_;
+  model::RobotModel robot_;
+  std::unique_ptr<task::TaskSpec> spec_;
+  std::unique_ptr<control::Controller> controller_;
+  std::unique_ptr<Inputs> inputs_;
+  Eigen::VectorXd q_;
+  std::vector<expr::Frame> poses_;
+  int tool_link_ = 0;
+  long step_ = 0;
+};
+
+}  // namespace baton::handover

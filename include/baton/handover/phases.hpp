@@ -1,0 +1,105 @@
+#pragma once
+// The handover's phases as task specifications (paper §3.2–3.4): reaching (eq. 5–8), passing
+// (eq. 9–12) and retracting (§3.4). Each function adds its constraints to a TaskSpec under one
+// group, so that all phases live in one compiled controller and a phase switch is a group switch.
+// The inputs they read are named by the *Inputs structs below; the application (the skill's state
+// machine, or a benchmark) writes them every cycle.
+
+#include <string>
+
+#include "baton/expr/expression.hpp"
+#include "baton/expr/types.hpp"
+#include "baton/task/task_spec.hpp"
+
+namespace baton::handover {
+
+/// Time profile s(t) ∈ [0, 1] of a set-point trajectory.
+enum class Profile {
+  linear,        ///< s = clamp((t − t0)/T, 0, 1): the paper's linear trajectory
+  minimum_jerk,  ///< s = 10τ³ − 15τ⁴ + 6τ⁵: zero velocity and acceleration at both ends
+};
+
+/// Input channels of the reaching phase.
+struct ReachingInputs {
+  static constexpr const char* start =
+      "reach.start";  ///< frame: {tf} when the trajectory was (re)planned, in {w}
+  static constexpr const char* goal =
+      "reach.goal";  ///< frame: the trajectory's end, {obj} turned about its z to face {tf}
+  static constexpr const char* object =
+      "reach.object";  ///< rotation: R_obj, the measured object orientation in {w}
+  static constexpr const char* t0 = "reach.t0";  ///< scalar: planning time [s]
+  static constexpr const char* duration =
+      "reach.duration";  ///< scalar: trajectory duration [s] (> 0)
+};
+
+struct ReachingParameters {
+  double gain_translation = 2.0;  ///< k of eq. 5 [1/s] (Table 1)
+  double gain_rotation = 2.0;     ///< k of eq. 7–8 [1/s] (Table 1)
+  double weight_translation = 1.0;
+  double weight_rotation = 1.0;
+  Profile profile = Profile::minimum_jerk;
+};
+
+/// Reaching (eq. 5–8): the tool frame follows p_traj(t), R_traj(t) from `start` to `goal`;
+/// e_transl = p_tf − p_traj (3 rows); ω_error = log(R_trajᵀ R_tf)^∨ and only its x and y
+/// components in {obj} are constrained (rows "reach.rotation.x/.y"), so the rotation about the
+/// rod's axis stays free. ω_error is taken to {obj} through {w} (R_objᵀ R_traj ω_error), the
+/// frame-consistent reading of eq. 7–8 (identical to it when R_traj = R_obj).
+void add_reaching(task::TaskSpec& spec, const expr::FrameExpr& tool,
+                  const ReachingParameters& parameters, const std::string& group);
+
+/// Input channels of the passing phase.
+struct PassingInputs {
+  static constexpr const char* target_position = "pass.p_target";  ///< vector: p_target in {w} [m]
+  static constexpr const char* target_rotation = "pass.R_target";  ///< rotation: R_target in {w}
+  static constexpr const char* force =
+      "pass.force";  ///< vector: F_meas in {w} [N], the force the robot exerts
+  static constexpr const char* moment = "pass.moment";  ///< vector: M_meas in {w} [N·m]
+};
+
+struct PassingParameters {
+  double gain_translation = 1.5;  ///< k_t (Table 1)
+  double gain_rotation = 1.0;     ///< k_r
+  double gain_force = 1.5;        ///< k_f
+  double gain_moment = 1.0;       ///< k_m
+  double weight_translation = 1.0, weight_rotation = 1.0, weight_force = 1.0, weight_moment = 1.0;
+  expr::Vector3 stiffness_force = {200.0, 70.0, 170.0};  ///< C_f⁻¹ diagonal [N/m]
+  expr::Vector3 stiffness_moment = {3.0, 3.0, 3.0};      ///< C_m⁻¹ diagonal [N·m/rad]
+  expr::Vector3 desired_force = {0.0, 0.0, 10.0};        ///< F_des [N] in {w}
+  expr::Vector3 desired_moment = {0.0, 0.0, 0.0};        ///< M_des [N·m] in {w}
+
+  /// K_eq,f = C_f⁻¹ (w_t k_t)/(w_f k_f) (eq. 15) [N/m].
+  expr::Vector3 equivalent_stiffness_force() const;
+  /// K_eq,m = C_m⁻¹ (w_r k_r)/(w_m k_m) (eq. 15) [N·m/rad].
+  expr::Vector3 equivalent_stiffness_moment() const;
+};
+
+/// Passing (eq. 9–12): the pose held at the captured target plus force and moment admittance.
+/// The combination is an impedance with the stiffness of eq. 13–15.
+void add_passing(task::TaskSpec& spec, const expr::FrameExpr& tool,
+                 const PassingParameters& parameters, const std::string& group);
+
+/// Input channels of the retracting phase: "retract.q_start.<i>", "retract.q_goal.<i>" (scalars,
+/// one per joint [rad]), "retract.t0" and "retract.duration" [s].
+struct RetractingInputs {
+  static std::string q_start(int joint);
+  static std::string q_goal(int joint);
+  static constexpr const char* t0 = "retract.t0";
+  static constexpr const char* duration = "retract.duration";
+};
+
+struct RetractingParameters {
+  double gain = 3.0;  ///< k of e_joint [1/s] (Table 1)
+  double weight = 1.0;
+  Profile profile = Profile::minimum_jerk;
+};
+
+/// Retracting (§3.4): e_joint = q − q_traj(t), a joint-space trajectory from q_start to q_goal.
+void add_retracting(task::TaskSpec& spec, const RetractingParameters& parameters,
+                    const std::string& group);
+
+/// The member of the symmetric family {R_obj · Rz(θ)} closest to R_tf (the goal orientation of a
+/// reach, DESIGN.md §3): θ maximises tr(R_tfᵀ R_obj Rz(θ)).
+expr::Matrix3 closest_symmetric_rotation(const expr::Matrix3& R_obj, const expr::Matrix3& R_tf);
+
+}  // namespace baton::handover

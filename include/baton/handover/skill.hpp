@@ -1,0 +1,110 @@
+#pragma once
+// The handover skill: the state machine of DESIGN.md §4 (paper Fig. 2) over one compiled
+// controller whose groups are the phases. It sees only what a real robot driver offers — joint
+// positions, the tracked object pose, the wrist wrench, the hand's state — and returns joint
+// velocities and a hand command. A driver for a real Panda calls step() at 1 kHz
+// (docs/handover.md).
+//
+//   HandoverSkill skill(panda, parameters);                 // setup: compiles, allocates
+//   skill.reset(q0, t0);
+//   every cycle (noexcept, no allocation):
+//     const SkillOutput& out = skill.step(input);           // out.joint_velocity, out.hand
+//     for (const Transition& tr : skill.transitions()) ...  // what happened, when and why
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "baton/control/controller.hpp"
+#include "baton/handover/parameters.hpp"
+#include "baton/model/robot_model.hpp"
+
+namespace baton::handover {
+
+enum class State : std::uint8_t {
+  idle,              ///< waiting for an offer (holding the rest pose)
+  reaching,          ///< approaching the offered object (eq. 5–8)
+  passing_receive,   ///< in contact, taking the object: impedance (eq. 9–12), hand closing
+  retracting_full,   ///< back to the retract configuration with the object
+  presenting,        ///< bringing the object to the person
+  passing_give,      ///< the person holds it too: impedance, open when they take the load
+  retracting_empty,  ///< back to the rest configuration without the object
+};
+std::string_view to_string(State state) noexcept;
+
+/// Why a transition happened.
+enum class Reason : std::uint8_t {
+  object_entered_workspace,
+  object_left_workspace,
+  object_lost,
+  contact,
+  released,
+  retracted,
+  taken,
+  timeout,
+};
+std::string_view to_string(Reason reason) noexcept;
+
+struct Transition {
+  double t = 0.0;  ///< [s]
+  State from = State::idle;
+  State to = State::idle;
+  Reason reason = Reason::contact;
+};
+
+enum class HandState : std::uint8_t { open, closing, closed, opening };
+enum class HandCommand : std::uint8_t { open, close };
+
+/// What the skill reads each cycle (a robot driver's measurements).
+struct SkillInput {
+  double t = 0.0;             ///< [s]
+  Eigen::VectorXd q;          ///< measured joint positions [rad], dim 7
+  expr::Frame object;         ///< tracked {obj} in {w}
+  bool object_valid = false;  ///< a tracker sample is available (false during dropouts)
+  expr::Vector3 force = expr::Vector3::Zero();   ///< wrench the robot exerts, in {w} [N]
+  expr::Vector3 moment = expr::Vector3::Zero();  ///< [N·m]
+  HandState hand = HandState::open;
+};
+
+/// What it commands.
+struct SkillOutput {
+  Eigen::VectorXd joint_velocity;  ///< [rad/s], dim 7: always within the Panda's limits
+  HandCommand hand = HandCommand::open;
+  State state = State::idle;
+  control::Status control_status = control::Status::ok;
+  expr::Vector3 contact_force = expr::Vector3::Zero();   ///< filtered, expected wrench removed [N]
+  expr::Vector3 contact_moment = expr::Vector3::Zero();  ///< [N·m]
+};
+
+class HandoverSkill {
+ public:
+  /// Builds the phase specs (one group each) and compiles them; `robot` must outlive the skill.
+  HandoverSkill(const model::RobotModel& robot, const Parameters& parameters,
+                std::string_view tool_link = "panda_grasp_centre");
+  ~HandoverSkill();
+
+  /// Starts in idle at q (at rest) and time t.
+  void reset(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept;
+  /// One cycle. Allocation-free; never throws.
+  const SkillOutput& step(const SkillInput& input) noexcept;
+
+  State state() const noexcept;
+  /// All transitions since reset (capacity is fixed at construction; see dropped_transitions()).
+  std::span<const Transition> transitions() const noexcept;
+  std::size_t dropped_transitions() const noexcept;
+  /// Whether the robot believes it holds the object.
+  bool holding() const noexcept;
+  const control::Controller& controller() const noexcept;
+  const Parameters& parameters() const noexcept;
+
+  class Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace baton::handover

@@ -1,0 +1,149 @@
+#pragma once
+// A robot's kinematic tree loaded from URDF (urdfdom), its joint limits up to jerk, its collision
+// capsules, and the pose of every link as an expression of the joint variables.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <limits>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "baton/expr/expression.hpp"
+#include "baton/expr/types.hpp"
+
+namespace baton::model {
+
+enum class JointType { revolute, continuous, prismatic, fixed };
+
+/// Limits of one actuated joint: [rad], [rad/s], [rad/s²], [rad/s³] for rotational joints,
+/// [m], [m/s], [m/s²], [m/s³] for prismatic ones. Position bounds are ±inf for continuous joints.
+struct JointLimits {
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  double velocity = 0.0;
+  double acceleration = 0.0;
+  double jerk = 0.0;
+};
+
+/// An actuated joint (revolute, continuous or prismatic).
+struct Joint {
+  std::string name;
+  JointType type = JointType::revolute;
+  std::string parent_link;
+  std::string child_link;
+  expr::Frame origin;                           ///< joint frame in the parent link frame
+  expr::Vector3 axis = expr::Vector3::UnitZ();  ///< unit axis, in the joint frame
+  int index = -1;                               ///< column among the actuated joints
+  JointLimits limits;
+};
+
+/// A capsule: the points within `radius` [m] of the segment a–b, given in the frame of `link`.
+struct Capsule {
+  std::string link;
+  expr::Vector3 a = expr::Vector3::Zero();
+  expr::Vector3 b = expr::Vector3::Zero();
+  double radius = 0.0;
+};
+
+/// Which part of the URDF becomes the model.
+struct LoadOptions {
+  /// The model's base link, in whose frame every pose is expressed; empty: the URDF's root.
+  std::string base;
+  /// If set, only the joints on the path from `base` to `tip` are actuated; every other joint
+  /// below the base is locked at its zero position.
+  std::string tip;
+};
+
+/// The kinematic model of a robot. Setup-time object: loading allocates and throws baton::Error
+/// (naming the file and the problem); `forward_kinematics` is allocation-free.
+///
+/// Joint order: the actuated joints in depth-first order from the base, the children of a link
+/// taken in the order of their joint names. For a serial chain this is the chain order.
+class RobotModel {
+ public:
+  /// Loads a URDF and its limits file (YAML: `joints: {<name>: {acceleration: A, jerk: J}}`,
+  /// required for every actuated joint; see docs/model.md).
+  static RobotModel load(const std::filesystem::path& urdf_file,
+                         const std::filesystem::path& limits_file, const LoadOptions& options = {});
+
+  /// The same from in-memory texts; `source` names them in error messages.
+  static RobotModel from_strings(std::string_view urdf_xml, std::string_view limits_yaml,
+                                 const LoadOptions& options = {},
+                                 std::string_view source = "<string>");
+
+  /// The Panda shipped in models/panda (URDF and limits file).
+  static RobotModel panda(const std::filesystem::path& models_dir);
+
+  const std::string& name() const { return name_; }
+  const std::string& base_link() const { return links_.front().name; }
+
+  /// Number of actuated joints (dim q).
+  int num_joints() const { return static_cast<int>(joints_.size()); }
+  /// The actuated joints, in column order.
+  const std::vector<Joint>& joints() const { return joints_; }
+  /// The actuated joint of that name; throws baton::Error if there is none.
+  const Joint& joint(std::string_view name) const;
+
+  /// Links below the base, parents before children; index 0 is the base.
+  int num_links() const { return static_cast<int>(links_.size()); }
+  const std::string& link_name(int index) const {
+    return links_.at(static_cast<std::size_t>(index)).name;
+  }
+  bool has_link(std::string_view name) const;
+  /// Index of a link; throws baton::Error if the model has no such link.
+  int link_index(std::string_view name) const;
+
+  /// Collision capsules of all links: each URDF <cylinder> collision is the core segment of a
+  /// capsule, each <sphere> a capsule of zero length; boxes and meshes are not used.
+  const std::vector<Capsule>& collision_capsules() const { return capsules_; }
+
+  /// Limits as vectors of dim q, in column order.
+  Eigen::VectorXd position_lower() const;
+  Eigen::VectorXd position_upper() const;
+  Eigen::VectorXd velocity_limits() const;
+  Eigen::VectorXd acceleration_limits() const;
+  Eigen::VectorXd jerk_limits() const;
+
+  /// Poses of all links in {base} at configuration q (dim q); `poses` has num_links() entries,
+  /// indexed like link_index(). No allocation.
+  void forward_kinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
+                          std::span<expr::Frame> poses) const noexcept;
+  /// Pose of one link in {base} at q (convenience; allocates).
+  expr::Frame link_pose(std::string_view link, const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  /// The joint variables (one expression variable per actuated joint, column order).
+  const std::vector<expr::ScalarExpr>& joint_variables() const { return variables_; }
+  /// Pose of a link in {base} as an expression of the joint variables.
+  expr::FrameExpr pose(std::string_view link) const;
+  /// Pose in {base} of a tool frame fixed to a link (`offset`: tool frame in the link frame).
+  expr::FrameExpr pose(std::string_view link, const expr::Frame& offset) const;
+  /// Pose of `link` in the frame of `reference` (any two links of the model).
+  expr::FrameExpr relative_pose(std::string_view link, std::string_view reference) const;
+
+ private:
+  struct Link {
+    std::string name;
+    int parent = -1;                    // index of the parent link, -1 for the base
+    expr::Frame origin;                 // joint frame in the parent link frame
+    JointType type = JointType::fixed;  // type of the joint from the parent
+    expr::Vector3 axis = expr::Vector3::UnitZ();
+    int column = -1;  // actuated joint column, -1 if fixed or locked
+  };
+
+  std::string name_;
+  std::vector<Link> links_;
+  std::vector<Joint> joints_;
+  std::vector<Capsule> capsules_;
+  std::vector<expr::ScalarExpr> variables_;
+  std::vector<expr::FrameExpr> link_poses_;
+
+  friend class ModelBuilder;
+};
+
+/// The Panda's "ready" configuration q = [0, −π/4, 0, −3π/4, 0, π/2, π/4] [rad] (PANDA.md): the
+/// flange is at (0.3069, 0, 0.5903) m, pointing down.
+Eigen::VectorXd panda_ready_configuration();
+
+}  // namespace baton::model

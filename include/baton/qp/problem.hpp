@@ -1,0 +1,60 @@
+#pragma once
+// The QP of one control cycle: dimensions (the solver's capacity) and the problem data, as a
+// non-owning view (per cycle) or an owning container (setup, instance files).
+
+#include <span>
+#include <vector>
+
+namespace baton::qp {
+
+/// A value with magnitude ≥ kInfinity in lb, ub, lA or uA means "no bound on that side".
+inline constexpr double kInfinity = 1e20;
+
+/// Capacity of a solver, fixed at construction.
+struct Dimensions {
+  int n = 0;              ///< number of variables (exact: every problem has this n)
+  int m_soft_max = 0;     ///< maximum number of soft rows (rows of J)
+  int m_general_max = 0;  ///< maximum number of general rows (rows of A, equalities included)
+};
+
+/// Non-owning view of one problem
+///   minimize ½‖J x − b‖²_W + ½ μ ‖x‖²_Wq  subject to lb ≤ x ≤ ub, lA ≤ A x ≤ uA,
+/// where W = diag(w), Wq = diag(wq) and the first ne rows of A are equalities (lA == uA).
+/// Matrices are row-major. The spans must stay valid during the solve call only.
+struct ProblemView {
+  int n = 0;                   ///< variables
+  int m = 0;                   ///< soft rows
+  int ne = 0;                  ///< hard equality rows (the first ne rows of A)
+  int ni = 0;                  ///< general inequality rows (after the equalities)
+  std::span<const double> J;   ///< soft-row Jacobian, m × n, row-major
+  std::span<const double> b;   ///< soft-row targets, dim m
+  std::span<const double> w;   ///< soft-row weights (diagonal of W) ≥ 0, dim m
+  std::span<const double> wq;  ///< regularisation weights (diagonal of Wq) ≥ 0, dim n
+  double mu = 0.0;             ///< regularisation factor μ ≥ 0
+  std::span<const double> lb;  ///< lower bounds on x, dim n (≤ −kInfinity: none)
+  std::span<const double> ub;  ///< upper bounds on x, dim n (≥ kInfinity: none)
+  std::span<const double> A;   ///< general rows, (ne + ni) × n, row-major (may be empty)
+  std::span<const double> lA;  ///< lower sides of the general rows, dim ne + ni
+  std::span<const double> uA;  ///< upper sides of the general rows, dim ne + ni
+
+  /// Number of general rows.
+  [[nodiscard]] int m_general() const noexcept { return ne + ni; }
+};
+
+/// Owning problem data (setup-time container; instance files hold these).
+struct Problem {
+  int n = 0;
+  int m = 0;
+  int ne = 0;
+  int ni = 0;
+  std::vector<double> J, b, w, wq;
+  double mu = 0.0;
+  std::vector<double> lb, ub, A, lA, uA;
+
+  /// A view of this problem (valid while *this lives and is not resized).
+  [[nodiscard]] ProblemView view() const noexcept {
+    return ProblemView{n, m, ne, ni, J, b, w, wq, mu, lb, ub, A, lA, uA};
+  }
+};
+
+}  // namespace baton::qp

@@ -1,0 +1,118 @@
+#pragma once
+// What a solve reports: status, the constraint at fault, working set, solution and residuals.
+
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace baton::qp {
+
+/// Outcome of a solve.
+enum class Status : std::uint8_t {
+  optimal,          ///< solved to tolerance
+  iteration_limit,  ///< Settings::max_iterations working-set changes without convergence
+  infeasible,       ///< hard constraints (equalities, general rows, bounds) are inconsistent
+  invalid_input,    ///< NaN/Inf, negative weight, inverted bounds, bad dimensions
+};
+
+/// Message for a status, e.g. "hard constraints are infeasible".
+[[nodiscard]] std::string_view to_string(Status status) noexcept;
+
+/// Which part of the problem a fault refers to.
+enum class Field : std::uint8_t {
+  none,
+  dimensions,  ///< n, m, ne, ni or a span size does not fit the solver
+  J,
+  b,
+  w,
+  wq,
+  mu,
+  lb,  ///< a lower bound (or the bound pair lb > ub: then `index` is the variable)
+  ub,
+  A,
+  lA,  ///< a general row's lower side (or the pair lA > uA, or lA ≠ uA on an equality row)
+  uA,
+};
+
+/// Name of a field ("J", "lb", ...).
+[[nodiscard]] std::string_view to_string(Field field) noexcept;
+
+/// Why the input was rejected, or which constraint made the problem infeasible.
+enum class Reason : std::uint8_t {
+  none,
+  not_finite,              ///< NaN or ±Inf
+  negative_weight,         ///< w, wq or μ < 0
+  inverted_bounds,         ///< lb > ub or lA > uA
+  equality_not_equal,      ///< one of the first ne rows has lA ≠ uA
+  bad_dimensions,          ///< sizes do not match or exceed the solver's capacity
+  conflicting_constraint,  ///< infeasible: this constraint conflicts with the active ones
+};
+
+/// Message for a reason.
+[[nodiscard]] std::string_view to_string(Reason reason) noexcept;
+
+/// The constraint or datum at fault (status infeasible or invalid_input).
+struct Fault {
+  Field field = Field::none;
+  Reason reason = Reason::none;
+  int row = -1;     ///< row of J/b/w/A/lA/uA, or variable index for wq/lb/ub; −1 if none
+  int column = -1;  ///< column of J or A; −1 if none
+};
+
+/// Whether a constraint is in the working set and at which side.
+enum class Activity : std::uint8_t {
+  inactive,
+  lower,  ///< x_i = lb_i, or a_r x = lA_r
+  upper,  ///< x_i = ub_i, or a_r x = uA_r
+  equal,  ///< equality (lb == ub, or lA == uA)
+};
+
+/// A working set: the activity of every bound and general row.
+struct WorkingSet {
+  std::vector<Activity> bounds;  ///< dim n
+  std::vector<Activity> rows;  ///< dim m_general (capacity); entries past the problem's rows unused
+
+  WorkingSet() = default;
+  WorkingSet(int n, int m_general_max)
+      : bounds(static_cast<std::size_t>(n), Activity::inactive),
+        rows(static_cast<std::size_t>(m_general_max), Activity::inactive) {}
+  /// Everything inactive (a cold start).
+  void clear() noexcept {
+    for (Activity& a : bounds)
+      a = Activity::inactive;
+    for (Activity& a : rows)
+      a = Activity::inactive;
+  }
+};
+
+/// The result of a solve, owned by the solver and overwritten by its next solve. All vectors are
+/// sized at the solver's construction; only the first n / m / m_general entries are meaningful.
+struct Result {
+  Status status = Status::invalid_input;
+  Fault fault;                 ///< set for infeasible and invalid_input
+  int iterations = 0;          ///< working-set changes (additions + removals)
+  bool regularized = false;    ///< H was only semidefinite: regularised and refined (see docs)
+  double objective = 0.0;      ///< ½‖J x − b‖²_W + ½ μ ‖x‖²_Wq at x
+  double max_violation = 0.0;  ///< largest bound or general-row violation at x (≥ 0)
+  std::vector<double> x;       ///< solution, dim n
+  std::vector<double> soft_residual;    ///< ε = J x − b (the slacks of eq. 4), dim m
+  std::vector<double> row_value;        ///< A x, dim m_general
+  std::vector<double> bound_violation;  ///< max(lb − x, x − ub, 0), dim n
+  std::vector<double> row_violation;    ///< max(lA − A x, A x − uA, 0), dim m_general
+  /// Multipliers with the sign convention H x + g = bound_multiplier + Aᵀ row_multiplier:
+  /// ≥ 0 at a lower side, ≤ 0 at an upper side, 0 when inactive, any sign for equalities.
+  std::vector<double> bound_multiplier;  ///< dim n
+  std::vector<double> row_multiplier;    ///< dim m_general
+  WorkingSet working_set;                ///< the final working set
+
+  /// True when x is the solution (status optimal).
+  [[nodiscard]] bool ok() const noexcept { return status == Status::optimal; }
+};
+
+/// Writes a one-line diagnosis ("optimal, 3 iterations" or "infeasible: general row 2 (upper
+/// side) conflicts with the active constraints") into buf (NUL-terminated, truncated to size).
+/// Returns the number of characters written. Does not allocate; safe in the control loop.
+std::size_t describe(const Result& result, char* buf, std::size_t size) noexcept;
+
+}  // namespace baton::qp

@@ -1,0 +1,74 @@
+#pragma once
+// baton's dense QP solver: Goldfarb–Idnani dual active set with the bounds as unit normals,
+// Givens-updated factorisation, warm start from a working set. See docs/qp.md.
+//
+//   baton::qp::Solver solver({7, 12, 4});            // setup: allocates everything
+//   baton::qp::ProblemView p{...};                   // per cycle: spans into the caller's data
+//   const baton::qp::Result& r = solver.solve_warm(p);  // noexcept, allocation-free
+//   if (!r.ok()) { /* r.status, r.fault name the culprit; r.x is still a safe answer */ }
+
+#include <memory>
+
+#include "baton/qp/problem.hpp"
+#include "baton/qp/result.hpp"
+
+namespace baton::qp {
+
+/// Solver options (defaults suit joint-velocity QPs).
+struct Settings {
+  int max_iterations = 0;  ///< working-set changes per solve; 0: 10·(2n + 2·m_general_max) + 50
+  /// A bound or row counts as satisfied when violated by at most this·(1 + |side|) (rows: scaled
+  /// by ‖a‖).
+  double feasibility_tolerance = 1e-11;
+  /// A constraint linearly dependent on the active ones and violated by at most this·(1 + |side|)
+  /// is treated as satisfied (round-off on duplicate rows); beyond it the problem is infeasible.
+  double dependency_tolerance = 1e-8;
+  /// Regularisation δ = this·max(1, max diag H) added when H is not positive definite.
+  double regularization = 1e-8;
+  /// Proximal refinement passes after a regularised solve (0: none).
+  int refinement_passes = 8;
+  /// Try primal–dual active-set iterations on the bounds first (problems without equality rows);
+  /// the dual active-set method takes over when they do not converge. Off: dual method only.
+  bool box_fast_path = true;
+};
+
+class Solver {
+ public:
+  /// Allocates all memory for problems up to `dims` (exactly dims.n variables). Throws
+  /// baton::Error if dims or settings are invalid (n < 1, negative sizes, bad tolerances).
+  explicit Solver(Dimensions dims, Settings settings = {});
+  ~Solver();
+  Solver(Solver&&) noexcept;
+  Solver& operator=(Solver&&) noexcept;
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  /// Solves from an empty working set (cold start).
+  const Result& solve(const ProblemView& problem) noexcept;
+  /// Solves starting from `initial` (entries for absent sides or dependent constraints are
+  /// ignored; a wrong guess costs iterations, never correctness).
+  const Result& solve(const ProblemView& problem, const WorkingSet& initial) noexcept;
+  /// Solves starting from the working set of the previous solve (cold on the first call or after
+  /// a failed solve).
+  const Result& solve_warm(const ProblemView& problem) noexcept;
+
+  /// The result of the last solve.
+  [[nodiscard]] const Result& result() const noexcept;
+  /// The working set of the last solve (what solve_warm starts from).
+  [[nodiscard]] const WorkingSet& working_set() const noexcept;
+  /// A working set sized for this solver, all inactive.
+  [[nodiscard]] WorkingSet make_working_set() const;
+  [[nodiscard]] const Dimensions& dimensions() const noexcept;
+  [[nodiscard]] const Settings& settings() const noexcept;
+
+  /// Checks a problem against this solver without solving: returns optimal when valid, else
+  /// invalid_input with the fault filled in (also done by every solve).
+  [[nodiscard]] Status validate(const ProblemView& problem, Fault* fault = nullptr) const noexcept;
+
+  class Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace baton::qp

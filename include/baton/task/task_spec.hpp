@@ -1,0 +1,184 @@
+#pragma once
+// Task specifications (paper §3.1): named constraints on expressions of the joint, feature and
+// time variables, monitors that raise events, and groups that switch both on and off at run time.
+// A TaskSpec is setup-time data: building it allocates and throws baton::Error naming the
+// constraint at fault. The controller (baton::control::Controller) compiles it once.
+
+#include <array>
+#include <functional>
+#include <limits>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "baton/expr/expression.hpp"
+#include "baton/model/robot_model.hpp"
+
+namespace baton::task {
+
+inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+
+/// Settings shared by all constraint forms.
+struct ConstraintOptions {
+  double gain = 1.0;    ///< k [1/s] of the first-order dynamics de/dt = −k e (eq. 2–3); ≥ 0
+  double weight = 1.0;  ///< slack weight w_i of eq. 4a (soft constraints); > 0
+  bool hard = false;    ///< hard: no slack (an equality or inequality row of the QP)
+  std::string group;    ///< the group that switches it (see add_group); empty: always active
+};
+
+/// How a row enters the QP of eq. 4.
+enum class RowForm {
+  /// e → target:  J q̇ = −k (e − target) − ∂e/∂t                          (eq. 3)
+  target,
+  /// lower ≤ e ≤ upper: −k (e − lower) ≤ J q̇ + ∂e/∂t ≤ −k (e − upper); inactive far from the
+  /// bounds, so a side acts only when it is approached or violated
+  bounds,
+  /// model/measurement: J_model q̇ + ∂model/∂t = −k · measured                (eq. 11–12)
+  measurement,
+};
+
+/// The Jacobian source of a measurement row: a scalar model expression, or one component of the
+/// angular velocity of a rotation-valued model (the left side of eq. 12).
+struct AngularComponent {
+  expr::RotationExpr rotation;
+  int axis = 0;  ///< 0, 1, 2: x, y, z in the rotation's reference frame
+};
+using ModelSource = std::variant<expr::ScalarExpr, AngularComponent>;
+
+/// One scalar row of a constraint; what the controller compiles.
+struct Row {
+  std::string name;     ///< "<constraint>" or "<constraint>.<x|y|z>"
+  int constraint = -1;  ///< index in TaskSpec::constraints()
+  RowForm form = RowForm::target;
+  ModelSource expression;     ///< target/bounds: e; measurement: the model (Jacobian source)
+  expr::ScalarExpr measured;  ///< measurement: the measured error (its derivative is not used)
+  double target = 0.0;        ///< target form
+  double lower = -kUnbounded, upper = kUnbounded;  ///< bounds form
+};
+
+/// A named constraint (one or more rows).
+struct Constraint {
+  std::string name;
+  RowForm form = RowForm::target;
+  ConstraintOptions options;
+  int group = -1;     ///< index in groups(), −1: always active
+  int first_row = 0;  ///< its rows are rows()[first_row, first_row + num_rows)
+  int num_rows = 0;
+};
+
+/// A feature variable: an extra free coordinate solved for with the joints (e.g. the rotation
+/// about a rod's axis, as an alternative to leaving a row out of eq. 7–8).
+struct Feature {
+  std::string name;
+  expr::ScalarExpr variable;
+  double weight = 1.0;  ///< regularisation weight (relative to the joints' Wq = 1)
+  double velocity_lower = -kUnbounded, velocity_upper = kUnbounded;  ///< [unit/s]
+  double initial = 0.0;                                              ///< value at the start [unit]
+};
+
+/// Which crossing of a monitor's threshold raises its event.
+enum class Crossing { rising, falling, either };
+
+/// A monitor: an event raised once each time `expression` crosses `threshold` (edge-triggered).
+struct Monitor {
+  std::string name;
+  expr::ScalarExpr expression;
+  double threshold = 0.0;
+  Crossing crossing = Crossing::rising;
+  int group = -1;  ///< −1: always active
+};
+
+/// A named group of constraints and monitors, switched on and off at run time.
+struct Group {
+  std::string name;
+  bool initially_active = true;
+};
+
+/// Extra velocity bounds on the joints, beyond the robot's own limits (joint-space box).
+struct JointBox {
+  std::string name;
+  Eigen::VectorXd lower, upper;  ///< [rad/s] or [m/s], dim q
+  int group = -1;
+};
+
+class TaskSpec {
+ public:
+  /// A specification for `robot`: its joint variables are the first columns, then the features.
+  explicit TaskSpec(const model::RobotModel& robot);
+
+  const model::RobotModel& robot() const { return *robot_; }
+  /// The time variable t [s] (∂e/∂t is the feed-forward of eq. 3).
+  const expr::ScalarExpr& time() const { return time_; }
+  const std::vector<expr::ScalarExpr>& joints() const { return robot_->joint_variables(); }
+
+  /// Declares a group (before the constraints that use it).
+  void add_group(std::string name, bool initially_active = true);
+
+  /// Adds a feature variable with its regularisation weight (> 0) and optional velocity bounds.
+  expr::ScalarExpr add_feature(std::string name, double weight = 1.0,
+                               double velocity_lower = -kUnbounded,
+                               double velocity_upper = kUnbounded, double initial = 0.0);
+
+  /// e → target with first-order dynamics (eq. 1–3).
+  void add_target(std::string name, const expr::ScalarExpr& e, const ConstraintOptions& options,
+                  double target = 0.0);
+  /// A vector e → 0, one row per selected component (rows "<name>.x", ".y", ".z").
+  void add_target(std::string name, const expr::VectorExpr& e, const ConstraintOptions& options,
+                  std::array<bool, 3> components = {true, true, true});
+
+  /// lower ≤ e ≤ upper (either side may be ±inf, not both).
+  void add_bounds(std::string name, const expr::ScalarExpr& e, double lower, double upper,
+                  const ConstraintOptions& options);
+
+  /// Model/measurement (eq. 11): J_model q̇ = −k · measured; `measured` is an expression of input
+  /// channels, e.g. C_f (F_meas − F_des).
+  void add_measurement(std::string name, const expr::ScalarExpr& model,
+                       const expr::ScalarExpr& measured, const ConstraintOptions& options);
+  /// The same, three rows, for a vector model (e.g. the tool position p_tf(q)).
+  void add_measurement(std::string name, const expr::VectorExpr& model,
+                       const expr::VectorExpr& measured, const ConstraintOptions& options);
+  /// The same with the angular velocity of a rotation model (eq. 12: d log R_tf / dt = ω_tf).
+  void add_measurement(std::string name, const expr::RotationExpr& model,
+                       const expr::VectorExpr& measured, const ConstraintOptions& options);
+
+  /// Extra joint velocity bounds (dim q each, lower ≤ upper) while `group` is active.
+  void add_joint_box(std::string name, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                     std::string group = "");
+
+  /// An edge-triggered event on `expression` crossing `threshold`.
+  void add_monitor(std::string name, const expr::ScalarExpr& expression, double threshold,
+                   Crossing crossing = Crossing::rising, std::string group = "");
+
+  const std::vector<Constraint>& constraints() const { return constraints_; }
+  const std::vector<Row>& rows() const { return rows_; }
+  const std::vector<Feature>& features() const { return features_; }
+  const std::vector<Monitor>& monitors() const { return monitors_; }
+  const std::vector<Group>& groups() const { return groups_; }
+  const std::vector<JointBox>& joint_boxes() const { return joint_boxes_; }
+
+  /// Index of a group; throws baton::Error if there is none of that name.
+  int group_index(std::string_view name) const;
+  /// Index of a constraint / monitor by name; throws baton::Error if there is none.
+  int constraint_index(std::string_view name) const;
+  int monitor_index(std::string_view name) const;
+
+ private:
+  int resolve_group(const std::string& owner, const std::string& group) const;
+  void check_new_name(const std::string& name) const;
+  int begin_constraint(std::string name, RowForm form, const ConstraintOptions& options);
+  void add_measurement_rows(std::string name, const expr::VectorExpr& measured,
+                            const ConstraintOptions& options,
+                            const std::function<ModelSource(int)>& model_row);
+
+  const model::RobotModel* robot_;
+  expr::ScalarExpr time_;
+  std::vector<Constraint> constraints_;
+  std::vector<Row> rows_;
+  std::vector<Feature> features_;
+  std::vector<Monitor> monitors_;
+  std::vector<Group> groups_;
+  std::vector<JointBox> joint_boxes_;
+};
+
+}  // namespace baton::task

@@ -1,0 +1,699 @@
+#include "baton/control/controller.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "baton/control/joint_limits.hpp"
+#include "baton/error.hpp"
+
+namespace baton::control {
+
+std::string_view to_string(Status status) noexcept {
+  switch (status) {
+    case Status::ok:
+      return "ok";
+    case Status::hard_conflict:
+      return "hard constraints conflict";
+    case Status::iteration_limit:
+      return "QP iteration limit";
+    case Status::invalid_input:
+      return "invalid input";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kInf = qp::kInfinity;
+
+double to_qp_bound(double value) {
+  if (value >= kInf) return kInf;
+  if (value <= -kInf) return -kInf;
+  return value;
+}
+
+}  // namespace
+
+/// A compiled row: where its Jacobian, value and measurement come from and where it goes.
+struct CompiledRow {
+  task::RowForm form = task::RowForm::target;
+  bool hard = false;
+  int group = -1;
+  double gain = 0.0;
+  double weight = 0.0;
+  double target = 0.0;
+  double lower = 0.0, upper = 0.0;
+  expr::Output<double> value;            // scalar model/error (if !angular)
+  expr::Output<expr::Matrix3> rotation;  // angular model (if angular)
+  int axis = 0;
+  bool angular = false;
+  expr::Output<double> measured;  // measurement rows
+  int slack_column = -1;          // soft bounds: the slack variable
+};
+
+struct CompiledMonitor {
+  expr::Output<double> value;
+  double threshold = 0.0;
+  task::Crossing crossing = task::Crossing::rising;
+  int group = -1;
+};
+
+class Controller::Impl {
+ public:
+  Impl(const task::TaskSpec& spec, const ControllerSettings& settings);
+
+  const task::TaskSpec* spec;
+  ControllerSettings settings;
+  int nq = 0, nf = 0, ns = 0, nx = 0;
+  int time_column = 0;
+  std::vector<CompiledRow> rows;  // declared before plan: compile_plan fills them
+  std::vector<CompiledMonitor> monitors;
+  expr::Plan plan;
+  std::vector<int> box_group;
+  std::vector<std::uint8_t> group_active;
+  JointLimitShaper shaper;
+  qp::Solver solver;
+  bool cold_start = true;
+
+  // QP buffers, sized for every row being active.
+  std::vector<double> J, b, w, wq, lb, ub, A, lA, uA;
+  std::vector<int> soft_source, general_source;  // QP row → TaskSpec row
+  // State and diagnostics.
+  Eigen::VectorXd box_lo, box_hi, command, features, feature_velocity, x_braking;
+  std::vector<double> error, slack;
+  std::vector<std::uint8_t> row_active, at_limit;
+  std::vector<double> monitor_previous;
+  std::vector<int> events;
+  Diagnostics diagnostics;
+
+  Status update(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept;
+  void reset_state() noexcept;
+
+ private:
+  void assemble(int& m, int& ne, int& ni) noexcept;
+  const qp::Result& resolve_conflict(const qp::Result& first, int m, int& ne, int& ni,
+                                     int& fault_row) noexcept;
+  void remove_general_row(int k, int& ne, int& ni) noexcept;
+  qp::ProblemView problem_view(int m, int ne, int ni) const noexcept;
+  void assemble_box() noexcept;
+  void update_monitors() noexcept;
+  Status finish(Status status, int fault_row, const qp::Result* result,
+                std::chrono::steady_clock::time_point start) noexcept;
+  void brake() noexcept;
+  int source_of(const qp::Fault& fault) const noexcept;
+};
+
+namespace {
+
+expr::Plan compile_plan(const task::TaskSpec& spec, std::vector<CompiledRow>& rows,
+                        std::vector<CompiledMonitor>& monitors) {
+  std::vector<expr::ScalarExpr> columns = spec.joints();
+  for (const auto& f : spec.features())
+    columns.push_back(f.variable);
+  columns.push_back(spec.time());
+  expr::PlanBuilder builder(columns);
+  const int nx_base = spec.robot().num_joints() + static_cast<int>(spec.features().size());
+  int ns = 0;
+  for (const task::Row& row : spec.rows()) {
+    const task::Constraint& c = spec.constraints()[static_cast<std::size_t>(row.constraint)];
+    CompiledRow r;
+    r.form = row.form;
+    r.hard = c.options.hard;
+    r.group = c.group;
+    r.gain = c.options.gain;
+    r.weight = c.options.weight;
+    r.target = row.target;
+    r.lower = row.lower;
+    r.upper = row.upper;
+    if (const auto* s = std::get_if<expr::ScalarExpr>(&row.expression)) {
+      r.value = builder.add(*s);
+    } else {
+      const auto& a = std::get<task::AngularComponent>(row.expression);
+      r.angular = true;
+      r.axis = a.axis;
+      r.rotation = builder.add(a.rotation);
+    }
+    if (row.form == task::RowForm::measurement) r.measured = builder.add(row.measured);
+    if (row.form == task::RowForm::bounds && !r.hard) r.slack_column = nx_base + ns++;
+    rows.push_back(r);
+  }
+  for (const task::Monitor& m : spec.monitors()) {
+    monitors.push_back({builder.add(m.expression), m.threshold, m.crossing, m.group});
+  }
+  return builder.compile();
+}
+
+JointLimitSet limit_set(const model::RobotModel& robot) {
+  return {robot.position_lower(), robot.position_upper(), robot.velocity_limits(),
+          robot.acceleration_limits(), robot.jerk_limits()};
+}
+
+qp::Dimensions dimensions(const task::TaskSpec& spec, int nx) {
+  int soft = 0, general = 0;
+  for (const task::Row& row : spec.rows()) {
+    const bool hard = spec.constraints()[static_cast<std::size_t>(row.constraint)].options.hard;
+    if (row.form == task::RowForm::bounds) {
+      ++general;
+      if (!hard) ++soft;
+    } else if (hard) {
+      ++general;
+    } else {
+      ++soft;
+    }
+  }
+  return {nx, soft, general};
+}
+
+int count_slacks(const task::TaskSpec& spec) {
+  int ns = 0;
+  for (const task::Row& row : spec.rows()) {
+    if (row.form == task::RowForm::bounds &&
+        !spec.constraints()[static_cast<std::size_t>(row.constraint)].options.hard) {
+      ++ns;
+    }
+  }
+  return ns;
+}
+
+JointLimitShaper make_shaper(const task::TaskSpec& spec, const ControllerSettings& settings) {
+  if (!std::isfinite(settings.dt) || settings.dt <= 0.0) {
+    throw Error("controller: dt must be finite and > 0");
+  }
+  return JointLimitShaper(limit_set(spec.robot()), settings.dt,
+                          JointLimitOptions{settings.position_margin});
+}
+
+}  // namespace
+
+Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
+    : spec(&s),
+      settings(st),
+      nq(s.robot().num_joints()),
+      nf(static_cast<int>(s.features().size())),
+      ns(count_slacks(s)),
+      nx(nq + nf + ns),
+      time_column(nq + nf),
+      plan(compile_plan(s, rows, monitors)),
+      shaper(make_shaper(s, st)),
+      solver(dimensions(s, nx), st.qp) {
+  if (!std::isfinite(settings.mu) || settings.mu < 0.0) {
+    throw Error("controller: mu must be finite and >= 0");
+  }
+  if (settings.joint_weights.size() == 0) settings.joint_weights = Eigen::VectorXd::Ones(nq);
+  if (settings.joint_weights.size() != nq) {
+    throw Error("controller: joint_weights needs " + std::to_string(nq) + " entries (got " +
+                std::to_string(settings.joint_weights.size()) + ")");
+  }
+  for (int i = 0; i < nq; ++i) {
+    if (!std::isfinite(settings.joint_weights[i]) || settings.joint_weights[i] < 0.0) {
+      throw Error("controller: joint_weights[" + std::to_string(i) + "] must be finite and >= 0");
+    }
+  }
+  const qp::Dimensions dims = solver.dimensions();
+  const auto nxs = static_cast<std::size_t>(nx);
+  J.assign(static_cast<std::size_t>(dims.m_soft_max) * nxs, 0.0);
+  b.assign(static_cast<std::size_t>(dims.m_soft_max), 0.0);
+  w.assign(static_cast<std::size_t>(dims.m_soft_max), 0.0);
+  soft_source.assign(static_cast<std::size_t>(dims.m_soft_max), -1);
+  A.assign(static_cast<std::size_t>(dims.m_general_max) * nxs, 0.0);
+  lA.assign(static_cast<std::size_t>(dims.m_general_max), 0.0);
+  uA.assign(static_cast<std::size_t>(dims.m_general_max), 0.0);
+  general_source.assign(static_cast<std::size_t>(dims.m_general_max), -1);
+  wq.assign(nxs, 1.0);
+  for (int i = 0; i < nq; ++i)
+    wq[static_cast<std::size_t>(i)] = settings.joint_weights[i];
+  for (int i = 0; i < nf; ++i) {
+    wq[static_cast<std::size_t>(nq + i)] = s.features()[static_cast<std::size_t>(i)].weight;
+  }
+  lb.assign(nxs, 0.0);
+  ub.assign(nxs, 0.0);
+  box_group.clear();
+  for (const auto& box : s.joint_boxes())
+    box_group.push_back(box.group);
+  group_active.resize(s.groups().size());
+  box_lo = Eigen::VectorXd::Zero(nq);
+  box_hi = Eigen::VectorXd::Zero(nq);
+  command = Eigen::VectorXd::Zero(nq);
+  x_braking = Eigen::VectorXd::Zero(nq);
+  features = Eigen::VectorXd::Zero(nf);
+  feature_velocity = Eigen::VectorXd::Zero(nf);
+  error.assign(rows.size(), 0.0);
+  slack.assign(rows.size(), 0.0);
+  row_active.assign(rows.size(), 0);
+  at_limit.assign(static_cast<std::size_t>(nq), 0);
+  monitor_previous.assign(monitors.size(), 0.0);
+  events.reserve(monitors.size());
+  reset_state();
+}
+
+void Controller::Impl::reset_state() noexcept {
+  for (std::size_t g = 0; g < group_active.size(); ++g) {
+    group_active[g] = spec->groups()[g].initially_active ? 1 : 0;
+  }
+  for (int i = 0; i < nf; ++i)
+    features[i] = spec->features()[static_cast<std::size_t>(i)].initial;
+  feature_velocity.setZero();
+  command.setZero();
+  std::fill(monitor_previous.begin(), monitor_previous.end(),
+            std::numeric_limits<double>::quiet_NaN());
+  cold_start = true;
+}
+
+int Controller::Impl::source_of(const qp::Fault& fault) const noexcept {
+  if (fault.row < 0) return -1;
+  const auto r = static_cast<std::size_t>(fault.row);
+  switch (fault.field) {
+    case qp::Field::J:
+    case qp::Field::b:
+    case qp::Field::w:
+      return r < soft_source.size() ? soft_source[r] : -1;
+    case qp::Field::A:
+    case qp::Field::lA:
+    case qp::Field::uA:
+      return r < general_source.size() ? general_source[r] : -1;
+    default:
+      return -1;
+  }
+}
+
+void Controller::Impl::brake() noexcept {
+  // The point of the box nearest to rest: decelerates as hard as the limits allow.
+  for (int i = 0; i < nq; ++i)
+    x_braking[i] = std::clamp(0.0, box_lo[i], box_hi[i]);
+  shaper.commit(x_braking);
+  command = shaper.previous_velocity();
+  feature_velocity.setZero();
+  cold_start = true;
+}
+
+// Evaluates the task functions and assembles eq. 4 into the QP buffers: soft target and
+// measurement rows into J, b, w; hard equalities first, then the inequalities (bounds rows), into
+// A, lA, uA. Non-finite values are left for the QP's input check, which names the row.
+void Controller::Impl::assemble(int& m, int& ne, int& ni) noexcept {
+  const auto nxs = static_cast<std::size_t>(nx);
+  const int nqf = nq + nf;
+  // Writes the row's Jacobian w.r.t. joints and features into dst (slack columns zero); returns
+  // ∂e/∂t.
+  const auto jacobian_row = [&](double* dst, const CompiledRow& r) {
+    std::fill(dst + nqf, dst + nxs, 0.0);
+    if (r.angular) {
+      const auto jac = plan.jacobian(r.rotation);
+      for (int c = 0; c < nqf; ++c) dst[c] = jac(r.axis, c);
+      return jac(r.axis, time_column);
+    }
+    const auto jac = plan.jacobian(r.value);
+    for (int c = 0; c < nqf; ++c) dst[c] = jac(0, c);
+    return jac(0, time_column);
+  };
+
+  m = 0;
+  int general = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const CompiledRow& r = rows[i];
+      const int row = static_cast<int>(i);
+      const bool active = r.group < 0 || group_active[static_cast<std::size_t>(r.group)] != 0;
+      const bool bounds = r.form == task::RowForm::bounds;
+      if (pass == 0 && !bounds && active) {
+        // e → target (eq. 3) or model/measurement (eq. 11–12).
+        const bool measurement = r.form == task::RowForm::measurement;
+        const double e = measurement ? plan.value(r.measured) : plan.value(r.value);
+        const bool equality = r.hard;
+        double* dst = equality ? &A[static_cast<std::size_t>(general) * nxs]
+                               : &J[static_cast<std::size_t>(m) * nxs];
+        const double dedt = jacobian_row(dst, r);
+        const double rhs = measurement ? -r.gain * e - dedt : -r.gain * (e - r.target) - dedt;
+        row_active[i] = 1;
+        error[i] = e;
+        if (equality) {
+          lA[static_cast<std::size_t>(general)] = rhs;
+          uA[static_cast<std::size_t>(general)] = rhs;
+          general_source[static_cast<std::size_t>(general++)] = row;
+        } else {
+          b[static_cast<std::size_t>(m)] = rhs;
+          w[static_cast<std::size_t>(m)] = r.weight;
+          soft_source[static_cast<std::size_t>(m++)] = row;
+        }
+      } else if (pass == 1 && bounds) {
+        if (r.slack_column >= 0) {
+          // The slack's own soft row keeps it at 0 unless the bound needs it (also while the
+          // bound is inactive, so the slack stays determined).
+          double* srow = &J[static_cast<std::size_t>(m) * nxs];
+          std::fill(srow, srow + nxs, 0.0);
+          srow[r.slack_column] = 1.0;
+          b[static_cast<std::size_t>(m)] = 0.0;
+          w[static_cast<std::size_t>(m)] = r.weight;
+          soft_source[static_cast<std::size_t>(m++)] = row;
+        }
+        if (!active) continue;
+        // lower ≤ e ≤ upper: −k (e − lower) ≤ J q̇ + ∂e/∂t ≤ −k (e − upper).
+        const double e = plan.value(r.value);
+        double* dst = &A[static_cast<std::size_t>(general) * nxs];
+        const double dedt = jacobian_row(dst, r);
+        if (r.slack_column >= 0) dst[r.slack_column] = -1.0;
+        row_active[i] = 1;
+        error[i] = e;
+        lA[static_cast<std::size_t>(general)] =
+            std::isinf(r.lower) ? -kInf : -r.gain * (e - r.lower) - dedt;
+        uA[static_cast<std::size_t>(general)] =
+            std::isinf(r.upper) ? kInf : -r.gain * (e - r.upper) - dedt;
+        general_source[static_cast<std::size_t>(general++)] = row;
+      }
+    }
+    if (pass == 0) ne = general;
+  }
+  ni = general - ne;
+}
+
+// The velocity box of the QP: the joint-limit box, narrowed by the active joint boxes (clipped
+// into it, so that position safety and the robot's checks always win); the features' own bounds;
+// free slacks.
+void Controller::Impl::assemble_box() noexcept {
+  for (int i = 0; i < nq; ++i) {
+    double lo = box_lo[i], hi = box_hi[i];
+    for (std::size_t k = 0; k < box_group.size(); ++k) {
+      const int g = box_group[k];
+      if (g >= 0 && group_active[static_cast<std::size_t>(g)] == 0) continue;
+      const auto& box = spec->joint_boxes()[k];
+      lo = std::clamp(std::max(lo, box.lower[i]), box_lo[i], box_hi[i]);
+      hi = std::clamp(std::min(hi, box.upper[i]), lo, box_hi[i]);
+    }
+    lb[static_cast<std::size_t>(i)] = lo;
+    ub[static_cast<std::size_t>(i)] = hi;
+  }
+  for (int i = 0; i < nf; ++i) {
+    const auto& f = spec->features()[static_cast<std::size_t>(i)];
+    lb[static_cast<std::size_t>(nq + i)] = to_qp_bound(f.velocity_lower);
+    ub[static_cast<std::size_t>(nq + i)] = to_qp_bound(f.velocity_upper);
+  }
+  for (int i = nq + nf; i < nx; ++i) {
+    lb[static_cast<std::size_t>(i)] = -kInf;
+    ub[static_cast<std::size_t>(i)] = kInf;
+  }
+}
+
+void Controller::Impl::update_monitors() noexcept {
+  for (std::size_t k = 0; k < monitors.size(); ++k) {
+    const CompiledMonitor& mon = monitors[k];
+    if (mon.group >= 0 && group_active[static_cast<std::size_t>(mon.group)] == 0) {
+      monitor_previous[k] = std::numeric_limits<double>::quiet_NaN();  // disarmed
+      continue;
+    }
+    const double value = plan.value(mon.value);
+    const double previous = monitor_previous[k];
+    monitor_previous[k] = value;
+    if (std::isnan(previous) || !std::isfinite(value)) continue;  // (re-)arming
+    const bool was_above = previous >= mon.threshold;
+    const bool is_above = value >= mon.threshold;
+    const bool rising = !was_above && is_above;
+    const bool falling = was_above && !is_above;
+    if ((mon.crossing == task::Crossing::rising && rising) ||
+        (mon.crossing == task::Crossing::falling && falling) ||
+        (mon.crossing == task::Crossing::either && (rising || falling))) {
+      events.push_back(static_cast<int>(k));
+    }
+  }
+}
+
+// The assembled QP with m soft rows, ne equalities and ni inequalities.
+qp::ProblemView Controller::Impl::problem_view(int m, int ne, int ni) const noexcept {
+  const auto nxs = static_cast<std::size_t>(nx);
+  const auto ms = static_cast<std::size_t>(m), mg = static_cast<std::size_t>(ne + ni);
+  return {nx,
+          m,
+          ne,
+          ni,
+          {J.data(), ms * nxs},
+          {b.data(), ms},
+          {w.data(), ms},
+          {wq.data(), nxs},
+          settings.mu,
+          {lb.data(), nxs},
+          {ub.data(), nxs},
+          {A.data(), mg * nxs},
+          {lA.data(), mg},
+          {uA.data(), mg}};
+}
+
+// Removes general row k from A, lA, uA, keeping the equalities first.
+void Controller::Impl::remove_general_row(int k, int& ne, int& ni) noexcept {
+  const auto nxs = static_cast<std::size_t>(nx);
+  const int last = ne + ni - 1;
+  for (int r = k; r < last; ++r) {
+    const auto dst = static_cast<std::size_t>(r), src = dst + 1;
+    std::copy_n(&A[src * nxs], nxs, &A[dst * nxs]);
+    lA[dst] = lA[src];
+    uA[dst] = uA[src];
+    general_source[dst] = general_source[src];
+  }
+  if (k < ne) {
+    --ne;
+  } else {
+    --ni;
+  }
+}
+
+// Hard rows that conflict with the joint-limit box or with each other are relaxed, in this order,
+// re-solving after each step: (1) a row that no velocity inside the box can satisfy on its own
+// (an interval test, exact for one row) is moved to the nearest side of what the box allows, so
+// the robot still does its utmost for it (e.g. decelerates as hard as the limits allow towards a
+// bound it approaches too fast); (2) the row the QP names as conflicting is given up, while it
+// names a row; (3) if the QP then blames the box, all hard rows are given up (the QP's own answer).
+// The box itself — position, velocity, acceleration and jerk safety — is never relaxed.
+const qp::Result& Controller::Impl::resolve_conflict(const qp::Result& first, int m, int& ne,
+                                                     int& ni, int& fault_row) noexcept {
+  const auto nxs = static_cast<std::size_t>(nx);
+  const auto blame = [&](int row) {
+    if (fault_row < 0) fault_row = row;
+  };
+  for (int k = 0; k < ne + ni; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const double* a = &A[kk * nxs];
+    double lo = 0.0, hi = 0.0;
+    for (std::size_t c = 0; c < nxs; ++c) {
+      if (a[c] == 0.0) continue;
+      lo += a[c] * (a[c] > 0.0 ? lb[c] : ub[c]);
+      hi += a[c] * (a[c] > 0.0 ? ub[c] : lb[c]);
+    }
+    const double tol = 1e-9 * (1.0 + std::abs(lo) + std::abs(hi));
+    const bool equality = k < ne;
+    if (hi < lA[kk] - tol) {
+      blame(general_source[kk]);
+      lA[kk] = hi - tol;
+      if (equality) uA[kk] = lA[kk];
+    } else if (lo > uA[kk] + tol) {
+      blame(general_source[kk]);
+      uA[kk] = lo + tol;
+      if (equality) lA[kk] = uA[kk];
+    }
+  }
+  const qp::Result* result = &first;
+  int named = source_of(first.fault);
+  for (int attempt = 0; attempt <= solver.dimensions().m_general_max; ++attempt) {
+    if (attempt > 0 || fault_row >= 0) {
+      result = &solver.solve(problem_view(m, ne, ni));
+      if (result->status != qp::Status::infeasible) return *result;
+      named = source_of(result->fault);
+    }
+    if (named < 0) break;  // the QP blames the box: its answer drops all hard rows
+    blame(named);
+    for (int k = 0; k < ne + ni; ++k) {
+      if (general_source[static_cast<std::size_t>(k)] == named) {
+        remove_general_row(k, ne, ni);
+        break;
+      }
+    }
+  }
+  cold_start = true;
+  return *result;
+}
+
+Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  events.clear();
+  std::fill(row_active.begin(), row_active.end(), 0);
+  std::fill(slack.begin(), slack.end(), 0.0);
+  if (q.size() != nq) return finish(Status::invalid_input, -1, nullptr, start);
+
+  // The joint-limit box first: it also gives the braking command if anything below fails.
+  const BoxStatus box_status = shaper.compute_box(q, box_lo, box_hi);
+  if (box_status == BoxStatus::invalid_measurement || !std::isfinite(t)) {
+    brake();
+    return finish(Status::invalid_input, -1, nullptr, start);
+  }
+
+  for (int i = 0; i < nq; ++i)
+    plan.set_variable(i, q[i]);
+  for (int i = 0; i < nf; ++i)
+    plan.set_variable(nq + i, features[i]);
+  plan.set_variable(time_column, t);
+  plan.evaluate();
+
+  int m = 0, ne = 0, ni = 0;
+  assemble(m, ne, ni);
+  assemble_box();
+
+  const qp::ProblemView problem = problem_view(m, ne, ni);
+  const qp::Result* result = &(cold_start ? solver.solve(problem) : solver.solve_warm(problem));
+  cold_start = false;
+
+  Status status = Status::ok;
+  int fault_row = -1;
+  if (result->status == qp::Status::infeasible) {
+    // Hard constraints conflict: relax hard rows, never the joint-limit box, and name the first
+    // row relaxed (docs/control.md, "Hard conflicts").
+    status = Status::hard_conflict;
+    result = &resolve_conflict(*result, m, ne, ni, fault_row);
+  }
+  switch (result->status) {
+    case qp::Status::optimal:
+    case qp::Status::infeasible:
+      break;
+    case qp::Status::iteration_limit:
+      if (status == Status::ok) status = Status::iteration_limit;
+      break;
+    case qp::Status::invalid_input:
+      brake();
+      return finish(Status::invalid_input, source_of(result->fault), result, start);
+  }
+  const auto ms = static_cast<std::size_t>(m), mg = static_cast<std::size_t>(ne + ni);
+  // Slacks of the rows that took part (for bounds rows: how far the velocity bound is missed).
+  for (std::size_t k = 0; k < ms; ++k) {
+    const int row = soft_source[k];
+    if (rows[static_cast<std::size_t>(row)].form != task::RowForm::bounds) {
+      slack[static_cast<std::size_t>(row)] = result->soft_residual[k];
+    }
+  }
+  for (std::size_t k = 0; k < mg; ++k) {
+    const int row = general_source[k];
+    const CompiledRow& r = rows[static_cast<std::size_t>(row)];
+    const double value = result->row_value[k];
+    slack[static_cast<std::size_t>(row)] =
+        r.slack_column >= 0 ? result->x[static_cast<std::size_t>(r.slack_column)]
+                            : std::max(lA[k] - value, 0.0) - std::max(value - uA[k], 0.0);
+  }
+
+  for (int i = 0; i < nq; ++i)
+    x_braking[i] = result->x[static_cast<std::size_t>(i)];
+  shaper.commit(x_braking);
+  command = shaper.previous_velocity();
+  for (int i = 0; i < nf; ++i) {
+    feature_velocity[i] = result->x[static_cast<std::size_t>(nq + i)];
+    features[i] += feature_velocity[i] * settings.dt;
+  }
+  update_monitors();
+  return finish(status, fault_row, result, start);
+}
+
+Status Controller::Impl::finish(Status status, int fault_row, const qp::Result* result,
+                                std::chrono::steady_clock::time_point start) noexcept {
+  for (int i = 0; i < nq; ++i) {
+    const double v = command[i];
+    at_limit[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(
+        (v <= box_lo[i] + 1e-12 ? 1 : 0) | (v >= box_hi[i] - 1e-12 ? 2 : 0));
+  }
+  Diagnostics& d = diagnostics;
+  d.status = status;
+  d.qp_status = result ? result->status : qp::Status::optimal;
+  d.qp_iterations = result ? result->iterations : 0;
+  d.fault_row = fault_row;
+  d.error = error;
+  d.slack = slack;
+  d.row_active = row_active;
+  d.box_lower = {box_lo.data(), static_cast<std::size_t>(nq)};
+  d.box_upper = {box_hi.data(), static_cast<std::size_t>(nq)};
+  d.at_limit = at_limit;
+  d.events = {events.data(), events.size()};
+  d.time_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start)
+          .count();
+  return status;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+Controller::Controller(const task::TaskSpec& spec, const ControllerSettings& settings)
+    : impl_(std::make_unique<Impl>(spec, settings)) {}
+Controller::~Controller() = default;
+Controller::Controller(Controller&&) noexcept = default;
+Controller& Controller::operator=(Controller&&) noexcept = default;
+
+expr::Input<double> Controller::input_scalar(std::string_view name) const {
+  return impl_->plan.input_scalar(name);
+}
+expr::Input<expr::Vector3> Controller::input_vector(std::string_view name) const {
+  return impl_->plan.input_vector(name);
+}
+expr::Input<expr::Matrix3> Controller::input_rotation(std::string_view name) const {
+  return impl_->plan.input_rotation(name);
+}
+expr::Input<expr::Frame> Controller::input_frame(std::string_view name) const {
+  return impl_->plan.input_frame(name);
+}
+int Controller::group(std::string_view name) const {
+  return impl_->spec->group_index(name);
+}
+int Controller::monitor(std::string_view name) const {
+  return impl_->spec->monitor_index(name);
+}
+int Controller::num_joints() const noexcept {
+  return impl_->nq;
+}
+const task::TaskSpec& Controller::spec() const noexcept {
+  return *impl_->spec;
+}
+
+void Controller::reset() noexcept {
+  impl_->shaper.reset();
+  impl_->reset_state();
+}
+void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& velocity,
+                       const Eigen::Ref<const Eigen::VectorXd>& acceleration) noexcept {
+  impl_->shaper.reset(velocity, acceleration);
+  impl_->reset_state();
+  if (velocity.size() == impl_->nq) impl_->command = impl_->shaper.previous_velocity();
+}
+
+void Controller::set_input(expr::Input<double> input, double value) noexcept {
+  impl_->plan.set_input(input, value);
+}
+void Controller::set_input(expr::Input<expr::Vector3> input, const expr::Vector3& value) noexcept {
+  impl_->plan.set_input(input, value);
+}
+void Controller::set_input(expr::Input<expr::Matrix3> input, const expr::Matrix3& value) noexcept {
+  impl_->plan.set_input(input, value);
+}
+void Controller::set_input(expr::Input<expr::Frame> input, const expr::Frame& value) noexcept {
+  impl_->plan.set_input(input, value);
+}
+
+void Controller::set_group_active(int group, bool active) noexcept {
+  if (group < 0 || static_cast<std::size_t>(group) >= impl_->group_active.size()) return;
+  impl_->group_active[static_cast<std::size_t>(group)] = active ? 1 : 0;
+}
+bool Controller::group_active(int group) const noexcept {
+  if (group < 0 || static_cast<std::size_t>(group) >= impl_->group_active.size()) return false;
+  return impl_->group_active[static_cast<std::size_t>(group)] != 0;
+}
+
+Status Controller::update(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept {
+  return impl_->update(q, t);
+}
+const Eigen::VectorXd& Controller::command() const noexcept {
+  return impl_->command;
+}
+const Eigen::VectorXd& Controller::feature_values() const noexcept {
+  return impl_->features;
+}
+const Eigen::VectorXd& Controller::feature_velocities() const noexcept {
+  return impl_->feature_velocity;
+}
+const Diagnostics& Controller::diagnostics() const noexcept {
+  return impl_->diagnostics;
+}
+const qp::Result& Controller::qp_result() const noexcept {
+  return impl_->solver.result();
+}
+
+}  // namespace baton::control

@@ -1,0 +1,3 @@
+baton_add_layer(expr
+  SOURCES expression.cpp plan.cpp
+  DEPENDS Eigen3::Eigen)

@@ -1,0 +1,3 @@
+baton_add_layer(handover
+  SOURCES phases.cpp phase_benchmark.cpp parameters.cpp skill.cpp
+  DEPENDS baton_control yaml-cpp)

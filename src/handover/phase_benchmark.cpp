@@ -1,0 +1,111 @@
+#include "baton/handover/phase_benchmark.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+
+namespace baton::handover {
+namespace {
+
+constexpr double kDt = 1e-3;
+constexpr const char* kTool = "panda_grasp_centre";
+
+}  // namespace
+
+struct PhaseBenchmark::Inputs {
+  expr::Input<expr::Frame> start, goal;
+  expr::Input<expr::Matrix3> object;
+  expr::Input<double> t0, duration;
+  expr::Input<expr::Vector3> p_target, force, moment;
+  expr::Input<expr::Matrix3> R_target;
+};
+
+PhaseBenchmark::PhaseBenchmark(const std::filesystem::path& models_dir, Phase phase)
+    : phase_(phase), robot_(model::RobotModel::panda(models_dir)) {
+  spec_ = std::make_unique<task::TaskSpec>(robot_);
+  const expr::FrameExpr tool = robot_.pose(kTool);
+  spec_->add_group("phase");
+  if (phase == Phase::reaching) {
+    add_reaching(*spec_, tool, ReachingParameters{}, "phase");
+  } else {
+    add_passing(*spec_, tool, PassingParameters{}, "phase");
+  }
+  controller_ = std::make_unique<control::Controller>(*spec_);
+  inputs_ = std::make_unique<Inputs>();
+  if (phase == Phase::reaching) {
+    inputs_->start = controller_->input_frame(ReachingInputs::start);
+    inputs_->goal = controller_->input_frame(ReachingInputs::goal);
+    inputs_->object = controller_->input_rotation(ReachingInputs::object);
+    inputs_->t0 = controller_->input_scalar(ReachingInputs::t0);
+    inputs_->duration = controller_->input_scalar(ReachingInputs::duration);
+  } else {
+    inputs_->p_target = controller_->input_vector(PassingInputs::target_position);
+    inputs_->R_target = controller_->input_rotation(PassingInputs::target_rotation);
+    inputs_->force = controller_->input_vector(PassingInputs::force);
+    inputs_->moment = controller_->input_vector(PassingInputs::moment);
+  }
+  poses_.resize(static_cast<std::size_t>(robot_.num_links()));
+  tool_link_ = robot_.link_index(kTool);
+  reset();
+}
+
+PhaseBenchmark::~PhaseBenchmark() = default;
+
+void PhaseBenchmark::reset() noexcept {
+  q_ = model::panda_ready_configuration();
+  step_ = 0;
+  controller_->reset();
+  robot_.forward_kinematics(q_, poses_);
+  const expr::Frame& tool = poses_[static_cast<std::size_t>(tool_link_)];
+  if (phase_ == Phase::passing) {
+    controller_->set_input(inputs_->p_target, tool.p);
+    controller_->set_input(inputs_->R_target, tool.R);
+  }
+}
+
+void PhaseBenchmark::prepare() noexcept {
+  const double t = static_cast<double>(step_) * kDt;
+  if (phase_ == Phase::reaching) {
+    // A rod offered 0.55 m in front at chest height, tilted, drifting on a 5 cm circle; the
+    // trajectory is re-planned from the current tool pose at the tracker's 25 Hz; every 3 s the
+    // motion starts over at the ready pose.
+    if (step_ % 3000 == 0 && step_ > 0) {
+      q_ = model::panda_ready_configuration();
+      controller_->reset();
+    }
+    if (step_ % 40 == 0) {
+      robot_.forward_kinematics(q_, poses_);
+      const expr::Frame& tool = poses_[static_cast<std::size_t>(tool_link_)];
+      const double phase = 2.0 * std::numbers::pi * 0.5 * t;
+      expr::Frame object;
+      object.p = expr::Vector3(0.55 + 0.05 * std::cos(phase), 0.15 + 0.05 * std::sin(phase), 0.45);
+      object.R =
+          Eigen::AngleAxisd(0.3 * std::sin(phase), expr::Vector3::UnitX()).toRotationMatrix();
+      expr::Frame goal{closest_symmetric_rotation(object.R, tool.R), object.p};
+      const double distance = (object.p - tool.p).norm();
+      controller_->set_input(inputs_->start, tool);
+      controller_->set_input(inputs_->goal, goal);
+      controller_->set_input(inputs_->object, object.R);
+      controller_->set_input(inputs_->t0, t);
+      controller_->set_input(inputs_->duration, std::max(0.6, distance / 0.4));
+    }
+  } else {
+    // A person pulling and shaking the rod: 5 N ± 4 N at 1.3 Hz along x, a lift along z, a
+    // twisting moment.
+    const double w = 2.0 * std::numbers::pi * 1.3 * t;
+    controller_->set_input(inputs_->force,
+                           expr::Vector3(5.0 + 4.0 * std::sin(w), 2.0 * std::cos(0.7 * w),
+                                         10.0 + 3.0 * std::sin(0.5 * w)));
+    controller_->set_input(inputs_->moment, expr::Vector3(0.2 * std::sin(w), -0.1 * std::cos(w),
+                                                          0.15 * std::sin(0.3 * w)));
+  }
+}
+
+control::Status PhaseBenchmark::update() noexcept {
+  const control::Status status = controller_->update(q_, static_cast<double>(step_) * kDt);
+  q_ += controller_->command() * kDt;
+  ++step_;
+  return status;
+}
+
+}  // namespace baton::handover

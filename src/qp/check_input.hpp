@@ -1,0 +1,13 @@
+#pragma once
+// Step 1: validation of a problem against a solver's capacity.
+
+#include "baton/qp/problem.hpp"
+#include "baton/qp/result.hpp"
+
+namespace baton::qp::detail {
+
+/// Returns Status::optimal when `p` is valid for a solver of capacity `dims`; otherwise
+/// Status::invalid_input with `fault` naming the field, row and column.
+Status check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) noexcept;
+
+}  // namespace baton::qp::detail

@@ -1,0 +1,236 @@
+// Reader for QP instance files: zlib's gzopen/gzread read gzip and plain text alike.
+
+#include "baton/qp/instance_file.hpp"
+
+#include <zlib.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <string_view>
+
+#include "baton/error.hpp"
+
+namespace baton::qp {
+namespace {
+
+class Parser {
+ public:
+  Parser(const std::string& text, const std::string& name) : text_(text), name_(name) {}
+
+  InstanceFile parse() {
+    InstanceFile file;
+    if (!next_line() || keyword() != "QPANCHORS") fail("expected the header 'QPANCHORS 1'");
+    if (read_int("QPANCHORS") != 1) fail("unsupported format version");
+    end_of_line();
+    expect_line("family");
+    file.family = std::string(word());
+    end_of_line();
+    expect_line("kind");
+    file.kind = std::string(word());
+    if (file.kind != "cold" && file.kind != "seq") fail("kind must be 'cold' or 'seq'");
+    end_of_line();
+    expect_line("dt");
+    file.dt = read_double("dt");
+    end_of_line();
+    expect_line("count");
+    const int count = read_int("count");
+    if (count < 0) fail("negative count");
+    end_of_line();
+    file.instances.reserve(static_cast<std::size_t>(count));
+    for (int k = 0; k < count; ++k)
+      file.instances.push_back(parse_instance(k));
+    if (next_line()) fail("unexpected content after the last instance");
+    return file;
+  }
+
+ private:
+  Instance parse_instance(int k) {
+    Instance inst;
+    expect_line("inst");
+    inst.index = read_int("inst");
+    if (inst.index != k)
+      fail("instance index " + std::to_string(inst.index) + ", expected " + std::to_string(k));
+    Problem& p = inst.problem;
+    expect_word("n");
+    p.n = read_int("n");
+    expect_word("m");
+    p.m = read_int("m");
+    expect_word("ne");
+    p.ne = read_int("ne");
+    expect_word("ni");
+    p.ni = read_int("ni");
+    if (p.n < 1 || p.m < 0 || p.ne < 0 || p.ni < 0) fail("invalid dimensions");
+    end_of_line();
+    const auto n = static_cast<std::size_t>(p.n);
+    const auto m = static_cast<std::size_t>(p.m);
+    const auto mg = static_cast<std::size_t>(p.ne + p.ni);
+    inst.q = read_array("q", n);
+    p.J = read_array("J", m * n);
+    p.b = read_array("b", m);
+    p.w = read_array("w", m);
+    p.wq = read_array("wq", n);
+    p.mu = read_array("mu", 1)[0];
+    p.lb = read_array("lb", n);
+    p.ub = read_array("ub", n);
+    p.A = read_array("A", mg * n);
+    p.lA = read_array("lA", mg);
+    p.uA = read_array("uA", mg);
+    inst.H = read_array("H", n * n);
+    inst.g = read_array("g", n);
+    inst.c = read_array("c", 1)[0];
+    inst.xref = read_array("xref", n);
+    inst.fref = read_array("fref", 1)[0];
+    expect_line("end");
+    end_of_line();
+    return inst;
+  }
+
+  /// Advances to the next non-empty, non-comment line; false at end of text.
+  bool next_line() {
+    while (pos_ < text_.size()) {
+      const std::size_t eol = text_.find('\n', pos_);
+      const std::size_t end = eol == std::string::npos ? text_.size() : eol;
+      line_begin_ = pos_;
+      line_end_ = end;
+      pos_ = end + (eol == std::string::npos ? 0 : 1);
+      ++line_no_;
+      cur_ = line_begin_;
+      skip_space();
+      if (cur_ < line_end_ && text_[cur_] != '#') return true;
+    }
+    return false;
+  }
+
+  void skip_space() {
+    while (cur_ < line_end_ && (text_[cur_] == ' ' || text_[cur_] == '\t' || text_[cur_] == '\r'))
+      ++cur_;
+  }
+
+  std::string_view word() {
+    skip_space();
+    const std::size_t b = cur_;
+    while (cur_ < line_end_ && text_[cur_] != ' ' && text_[cur_] != '\t' && text_[cur_] != '\r')
+      ++cur_;
+    return std::string_view(text_).substr(b, cur_ - b);
+  }
+
+  std::string_view keyword() { return word(); }
+
+  void expect_line(const char* kw) {
+    if (!next_line()) fail(std::string("unexpected end of file, expected '") + kw + "'");
+    const std::string_view w = word();
+    if (w != kw) fail("expected '" + std::string(kw) + "', found '" + std::string(w) + "'");
+  }
+
+  void expect_word(const char* kw) {
+    const std::string_view w = word();
+    if (w != kw) fail("expected '" + std::string(kw) + "', found '" + std::string(w) + "'");
+  }
+
+  void end_of_line() {
+    skip_space();
+    if (cur_ < line_end_) fail("unexpected '" + std::string(word()) + "' at the end of the line");
+  }
+
+  double read_double(const char* what) {
+    const std::string_view w = word();
+    if (w.empty()) fail(std::string("missing number for '") + what + "'");
+    const std::string s(w);
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s.c_str(), &end);
+    if (end != s.c_str() + s.size() || errno == ERANGE) {
+      fail(std::string("invalid number '") + s + "' for '" + what + "'");
+    }
+    return v;
+  }
+
+  int read_int(const char* what) {
+    const std::string_view w = word();
+    if (w.empty()) fail(std::string("missing integer for '") + what + "'");
+    const std::string s(w);
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(s.c_str(), &end, 10);
+    if (end != s.c_str() + s.size() || errno == ERANGE || v < -1000000000L || v > 1000000000L) {
+      fail(std::string("invalid integer '") + s + "' for '" + what + "'");
+    }
+    return static_cast<int>(v);
+  }
+
+  std::vector<double> read_array(const char* kw, std::size_t count) {
+    expect_line(kw);
+    std::vector<double> v;
+    v.reserve(count);
+    for (;;) {
+      skip_space();
+      if (cur_ >= line_end_) break;
+      if (v.size() == count) {
+        std::string msg = quote(kw);
+        msg += " has more than ";
+        msg += std::to_string(count);
+        msg += " numbers";
+        fail(msg);
+      }
+      v.push_back(read_double(kw));
+    }
+    if (v.size() != count) {
+      std::string msg = quote(kw);
+      msg += " has ";
+      msg += std::to_string(v.size());
+      msg += " numbers, expected ";
+      msg += std::to_string(count);
+      fail(msg);
+    }
+    return v;
+  }
+
+  static std::string quote(const char* kw) {
+    std::string q(1, '\'');
+    q += kw;
+    q += '\'';
+    return q;
+  }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    throw Error(name_ + ":" + std::to_string(line_no_) + ": " + what);
+  }
+
+  const std::string& text_;
+  const std::string& name_;
+  std::size_t pos_ = 0;
+  std::size_t line_begin_ = 0;
+  std::size_t line_end_ = 0;
+  std::size_t cur_ = 0;
+  int line_no_ = 0;
+};
+
+}  // namespace
+
+InstanceFile parse_instance_file(const std::string& text, const std::string& name) {
+  return Parser(text, name).parse();
+}
+
+InstanceFile read_instance_file(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  gzFile f = gzopen(name.c_str(), "rb");
+  if (f == nullptr) throw Error(name + ": cannot open the QP instance file");
+  std::string text;
+  char buf[1 << 16];
+  for (;;) {
+    const int got = gzread(f, buf, sizeof buf);
+    if (got < 0) {
+      int err = 0;
+      const char* msg = gzerror(f, &err);
+      const std::string what = msg != nullptr ? msg : "read error";
+      gzclose(f);
+      throw Error(name + ": cannot read the QP instance file (" + what + ")");
+    }
+    if (got == 0) break;
+    text.append(buf, static_cast<std::size_t>(got));
+  }
+  gzclose(f);
+  return parse_instance_file(text, name);
+}
+
+}  // namespace baton::qp

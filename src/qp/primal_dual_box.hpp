@@ -1,0 +1,228 @@
+#pragma once
+// Step 0 (fast path, problems without equality rows): primal–dual active-set iterations on the
+// bounds (Hintermüller–Ito–Kunisch). Guess which bounds are active (the warm-start working set,
+// or the bounds the unconstrained minimiser violates), fix them, solve the reduced system
+// H_FF x_F = −(g_F + H_FW x_W) by a Cholesky factorisation of the free block, compute the bound
+// multipliers λ_W = (H x + g)_W, and update the guess (free variables outside their box become
+// active, active bounds with a multiplier of the wrong sign become free). When the guess repeats,
+// x satisfies the KKT conditions exactly: it is the solution. General inequality rows must all be
+// satisfied at that point, else (and after a few iterations without convergence) the dual
+// active-set method takes over from the last guess, so the fast path never costs correctness.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "qp/core.hpp"
+
+namespace baton::qp::detail {
+
+template <int N>
+bool Core<N>::solve_box(const WorkingSet* initial) noexcept {
+  const int nn = n();
+  const int l = ld();
+  const double* __restrict H = H_.data();
+  const double* __restrict g = g_.data();
+  const double* __restrict lb = p_.lb.data();
+  const double* __restrict ub = p_.ub.data();
+  double* __restrict x = x_.data();
+  Activity* __restrict st = bstate_.data();
+  const double ptol = settings_.feasibility_tolerance;
+  double gmax = 0.0;
+  for (int i = 0; i < nn; ++i)
+    gmax = max2(gmax, std::abs(g[i]));
+  const double dtol = 1e-11 * (1.0 + gmax);
+
+  // The first guess.
+  bool any = false;
+  // The whole factor is computed only when the unconstrained minimiser is needed.
+  auto unconstrained = [&]() -> bool {
+    if (!factored_) {
+      if (!factorize(0.0)) return false;
+      factored_ = true;
+    }
+    for (int i = 0; i < l; ++i)
+      gcur_[static_cast<std::size_t>(i)] = g_[static_cast<std::size_t>(i)];
+    solve_unconstrained();
+    return true;
+  };
+  if (initial == nullptr) {
+    if (!unconstrained()) return false;
+    for (int i = 0; i < nn; ++i) {
+      Activity a = Activity::inactive;
+      if (lb[i] == ub[i]) {
+        a = Activity::equal;
+      } else if (x[i] < lb[i] - ptol * (1.0 + std::abs(lb[i]))) {
+        a = Activity::lower;
+      } else if (x[i] > ub[i] + ptol * (1.0 + std::abs(ub[i]))) {
+        a = Activity::upper;
+      }
+      st[i] = a;
+      any = any || a != Activity::inactive;
+    }
+  } else {
+    const int nb = static_cast<int>(initial->bounds.size());
+    for (int i = 0; i < nn; ++i) {
+      const Activity w = i < nb ? initial->bounds[static_cast<std::size_t>(i)] : Activity::inactive;
+      Activity a = Activity::inactive;
+      if (lb[i] == ub[i]) {
+        a = Activity::equal;
+      } else if (w == Activity::lower && lb[i] > -kInfinity) {
+        a = Activity::lower;
+      } else if (w == Activity::upper && ub[i] < kInfinity) {
+        a = Activity::upper;
+      }
+      st[i] = a;
+      any = any || a != Activity::inactive;
+    }
+  }
+
+  int* __restrict free_idx = act_.data();  // scratch: free variables, then the working set
+  double* __restrict Lr = R_.data();       // scratch: reduced factor, nf × nf, stride nf
+  double* __restrict c = tmp_.data();
+  // Then the dual method takes over (Settings::max_iterations bounds both together).
+  const int max_iterations = std::min(5 + nn / 3, max_iterations_);
+  std::uint64_t sig_last = ~std::uint64_t{0};
+  std::uint64_t sig_before_last = ~std::uint64_t{0};
+  for (int it = 0; it < max_iterations; ++it) {
+    if (!any) {
+      // Nothing active: the (vectorised) unconstrained solve.
+      if ((it > 0 || initial != nullptr) && !unconstrained()) return false;
+    } else {
+      // Fix the active variables, gather the free block.
+      int nf = 0;
+      for (int i = 0; i < nn; ++i) {
+        if (st[i] == Activity::lower || st[i] == Activity::equal) {
+          x[i] = lb[i];
+        } else if (st[i] == Activity::upper) {
+          x[i] = ub[i];
+        } else {
+          free_idx[nf++] = i;
+        }
+      }
+      // c_F = −(g_F + H_FW x_W): −g_F − H_F· x + H_FF x_F with x_F = 0.
+      for (int a = 0; a < nf; ++a)
+        x[free_idx[a]] = 0.0;
+      for (int a = 0; a < nf; ++a)
+        c[a] = -g[free_idx[a]];
+      for (int j = 0; j < nn; ++j) {
+        if (st[j] == Activity::inactive) continue;
+        const double xj = x[j];
+        const double* __restrict hj = H + j * l;
+        for (int a = 0; a < nf; ++a)
+          c[a] -= hj[free_idx[a]] * xj;
+      }
+      // Cholesky of H_FF (left-looking, lower, column-major with stride nf).
+      for (int b = 0; b < nf; ++b) {
+        const double* __restrict hb = H + free_idx[b] * l;
+        double* __restrict cb = Lr + b * nf;
+        for (int a = b; a < nf; ++a)
+          cb[a] = hb[free_idx[a]];
+        for (int k = 0; k < b; ++k) {
+          const double* __restrict ck = Lr + k * nf;
+          const double lbk = ck[b];
+          for (int a = b; a < nf; ++a)
+            cb[a] -= ck[a] * lbk;
+        }
+        const double pivot = cb[b];
+        if (!(pivot > 1e-10 * H[free_idx[b] * l + free_idx[b]])) return false;
+        const double id = std::sqrt(pivot) * (1.0 / pivot);
+        for (int a = b; a < nf; ++a)
+          cb[a] *= id;
+        cb[b] = id;  // the diagonal holds its reciprocal
+      }
+      // Forward then backward substitution, in c.
+      for (int b = 0; b < nf; ++b) {
+        const double* __restrict cb = Lr + b * nf;
+        const double yb = c[b] * cb[b];
+        c[b] = yb;
+        for (int a = b + 1; a < nf; ++a)
+          c[a] -= cb[a] * yb;
+      }
+      for (int b = nf - 1; b >= 0; --b) {
+        const double* __restrict cb = Lr + b * nf;
+        double s = c[b];
+        for (int a = b + 1; a < nf; ++a)
+          s -= cb[a] * c[a];
+        c[b] = s * cb[b];
+      }
+      for (int a = 0; a < nf; ++a)
+        x[free_idx[a]] = c[a];
+    }
+    // Multipliers of the fixed variables and the next guess.
+    bool changed = false;
+    for (int i = 0; i < nn; ++i) {
+      const Activity a = st[i];
+      if (a == Activity::inactive) {
+        if (x[i] < lb[i] - ptol * (1.0 + std::abs(lb[i]))) {
+          st[i] = Activity::lower;
+          changed = true;
+        } else if (x[i] > ub[i] + ptol * (1.0 + std::abs(ub[i]))) {
+          st[i] = Activity::upper;
+          changed = true;
+        }
+        continue;
+      }
+      if (a == Activity::equal) continue;
+      const double* __restrict hi = H + i * l;  // column i = row i (symmetric)
+      double lam = g[i];
+      for (int k = 0; k < nn; ++k)
+        lam += hi[k] * x[k];
+      if ((a == Activity::lower && lam < -dtol) || (a == Activity::upper && lam > dtol)) {
+        st[i] = Activity::inactive;
+        changed = true;
+      }
+    }
+    if (changed) {
+      // A guess seen two iterations ago means a 2-cycle: hand over to the dual method now.
+      std::uint64_t sig = 0;
+      any = false;
+      for (int i = 0; i < nn; ++i) {
+        any = any || st[i] != Activity::inactive;
+        sig = sig * 4u + static_cast<std::uint64_t>(st[i]);
+      }
+      if (nn <= 32 && it > 0 && sig == sig_before_last) break;
+      sig_before_last = sig_last;
+      sig_last = sig;
+      continue;
+    }
+    // Converged on the bounds; the general rows must hold too.
+    for (int r = 0; r < mg_; ++r) {
+      const double* __restrict ar = p_.A.data() + r * nn;
+      double ax = 0.0;
+      for (int i = 0; i < nn; ++i)
+        ax += ar[i] * x[i];
+      const auto rs = static_cast<std::size_t>(r);
+      const double nrm = row_norm_[rs];
+      if (ax < p_.lA[rs] - ptol * (nrm + std::abs(p_.lA[rs])) ||
+          ax > p_.uA[rs] + ptol * (nrm + std::abs(p_.uA[rs]))) {
+        return false;
+      }
+    }
+    // Solution: record the working set and multipliers for fill_result.
+    q_ = 0;
+    for (int i = 0; i < nn; ++i) {
+      const Activity a = st[i];
+      if (a == Activity::inactive) continue;
+      const double* __restrict hi = H + i * l;
+      double lam = g[i];
+      for (int k = 0; k < nn; ++k)
+        lam += hi[k] * x[k];
+      const auto qs = static_cast<std::size_t>(q_);
+      act_[qs] = i;
+      act_sign_[qs] = static_cast<signed char>(a == Activity::upper ? -1 : 1);
+      act_eq_[qs] = a == Activity::equal ? 1 : 0;
+      u_[qs] = a == Activity::upper ? -lam : lam;
+      if (a != Activity::equal && u_[qs] < 0.0) u_[qs] = 0.0;
+      ++q_;
+    }
+    for (int r = 0; r < mg_; ++r)
+      rstate_[static_cast<std::size_t>(r)] = Activity::inactive;
+    iterations_ += it;
+    return true;
+  }
+  iterations_ += max_iterations;
+  return false;
+}
+
+}  // namespace baton::qp::detail

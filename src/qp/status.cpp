@@ -1,0 +1,102 @@
+// Message tables for statuses, fields and reasons, and the allocation-free one-line diagnosis.
+
+#include <cstdio>
+
+#include "baton/qp/result.hpp"
+
+namespace baton::qp {
+
+std::string_view to_string(Status status) noexcept {
+  switch (status) {
+    case Status::optimal:
+      return "optimal";
+    case Status::iteration_limit:
+      return "iteration limit reached";
+    case Status::infeasible:
+      return "hard constraints are infeasible";
+    case Status::invalid_input:
+      return "invalid input";
+  }
+  return "unknown status";
+}
+
+std::string_view to_string(Field field) noexcept {
+  switch (field) {
+    case Field::none:
+      return "none";
+    case Field::dimensions:
+      return "dimensions";
+    case Field::J:
+      return "J";
+    case Field::b:
+      return "b";
+    case Field::w:
+      return "w";
+    case Field::wq:
+      return "wq";
+    case Field::mu:
+      return "mu";
+    case Field::lb:
+      return "lb";
+    case Field::ub:
+      return "ub";
+    case Field::A:
+      return "A";
+    case Field::lA:
+      return "lA";
+    case Field::uA:
+      return "uA";
+  }
+  return "unknown field";
+}
+
+std::string_view to_string(Reason reason) noexcept {
+  switch (reason) {
+    case Reason::none:
+      return "none";
+    case Reason::not_finite:
+      return "not a finite number";
+    case Reason::negative_weight:
+      return "negative weight";
+    case Reason::inverted_bounds:
+      return "lower side above upper side";
+    case Reason::equality_not_equal:
+      return "equality row with lA != uA (or unbounded)";
+    case Reason::bad_dimensions:
+      return "dimensions do not match the solver";
+    case Reason::conflicting_constraint:
+      return "conflicts with the active hard constraints";
+  }
+  return "unknown reason";
+}
+
+std::size_t describe(const Result& result, char* buf, std::size_t size) noexcept {
+  if (buf == nullptr || size == 0) return 0;
+  const std::string_view status = to_string(result.status);
+  int written = 0;
+  if (result.status == Status::optimal || result.status == Status::iteration_limit) {
+    written = std::snprintf(buf, size, "%.*s, %d iterations%s, max violation %.3g",
+                            static_cast<int>(status.size()), status.data(), result.iterations,
+                            result.regularized ? ", H regularised" : "", result.max_violation);
+  } else {
+    const std::string_view field = to_string(result.fault.field);
+    const std::string_view reason = to_string(result.fault.reason);
+    if (result.fault.column >= 0) {
+      written = std::snprintf(buf, size, "%.*s: %.*s[%d][%d]: %.*s",
+                              static_cast<int>(status.size()), status.data(),
+                              static_cast<int>(field.size()), field.data(), result.fault.row,
+                              result.fault.column, static_cast<int>(reason.size()), reason.data());
+    } else {
+      written = std::snprintf(buf, size, "%.*s: %.*s[%d]: %.*s", static_cast<int>(status.size()),
+                              status.data(), static_cast<int>(field.size()), field.data(),
+                              result.fault.row, static_cast<int>(reason.size()), reason.data());
+    }
+  }
+  if (written < 0) {
+    buf[0] = '\0';
+    return 0;
+  }
+  return static_cast<std::size_t>(written) < size ? static_cast<std::size_t>(written) : size - 1;
+}
+
+}  // namespace baton::qp

@@ -1,0 +1,285 @@
+#include "baton/task/task_spec.hpp"
+
+#include <cmath>
+#include <functional>
+
+#include "baton/error.hpp"
+#include "baton/expr/plan.hpp"
+
+namespace baton::task {
+namespace {
+
+const char* kAxisNames[3] = {"x", "y", "z"};
+
+void check_options(const std::string& name, const ConstraintOptions& options) {
+  if (!std::isfinite(options.gain) || options.gain < 0.0) {
+    throw Error("constraint '" + name + "': gain must be finite and >= 0 (got " +
+                std::to_string(options.gain) + ")");
+  }
+  if (!options.hard && (!std::isfinite(options.weight) || options.weight <= 0.0)) {
+    throw Error("constraint '" + name + "': weight must be finite and > 0 (got " +
+                std::to_string(options.weight) + ")");
+  }
+}
+
+}  // namespace
+
+TaskSpec::TaskSpec(const model::RobotModel& robot)
+    : robot_(&robot), time_(expr::variable("time", expr::VariableKind::time)) {}
+
+void TaskSpec::check_new_name(const std::string& name) const {
+  if (name.empty()) throw Error("a constraint, monitor or group needs a name");
+  for (const auto& c : constraints_) {
+    if (c.name == name) throw Error("constraint '" + name + "' is defined twice");
+  }
+  for (const auto& m : monitors_) {
+    if (m.name == name) throw Error("monitor '" + name + "' is defined twice");
+  }
+  for (const auto& b : joint_boxes_) {
+    if (b.name == name) throw Error("joint box '" + name + "' is defined twice");
+  }
+}
+
+void TaskSpec::add_group(std::string name, bool initially_active) {
+  if (name.empty()) throw Error("a group needs a name");
+  for (const auto& g : groups_) {
+    if (g.name == name) throw Error("group '" + name + "' is defined twice");
+  }
+  groups_.push_back({std::move(name), initially_active});
+}
+
+int TaskSpec::resolve_group(const std::string& owner, const std::string& group) const {
+  if (group.empty()) return -1;
+  for (std::size_t i = 0; i < groups_.size(); ++i) {
+    if (groups_[i].name == group) return static_cast<int>(i);
+  }
+  throw Error("'" + owner + "': unknown group '" + group + "' (declare it with add_group first)");
+}
+
+expr::ScalarExpr TaskSpec::add_feature(std::string name, double weight, double velocity_lower,
+                                       double velocity_upper, double initial) {
+  if (name.empty()) throw Error("a feature variable needs a name");
+  for (const auto& f : features_) {
+    if (f.name == name) throw Error("feature '" + name + "' is defined twice");
+  }
+  if (!std::isfinite(weight) || weight <= 0.0) {
+    throw Error("feature '" + name + "': weight must be finite and > 0");
+  }
+  if (std::isnan(velocity_lower) || std::isnan(velocity_upper) || velocity_lower > velocity_upper ||
+      velocity_lower > 0.0 || velocity_upper < 0.0) {
+    throw Error("feature '" + name +
+                "': velocity bounds must satisfy lower <= 0 <= upper (a feature must be able to "
+                "stand still)");
+  }
+  if (!std::isfinite(initial)) throw Error("feature '" + name + "': initial value is not finite");
+  Feature f;
+  f.name = name;
+  f.variable = expr::variable(name, expr::VariableKind::feature);
+  f.weight = weight;
+  f.velocity_lower = velocity_lower;
+  f.velocity_upper = velocity_upper;
+  f.initial = initial;
+  features_.push_back(f);
+  return f.variable;
+}
+
+int TaskSpec::begin_constraint(std::string name, RowForm form, const ConstraintOptions& options) {
+  check_new_name(name);
+  check_options(name, options);
+  Constraint c;
+  c.group = resolve_group(name, options.group);
+  c.name = std::move(name);
+  c.form = form;
+  c.options = options;
+  c.first_row = static_cast<int>(rows_.size());
+  constraints_.push_back(std::move(c));
+  return static_cast<int>(constraints_.size()) - 1;
+}
+
+namespace {
+
+// Compiles the row's expressions against the spec's columns, so that an expression that depends
+// on a variable the controller will not solve for is reported with the constraint's name now.
+void check_columns(const TaskSpec& spec, const Row& row) {
+  std::vector<expr::ScalarExpr> columns = spec.joints();
+  for (const auto& f : spec.features())
+    columns.push_back(f.variable);
+  columns.push_back(spec.time());
+  expr::PlanBuilder builder(columns);
+  if (const auto* s = std::get_if<expr::ScalarExpr>(&row.expression)) {
+    builder.add(*s);
+  } else {
+    builder.add(std::get<AngularComponent>(row.expression).rotation);
+  }
+  if (row.form == RowForm::measurement) builder.add(row.measured);
+  try {
+    (void)builder.compile();
+  } catch (const Error& e) {
+    throw Error("constraint row '" + row.name + "': " + e.message());
+  }
+}
+
+}  // namespace
+
+void TaskSpec::add_target(std::string name, const expr::ScalarExpr& e,
+                          const ConstraintOptions& options, double target) {
+  if (!std::isfinite(target)) throw Error("constraint '" + name + "': target is not finite");
+  const int c = begin_constraint(std::move(name), RowForm::target, options);
+  Row row;
+  row.name = constraints_[static_cast<std::size_t>(c)].name;
+  row.constraint = c;
+  row.form = RowForm::target;
+  row.expression = e;
+  row.target = target;
+  check_columns(*this, row);
+  rows_.push_back(std::move(row));
+  constraints_[static_cast<std::size_t>(c)].num_rows = 1;
+}
+
+void TaskSpec::add_target(std::string name, const expr::VectorExpr& e,
+                          const ConstraintOptions& options, std::array<bool, 3> components) {
+  if (!components[0] && !components[1] && !components[2]) {
+    throw Error("constraint '" + name + "': no component selected");
+  }
+  const int c = begin_constraint(std::move(name), RowForm::target, options);
+  Constraint& constraint = constraints_[static_cast<std::size_t>(c)];
+  for (int i = 0; i < 3; ++i) {
+    if (!components[static_cast<std::size_t>(i)]) continue;
+    Row row;
+    row.name = constraint.name + "." + kAxisNames[i];
+    row.constraint = c;
+    row.form = RowForm::target;
+    row.expression = expr::coord(e, i);
+    if (constraint.num_rows == 0) check_columns(*this, row);
+    rows_.push_back(std::move(row));
+    ++constraint.num_rows;
+  }
+}
+
+void TaskSpec::add_bounds(std::string name, const expr::ScalarExpr& e, double lower, double upper,
+                          const ConstraintOptions& options) {
+  if (std::isnan(lower) || std::isnan(upper) || lower > upper ||
+      (std::isinf(lower) && std::isinf(upper))) {
+    throw Error("constraint '" + name +
+                "': bounds must satisfy lower <= upper with at least one finite side");
+  }
+  const int c = begin_constraint(std::move(name), RowForm::bounds, options);
+  Row row;
+  row.name = constraints_[static_cast<std::size_t>(c)].name;
+  row.constraint = c;
+  row.form = RowForm::bounds;
+  row.expression = e;
+  row.lower = lower;
+  row.upper = upper;
+  check_columns(*this, row);
+  rows_.push_back(std::move(row));
+  constraints_[static_cast<std::size_t>(c)].num_rows = 1;
+}
+
+void TaskSpec::add_measurement(std::string name, const expr::ScalarExpr& model,
+                               const expr::ScalarExpr& measured, const ConstraintOptions& options) {
+  const int c = begin_constraint(std::move(name), RowForm::measurement, options);
+  Row row;
+  row.name = constraints_[static_cast<std::size_t>(c)].name;
+  row.constraint = c;
+  row.form = RowForm::measurement;
+  row.expression = model;
+  row.measured = measured;
+  check_columns(*this, row);
+  rows_.push_back(std::move(row));
+  constraints_[static_cast<std::size_t>(c)].num_rows = 1;
+}
+
+void TaskSpec::add_measurement(std::string name, const expr::VectorExpr& model,
+                               const expr::VectorExpr& measured, const ConstraintOptions& options) {
+  add_measurement_rows(std::move(name), measured, options,
+                       [&](int i) -> ModelSource { return expr::coord(model, i); });
+}
+
+void TaskSpec::add_measurement(std::string name, const expr::RotationExpr& model,
+                               const expr::VectorExpr& measured, const ConstraintOptions& options) {
+  add_measurement_rows(std::move(name), measured, options, [&](int i) -> ModelSource {
+    return AngularComponent{model, i};
+  });
+}
+
+void TaskSpec::add_measurement_rows(std::string name, const expr::VectorExpr& measured,
+                                    const ConstraintOptions& options,
+                                    const std::function<ModelSource(int)>& model_row) {
+  const int c = begin_constraint(std::move(name), RowForm::measurement, options);
+  Constraint& constraint = constraints_[static_cast<std::size_t>(c)];
+  for (int i = 0; i < 3; ++i) {
+    Row row;
+    row.name = constraint.name + "." + kAxisNames[i];
+    row.constraint = c;
+    row.form = RowForm::measurement;
+    row.expression = model_row(i);
+    row.measured = expr::coord(measured, i);
+    if (i == 0) check_columns(*this, row);
+    rows_.push_back(std::move(row));
+  }
+  constraint.num_rows = 3;
+}
+
+void TaskSpec::add_joint_box(std::string name, const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper, std::string group) {
+  check_new_name(name);
+  const auto n = static_cast<Eigen::Index>(robot_->num_joints());
+  if (lower.size() != n || upper.size() != n) {
+    throw Error("joint box '" + name + "': bounds need " + std::to_string(n) + " entries (got " +
+                std::to_string(lower.size()) + " and " + std::to_string(upper.size()) + ")");
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (std::isnan(lower[i]) || std::isnan(upper[i]) || lower[i] > upper[i] || lower[i] > 0.0 ||
+        upper[i] < 0.0) {
+      throw Error("joint box '" + name + "': joint " + std::to_string(i) +
+                  " needs lower <= 0 <= upper (the joint must be able to stand still)");
+    }
+  }
+  JointBox box;
+  box.group = resolve_group(name, group);
+  box.name = std::move(name);
+  box.lower = lower;
+  box.upper = upper;
+  joint_boxes_.push_back(std::move(box));
+}
+
+void TaskSpec::add_monitor(std::string name, const expr::ScalarExpr& expression, double threshold,
+                           Crossing crossing, std::string group) {
+  check_new_name(name);
+  if (!std::isfinite(threshold)) throw Error("monitor '" + name + "': threshold is not finite");
+  Monitor m;
+  m.group = resolve_group(name, group);
+  m.name = std::move(name);
+  m.expression = expression;
+  m.threshold = threshold;
+  m.crossing = crossing;
+  Row probe;
+  probe.name = m.name;
+  probe.expression = expression;
+  check_columns(*this, probe);
+  monitors_.push_back(std::move(m));
+}
+
+int TaskSpec::group_index(std::string_view name) const {
+  for (std::size_t i = 0; i < groups_.size(); ++i) {
+    if (groups_[i].name == name) return static_cast<int>(i);
+  }
+  throw Error("no group '" + std::string(name) + "' in the specification");
+}
+
+int TaskSpec::constraint_index(std::string_view name) const {
+  for (std::size_t i = 0; i < constraints_.size(); ++i) {
+    if (constraints_[i].name == name) return static_cast<int>(i);
+  }
+  throw Error("no constraint '" + std::string(name) + "' in the specification");
+}
+
+int TaskSpec::monitor_index(std::string_view name) const {
+  for (std::size_t i = 0; i < monitors_.size(); ++i) {
+    if (monitors_[i].name == name) return static_cast<int>(i);
+  }
+  throw Error("no monitor '" + std::string(name) + "' in the specification");
+}
+
+}  // namespace baton::task

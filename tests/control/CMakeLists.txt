@@ -1,0 +1,2 @@
+baton_add_test(test_joint_limits SOURCES test_joint_limits.cpp LIBS baton_control)
+baton_add_test(test_controller SOURCES test_controller.cpp LIBS baton_control)

@@ -1,0 +1,253 @@
+// The handover state machine on the kinematic Panda with scripted measurements.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <numbers>
+#include <random>
+
+#include "baton/error.hpp"
+#include "baton/handover/skill.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace baton::handover {
+namespace {
+
+using expr::Frame;
+using expr::Vector3;
+
+const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
+constexpr double kDt = 1e-3;
+
+// A kinematic robot, a scripted person and sensors; the test decides the measured wrench.
+class Harness {
+ public:
+  Harness() : panda_(model::RobotModel::panda(kModels)), skill_(panda_, Parameters{}) {
+    input_.q = Parameters{}.rest_configuration;
+    skill_.reset(input_.q, 0.0);
+    object_.p = Vector3(0.55, 0.15, 0.40);
+    object_.R = Eigen::AngleAxisd(0.4, Vector3::UnitX()).toRotationMatrix();
+  }
+
+  // Runs until `done` or `seconds` pass; the object is `visible` at `object_`, the measured force
+  // is the free-hand wrench plus `contact`.
+  template <typename Done>
+  bool run(double seconds, Done done) {
+    const long steps = static_cast<long>(seconds / kDt);
+    for (long k = 0; k < steps; ++k) {
+      input_.t = t_;
+      input_.object = object_;
+      input_.object_valid = visible;
+      input_.force =
+          free_wrench + contact + (holding_object ? Vector3(0, 0, 0.2 * 9.81) : Vector3::Zero());
+      input_.moment = Vector3::Zero();
+      // The hand follows its command within a second.
+      const SkillOutput& out = skill_.step(input_);
+      hand_progress_ += (out.hand == HandCommand::close ? kDt : -kDt);
+      hand_progress_ = std::clamp(hand_progress_, 0.0, 1.0);
+      input_.hand = hand_progress_ >= 1.0            ? HandState::closed
+                    : hand_progress_ <= 0.0          ? HandState::open
+                    : out.hand == HandCommand::close ? HandState::closing
+                                                     : HandState::opening;
+      input_.q += out.joint_velocity * kDt;
+      t_ += kDt;
+      if (done(out)) return true;
+    }
+    return false;
+  }
+  bool run_until(double seconds, State state) {
+    return run(seconds, [&](const SkillOutput& o) { return o.state == state; });
+  }
+  Frame tool() const { return panda_.link_pose("panda_grasp_centre", input_.q); }
+
+  model::RobotModel panda_;
+  HandoverSkill skill_;
+  SkillInput input_;
+  Frame object_;
+  bool visible = false;
+  bool holding_object = false;
+  Vector3 free_wrench = Vector3(1.5, -2.0, 4.0);  // bias and hand weight: tared in idle
+  Vector3 contact = Vector3::Zero();
+  double t_ = 0.0;
+  double hand_progress_ = 0.0;
+};
+
+TEST(HandoverSkill, FullBidirectionalSequence) {
+  Harness h;
+  ASSERT_FALSE(h.run_until(0.5, State::reaching));  // nothing offered: stays idle
+  h.visible = true;
+  ASSERT_TRUE(h.run_until(0.1, State::reaching));
+  // The robot approaches the rod; touching it gives a contact force.
+  ASSERT_TRUE(
+      h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.01; }));
+  h.contact = Vector3(-2.0, 0.0, 0.5);
+  ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
+  EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::close);
+  // Hand closes (1 s); the person holds on, then lets go.
+  ASSERT_FALSE(h.run_until(1.5, State::retracting_full));
+  h.holding_object = true;
+  h.contact = Vector3::Zero();
+  ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
+  h.visible = false;
+  ASSERT_TRUE(h.run_until(6.0, State::presenting));
+  EXPECT_LT((h.input_.q - Parameters{}.retract_configuration).norm(), 1e-2);
+  ASSERT_TRUE(h.run(4.0, [&](const SkillOutput&) {
+    return (h.tool().p - Parameters{}.present_pose.p).norm() < 0.01;
+  }));
+  // The person grasps (contact), then pulls: the robot opens, then retracts empty.
+  h.contact = Vector3(1.5, 0.0, 0.0);
+  ASSERT_TRUE(h.run_until(0.5, State::passing_give));
+  h.contact = Vector3(6.0, 0.0, 0.0);
+  ASSERT_TRUE(h.run(0.5, [&](const SkillOutput& o) { return o.hand == HandCommand::open; }));
+  ASSERT_TRUE(h.run(1.5, [&](const SkillOutput&) { return h.input_.hand == HandState::open; }));
+  h.holding_object = false;
+  h.contact = Vector3::Zero();
+  ASSERT_TRUE(h.run_until(1.0, State::retracting_empty));
+  ASSERT_TRUE(h.run_until(6.0, State::idle));
+
+  const auto transitions = h.skill_.transitions();
+  const State expected[] = {State::reaching,   State::passing_receive, State::retracting_full,
+                            State::presenting, State::passing_give,    State::retracting_empty,
+                            State::idle};
+  ASSERT_EQ(transitions.size(), std::size(expected));
+  for (std::size_t i = 0; i < transitions.size(); ++i)
+    EXPECT_EQ(transitions[i].to, expected[i]);
+  EXPECT_EQ(transitions[0].reason, Reason::object_entered_workspace);
+  EXPECT_EQ(transitions[1].reason, Reason::contact);
+  EXPECT_EQ(transitions[2].reason, Reason::released);
+  EXPECT_EQ(transitions[3].reason, Reason::retracted);
+  EXPECT_EQ(transitions[5].reason, Reason::taken);
+  for (std::size_t i = 1; i < transitions.size(); ++i)
+    EXPECT_GT(transitions[i].t, transitions[i - 1].t);
+}
+
+TEST(HandoverSkill, InterruptedApproachReturnsToIdleAndReoffers) {
+  Harness h;
+  h.visible = true;
+  ASSERT_TRUE(h.run_until(0.1, State::reaching));
+  ASSERT_FALSE(h.run_until(0.4, State::idle));
+  h.object_.p = Vector3(-0.3, 1.2, 0.4);  // taken out of the workspace (behind, far)
+  ASSERT_TRUE(h.run_until(0.1, State::idle));
+  EXPECT_EQ(h.skill_.transitions().back().reason, Reason::object_left_workspace);
+  h.object_.p = Vector3(0.5, -0.1, 0.45);
+  ASSERT_TRUE(h.run_until(0.1, State::reaching));
+}
+
+TEST(HandoverSkill, LostTrackerReturnsToIdle) {
+  Harness h;
+  h.visible = true;
+  ASSERT_TRUE(h.run_until(0.1, State::reaching));
+  h.visible = false;
+  ASSERT_FALSE(h.run_until(0.45, State::idle));  // short dropouts are ridden through
+  ASSERT_TRUE(h.run_until(0.2, State::idle));
+  EXPECT_EQ(h.skill_.transitions().back().reason, Reason::object_lost);
+}
+
+TEST(HandoverSkill, APersonWhoNeverLetsGoTimesOut) {
+  Harness h;
+  h.visible = true;
+  ASSERT_TRUE(h.run_until(0.1, State::reaching));
+  h.contact = Vector3(-3.0, 0.0, 0.0);
+  ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
+  h.holding_object = true;  // grasped, but the person keeps pulling
+  ASSERT_TRUE(h.run_until(Parameters{}.passing_timeout + 0.5, State::retracting_empty));
+  EXPECT_EQ(h.skill_.transitions().back().reason, Reason::timeout);
+  EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::open);
+}
+
+// A bias far above the 1 N threshold is tared in idle, and the 5 Hz low-pass keeps the sensor
+// noise (σ = 0.5 N, DESIGN.md §5.1) from looking like contact.
+TEST(HandoverSkill, BiasIsTaredAndNoiseIsFiltered) {
+  Harness h;
+  h.free_wrench = Vector3(4.0, -3.0, 5.0);
+  h.visible = true;
+  ASSERT_TRUE(h.run_until(0.1, State::reaching));
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  double largest = 0.0;
+  ASSERT_FALSE(h.run(3.0, [&](const SkillOutput& o) {
+    h.contact = Vector3(noise(rng), noise(rng), noise(rng));
+    largest = std::max(largest, o.contact_force.norm());
+    return o.state != State::reaching;
+  }));
+  EXPECT_LT(largest, 0.5);
+}
+
+TEST(HandoverSkill, StepDoesNotAllocate) {
+  Harness h;
+  h.visible = true;
+  h.run(0.05, [](const SkillOutput&) { return false; });
+  std::uint64_t allocations = 0;
+  for (int i = 0; i < 3000; ++i) {
+    if (i == 1500) h.contact = Vector3(-3, 0, 0);  // through a transition
+    testing::AllocationCounter counter;
+    h.run(kDt, [](const SkillOutput&) { return false; });
+    allocations += counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(h.skill_.state(), State::passing_receive);
+}
+
+TEST(Parameters, DefaultsAreThePapers) {
+  const Parameters p;
+  EXPECT_DOUBLE_EQ(p.reaching.gain_translation, 2.0);
+  EXPECT_DOUBLE_EQ(p.reaching.gain_rotation, 2.0);
+  EXPECT_DOUBLE_EQ(p.passing.gain_translation, 1.5);
+  EXPECT_DOUBLE_EQ(p.passing.gain_rotation, 1.0);
+  EXPECT_DOUBLE_EQ(p.passing.gain_force, 1.5);
+  EXPECT_DOUBLE_EQ(p.passing.gain_moment, 1.0);
+  EXPECT_EQ(p.passing.stiffness_force, Vector3(200, 70, 170));
+  EXPECT_EQ(p.passing.stiffness_moment, Vector3(3, 3, 3));
+  EXPECT_EQ(p.passing.desired_force, Vector3(0, 0, 10));
+  EXPECT_DOUBLE_EQ(p.retracting.gain, 3.0);
+  EXPECT_DOUBLE_EQ(p.contact_threshold, 1.0);
+  EXPECT_DOUBLE_EQ(p.release_threshold, 2.0);
+  EXPECT_DOUBLE_EQ(p.filter_cutoff, 5.0);
+  EXPECT_DOUBLE_EQ(p.workspace.radius, 0.8);
+}
+
+TEST(Parameters, YamlOverridesAndErrorsNameTheKey) {
+  const Parameters p = parse_parameters(
+      "reaching: {profile: linear, gain_translation: 3}\nworkspace: {radius: 0.7}\n"
+      "robot_to_human: false\n");
+  EXPECT_EQ(p.reaching.profile, Profile::linear);
+  EXPECT_DOUBLE_EQ(p.reaching.gain_translation, 3.0);
+  EXPECT_DOUBLE_EQ(p.workspace.radius, 0.7);
+  EXPECT_FALSE(p.robot_to_human);
+  const auto error = [](const char* yaml) {
+    try {
+      parse_parameters(yaml, "params.yaml");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error("reaching: {gian: 2}").find("params.yaml: unknown key 'reaching.gian'"),
+            std::string::npos);
+  EXPECT_NE(error("speed: 2").find("unknown key 'speed'"), std::string::npos);
+  EXPECT_NE(error("passing: {gain_force: -1}").find("'passing.gain_force' must be"),
+            std::string::npos);
+  EXPECT_NE(error("passing: {stiffness_force: [1, 2]}")
+                .find("'passing.stiffness_force' needs a list of 3"),
+            std::string::npos);
+  EXPECT_NE(error("thresholds: {contact: abc}").find("'thresholds.contact' is not a number"),
+            std::string::npos);
+  EXPECT_NE(error("reaching: {profile: cubic}").find("'reaching.profile' must be"),
+            std::string::npos);
+  EXPECT_NE(error("idle: {rest_configuration: [0, 0, 0]}").find("needs a list of 7"),
+            std::string::npos);
+  EXPECT_NE(error("wrench: {filter_cutoff: 900}").find("'wrench.filter_cutoff'"),
+            std::string::npos);
+  EXPECT_NE(error("reaching: [1, 2").find("not valid YAML"), std::string::npos);
+}
+
+TEST(Workspace, QuarterSphereInFrontAndAbove) {
+  Workspace w;
+  EXPECT_TRUE(w.contains(Vector3(0.5, 0.2, 0.3)));
+  EXPECT_FALSE(w.contains(Vector3(-0.1, 0.2, 0.3)));  // behind
+  EXPECT_FALSE(w.contains(Vector3(0.5, 0.2, -0.1)));  // below
+  EXPECT_FALSE(w.contains(Vector3(0.7, 0.4, 0.3)));   // beyond 0.8 m
+  EXPECT_TRUE(w.contains(Vector3(0.7, 0.35, 0.3), 0.05));
+}
+
+}  // namespace
+}  // namespace baton::handover

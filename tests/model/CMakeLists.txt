@@ -1,0 +1,1 @@
+baton_add_test(test_model SOURCES test_robot_model.cpp test_model_errors.cpp LIBS baton_model)

@@ -1,0 +1,151 @@
+// The QP instance-file reader: well-formed text, gzip and plain files, errors naming the line,
+// and (when /work/shared/qp-instances is present) the shipped instances against their references.
+
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "baton/error.hpp"
+#include "baton/qp/instance_file.hpp"
+#include "baton/qp/solver.hpp"
+
+namespace baton::qp {
+namespace {
+
+const char* const kGood =
+    "QPANCHORS 1\n"
+    "# a comment\n"
+    "family tiny\n"
+    "kind cold\n"
+    "dt 0\n"
+    "count 1\n"
+    "inst 0 n 2 m 1 ne 0 ni 1\n"
+    "q 0 0\n"
+    "J 1 0\n"
+    "b 2\n"
+    "w 1\n"
+    "wq 1 1\n"
+    "mu 0.001\n"
+    "lb -1 -1\n"
+    "ub 1 1\n"
+    "A 1 0\n"
+    "lA -1e+20\n"
+    "uA 0.5\n"
+    "H 1.001 0 0 0.001\n"
+    "g -2 0\n"
+    "c 2\n"
+    "xref 0.5 0\n"
+    "fref 1.125125\n"
+    "end\n";
+
+std::string replace_line(std::string text, const std::string& from, const std::string& to) {
+  const auto pos = text.find(from);
+  EXPECT_NE(pos, std::string::npos);
+  return text.replace(pos, from.size(), to);
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_instance_file(text, "t.txt");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(InstanceFile, ParsesAWellFormedFile) {
+  const InstanceFile f = parse_instance_file(kGood, "good.txt");
+  EXPECT_EQ(f.family, "tiny");
+  EXPECT_FALSE(f.is_sequence());
+  ASSERT_EQ(f.instances.size(), 1u);
+  const Instance& i = f.instances[0];
+  EXPECT_EQ(i.problem.n, 2);
+  EXPECT_EQ(i.problem.ni, 1);
+  EXPECT_EQ(i.problem.lA[0], -1e20);
+  EXPECT_DOUBLE_EQ(i.fref, 1.125125);
+  Solver s(Dimensions{2, 1, 1});
+  const Result& r = s.solve(i.problem.view());
+  ASSERT_EQ(r.status, Status::optimal);
+  EXPECT_NEAR(r.x[0], 0.5, 1e-12);
+  EXPECT_NEAR(r.objective, i.fref, 1e-12);
+}
+
+TEST(InstanceFile, ErrorsNameFileAndLine) {
+  EXPECT_EQ(error_of(replace_line(kGood, "b 2\n", "b 2 3\n")),
+            "baton: t.txt:10: 'b' has more than 1 numbers");
+  EXPECT_EQ(error_of(replace_line(kGood, "lb -1 -1\n", "lb -1\n")),
+            "baton: t.txt:14: 'lb' has 1 numbers, expected 2");
+  EXPECT_EQ(error_of(replace_line(kGood, "wq 1 1\n", "wq 1 x\n")),
+            "baton: t.txt:12: invalid number 'x' for 'wq'");
+  EXPECT_EQ(error_of(replace_line(kGood, "mu 0.001\n", "nu 0.001\n")),
+            "baton: t.txt:13: expected 'mu', found 'nu'");
+  EXPECT_EQ(error_of(replace_line(kGood, "QPANCHORS 1", "QPANCHORS 2")),
+            "baton: t.txt:1: unsupported format version");
+  EXPECT_EQ(error_of(replace_line(kGood, "end\n", "")),
+            "baton: t.txt:23: unexpected end of file, expected 'end'");
+  EXPECT_EQ(error_of(replace_line(kGood, "kind cold", "kind hot")),
+            "baton: t.txt:4: kind must be 'cold' or 'seq'");
+}
+
+TEST(InstanceFile, ReadsGzipAndPlainFiles) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto plain = dir / "baton_qp_test_plain.txt";
+  const auto gz = dir / "baton_qp_test.txt.gz";
+  {
+    std::ofstream out(plain);
+    out << kGood;
+  }
+  {
+    gzFile f = gzopen(gz.string().c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    gzputs(f, kGood);
+    gzclose(f);
+  }
+  EXPECT_EQ(read_instance_file(plain).instances.size(), 1u);
+  EXPECT_EQ(read_instance_file(gz).instances.size(), 1u);
+  std::filesystem::remove(plain);
+  std::filesystem::remove(gz);
+  try {
+    read_instance_file(dir / "baton_qp_no_such_file.txt.gz");
+    ADD_FAILURE() << "no exception";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("baton_qp_no_such_file.txt.gz"), std::string::npos);
+  }
+}
+
+TEST(InstanceFile, ShippedInstancesMatchTheirReferences) {
+  const std::filesystem::path dir =
+      std::filesystem::path(BATON_SOURCE_DIR) / ".." / "shared" / "qp-instances";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no instance files at " << dir;
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".gz") continue;
+    const InstanceFile f = read_instance_file(entry.path());
+    ASSERT_FALSE(f.instances.empty());
+    const Problem& p0 = f.instances[0].problem;
+    Solver s(Dimensions{p0.n, p0.m, p0.ne + p0.ni});
+    const std::size_t count = std::min<std::size_t>(f.instances.size(), 100);
+    for (std::size_t k = 0; k < count; ++k) {
+      const Instance& inst = f.instances[k];
+      const Result& r = k == 0 || !f.is_sequence() ? s.solve(inst.problem.view())
+                                                   : s.solve_warm(inst.problem.view());
+      ASSERT_EQ(r.status, Status::optimal) << entry.path() << " instance " << k;
+      EXPECT_LE(std::abs(r.objective - inst.fref), 1e-9 * std::abs(inst.fref))
+          << entry.path() << " instance " << k;
+      for (int i = 0; i < inst.problem.n; ++i) {
+        EXPECT_NEAR(r.x[static_cast<std::size_t>(i)], inst.xref[static_cast<std::size_t>(i)], 1e-8);
+      }
+    }
+    ++files;
+  }
+  EXPECT_GT(files, 0);
+}
+
+}  // namespace
+}  // namespace baton::qp
