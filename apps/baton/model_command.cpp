@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -60,18 +61,46 @@ void print_text(const model::RobotModel& robot, const std::string& link, const E
   }
 }
 
-}  // namespace
+nlohmann::json report_json(const model::RobotModel& robot, const std::string& link,
+                           const Eigen::VectorXd& q, const LinkReport& report) {
+  nlohmann::json out;
+  out["robot"] = robot.name();
+  out["link"] = link;
+  out["q"] = std::vector<double>(q.data(), q.data() + q.size());
+  out["position"] = {report.pose.p.x(), report.pose.p.y(), report.pose.p.z()};
+  nlohmann::json rotation = nlohmann::json::array();
+  for (int r = 0; r < 3; ++r) {
+    rotation.push_back({report.pose.R(r, 0), report.pose.R(r, 1), report.pose.R(r, 2)});
+  }
+  out["rotation"] = rotation;
+  nlohmann::json jacobian = nlohmann::json::array();
+  for (int r = 0; r < 6; ++r) {
+    std::vector<double> row(static_cast<std::size_t>(report.jacobian.cols()));
+    for (int c = 0; c < report.jacobian.cols(); ++c) {
+      row[static_cast<std::size_t>(c)] = report.jacobian(r, c);
+    }
+    jacobian.push_back(row);
+  }
+  out["jacobian"] = jacobian;
+  return out;
+}
 
-int model(const ModelOptions& options) {
-  const auto dir = models_dir();
-  const model::RobotModel robot =
+// Loads the robot of the options and evaluates the link's pose and Jacobian at q.
+struct Evaluated {
+  model::RobotModel robot;
+  std::string link;
+  Eigen::VectorXd q;
+  LinkReport report;
+};
+
+Evaluated evaluate(const ModelOptions& options) {
+  model::RobotModel robot =
       options.urdf.empty()
-          ? model::RobotModel::panda(dir)
+          ? model::RobotModel::panda(models_dir())
           : model::RobotModel::load(options.urdf, options.limits.empty()
                                                       ? options.urdf.parent_path() / "limits.yaml"
                                                       : options.limits);
-  const std::string link =
-      options.link.empty() ? robot.link_name(robot.num_links() - 1) : options.link;
+  std::string link = options.link.empty() ? robot.link_name(robot.num_links() - 1) : options.link;
   robot.link_index(link);  // throws with the link's name if there is none
   Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.num_joints());
   if (!options.q.empty()) {
@@ -87,40 +116,39 @@ int model(const ModelOptions& options) {
   for (int i = 0; i < q.size(); ++i) {
     if (!std::isfinite(q[i])) throw Error(fmt::format("--q: value {} is not finite", i + 1));
   }
-  const LinkReport report = evaluate_link(robot, link, q);
+  LinkReport report = evaluate_link(robot, link, q);
+  return {std::move(robot), std::move(link), std::move(q), std::move(report)};
+}
+
+}  // namespace
+
+int model(const ModelOptions& options) {
+  const Evaluated e = evaluate(options);
   if (options.json) {
-    nlohmann::json out;
-    out["robot"] = robot.name();
-    out["link"] = link;
-    out["q"] = std::vector<double>(q.data(), q.data() + q.size());
-    out["position"] = {report.pose.p.x(), report.pose.p.y(), report.pose.p.z()};
-    nlohmann::json rotation = nlohmann::json::array();
-    for (int r = 0; r < 3; ++r)
-      rotation.push_back({report.pose.R(r, 0), report.pose.R(r, 1), report.pose.R(r, 2)});
-    out["rotation"] = rotation;
-    nlohmann::json jac = nlohmann::json::array();
-    for (int r = 0; r < 6; ++r) {
-      std::vector<double> row(static_cast<std::size_t>(report.jacobian.cols()));
-      for (int c = 0; c < report.jacobian.cols(); ++c)
-        row[static_cast<std::size_t>(c)] = report.jacobian(r, c);
-      jac.push_back(row);
-    }
-    out["jacobian"] = jac;
-    std::cout << out.dump(2) << '\n';
+    std::cout << report_json(e.robot, e.link, e.q, e.report).dump(2) << '\n';
   } else {
-    print_text(robot, link, q, report);
+    print_text(e.robot, e.link, e.q, e.report);
   }
   return 0;
 }
 
 int demo(const std::filesystem::path& out_dir) {
-  (void)out_dir;
   fmt::print(
       "baton demo: the simulated handover comes with the handover and sim layers; until then the\n"
       "demo shows the robot model they stand on: the Panda's grasp centre at the ready pose.\n\n");
   ModelOptions options;
   options.link = "panda_grasp_centre";
-  return model(options);
+  const Evaluated e = evaluate(options);
+  print_text(e.robot, e.link, e.q, e.report);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  const auto file = out_dir / "model.json";
+  std::ofstream out(file);
+  if (ec || !(out << report_json(e.robot, e.link, e.q, e.report).dump(2) << '\n')) {
+    throw Error("cannot write '" + file.string() + "'");
+  }
+  fmt::print("\nwrote {}\n", file.string());
+  return 0;
 }
 
 }  // namespace baton::app

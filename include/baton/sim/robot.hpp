@@ -1,0 +1,60 @@
+#pragma once
+// The kinematic robot: ideal velocity tracking, q += q̇·dt, with the checks a Panda makes on a
+// command stream counted (never thrown), and the poses of its links and collision capsules.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "baton/model/robot_model.hpp"
+#include "baton/sim/geometry.hpp"
+
+namespace baton::sim {
+
+/// Counters of command problems (the limit checks count joint·steps, the others steps).
+struct RobotStatus {
+  std::uint64_t rejected_commands = 0;        ///< NaN/Inf or wrong size: treated as q̇ = 0
+  std::uint64_t velocity_violations = 0;      ///< |q̇| above the velocity limit (applied anyway)
+  std::uint64_t acceleration_violations = 0;  ///< |Δq̇/dt| above the limit (from rest at start)
+  std::uint64_t jerk_violations = 0;          ///< |Δq̈/dt| above the limit
+  std::uint64_t position_violations = 0;      ///< q clamped at a position limit
+};
+
+class Robot {
+ public:
+  /// `tool_link`: the link whose frame is {tf} (panda_grasp_centre). Allocates.
+  Robot(const model::RobotModel& model, const Eigen::VectorXd& q0,
+        std::string_view tool_link = "panda_grasp_centre");
+
+  /// Integrates q̇ over dt and updates all poses. noexcept, allocation-free.
+  void step(const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept;
+
+  const model::RobotModel& model() const noexcept { return *model_; }
+  const Eigen::VectorXd& q() const noexcept { return q_; }
+  const Eigen::VectorXd& qdot() const noexcept { return qdot_; }
+  /// {tf} in {w}.
+  const Frame& tool() const noexcept { return poses_[static_cast<std::size_t>(tool_index_)]; }
+  /// Tool velocity in {w} [m/s] (finite difference of the last step).
+  const Vector3& tool_velocity() const noexcept { return tool_velocity_; }
+  std::span<const Frame> link_poses() const noexcept { return poses_; }
+  /// The model's collision capsules posed in {w} (same order as model().collision_capsules()).
+  std::span<const WorldCapsule> capsules() const noexcept { return capsules_; }
+  /// Index into capsules() → link index.
+  int capsule_link(std::size_t i) const noexcept { return capsule_links_[i]; }
+  const RobotStatus& status() const noexcept { return status_; }
+
+ private:
+  void update_poses() noexcept;
+
+  const model::RobotModel* model_;
+  int tool_index_;
+  Eigen::VectorXd q_, qdot_, qddot_, lower_, upper_, vmax_, amax_, jmax_;
+  std::vector<Frame> poses_;
+  std::vector<WorldCapsule> capsules_;
+  std::vector<int> capsule_links_;
+  Vector3 tool_velocity_ = Vector3::Zero();
+  RobotStatus status_;
+};
+
+}  // namespace baton::sim

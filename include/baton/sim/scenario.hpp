@@ -1,0 +1,138 @@
+#pragma once
+// A simulated trial's parameters: the person, the rod, the hand, the contact, the sensors, the seed
+// and the time limit. Loaded from YAML (docs/sim.md lists every key); defaults are DESIGN.md §5.1.
+// SI units throughout: [m], [rad], [s], [N], [N·m], [kg].
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "baton/expr/types.hpp"
+
+namespace baton::sim {
+
+enum class HumanRole { giver, receiver };
+
+/// The rod (a cylinder). Its frame {obj} is on the axis at the robot's grasp height, z = the axis
+/// (pointing from the bottom end to the top, where the tracker sits).
+struct RodParams {
+  double radius = 0.02;        ///< [m]
+  double length = 0.25;        ///< [m]
+  double mass = 0.2;           ///< [kg]; its centre of mass is taken at {obj}
+  double grasp_height = 0.16;  ///< {obj} origin above the bottom end [m]
+  double grip_height = 0.045;  ///< the person's hand centre above the bottom end [m]
+};
+
+/// The one-actuator soft hand.
+struct HandParams {
+  double closing_time = 1.0;      ///< open → closed [s]
+  double opening_time = 1.0;      ///< closed → open [s]
+  double release_progress = 0.8;  ///< while opening, the rod is let go below this closure (0..1]
+  double mass = 0.5;              ///< [kg]
+  expr::Vector3 com = expr::Vector3(-0.05, 0.0, 0.0);  ///< hand's centre of mass in {tf} [m]
+  double capture_radius = 0.02;  ///< rod axis within this distance of the {tf} origin [m]
+  double capture_angle = 25.0 * 3.14159265358979323846 / 180.0;  ///< rod axis vs z_tf [rad]
+};
+
+/// Palm–rod compliant contact.
+struct ContactParams {
+  double stiffness = 5000.0;       ///< [N/m] on penetration into the palm
+  double palm_half_width = 0.045;  ///< |y_tf| extent of the palm region [m]
+  double palm_half_length = 0.06;  ///< |z_tf| extent of the palm region [m]
+  double palm_depth = 0.05;        ///< rod axis up to this far behind the palm face counts [m]
+};
+
+/// A scheduled tracker dropout.
+struct Dropout {
+  double start = 0.0;     ///< [s]
+  double duration = 0.0;  ///< [s]
+};
+
+struct TrackerParams {
+  double rate = 250.0;             ///< [Hz]
+  double latency = 0.022;          ///< [s]
+  double position_noise = 1.5e-4;  ///< σ per axis [m]
+  double angle_noise = 1.745e-4;   ///< σ per axis of a rotation vector [rad] (0.01°)
+  double dropout_rate = 0.02;      ///< random dropouts per second
+  double dropout_duration = 0.3;   ///< [s]
+  double jump_position = 0.003;    ///< σ per axis of the offset jump at re-acquisition [m]
+  double jump_angle = 0.0087;      ///< σ per axis of the rotation jump at re-acquisition [rad]
+  std::vector<Dropout> dropouts;   ///< scheduled dropouts (in addition to the random ones)
+};
+
+struct WrenchParams {
+  double bias_force = 2.0;            ///< magnitude of the initial force bias [N] (random dir.)
+  double bias_moment = 0.5;           ///< magnitude of the initial moment bias [N·m]
+  double drift_force = 0.5;           ///< stationary σ of the bias drift per axis [N]
+  double drift_moment = 0.1;          ///< stationary σ of the moment drift per axis [N·m]
+  double drift_time_constant = 30.0;  ///< correlation time of the drift [s]
+  double force_noise = 0.5;           ///< white noise σ per axis [N]
+  double moment_noise = 0.05;         ///< white noise σ per axis [N·m]
+};
+
+/// The simulated person (giver or receiver).
+struct HumanParams {
+  /// giver: the person starts holding the rod; receiver: the rod starts in the robot's closed
+  /// hand with {obj} = {tf}.
+  HumanRole role = HumanRole::giver;
+  double start_time = 0.5;  ///< the reach starts (giver) / may start (receiver) [s]
+  /// Where the person's hand (as the rod's {obj} for the giver) starts and withdraws to, {w}.
+  expr::Vector3 start_position = expr::Vector3(0.95, 0.05, 0.15);
+  /// The giver's offer: {obj} position in {w} and orientation.
+  expr::Vector3 offer_position = expr::Vector3(0.55, 0.0, 0.40);
+  expr::Matrix3 offer_orientation = expr::Matrix3::Identity();
+  double reach_duration = 0.8;         ///< minimum-jerk [s]
+  double withdraw_duration = 0.8;      ///< [s]
+  double stiffness = 400.0;            ///< arm stiffness holding the rod [N/m]
+  double reaction_delay = 0.15;        ///< [s]
+  double release_load_fraction = 0.3;  ///< releases when carrying below this share of m g
+  double release_confirm_time = 0.05;  ///< ... sustained this long (then the reaction delay) [s]
+  bool hold_forever = false;
+  double tremor_frequency = 8.0;    ///< [Hz]
+  double tremor_amplitude = 5e-5;   ///< [m]
+  double drift_amplitude = 0.002;   ///< slow drift while holding [m]
+  double drift_period = 10.0;       ///< [s]
+  double intent_break_time = -1.0;  ///< withdraw (with the rod) at this time; < 0: never [s]
+  double reoffer_time = -1.0;       ///< reach again at this time; < 0: never [s]
+  expr::Vector3 reoffer_position = expr::Vector3(0.55, 0.0, 0.40);
+  expr::Matrix3 reoffer_orientation = expr::Matrix3::Identity();
+  /// The forearm points from the hand along this direction ({w}, normalised on load).
+  expr::Vector3 forearm_direction = expr::Vector3(0.894427191, 0.0, -0.447213595);
+  double forearm_length = 0.25;  ///< [m]
+  double hand_radius = 0.04;     ///< radius of the hand/forearm capsule [m]
+  // Receiver.
+  double grasp_time = 0.2;        ///< from the hand at the rod to holding it [s]
+  double grasp_tolerance = 0.02;  ///< the hand is "there" within this distance [m]
+  double pull_rate = 30.0;        ///< pull force increase [N/s]
+  double pull_max = 40.0;         ///< [N]
+  double still_speed = 0.05;      ///< the rod counts as presented below this speed [m/s]
+  double still_time = 0.3;        ///< ... for this long [s]
+};
+
+struct Scenario {
+  std::string name = "default";
+  std::uint64_t seed = 1;
+  double duration = 20.0;  ///< time limit [s]
+  double dt = 0.001;       ///< step [s]
+  /// Robot's initial joint positions (dim = the model's joints; empty: the Panda's ready pose).
+  Eigen::VectorXd q0;
+  RodParams rod;
+  HandParams hand;
+  ContactParams contact;
+  HumanParams human;
+  TrackerParams tracker;
+  WrenchParams wrench;
+};
+
+/// Loads a scenario file; every key is optional (defaults above). Throws baton::Error naming the
+/// file and the key for unknown keys, wrong types and out-of-range values.
+Scenario load_scenario(const std::filesystem::path& file);
+/// The same from a YAML text; `source` names it in error messages.
+Scenario scenario_from_string(std::string_view yaml, std::string_view source = "<string>");
+/// Throws baton::Error (naming `source` and the key) if a value is out of range.
+void validate(const Scenario& scenario, std::string_view source = "<scenario>");
+
+}  // namespace baton::sim

@@ -1,0 +1,37 @@
+#pragma once
+// The one-actuator soft hand: one command (open / close), a closure that moves linearly between 0
+// (open) and 1 (closed) in the configured closing/opening times.
+
+#include "baton/sim/scenario.hpp"
+
+namespace baton::sim {
+
+enum class HandCommand { open, close };
+enum class HandState { open, closing, closed, opening };
+
+const char* to_string(HandState state) noexcept;
+
+class SoftHand {
+ public:
+  explicit SoftHand(const HandParams& params) noexcept : params_(params) {}
+
+  /// Advances the actuator by dt [s] under `command`. Returns true in the step in which the
+  /// hand finishes closing (the moment the grasp is decided).
+  bool step(HandCommand command, double dt) noexcept;
+
+  HandState state() const noexcept { return state_; }
+  /// Closure 0 (open) … 1 (closed).
+  double closure() const noexcept { return closure_; }
+  /// Forces the hand closed (a rod placed in the hand at the start).
+  void set_closed() noexcept {
+    closure_ = 1.0;
+    state_ = HandState::closed;
+  }
+
+ private:
+  HandParams params_;
+  HandState state_ = HandState::open;
+  double closure_ = 0.0;
+};
+
+}  // namespace baton::sim

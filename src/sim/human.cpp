@@ -1,0 +1,260 @@
+#include "baton/sim/human.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace baton::sim {
+
+namespace {
+constexpr double kGravity = 9.81;
+constexpr double kWeightRamp = 0.3;  // receiver: takes the weight over this time [s]
+
+// Minimum-jerk profile s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on τ ∈ [0, 1].
+double minimum_jerk(double tau) noexcept {
+  tau = std::clamp(tau, 0.0, 1.0);
+  return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
+}
+
+Frame interpolate(const Frame& a, const Frame& b, double s) noexcept {
+  Frame f;
+  f.p = a.p + s * (b.p - a.p);
+  const Eigen::Quaterniond qa(a.R), qb(b.R);
+  f.R = qa.slerp(s, qb).toRotationMatrix();
+  return f;
+}
+}  // namespace
+
+const char* to_string(HumanPhase phase) noexcept {
+  switch (phase) {
+    case HumanPhase::waiting:
+      return "waiting";
+    case HumanPhase::reaching:
+      return "reaching";
+    case HumanPhase::holding:
+      return "holding";
+    case HumanPhase::releasing:
+      return "releasing";
+    case HumanPhase::breaking:
+      return "breaking";
+    case HumanPhase::grasping:
+      return "grasping";
+    case HumanPhase::pulling:
+      return "pulling";
+    case HumanPhase::withdrawing:
+      return "withdrawing";
+    case HumanPhase::done:
+      return "done";
+  }
+  return "?";
+}
+
+Human::Human(const HumanParams& params, const RodParams& rod, std::uint64_t seed) noexcept
+    : p_(params), rod_(rod), grip_(0.0, 0.0, rod.grip_height - rod.grasp_height), rng_(seed) {
+  rest_.p = p_.start_position;
+  rest_.R = p_.role == HumanRole::giver ? p_.offer_orientation : Matrix3::Identity();
+  base_ = rest_;
+  target_ = rest_;
+  holds_ = p_.role == HumanRole::giver;
+  weight_share_ = holds_ ? 1.0 : 0.0;
+  // Tremor along a random direction with a random phase; drift per axis with random phases and
+  // rates around 1/drift_period.
+  Vector3 d(rng_.gaussian(), rng_.gaussian(), rng_.gaussian());
+  if (d.norm() > 1e-9) tremor_dir_ = d.normalized();
+  tremor_phase_ = rng_.uniform(0.0, 2.0 * std::numbers::pi);
+  for (int i = 0; i < 3; ++i) {
+    drift_phase_[i] = rng_.uniform(0.0, 2.0 * std::numbers::pi);
+    drift_rate_[i] = 2.0 * std::numbers::pi / p_.drift_period * rng_.uniform(0.7, 1.3);
+  }
+}
+
+void Human::set_rest(const Frame& rest) noexcept {
+  rest_ = rest;
+  base_ = rest;
+  target_ = rest;
+}
+
+void Human::start_move(const Frame& from, const Frame& to, double t, double duration) noexcept {
+  move_from_ = from;
+  move_to_ = to;
+  move_t0_ = t;
+  move_T_ = duration;
+}
+
+Frame Human::move_pose(double t) const noexcept {
+  return interpolate(move_from_, move_to_, minimum_jerk((t - move_t0_) / move_T_));
+}
+
+Vector3 Human::tremor_and_drift(double t) const noexcept {
+  const double th = t - hold_t0_;
+  Vector3 v = p_.tremor_amplitude *
+              std::sin(2.0 * std::numbers::pi * p_.tremor_frequency * th + tremor_phase_) *
+              tremor_dir_;
+  // Drift starts at zero when holding begins: sin(ωt + φ) − sin(φ), scaled to the amplitude.
+  for (int i = 0; i < 3; ++i) {
+    v[i] += p_.drift_amplitude *
+            (std::sin(drift_rate_[i] * th + drift_phase_[i]) - std::sin(drift_phase_[i])) * 0.5;
+  }
+  return v;
+}
+
+Vector3 Human::force_on_rod(const Frame& rod, double mass) const noexcept {
+  if (!holds_) return Vector3::Zero();
+  return weight_share_ * mass * kGravity * Vector3::UnitZ() +
+         p_.stiffness * (grip_point(target_) - grip_point(rod));
+}
+
+WorldCapsule Human::capsule(const Vector3& hand) const noexcept {
+  return {hand, hand + p_.forearm_length * p_.forearm_direction, p_.hand_radius};
+}
+
+void Human::step(double t, double dt, const HumanPerception& in) noexcept {
+  if (p_.role == HumanRole::giver) {
+    step_giver(t, dt, in);
+  } else {
+    step_receiver(t, dt, in);
+  }
+}
+
+void Human::step_giver(double t, double /*dt*/, const HumanPerception& in) noexcept {
+  const Frame offer{p_.offer_orientation, p_.offer_position};
+  // Intent break: withdraw with the rod at the scheduled time unless the robot holds it.
+  if (!break_done_ && p_.intent_break_time >= 0.0 && t >= p_.intent_break_time) {
+    break_done_ = true;
+    if (holds_ && !in.robot_holds &&
+        (phase_ == HumanPhase::reaching || phase_ == HumanPhase::holding ||
+         phase_ == HumanPhase::waiting)) {
+      start_move(base_, rest_, t, p_.withdraw_duration);
+      phase_ = HumanPhase::breaking;
+      break_time_ = t;
+    }
+  }
+  // Release decision: the robot's hand holds the rod and the load the person carries has dropped
+  // below a share of the weight, sustained; the release follows after the reaction delay.
+  if (holds_ && !p_.hold_forever && phase_ != HumanPhase::releasing) {
+    const bool unloaded =
+        in.robot_holds && in.load <= p_.release_load_fraction * rod_.mass * kGravity;
+    if (!unloaded) {
+      condition_since_ = -1.0;
+    } else if (condition_since_ < 0.0) {
+      condition_since_ = t;
+    }
+    if (unloaded && t - condition_since_ >= p_.release_confirm_time - 1e-12) {
+      phase_ = HumanPhase::releasing;
+      release_at_ = t + p_.reaction_delay;
+    }
+  }
+  switch (phase_) {
+    case HumanPhase::waiting:
+      if (!break_done_ && t >= p_.start_time) {
+        start_move(rest_, offer, t, p_.reach_duration);
+        phase_ = HumanPhase::reaching;
+      } else if (break_done_ && !reoffer_done_ && p_.reoffer_time >= 0.0 && t >= p_.reoffer_time) {
+        reoffer_done_ = true;
+        start_move(base_, Frame{p_.reoffer_orientation, p_.reoffer_position}, t, p_.reach_duration);
+        phase_ = HumanPhase::reaching;
+      }
+      break;
+    case HumanPhase::reaching:
+      base_ = move_pose(t);
+      if (move_done(t)) {
+        phase_ = HumanPhase::holding;
+        hold_t0_ = t;
+      }
+      break;
+    case HumanPhase::holding:
+      break;
+    case HumanPhase::releasing:
+      if (t >= release_at_) {
+        holds_ = false;
+        weight_share_ = 0.0;
+        release_time_ = t;
+        // The hand opens where it is (on the rod) and withdraws from there.
+        Frame from = in.rod;
+        start_move(from, rest_, t, p_.withdraw_duration);
+        base_ = from;
+        phase_ = HumanPhase::withdrawing;
+      }
+      break;
+    case HumanPhase::breaking:
+      base_ = move_pose(t);
+      if (move_done(t)) phase_ = HumanPhase::waiting;
+      break;
+    case HumanPhase::withdrawing:
+      base_ = move_pose(t);
+      if (move_done(t)) phase_ = HumanPhase::done;
+      break;
+    default:
+      break;
+  }
+  target_ = base_;
+  if (phase_ == HumanPhase::holding || phase_ == HumanPhase::releasing) {
+    target_.p += tremor_and_drift(t);
+  }
+}
+
+void Human::step_receiver(double t, double dt, const HumanPerception& in) noexcept {
+  switch (phase_) {
+    case HumanPhase::waiting: {
+      // The rod counts as presented when the robot holds it still.
+      const bool still = in.robot_holds && in.rod_velocity.norm() <= p_.still_speed;
+      if (!still) {
+        still_since_ = -1.0;
+      } else if (still_since_ < 0.0) {
+        still_since_ = t;
+      }
+      if (t >= p_.start_time && still && t - still_since_ >= p_.still_time - 1e-12) {
+        start_move(base_, in.rod, t, p_.reach_duration);
+        phase_ = HumanPhase::reaching;
+      }
+      break;
+    }
+    case HumanPhase::reaching: {
+      // A reach towards a possibly moving rod: blend from the start to the rod's current pose.
+      move_to_ = in.rod;
+      base_ = move_pose(t);
+      if (move_done(t) && (grip_point(base_) - grip_point(in.rod)).norm() <= p_.grasp_tolerance) {
+        phase_ = HumanPhase::grasping;
+        grasp_start_ = t;
+      }
+      break;
+    }
+    case HumanPhase::grasping:
+      base_ = in.rod;
+      if (t - grasp_start_ >= p_.grasp_time - 1e-12) {
+        holds_ = true;
+        grasp_time_ = t;
+        hold_t0_ = t;
+        Vector3 u = rest_.p - in.rod.p;
+        pull_dir_ = u.norm() > 1e-9 ? Vector3(u.normalized()) : Vector3(Vector3::UnitX());
+        phase_ = HumanPhase::pulling;
+        pull_ = 0.0;
+      }
+      break;
+    case HumanPhase::pulling:
+      if (!in.robot_holds) {
+        // The robot let go: the hand stops where the rod is and withdraws with it.
+        base_ = in.rod;
+        start_move(in.rod, rest_, t, p_.withdraw_duration);
+        phase_ = HumanPhase::withdrawing;
+        weight_share_ = 1.0;
+        pull_ = 0.0;
+        release_time_ = t;
+        break;
+      }
+      weight_share_ = std::min(1.0, (t - grasp_time_) / kWeightRamp);
+      pull_ = std::min(p_.pull_max, pull_ + p_.pull_rate * dt);
+      break;
+    case HumanPhase::withdrawing:
+      base_ = move_pose(t);
+      if (move_done(t)) phase_ = HumanPhase::done;
+      break;
+    default:
+      break;
+  }
+  target_ = base_;
+  if (phase_ == HumanPhase::pulling) target_.p += (pull_ / p_.stiffness) * pull_dir_;
+}
+
+}  // namespace baton::sim

@@ -1,0 +1,305 @@
+#include "baton/sim/world.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "baton/error.hpp"
+
+namespace baton::sim {
+
+namespace {
+constexpr double kGravity = 9.81;
+constexpr std::size_t kEventCapacity = 256;
+constexpr int kKinds = 3;
+
+Eigen::VectorXd initial_q(const model::RobotModel& model, const Scenario& s) {
+  if (s.q0.size() > 0) return s.q0;
+  if (model.num_joints() == 7) return model::panda_ready_configuration();
+  return Eigen::VectorXd::Zero(model.num_joints());
+}
+
+std::uint64_t sub_seed(std::uint64_t seed, std::uint64_t stream) noexcept {
+  return seed * 0x9e3779b97f4a7c15ULL + stream * 0xd1b54a32d192ed03ULL + 1;
+}
+}  // namespace
+
+const char* to_string(RodHolder holder) noexcept {
+  switch (holder) {
+    case RodHolder::human:
+      return "human";
+    case RodHolder::robot:
+      return "robot";
+    case RodHolder::both:
+      return "both";
+    case RodHolder::none:
+      return "none";
+  }
+  return "?";
+}
+
+const char* to_string(CollisionKind kind) noexcept {
+  switch (kind) {
+    case CollisionKind::robot_human:
+      return "robot_human";
+    case CollisionKind::rod_hand_back:
+      return "rod_hand_back";
+    case CollisionKind::rod_link:
+      return "rod_link";
+  }
+  return "?";
+}
+
+World::World(const model::RobotModel& model, const Scenario& scenario)
+    : model_(model),
+      scenario_((validate(scenario, "scenario '" + scenario.name + "'"), scenario)),
+      robot_(model_, initial_q(model_, scenario_)),
+      hand_(scenario_.hand),
+      human_(scenario_.human, scenario_.rod, sub_seed(scenario_.seed, 1)),
+      tracker_(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 2)),
+      wrench_(scenario_.wrench, scenario_.dt, sub_seed(scenario_.seed, 3)) {
+  if (model_.has_link("panda_hand")) hand_link_ = model_.link_index("panda_hand");
+  events_.resize(kEventCapacity);
+  touching_.assign(static_cast<std::size_t>(kKinds) * robot_.capsules().size(), 0);
+  meas_.q = robot_.q();
+  if (scenario_.human.role == HumanRole::receiver) {
+    hand_.set_closed();
+    robot_holds_ = true;
+    rod_in_tool_ = Frame{};
+    rod_ = robot_.tool();
+  } else {
+    rod_ = human_.target();
+  }
+  resolve_rod();
+  rod_velocity_ = Vector3::Zero();
+  compute_wrench();
+  detect_collisions();
+  meas_.wrench.force = truth_.wrench.force + wrench_.bias().force;
+  meas_.wrench.moment = truth_.wrench.moment + wrench_.bias().moment;
+  meas_.hand = hand_.state();
+  meas_.hand_closure = hand_.closure();
+  fill_truth();
+}
+
+void World::rod_axis(Vector3& bottom, Vector3& top) const noexcept {
+  const RodParams& r = scenario_.rod;
+  bottom = rod_.p - r.grasp_height * rod_.R.col(2);
+  top = rod_.p + (r.length - r.grasp_height) * rod_.R.col(2);
+}
+
+WorldCapsule World::human_capsule() const noexcept {
+  return human_.capsule(human_.holds() ? human_.grip_point(rod_) : human_.free_hand());
+}
+
+World::PalmContact World::palm_contact(const Frame& rod) const noexcept {
+  const RodParams& r = scenario_.rod;
+  const ContactParams& c = scenario_.contact;
+  const Frame& tf = robot_.tool();
+  const Vector3 bottom = rod.p - r.grasp_height * rod.R.col(2);
+  const Vector3 top = rod.p + (r.length - r.grasp_height) * rod.R.col(2);
+  const double s = closest_on_segment(bottom, top, tf.p);
+  PalmContact pc;
+  pc.point = bottom + s * (top - bottom);
+  pc.local = tf.R.transpose() * (pc.point - tf.p);
+  pc.in_region = pc.local.x() >= -c.palm_depth && std::abs(pc.local.y()) <= c.palm_half_width &&
+                 std::abs(pc.local.z()) <= c.palm_half_length;
+  return pc;
+}
+
+void World::resolve_rod() noexcept {
+  const Vector3 previous = rod_.p;
+  const double dt = scenario_.dt;
+  palm_force_.setZero();
+  if (robot_holds_) {
+    // The robot's hand is kinematic (infinitely stiff): the rod is where the hand holds it.
+    rod_ = compose(robot_.tool(), rod_in_tool_);
+  } else if (human_.holds()) {
+    // Quasi-static: the rod sits at the person's target, pushed back along the approach axis
+    // x_tf by the palm contact; person (K_h) and palm (K_c) springs in series.
+    rod_ = human_.target();
+    const PalmContact pc = palm_contact(rod_);
+    if (pc.in_region && pc.local.x() < 0.0) {
+      const double kc = scenario_.contact.stiffness;
+      const double kh = scenario_.human.stiffness;
+      const double penetration = -pc.local.x();
+      const double shift = kc * penetration / (kc + kh);
+      const Vector3 n = robot_.tool().R.col(0);
+      rod_.p += shift * n;
+      palm_force_ = kh * shift * n;
+      palm_point_ = pc.point + shift * n;
+    }
+  } else {
+    // Nobody holds it: it falls to the floor (z = 0).
+    status_.rod_dropped = true;
+    rod_velocity_.z() -= kGravity * dt;
+    rod_.p += rod_velocity_ * dt;
+    Vector3 bottom, top;
+    rod_axis(bottom, top);
+    const double lowest = std::min(bottom.z(), top.z()) - scenario_.rod.radius;
+    if (lowest < 0.0) {
+      rod_.p.z() -= lowest;
+      rod_velocity_.setZero();
+    }
+    return;
+  }
+  rod_velocity_ = (rod_.p - previous) / dt;
+}
+
+void World::compute_wrench() noexcept {
+  const Frame& tf = robot_.tool();
+  const HandParams& hp = scenario_.hand;
+  const double m = scenario_.rod.mass;
+  const Vector3 up = Vector3::UnitZ();
+  // The robot holds its own hand up: it exerts +m_h g on it (F_meas is what the robot exerts).
+  Vector3 F = hp.mass * kGravity * up;
+  Vector3 M = (tf.R * hp.com).cross(F);
+  const Vector3 Fh = human_.force_on_rod(rod_, m);
+  double contact = 0.0;
+  if (robot_holds_) {
+    // The rod is static in the hand: robot force + person's force + weight = 0.
+    const Vector3 Fr = m * kGravity * up - Fh;
+    const Vector3 r_grip = human_.grip_point(rod_) - rod_.p;
+    F += Fr;
+    M += (rod_.p - tf.p).cross(Fr) - r_grip.cross(Fh);
+    if (human_.holds()) contact = (Fh - human_.weight_share() * m * kGravity * up).norm();
+  } else if (palm_force_.squaredNorm() > 0.0) {
+    F += palm_force_;
+    M += (palm_point_ - tf.p).cross(palm_force_);
+    contact = palm_force_.norm();
+  }
+  truth_.wrench.force = F;
+  truth_.wrench.moment = M;
+  truth_.contact_force = contact;
+  truth_.human_force = Fh;
+  truth_.human_load = Fh.z();
+}
+
+void World::record(CollisionKind kind, int capsule, double depth) noexcept {
+  status_.failed = true;
+  if (event_count_ >= events_.size()) {
+    ++status_.events_dropped;
+    return;
+  }
+  CollisionEvent& e = events_[event_count_++];
+  e.time = meas_.time;
+  e.kind = kind;
+  e.capsule = capsule;
+  e.link = model_.collision_capsules()[static_cast<std::size_t>(capsule)].link;
+  e.depth = depth;
+}
+
+void World::detect_collisions() noexcept {
+  const auto caps = robot_.capsules();
+  const std::size_t n = caps.size();
+  const WorldCapsule human = human_capsule();
+  WorldCapsule rod;
+  rod_axis(rod.a, rod.b);
+  rod.radius = scenario_.rod.radius;
+  const bool in_palm = palm_contact(rod_).in_region;
+  // Broad phase: bounding spheres (centre, radius) give a lower bound on a capsule distance.
+  const auto centre = [](const WorldCapsule& c) { return Vector3(0.5 * (c.a + c.b)); };
+  const auto bound = [](const WorldCapsule& c) { return 0.5 * (c.b - c.a).norm() + c.radius; };
+  const Vector3 human_c = centre(human), rod_c = centre(rod);
+  const double human_r = bound(human), rod_r = bound(rod);
+  const double margin = 0.05;  // exact distances within this range (for truth's closest distance)
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const int ci = static_cast<int>(i);
+    const Vector3 cap_c = centre(caps[i]);
+    const double cap_r = bound(caps[i]);
+    // (a) robot vs the person's hand/forearm.
+    const double lower_h = (cap_c - human_c).norm() - cap_r - human_r;
+    const double dh = lower_h > margin ? lower_h : capsule_distance(caps[i], human);
+    closest = std::min(closest, dh);
+    char& th = touching_[static_cast<std::size_t>(CollisionKind::robot_human) * n + i];
+    if (dh < 0.0 && !th) record(CollisionKind::robot_human, ci, -dh);
+    th = dh < 0.0;
+    // (b) the rod vs the robot outside the palm region.
+    const bool is_hand = robot_.capsule_link(i) == hand_link_;
+    const CollisionKind kind = is_hand ? CollisionKind::rod_hand_back : CollisionKind::rod_link;
+    char& tr = touching_[static_cast<std::size_t>(kind) * n + i];
+    bool touch = false;
+    double dr = 0.0;
+    if (!(is_hand && robot_holds_) && (cap_c - rod_c).norm() - cap_r - rod_r <= 0.0) {
+      dr = capsule_distance(caps[i], rod);
+      touch = dr < 0.0 && !(is_hand && in_palm);
+    }
+    if (touch && !tr) record(kind, ci, -dr);
+    tr = touch;
+  }
+  truth_.human_robot_distance = closest;
+}
+
+void World::fill_truth() noexcept {
+  const PalmContact pc = palm_contact(rod_);
+  truth_.object = rod_;
+  truth_.tool = robot_.tool();
+  truth_.holder = robot_holds_ ? (human_.holds() ? RodHolder::both : RodHolder::robot)
+                               : (human_.holds() ? RodHolder::human : RodHolder::none);
+  truth_.hand_object_distance = (robot_.tool().p - rod_.p).norm();
+  truth_.axis_distance = pc.local.norm();
+  truth_.axis_angle = std::acos(std::min(1.0, std::abs(rod_.R.col(2).dot(robot_.tool().R.col(2)))));
+  truth_.human_hand = human_.holds() ? human_.grip_point(rod_) : human_.free_hand();
+  truth_.human_phase = human_.phase();
+  truth_.rod_dropped = status_.rod_dropped;
+}
+
+const Measurements& World::step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
+                                HandCommand hand) noexcept {
+  const double dt = scenario_.dt;
+  const std::uint64_t k = ++status_.steps;
+  const double t = static_cast<double>(k) * dt;
+  meas_.time = t;
+  // What the person feels comes from the previous step.
+  HumanPerception in;
+  in.rod = rod_;
+  in.rod_velocity = rod_velocity_;
+  in.robot_holds = robot_holds_;
+  in.load = truth_.human_load;
+
+  robot_.step(qdot, dt);
+  const bool finished_closing = hand_.step(hand, dt);
+  human_.step(t, dt, in);
+  // The opening hand lets go of the rod below the release closure.
+  if (robot_holds_ && hand_.state() == HandState::opening &&
+      hand_.closure() < scenario_.hand.release_progress) {
+    robot_holds_ = false;
+    status_.robot_release_time = t;
+    if (!human_.holds()) rod_velocity_.setZero();
+  }
+  resolve_rod();
+  // The grasp is decided when the hand finishes closing: the rod's axis must be in the palm's
+  // capture region (near the {tf} origin, aligned with z_tf).
+  if (finished_closing && !robot_holds_ && !status_.rod_dropped) {
+    const PalmContact pc = palm_contact(rod_);
+    const double cosang = std::abs(rod_.R.col(2).dot(robot_.tool().R.col(2)));
+    if (pc.local.norm() <= scenario_.hand.capture_radius &&
+        cosang >= std::cos(scenario_.hand.capture_angle)) {
+      robot_holds_ = true;
+      rod_in_tool_ = compose(inverse(robot_.tool()), rod_);
+      ++status_.grasps;
+      if (status_.grasp_time < 0.0) status_.grasp_time = t;
+      palm_force_.setZero();
+    } else {
+      ++status_.failed_grasps;
+    }
+  }
+  compute_wrench();
+  detect_collisions();
+  tracker_.step(k, rod_);
+  wrench_.step(truth_.wrench);
+
+  meas_.q = robot_.q();
+  meas_.object = tracker_.output();
+  meas_.wrench = wrench_.output();
+  meas_.hand = hand_.state();
+  meas_.hand_closure = hand_.closure();
+
+  fill_truth();
+  status_.robot = robot_.status();
+  status_.time_up = t >= scenario_.duration - 0.5 * dt;
+  return meas_;
+}
+
+}  // namespace baton::sim

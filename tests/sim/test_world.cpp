@@ -1,0 +1,445 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "baton/model/robot_model.hpp"
+#include "baton/sim/world.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace baton::sim {
+namespace {
+
+const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
+constexpr double kG = 9.81;
+
+const model::RobotModel& panda() {
+  static const model::RobotModel model = model::RobotModel::panda(kModels);
+  return model;
+}
+
+// Sensors without noise, bias or dropouts, a person without tremor or drift: exact checks.
+Scenario quiet(HumanRole role = HumanRole::giver) {
+  Scenario s;
+  s.human.role = role;
+  s.tracker.position_noise = s.tracker.angle_noise = 0.0;
+  s.tracker.dropout_rate = 0.0;
+  s.wrench.bias_force = s.wrench.bias_moment = 0.0;
+  s.wrench.drift_force = s.wrench.drift_moment = 0.0;
+  s.wrench.force_noise = s.wrench.moment_noise = 0.0;
+  s.human.tremor_amplitude = 0.0;
+  s.human.drift_amplitude = 0.0;
+  return s;
+}
+
+Vector3 rotation_vector(const Matrix3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+// A scripted robot: resolved-rate control of {tf} to a goal pose (damped least squares with a
+// finite-difference Jacobian of RobotModel::forward_kinematics). Allocates; tests only.
+class Scripted {
+ public:
+  explicit Scripted(const model::RobotModel& m)
+      : model_(m), tool_(m.link_index("panda_grasp_centre")), poses_(m.num_links()) {}
+
+  Eigen::VectorXd qdot(const Eigen::VectorXd& q, const Frame& goal, double gain = 3.0) {
+    const Frame T = fk(q);
+    Eigen::Matrix<double, 6, 1> v;
+    v.head<3>() = gain * (goal.p - T.p);
+    v.tail<3>() = gain * rotation_vector(goal.R * T.R.transpose());
+    if (v.head<3>().norm() > 0.3) v.head<3>() *= 0.3 / v.head<3>().norm();
+    if (v.tail<3>().norm() > 1.0) v.tail<3>() *= 1.0 / v.tail<3>().norm();
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, q.size());
+    const double h = 1e-7;
+    for (int j = 0; j < q.size(); ++j) {
+      Eigen::VectorXd qh = q;
+      qh[j] += h;
+      const Frame Th = fk(qh);
+      J.col(j).head<3>() = (Th.p - T.p) / h;
+      J.col(j).tail<3>() = rotation_vector(Th.R * T.R.transpose()) / h;
+    }
+    const Eigen::Matrix<double, 6, 6> A =
+        J * J.transpose() + 1e-4 * Eigen::Matrix<double, 6, 6>::Identity();
+    Eigen::VectorXd qd = J.transpose() * A.ldlt().solve(v);
+    for (int j = 0; j < qd.size(); ++j)
+      qd[j] = std::clamp(qd[j], -1.5, 1.5);
+    return qd;
+  }
+
+  Frame fk(const Eigen::VectorXd& q) {
+    model_.forward_kinematics(q, poses_);
+    return poses_[static_cast<std::size_t>(tool_)];
+  }
+
+ private:
+  const model::RobotModel& model_;
+  int tool_;
+  std::vector<Frame> poses_;
+};
+
+// Runs the world until `until` [s], the robot tracking `goal(t)` and commanding `hand(t)`.
+template <typename Goal, typename HandFn>
+void run(World& world, Scripted& robot, double until, Goal&& goal, HandFn&& hand) {
+  while (world.time() < until - 1e-9) {
+    const Eigen::VectorXd qd = robot.qdot(world.measurements().q, goal(world.time()));
+    world.step(qd, hand(world.time()));
+  }
+}
+
+Frame offer_grasp(const Scenario& s) {
+  return {s.human.offer_orientation, s.human.offer_position};
+}
+
+Frame shifted(Frame f, const Vector3& d) {
+  f.p += d;
+  return f;
+}
+
+// The giver script up to contact: pre-grasp 12 cm behind the offered rod, then along +x_tf at
+// 5 cm/s until the measured force (minus the hand's weight) exceeds 1 N. Returns the contact time.
+double approach_until_contact(World& world, Scripted& robot, Frame& goal) {
+  const Frame grasp = offer_grasp(world.scenario());
+  const Vector3 n = grasp.R.col(0);
+  goal = shifted(grasp, -0.12 * n);
+  run(
+      world, robot, 3.0, [&](double) { return goal; }, [](double) { return HandCommand::open; });
+  const double hand_weight = world.scenario().hand.mass * kG;
+  while (world.time() < 6.0) {
+    goal.p += 0.05 * world.dt() * n;
+    world.step(robot.qdot(world.measurements().q, goal), HandCommand::open);
+    Vector3 f = world.measurements().wrench.force;
+    f.z() -= hand_weight;
+    if (f.norm() > 1.0) return world.time();
+  }
+  return -1.0;
+}
+
+TEST(World, InitialStateAndStaticWrench) {
+  World world(panda(), quiet());
+  EXPECT_EQ(world.truth().holder, RodHolder::human);
+  EXPECT_EQ(world.measurements().hand, HandState::open);
+  // Only the hand's weight: the robot holds its 0.5 kg hand up, so it exerts +m g in z.
+  EXPECT_NEAR((world.measurements().wrench.force - Vector3(0, 0, 0.5 * kG)).norm(), 0.0, 1e-12);
+  EXPECT_FALSE(world.status().failed);
+}
+
+TEST(World, GiverContactGraspLiftRelease) {
+  Scenario s = quiet();
+  World world(panda(), s);
+  Scripted robot(panda());
+  Frame goal;
+  const double t_contact = approach_until_contact(world, robot, goal);
+  ASSERT_GT(t_contact, 0.0) << "no contact";
+  // Contact: the robot pushes the rod along the approach direction (+x here).
+  EXPECT_GT(world.measurements().wrench.force.x(), 0.9);
+  EXPECT_GT(world.truth().contact_force, 0.9);
+  EXPECT_LT(world.truth().contact_force, 5.0);
+  EXPECT_EQ(world.truth().holder, RodHolder::human);
+  // Close the hand where it is: the rod is in the capture region when it finishes.
+  const Frame hold = goal;
+  run(
+      world, robot, t_contact + 1.05, [&](double) { return hold; },
+      [](double) { return HandCommand::close; });
+  EXPECT_EQ(world.measurements().hand, HandState::closed);
+  EXPECT_EQ(world.status().grasps, 1u);
+  EXPECT_EQ(world.truth().holder, RodHolder::both);
+  EXPECT_NEAR(world.status().grasp_time, t_contact + 1.0, 0.002);
+  // Lift 3 cm at 5 cm/s: the person feels the load go and releases after the reaction delay.
+  const double t_lift = world.time();
+  double t_unloaded = -1.0;
+  while (world.time() < t_lift + 3.0) {
+    const double tau = std::min(world.time() - t_lift, 0.6);
+    const Frame g = shifted(hold, Vector3(0, 0, 0.05 * tau));
+    world.step(robot.qdot(world.measurements().q, g), HandCommand::close);
+    if (t_unloaded < 0 && world.truth().holder == RodHolder::both &&
+        world.truth().human_load <= s.human.release_load_fraction * s.rod.mass * kG) {
+      t_unloaded = world.time();
+    }
+  }
+  ASSERT_GT(t_unloaded, 0.0);
+  const double t_release = world.human().release_time();
+  ASSERT_GT(t_release, 0.0);
+  // Perceived one step later, confirmed for 50 ms, then the 0.15 s reaction delay.
+  EXPECT_NEAR(t_release - t_unloaded, s.human.release_confirm_time + s.human.reaction_delay, 0.003);
+  EXPECT_EQ(world.truth().holder, RodHolder::robot);
+  EXPECT_FALSE(world.human().holds());
+  // Static: the robot holds its hand and the rod: F_meas = (0, 0, (0.5 + 0.2) g).
+  for (int i = 0; i < 1000; ++i) {
+    world.step(robot.qdot(world.measurements().q, shifted(hold, Vector3(0, 0, 0.03))),
+               HandCommand::close);
+  }
+  EXPECT_EQ(world.truth().human_phase, HumanPhase::done);
+  EXPECT_NEAR((world.measurements().wrench.force - Vector3(0, 0, 0.7 * kG)).norm(), 0.0, 1e-3);
+  // The hand's weight acts 5 cm behind {tf} (along −x_tf = −x here): moment about {tf}.
+  const Vector3 r = world.truth().tool.R * s.hand.com;
+  // ... plus the rod's weight at {obj}, a few mm from {tf}.
+  const Vector3 expected_m =
+      r.cross(Vector3(0, 0, 0.5 * kG)) +
+      (world.truth().object.p - world.truth().tool.p).cross(Vector3(0, 0, s.rod.mass * kG));
+  EXPECT_NEAR((world.measurements().wrench.moment - expected_m).norm(), 0.0, 2e-3);
+  EXPECT_FALSE(world.status().failed) << world.collisions().size();
+  EXPECT_FALSE(world.status().rod_dropped);
+}
+
+TEST(World, HoldForeverNeverReleases) {
+  Scenario s = quiet();
+  s.human.hold_forever = true;
+  World world(panda(), s);
+  Scripted robot(panda());
+  Frame goal;
+  const double t_contact = approach_until_contact(world, robot, goal);
+  ASSERT_GT(t_contact, 0.0);
+  const Frame hold = goal;
+  run(
+      world, robot, t_contact + 1.05, [&](double) { return hold; },
+      [](double) { return HandCommand::close; });
+  ASSERT_EQ(world.truth().holder, RodHolder::both);
+  const Frame lifted = shifted(hold, Vector3(0, 0, 0.03));
+  run(
+      world, robot, world.time() + 5.0, [&](double) { return lifted; },
+      [](double) { return HandCommand::close; });
+  EXPECT_EQ(world.truth().holder, RodHolder::both);
+  EXPECT_LT(world.human().release_time(), 0.0);
+  // The person resists the lift: the robot pulls the rod up against the person's spring.
+  EXPECT_GT(world.measurements().wrench.force.z(), 0.5 * kG + 5.0);
+}
+
+TEST(World, ClosingFarFromTheRodDoesNotGrasp) {
+  World world(panda(), quiet());
+  Scripted robot(panda());
+  const Frame grasp = offer_grasp(world.scenario());
+  const Frame away = shifted(grasp, -0.10 * grasp.R.col(0));
+  run(
+      world, robot, 2.5, [&](double) { return away; }, [](double) { return HandCommand::open; });
+  run(
+      world, robot, 4.0, [&](double) { return away; }, [](double) { return HandCommand::close; });
+  EXPECT_EQ(world.measurements().hand, HandState::closed);
+  EXPECT_EQ(world.status().grasps, 0u);
+  EXPECT_EQ(world.status().failed_grasps, 1u);
+  EXPECT_EQ(world.truth().holder, RodHolder::human);
+  EXPECT_FALSE(world.status().failed);
+}
+
+TEST(World, ReceiverReachesPullsAndTakesTheRod) {
+  Scenario s = quiet(HumanRole::receiver);
+  World world(panda(), s);
+  Scripted robot(panda());
+  EXPECT_EQ(world.truth().holder, RodHolder::robot);
+  EXPECT_EQ(world.measurements().hand, HandState::closed);
+  // Held at the start: the rod's weight adds to the hand's.
+  EXPECT_NEAR((world.measurements().wrench.force - Vector3(0, 0, 0.7 * kG)).norm(), 0.0, 1e-9);
+  // Present the rod where a giver would offer it, then hold still; open on a pull > 5 N.
+  const Frame present = offer_grasp(s);
+  double t_open = -1.0;
+  double pull_x = 0.0;
+  while (world.time() < 8.0) {
+    const Eigen::VectorXd qd = robot.qdot(world.measurements().q, present);
+    const Wrench& w = world.measurements().wrench;
+    const double horizontal = std::hypot(w.force.x(), w.force.y());
+    if (t_open < 0 && world.truth().holder == RodHolder::both && horizontal > 5.0) {
+      t_open = world.time();
+      pull_x = w.force.x();
+    }
+    world.step(qd, t_open < 0 ? HandCommand::close : HandCommand::open);
+  }
+  ASSERT_GT(world.human().grasp_time(), 0.0);
+  ASSERT_GT(t_open, 0.0);
+  // The person pulls the rod towards themselves (+x): the robot exerts the opposite, −x.
+  EXPECT_LT(pull_x, -4.0);
+  EXPECT_GT(world.status().robot_release_time, t_open);
+  EXPECT_NEAR(world.status().robot_release_time - t_open,
+              (1.0 - s.hand.release_progress) * s.hand.opening_time, 0.003);
+  EXPECT_EQ(world.truth().holder, RodHolder::human);
+  EXPECT_EQ(world.truth().human_phase, HumanPhase::done);
+  EXPECT_NEAR((world.truth().object.p - s.human.start_position).norm(), 0.0, 1e-6);
+  // Only the hand's weight is left on the robot.
+  EXPECT_NEAR((world.measurements().wrench.force - Vector3(0, 0, 0.5 * kG)).norm(), 0.0, 1e-6);
+  EXPECT_FALSE(world.status().failed);
+  EXPECT_FALSE(world.status().rod_dropped);
+}
+
+TEST(World, RobotTouchingTheHumanHandIsACollision) {
+  Scenario s = quiet();
+  World probe(panda(), s);
+  // Offer so that the person's hand ends on the robot's {tf} at the ready pose.
+  const Vector3 tf = probe.truth().tool.p;
+  s.human.offer_position = tf + Vector3(0, 0, s.rod.grasp_height - s.rod.grip_height);
+  World world(panda(), s);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+  while (world.time() < 2.0)
+    world.step(zero, HandCommand::open);
+  ASSERT_TRUE(world.status().failed);
+  bool found = false;
+  for (const CollisionEvent& e : world.collisions()) {
+    if (e.kind == CollisionKind::robot_human) {
+      found = true;
+      EXPECT_GT(e.time, s.human.start_time);
+      EXPECT_LT(e.time, s.human.start_time + s.human.reach_duration + 1e-9);
+      EXPECT_FALSE(e.link.empty());
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(World, HandBackStrikingTheRodIsACollisionPalmContactIsNot) {
+  for (const bool back : {true, false}) {
+    Scenario s = quiet();
+    s.human.start_time = 0.0;
+    // A longer rod, held far from the robot's hand (the hand spans ±0.1 m across the palm).
+    s.rod.length = 0.45;
+    s.rod.grasp_height = 0.3;
+    s.rod.grip_height = 0.04;
+    World probe(panda(), s);
+    const Frame tf = probe.truth().tool;
+    // A horizontal rod across the hand (along y_tf), 12 cm behind or in front of the palm.
+    s.human.offer_orientation = rotation_with_z(tf.R.col(1), tf.R.col(0));
+    s.human.offer_position = tf.p + (back ? -0.14 : 0.08) * tf.R.col(0);
+    s.human.start_position = s.human.offer_position;
+    World world(panda(), s);
+    Scripted robot(panda());
+    // Move the hand towards the rod along x_tf (back: backwards), 5 cm/s, for 2 s.
+    Frame goal = tf;
+    const Vector3 dir = (back ? -1.0 : 1.0) * tf.R.col(0);
+    double peak_contact = 0.0;
+    while (world.time() < 2.5) {
+      if (world.time() < 2.0) goal.p += 0.05 * world.dt() * dir;
+      world.step(robot.qdot(world.measurements().q, goal, 5.0), HandCommand::open);
+      peak_contact = std::max(peak_contact, world.truth().contact_force);
+    }
+    bool hand_back = false;
+    std::string kinds;
+    for (const CollisionEvent& e : world.collisions()) {
+      hand_back = hand_back || e.kind == CollisionKind::rod_hand_back;
+      kinds += std::string(to_string(e.kind)) + "/" + std::string(e.link) + " ";
+    }
+    SCOPED_TRACE(kinds);
+    EXPECT_EQ(hand_back, back);
+    EXPECT_EQ(world.status().failed, back);
+    if (!back) {
+      EXPECT_GT(peak_contact, 1.0);
+    }
+  }
+}
+
+TEST(World, IntentBreakWithdrawsAndReoffers) {
+  Scenario s = quiet();
+  s.human.intent_break_time = 1.5;
+  s.human.reoffer_time = 3.0;
+  s.human.reoffer_position = Vector3(0.5, -0.15, 0.45);
+  World world(panda(), s);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+  while (world.time() < 1.4)
+    world.step(zero, HandCommand::open);
+  EXPECT_EQ(world.truth().human_phase, HumanPhase::holding);
+  EXPECT_NEAR((world.truth().object.p - s.human.offer_position).norm(), 0.0, 1e-9);
+  while (world.time() < 1.6)
+    world.step(zero, HandCommand::open);
+  EXPECT_EQ(world.truth().human_phase, HumanPhase::breaking);
+  EXPECT_NEAR(world.human().intent_break_time(), 1.5, 1e-9);
+  while (world.time() < 2.9)
+    world.step(zero, HandCommand::open);
+  EXPECT_EQ(world.truth().human_phase, HumanPhase::waiting);
+  EXPECT_NEAR((world.truth().object.p - s.human.start_position).norm(), 0.0, 1e-9);
+  EXPECT_EQ(world.truth().holder, RodHolder::human);
+  while (world.time() < 4.0)
+    world.step(zero, HandCommand::open);
+  EXPECT_EQ(world.truth().human_phase, HumanPhase::holding);
+  EXPECT_NEAR((world.truth().object.p - s.human.reoffer_position).norm(), 0.0, 1e-9);
+  // The tracker saw the whole motion, 22 ms late.
+  EXPECT_TRUE(world.measurements().object.valid);
+  EXPECT_NEAR(world.time() - world.measurements().object.stamp, 0.022, 0.004 + 1e-9);
+  EXPECT_FALSE(world.status().failed);
+}
+
+TEST(World, ShippedScenariosRun) {
+  const auto dir = kModels / "scenarios";
+  for (const char* name : {"giver_default.yaml", "giver_interrupt.yaml", "giver_hold_forever.yaml",
+                           "receiver_default.yaml"}) {
+    World world(panda(), load_scenario(dir / name));
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+    const HandCommand h =
+        world.scenario().human.role == HumanRole::receiver ? HandCommand::close : HandCommand::open;
+    baton::testing::AllocationCounter counter;
+    while (world.time() < 3.0)
+      world.step(zero, h);
+    EXPECT_EQ(counter.count(), 0u) << name;
+    EXPECT_FALSE(world.status().failed) << name;
+    EXPECT_GT(world.measurements().object.sequence, 600u) << name;
+  }
+}
+
+std::vector<double> trace(std::uint64_t seed, int steps) {
+  Scenario s;  // with all noise
+  s.seed = seed;
+  World world(panda(), s);
+  Scripted robot(panda());
+  const Frame pre = shifted(offer_grasp(s), Vector3(-0.12, 0, 0));
+  std::vector<double> out;
+  for (int k = 0; k < steps; ++k) {
+    world.step(robot.qdot(world.measurements().q, pre), HandCommand::open);
+    const Measurements& m = world.measurements();
+    for (int i = 0; i < 3; ++i) {
+      out.push_back(m.wrench.force[i]);
+      out.push_back(m.wrench.moment[i]);
+      out.push_back(m.object.pose.p[i]);
+      out.push_back(world.truth().object.p[i]);
+    }
+    out.push_back(m.object.valid ? 1.0 : 0.0);
+  }
+  return out;
+}
+
+TEST(World, SameSeedSameRunDifferentSeedDifferentRun) {
+  const auto a = trace(17, 2500);
+  const auto b = trace(17, 2500);
+  const auto c = trace(18, 2500);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_TRUE(a == b);  // bit for bit
+  EXPECT_FALSE(a == c);
+}
+
+TEST(World, StepDoesNotAllocate) {
+  for (const HumanRole role : {HumanRole::giver, HumanRole::receiver}) {
+    Scenario s;
+    s.human.role = role;
+    s.tracker.dropouts = {{1.0, 0.1}};
+    s.tracker.dropout_rate = 1.0;
+    World world(panda(), s);
+    Scripted robot(panda());
+    Frame goal = shifted(offer_grasp(s), Vector3(-0.12, 0, 0));
+    if (role == HumanRole::receiver) goal = offer_grasp(s);
+    std::uint64_t allocations = 0;
+    for (int k = 0; k < 6000; ++k) {
+      if (k > 3000 && role == HumanRole::giver) goal.p.x() += 0.05 * world.dt();
+      const Eigen::VectorXd qd = robot.qdot(world.measurements().q, goal);
+      const HandCommand h = k > 3500 ? HandCommand::close : HandCommand::open;
+      baton::testing::AllocationCounter counter;
+      world.step(qd, role == HumanRole::receiver ? HandCommand::close : h);
+      allocations += counter.count();
+    }
+    EXPECT_EQ(allocations, 0u);
+  }
+}
+
+TEST(World, BadCommandIsCountedNotThrown) {
+  World world(panda(), quiet());
+  Eigen::VectorXd qd = Eigen::VectorXd::Zero(7);
+  qd[2] = std::nan("");
+  const Eigen::VectorXd q0 = world.measurements().q;
+  world.step(qd, HandCommand::open);
+  EXPECT_EQ(world.status().robot.rejected_commands, 1u);
+  EXPECT_TRUE(world.measurements().q == q0);
+  qd.setZero();
+  qd[0] = 5.0;  // above the 2.175 rad/s limit
+  world.step(qd, HandCommand::open);
+  EXPECT_GE(world.status().robot.velocity_violations, 1u);
+}
+
+}  // namespace
+}  // namespace baton::sim
