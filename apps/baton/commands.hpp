@@ -1,7 +1,9 @@
 #pragma once
 // The subcommands of the `baton` program. Each returns the process exit status.
 
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,8 +25,16 @@ struct ModelOptions {
 /// `baton model`: the model's joints and limits, a link's pose and geometric Jacobian at q.
 int model(const ModelOptions& options);
 
-/// `baton demo`: the main job. Shows the Panda at its ready pose.
+/// `baton demo`: the paper's Fig. 7 sequence (models/scenarios/demo_fig7.yaml) in simulation:
+/// phase timeline and summary on stdout; trial.csv, summary.json, fig8.gp and fig8.png (gnuplot)
+/// in `out_dir`. Exit status 0 only if the handover succeeded.
 int demo(const std::filesystem::path& out_dir);
+
+/// `baton simulate SCENARIO [--params FILE] [--seed N] [--out DIR]`: one trial of the handover
+/// skill in the simulated world, with the demo's outputs. `params` empty: the defaults; `seed`:
+/// overrides the scenario's. Exit status 0 if the trial succeeded, 2 if it failed.
+int simulate(const std::filesystem::path& scenario, const std::filesystem::path& params,
+             std::optional<std::uint64_t> seed, const std::filesystem::path& out_dir);
 
 /// `baton bench qp FILE...`: solves every instance of each QP instance file and prints timings
 /// and agreement with the reference solutions.

@@ -35,6 +35,18 @@ int main(int argc, char** argv) {
   auto* demo_cmd = app.add_subcommand("demo", "The main job: runs the demonstration and reports");
   demo_cmd->add_option("--out", demo_out, "Output folder")->capture_default_str();
 
+  std::filesystem::path sim_scenario, sim_params, sim_out = "out/simulate";
+  std::uint64_t sim_seed = 0;
+  auto* sim_cmd = app.add_subcommand(
+      "simulate", "Run one simulated handover trial with the skill; write CSV, summary, plot");
+  sim_cmd->add_option("scenario", sim_scenario, "Scenario (trial) file, YAML")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sim_cmd->add_option("--params", sim_params, "Skill parameter file, YAML (default: the paper's)")
+      ->check(CLI::ExistingFile);
+  auto* sim_seed_opt = sim_cmd->add_option("--seed", sim_seed, "Seed (overrides the scenario's)");
+  sim_cmd->add_option("--out", sim_out, "Output folder")->capture_default_str();
+
   ModelOptions model_options;
   auto* model_cmd = app.add_subcommand(
       "model", "Show a robot model: joints, limits, and a link's pose and Jacobian at q");
@@ -76,6 +88,11 @@ int main(int argc, char** argv) {
 
   try {
     if (demo_cmd->parsed()) return demo(demo_out);
+    if (sim_cmd->parsed()) {
+      return simulate(sim_scenario, sim_params,
+                      sim_seed_opt->count() ? std::optional<std::uint64_t>(sim_seed) : std::nullopt,
+                      sim_out);
+    }
     if (model_cmd->parsed()) return model(model_options);
     if (bench_qp_cmd->parsed()) return bench_qp(qp_files, qp_repeats, qp_json);
     if (bench_control_cmd->parsed()) return bench_control(control_cycles, control_json);

@@ -1,10 +1,9 @@
-// `baton model` and `baton demo`.
+// `baton model`.
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -129,25 +128,6 @@ int model(const ModelOptions& options) {
   } else {
     print_text(e.robot, e.link, e.q, e.report);
   }
-  return 0;
-}
-
-int demo(const std::filesystem::path& out_dir) {
-  fmt::print(
-      "baton demo: the simulated handover comes with the handover and sim layers; until then the\n"
-      "demo shows the robot model they stand on: the Panda's grasp centre at the ready pose.\n\n");
-  ModelOptions options;
-  options.link = "panda_grasp_centre";
-  const Evaluated e = evaluate(options);
-  print_text(e.robot, e.link, e.q, e.report);
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  const auto file = out_dir / "model.json";
-  std::ofstream out(file);
-  if (ec || !(out << report_json(e.robot, e.link, e.q, e.report).dump(2) << '\n')) {
-    throw Error("cannot write '" + file.string() + "'");
-  }
-  fmt::print("\nwrote {}\n", file.string());
   return 0;
 }
 

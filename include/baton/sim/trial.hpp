@@ -1,0 +1,171 @@
+#pragma once
+// One simulated handover trial: the handover skill (baton::handover) driving the simulated world
+// (World), cycle by cycle at the scenario's dt, with the metrics of DESIGN.md §6 (docs/sim.md,
+// "Trials, recording and the demo").
+//
+//   const TrialSpec spec = load_trial("models/scenarios/demo_fig7.yaml");
+//   Trial trial(panda, spec, parameters);        // setup: compiles the skill, builds the world
+//   trial.run(&recorder);                        // or nullptr: no recording, no allocation
+//   const TrialSummary& s = trial.summary();
+//
+// A trial has one or more stages (scenarios). The simulated person is a giver or a receiver, so a
+// bidirectional handover has two: the giver's, and the receiver's, which starts when the skill
+// starts presenting — from the robot's configuration at that moment, with the rod in its hand.
+// A giver scenario alone, with the skill's robot_to_human on, gets the default receiver (same
+// rod, hand, contact and sensors) as its second stage. Every stage uses the trial's seed (the
+// same wrench bias: the skill tared it while idle).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "baton/handover/parameters.hpp"
+#include "baton/handover/skill.hpp"
+#include "baton/model/robot_model.hpp"
+#include "baton/sim/scenario.hpp"
+#include "baton/sim/world.hpp"
+
+namespace baton::sim {
+
+class Recorder;
+
+/// A trial's stages: one scenario, or a `stages:` list of scenarios (bidirectional handovers).
+struct TrialSpec {
+  std::string name = "default";
+  std::uint64_t seed = 1;
+  double duration = 20.0;        ///< time limit of the whole trial [s]
+  std::vector<Scenario> stages;  ///< ≥ 1; stage k > 0 starts when the skill starts presenting
+};
+
+/// Loads a trial file: a scenario file (one stage), or top-level `name`, `seed`, `duration` and
+/// `stages: [scenario, ...]`. Throws baton::Error naming the file and the key.
+TrialSpec load_trial(const std::filesystem::path& file);
+TrialSpec trial_from_string(std::string_view yaml, std::string_view source = "<string>");
+/// The same trial with every stage's seed set to `seed`.
+void set_seed(TrialSpec& spec, std::uint64_t seed) noexcept;
+
+struct TransitionRecord {
+  double t = 0.0;  ///< [s]
+  handover::State from = handover::State::idle;
+  handover::State to = handover::State::idle;
+  handover::Reason reason = handover::Reason::contact;
+};
+
+struct CollisionRecord {
+  double t = 0.0;  ///< [s], trial time
+  std::string kind;
+  std::string link;
+  double depth = 0.0;  ///< [m]
+};
+
+struct Violations {
+  std::uint64_t position = 0;
+  std::uint64_t velocity = 0;
+  std::uint64_t acceleration = 0;
+  std::uint64_t jerk = 0;
+  std::uint64_t rejected = 0;  ///< commands the robot would reject (NaN/Inf, wrong size)
+  std::uint64_t total() const noexcept {
+    return position + velocity + acceleration + jerk + rejected;
+  }
+};
+
+struct TrialSummary {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  bool bidirectional = false;  ///< robot_to_human on (a receiver stage runs after presenting)
+  bool success = false;
+  std::optional<std::string> failure;  ///< "collision: ...", "timeout: ...", "rod dropped", ...
+  double duration_s = 0.0;             ///< simulated time until the trial ended [s]
+  std::uint64_t cycles = 0;
+  bool grasped = false;    ///< the robot's hand captured the rod
+  bool retracted = false;  ///< ... and retracted with it
+  bool taken = false;      ///< the person took it back (bidirectional)
+  /// Paper: from the start of the last approach (the last transition into reaching before the
+  /// grasp) to the start of the retraction with the object [s]; nullopt without one.
+  std::optional<double> handover_time_s;
+  /// Robot-to-human: from the start of presenting to the start of the empty retraction [s].
+  std::optional<double> give_time_s;
+  std::vector<TransitionRecord> transitions;
+  std::size_t dropped_transitions = 0;
+  double max_contact_force_n = 0.0;   ///< max of Truth::contact_force [N]
+  double mean_contact_force_n = 0.0;  ///< mean of Truth::contact_force while > 0.1 N [N]
+  Violations violations;
+  std::vector<CollisionRecord> collisions;
+  double peak_approach_speed_mps = 0.0;  ///< max tool speed while reaching [m/s]
+  /// ... while the robot is within 10 cm of the person's hand/forearm capsule [m/s]
+  double peak_speed_near_hand_mps = 0.0;
+  double both_hold_time_s = 0.0;  ///< time both hold the rod [s]
+  std::uint64_t failed_grasps = 0;
+};
+
+class Trial {
+ public:
+  /// Builds the skill and the first stage's world. Throws baton::Error on bad input.
+  Trial(const model::RobotModel& model, TrialSpec spec, const handover::Parameters& parameters);
+  ~Trial();
+  Trial(const Trial&) = delete;
+  Trial& operator=(const Trial&) = delete;
+
+  /// One cycle (measurements → skill → world). Returns false once the trial has ended. Does not
+  /// allocate (except when a later stage's world is built, once per stage) and does no I/O but
+  /// the recorder's.
+  bool step(Recorder* recorder = nullptr);
+  /// Steps until the end and fills the summary.
+  const TrialSummary& run(Recorder* recorder = nullptr);
+  /// Fills the summary (also called by run()).
+  const TrialSummary& finish();
+
+  const TrialSummary& summary() const noexcept { return summary_; }
+  double time() const noexcept;
+  bool done() const noexcept { return done_; }
+  const World& world() const noexcept { return *world_; }
+  const handover::HandoverSkill& skill() const noexcept { return *skill_; }
+  const handover::SkillOutput& output() const noexcept { return *out_; }
+  const TrialSpec& spec() const noexcept { return spec_; }
+  std::size_t stage() const noexcept { return stage_; }
+
+ private:
+  enum class End { none, collision, dropped, time_up, sequence_done };
+  void start_stage(std::size_t k, const Eigen::VectorXd& q);
+  void accumulate() noexcept;
+
+  const model::RobotModel& model_;
+  TrialSpec spec_;
+  handover::Parameters params_;
+  std::unique_ptr<handover::HandoverSkill> skill_;
+  std::unique_ptr<World> world_;
+  std::size_t stage_ = 0;
+  double t_offset_ = 0.0;
+  handover::SkillInput input_;
+  const handover::SkillOutput* out_ = nullptr;
+  std::size_t seen_transitions_ = 0;
+  std::size_t seen_collisions_ = 0;
+  bool done_ = false;
+  End end_ = End::none;
+  bool grasped_ = false;
+  bool taken_ = false;
+  bool dropped_ = false;
+  bool not_released_ = false;  // the retraction with the rod ended with the person holding
+  std::uint64_t failed_grasps_ = 0;
+  Violations violations_;
+  std::vector<CollisionRecord> collisions_;  // reserved
+  double max_force_ = 0.0, force_sum_ = 0.0;
+  std::uint64_t force_samples_ = 0, cycles_ = 0;
+  double peak_approach_ = 0.0, peak_near_ = 0.0, both_hold_ = 0.0;
+  TrialSummary summary_;
+};
+
+/// Runs a whole trial.
+TrialSummary run_trial(const model::RobotModel& model, const TrialSpec& spec,
+                       const handover::Parameters& parameters, Recorder* recorder = nullptr);
+
+/// Mapping between the sim's and the skill's hand types.
+handover::HandState to_skill(HandState state) noexcept;
+HandCommand to_sim(handover::HandCommand command) noexcept;
+
+}  // namespace baton::sim

@@ -1,0 +1,382 @@
+#include "baton/sim/trial.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include "baton/error.hpp"
+#include "baton/sim/recorder.hpp"
+
+namespace baton::sim {
+
+namespace {
+
+constexpr double kNearHand = 0.10;      // "within 10 cm of the person's hand" [m]
+constexpr double kContactSample = 0.1;  // contact counted in the mean above this [N]
+constexpr std::size_t kCollisionCapacity = 256;
+
+std::string fmt_seconds(double t) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", t);
+  return text;
+}
+
+}  // namespace
+
+handover::HandState to_skill(HandState state) noexcept {
+  switch (state) {
+    case HandState::open:
+      return handover::HandState::open;
+    case HandState::closing:
+      return handover::HandState::closing;
+    case HandState::closed:
+      return handover::HandState::closed;
+    case HandState::opening:
+      return handover::HandState::opening;
+  }
+  return handover::HandState::open;
+}
+
+HandCommand to_sim(handover::HandCommand command) noexcept {
+  return command == handover::HandCommand::close ? HandCommand::close : HandCommand::open;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Trial files
+
+TrialSpec trial_from_string(std::string_view yaml, std::string_view source) {
+  const std::string src(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    throw Error(src + ": not valid YAML: " + e.what());
+  }
+  TrialSpec spec;
+  if (!root.IsMap() || !root["stages"]) {
+    Scenario s = scenario_from_string(yaml, source);
+    spec.name = s.name;
+    spec.seed = s.seed;
+    spec.duration = s.duration;
+    spec.stages.push_back(std::move(s));
+    return spec;
+  }
+  bool has_seed = false, has_duration = false;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    try {
+      if (key == "name") {
+        spec.name = kv.second.as<std::string>();
+      } else if (key == "seed") {
+        spec.seed = kv.second.as<std::uint64_t>();
+        has_seed = true;
+      } else if (key == "duration") {
+        spec.duration = kv.second.as<double>();
+        has_duration = true;
+        if (!(spec.duration > 0.0 && spec.duration <= 1e5)) {
+          throw Error(src + ": key 'duration': " + kv.second.as<std::string>() +
+                      " is out of range (0, 100000]");
+        }
+      } else if (key == "stages") {
+        if (!kv.second.IsSequence() || kv.second.size() == 0) {
+          throw Error(src + ": key 'stages': expected a non-empty list of scenarios");
+        }
+        for (std::size_t i = 0; i < kv.second.size(); ++i) {
+          YAML::Emitter out;
+          out << kv.second[i];
+          spec.stages.push_back(
+              scenario_from_string(out.c_str(), src + " (stages[" + std::to_string(i) + "])"));
+        }
+      } else {
+        throw Error(src + ": key '" + key + "': unknown key");
+      }
+    } catch (const YAML::Exception& e) {
+      throw Error(src + ": key '" + key + "': " + e.what());
+    }
+  }
+  if (!has_seed) spec.seed = spec.stages.front().seed;
+  if (!has_duration) spec.duration = spec.stages.front().duration;
+  if (spec.stages.front().human.role != HumanRole::giver) {
+    throw Error(src + ": key 'stages': the first stage's person must be a giver (human.role)");
+  }
+  for (std::size_t i = 1; i < spec.stages.size(); ++i) {
+    if (spec.stages[i].human.role != HumanRole::receiver) {
+      throw Error(src + ": key 'stages': stage " + std::to_string(i + 1) +
+                  " must be a receiver (the robot hands the rod back)");
+    }
+  }
+  set_seed(spec, spec.seed);
+  return spec;
+}
+
+TrialSpec load_trial(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw Error(file.string() + ": cannot read the scenario file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return trial_from_string(text.str(), file.string());
+}
+
+void set_seed(TrialSpec& spec, std::uint64_t seed) noexcept {
+  spec.seed = seed;
+  for (Scenario& s : spec.stages)
+    s.seed = seed;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Trial
+
+Trial::Trial(const model::RobotModel& model, TrialSpec spec, const handover::Parameters& parameters)
+    : model_(model), spec_(std::move(spec)), params_(parameters) {
+  if (spec_.stages.empty()) throw Error("trial '" + spec_.name + "': no scenario");
+  if (spec_.stages.front().human.role != HumanRole::giver) {
+    throw Error("trial '" + spec_.name + "': the first stage's person must be a giver");
+  }
+  params_.validate();
+  if (params_.robot_to_human && spec_.stages.size() == 1) {
+    // A giver scenario with the robot-to-human handover on: the person takes the rod back as
+    // the default receiver, with the same rod, hand, contact, sensors and seed.
+    Scenario receiver = spec_.stages.front();
+    receiver.name += "/receiver";
+    receiver.q0.resize(0);
+    receiver.human = HumanParams{};
+    receiver.human.role = HumanRole::receiver;
+    receiver.human.start_time = 0.0;
+    spec_.stages.push_back(std::move(receiver));
+  }
+  skill_ = std::make_unique<handover::HandoverSkill>(model_, params_);
+  collisions_.reserve(kCollisionCapacity);
+  const Scenario& first = spec_.stages.front();
+  start_stage(0, first.q0);  // empty: the World's default (the Panda's ready pose)
+  skill_->reset(world_->measurements().q, 0.0);
+  input_.q = world_->measurements().q;
+}
+
+Trial::~Trial() = default;
+
+double Trial::time() const noexcept {
+  return t_offset_ + world_->time();
+}
+
+void Trial::start_stage(std::size_t k, const Eigen::VectorXd& q) {
+  Scenario s = spec_.stages[k];
+  if (q.size() > 0) s.q0 = q;
+  // The trial's time limit rules (the world stops at its own duration).
+  s.duration = std::max(s.dt, spec_.duration - t_offset_) + s.dt;
+  world_ = std::make_unique<World>(model_, s);
+  stage_ = k;
+  seen_collisions_ = 0;
+}
+
+bool Trial::step(Recorder* recorder) {
+  if (done_) return false;
+  const Measurements& m = world_->measurements();
+  input_.t = t_offset_ + m.time;
+  input_.q = m.q;
+  input_.object = m.object.pose;
+  input_.object_valid = m.object.valid;
+  input_.force = m.wrench.force;
+  input_.moment = m.wrench.moment;
+  input_.hand = to_skill(m.hand);
+  out_ = &skill_->step(input_);
+  world_->step(out_->joint_velocity, to_sim(out_->hand));
+  ++cycles_;
+  accumulate();
+
+  // Events of this cycle (for the recorder) and the end conditions.
+  const char* event = "";
+  const auto transitions = skill_->transitions();
+  bool entered_presenting = false, sequence_done = false;
+  for (std::size_t i = seen_transitions_; i < transitions.size(); ++i) {
+    const handover::Transition& tr = transitions[i];
+    event = "transition";
+    if (tr.to == handover::State::presenting) entered_presenting = true;
+    if (tr.from == handover::State::retracting_full && tr.reason == handover::Reason::retracted) {
+      // The retraction with the object is over: did the person let go?
+      not_released_ = not_released_ || world_->truth().holder != RodHolder::robot;
+    }
+    if (tr.to == handover::State::idle && tr.reason == handover::Reason::retracted) {
+      sequence_done = true;
+    }
+  }
+  seen_transitions_ = transitions.size();
+  const auto events = world_->collisions();
+  for (std::size_t i = seen_collisions_; i < events.size(); ++i) {
+    if (collisions_.size() < collisions_.capacity()) {
+      // Strings built only on a collision (which ends the trial).
+      collisions_.push_back({t_offset_ + events[i].time, to_string(events[i].kind),
+                             std::string(events[i].link), events[i].depth});
+    }
+    event = "collision";
+  }
+  seen_collisions_ = events.size();
+  if (recorder) recorder->record(*this, event);
+
+  const WorldStatus& st = world_->status();
+  if (st.failed) {
+    end_ = End::collision;
+  } else if (st.rod_dropped) {
+    end_ = End::dropped;
+  } else if (not_released_) {
+    end_ = End::sequence_done;  // a failure (see finish()); nothing sensible follows
+  } else if (sequence_done) {
+    end_ = End::sequence_done;
+  } else if (entered_presenting) {
+    if (stage_ + 1 < spec_.stages.size()) {
+      // The person who gave the rod is done; the receiver stage starts from here.
+      failed_grasps_ += st.failed_grasps;
+      violations_.position += st.robot.position_violations;
+      violations_.velocity += st.robot.velocity_violations;
+      violations_.acceleration += st.robot.acceleration_violations;
+      violations_.jerk += st.robot.jerk_violations;
+      violations_.rejected += st.robot.rejected_commands;
+      const Eigen::VectorXd q = world_->measurements().q;
+      t_offset_ += world_->time();
+      start_stage(stage_ + 1, q);
+    } else {
+      end_ = End::sequence_done;  // nobody to hand it back to: the human-to-robot part is done
+    }
+  } else if (time() >= spec_.duration - 1e-9 || st.time_up) {
+    end_ = End::time_up;
+  }
+  done_ = end_ != End::none;
+  return !done_;
+}
+
+void Trial::accumulate() noexcept {
+  const Truth& tr = world_->truth();
+  const WorldStatus& st = world_->status();
+  const double dt = world_->dt();
+  max_force_ = std::max(max_force_, tr.contact_force);
+  if (tr.contact_force > kContactSample) {
+    force_sum_ += tr.contact_force;
+    ++force_samples_;
+  }
+  if (tr.holder == RodHolder::both) both_hold_ += dt;
+  if (out_->state == handover::State::reaching) {
+    const double v = world_->robot().tool_velocity().norm();
+    peak_approach_ = std::max(peak_approach_, v);
+    if (tr.human_robot_distance < kNearHand) peak_near_ = std::max(peak_near_, v);
+  }
+  if (st.grasps > 0 && stage_ == 0) grasped_ = true;
+  if (stage_ > 0 && st.robot_release_time >= 0.0 && tr.holder == RodHolder::human) taken_ = true;
+  dropped_ = dropped_ || st.rod_dropped;
+}
+
+const TrialSummary& Trial::run(Recorder* recorder) {
+  while (step(recorder)) {
+  }
+  return finish();
+}
+
+const TrialSummary& Trial::finish() {
+  TrialSummary& s = summary_;
+  s = TrialSummary{};
+  s.scenario = spec_.name;
+  s.seed = spec_.seed;
+  s.bidirectional = params_.robot_to_human && spec_.stages.size() > 1;
+  s.duration_s = time();
+  s.cycles = cycles_;
+  for (const handover::Transition& tr : skill_->transitions()) {
+    s.transitions.push_back({tr.t, tr.from, tr.to, tr.reason});
+  }
+  s.dropped_transitions = skill_->dropped_transitions();
+  const WorldStatus& st = world_->status();
+  s.violations = violations_;
+  s.violations.position += st.robot.position_violations;
+  s.violations.velocity += st.robot.velocity_violations;
+  s.violations.acceleration += st.robot.acceleration_violations;
+  s.violations.jerk += st.robot.jerk_violations;
+  s.violations.rejected += st.robot.rejected_commands;
+  s.failed_grasps = failed_grasps_ + st.failed_grasps;
+  s.collisions = collisions_;
+  s.max_contact_force_n = max_force_;
+  s.mean_contact_force_n = force_samples_ ? force_sum_ / static_cast<double>(force_samples_) : 0.0;
+  s.peak_approach_speed_mps = peak_approach_;
+  s.peak_speed_near_hand_mps = peak_near_;
+  s.both_hold_time_s = both_hold_;
+  s.grasped = grasped_;
+
+  // The paper's handover time: the last transition into reaching before the retraction with the
+  // object starts, to that start.
+  using handover::State;
+  double last_reach = -1.0, present_start = -1.0;
+  for (const TransitionRecord& tr : s.transitions) {
+    if (tr.to == State::reaching) last_reach = tr.t;
+    if (tr.to == State::retracting_full && tr.from == State::passing_receive && !s.retracted) {
+      s.retracted = true;  // provisionally: retraction started with the object
+      if (last_reach >= 0.0) s.handover_time_s = tr.t - last_reach;
+    }
+    if (tr.to == State::presenting && present_start < 0.0) present_start = tr.t;
+    if (tr.to == State::retracting_empty && tr.reason == handover::Reason::taken &&
+        present_start >= 0.0 && !s.give_time_s) {
+      s.give_time_s = tr.t - present_start;
+    }
+  }
+  // Retracted means the retraction with the object finished (into presenting or idle).
+  bool retract_done = false;
+  for (const TransitionRecord& tr : s.transitions) {
+    if (tr.from == State::retracting_full && tr.reason == handover::Reason::retracted) {
+      retract_done = true;
+    }
+  }
+  s.retracted = s.retracted && retract_done && s.grasped;
+  s.taken = taken_ && std::any_of(s.transitions.begin(), s.transitions.end(), [](const auto& tr) {
+              return tr.to == State::retracting_empty && tr.reason == handover::Reason::taken;
+            });
+
+  const State state = skill_->state();
+  if (end_ == End::collision || !s.collisions.empty()) {
+    const CollisionRecord* c = s.collisions.empty() ? nullptr : &s.collisions.front();
+    s.failure = c ? "collision: " + c->kind + " (" + c->link + ") at " + fmt_seconds(c->t) + " s"
+                  : std::string("collision");
+  } else if (dropped_) {
+    s.failure = "rod dropped";
+  } else if (s.violations.total() > 0) {
+    s.failure = "limit violation: position " + std::to_string(s.violations.position) +
+                ", velocity " + std::to_string(s.violations.velocity) + ", acceleration " +
+                std::to_string(s.violations.acceleration) + ", jerk " +
+                std::to_string(s.violations.jerk) + ", rejected " +
+                std::to_string(s.violations.rejected);
+  } else if (end_ == End::time_up) {
+    s.failure = "timeout: still " + std::string(handover::to_string(state)) + " at " +
+                fmt_seconds(s.duration_s) + " s (person " + to_string(world_->truth().human_phase) +
+                ", rod held by " + to_string(world_->truth().holder) + ")";
+  } else if (const auto timed_out = std::find_if(
+                 s.transitions.begin(), s.transitions.end(),
+                 [](const auto& tr) { return tr.reason == handover::Reason::timeout; });
+             timed_out != s.transitions.end()) {
+    s.failure = "timeout: " + std::string(handover::to_string(timed_out->from)) + " ran out at " +
+                fmt_seconds(timed_out->t) + " s (passing_timeout " +
+                fmt_seconds(params_.passing_timeout) + " s; the person did not let go)";
+  } else if (not_released_) {
+    s.failure =
+        "not released: the person still held the rod when the retraction ended (max "
+        "contact force " +
+        fmt_seconds(s.max_contact_force_n) + " N)";
+  } else if (!s.grasped) {
+    s.failure = s.failed_grasps > 0
+                    ? "not grasped: the hand closed " + std::to_string(s.failed_grasps) +
+                          " time(s) without capturing the rod"
+                    : std::string("not grasped");
+  } else if (!s.retracted) {
+    s.failure = "not retracted";
+  } else if (s.bidirectional && !s.taken) {
+    s.failure = "not taken: the person did not take the rod back";
+  }
+  s.success = !s.failure.has_value() && end_ == End::sequence_done;
+  if (!s.success && !s.failure) s.failure = "incomplete";
+  return s;
+}
+
+TrialSummary run_trial(const model::RobotModel& model, const TrialSpec& spec,
+                       const handover::Parameters& parameters, Recorder* recorder) {
+  Trial trial(model, spec, parameters);
+  return trial.run(recorder);
+}
+
+}  // namespace baton::sim
