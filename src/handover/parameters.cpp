@@ -65,6 +65,9 @@ void Parameters::validate(std::string_view source) const {
   positive(source, "reaching.weight_rotation", reaching.weight_rotation);
   positive(source, "reaching.speed", reach_speed);
   positive(source, "reaching.min_duration", reach_min_duration);
+  non_negative(source, "reaching.contact_depth", reach_contact_depth);
+  require(reach_contact_depth <= 0.05, source, "reaching.contact_depth", "must be at most 0.05 m",
+          reach_contact_depth);
   positive(source, "reaching.lost_timeout", object_lost_timeout);
   positive(source, "passing.gain_translation", passing.gain_translation);
   positive(source, "passing.gain_rotation", passing.gain_rotation);
@@ -87,6 +90,9 @@ void Parameters::validate(std::string_view source) const {
             passing.desired_moment[i]);
   }
   positive(source, "passing.timeout", passing_timeout);
+  non_negative(source, "passing.load_time", load_time);
+  require(load_time < passing_timeout, source, "passing.load_time",
+          "must be shorter than passing.timeout", load_time);
   positive(source, "retracting.gain", retracting.gain);
   positive(source, "retracting.weight", retracting.weight);
   positive(source, "retracting.speed", retract_speed);
@@ -183,6 +189,7 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"profile", prof(p.reaching.profile)},
         {"speed", d(p.reach_speed)},
         {"min_duration", d(p.reach_min_duration)},
+        {"contact_depth", d(p.reach_contact_depth)},
         {"lost_timeout", d(p.object_lost_timeout)}}},
       {"passing",
        {{"gain_translation", d(p.passing.gain_translation)},
@@ -197,7 +204,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"stiffness_moment", v3(p.passing.stiffness_moment)},
         {"desired_force", v3(p.passing.desired_force)},
         {"desired_moment", v3(p.passing.desired_moment)},
-        {"timeout", d(p.passing_timeout)}}},
+        {"timeout", d(p.passing_timeout)},
+        {"load_time", d(p.load_time)}}},
       {"retracting",
        {{"gain", d(p.retracting.gain)},
         {"weight", d(p.retracting.weight)},

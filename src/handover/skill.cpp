@@ -83,6 +83,7 @@ class HandoverSkill::Impl {
   double phase_start = 0.0;
   double last_seen = 0.0;
   double retract_end = 0.0;
+  double closed_at = 0.0;  // when the hand reported closed in passing(receive) [s]
   Eigen::VectorXd retract_target;
   expr::Matrix3 reach_start_rotation = expr::Matrix3::Identity();
   expr::Vector3 force_filtered = expr::Vector3::Zero(), moment_filtered = expr::Vector3::Zero();
@@ -97,8 +98,9 @@ class HandoverSkill::Impl {
  private:
   void enter(State to, Reason reason, double t) noexcept;
   void activate(int group) noexcept;
-  void plan_reach(double t, const expr::Frame& tool, const expr::Frame& goal,
-                  const expr::Matrix3& R_obj) noexcept;
+  void plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
+                  const expr::Matrix3& R_obj, double depth) noexcept;
+  expr::Frame reach_goal_for(const expr::Frame& object, double depth) const noexcept;
   void plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::VectorXd& goal) noexcept;
   void capture_passing_target(const expr::Frame& tool) noexcept;
@@ -185,12 +187,22 @@ void HandoverSkill::Impl::enter(State to, Reason reason, double t) noexcept {
   phase_start = t;
 }
 
-void HandoverSkill::Impl::plan_reach(double t, const expr::Frame& tool, const expr::Frame& goal,
-                                     const expr::Matrix3& R_obj) noexcept {
+// The end of a reach: the member of the rod's symmetric family closest to the tool's orientation
+// when the reach started, `depth` past the rod's axis along its approach direction (x of {tf}).
+expr::Frame HandoverSkill::Impl::reach_goal_for(const expr::Frame& object,
+                                                double depth) const noexcept {
+  expr::Frame goal{closest_symmetric_rotation(object.R, reach_start_rotation), object.p};
+  goal.p += depth * goal.R.col(0);
+  return goal;
+}
+
+void HandoverSkill::Impl::plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
+                                     const expr::Matrix3& R_obj, double depth) noexcept {
   reach_start_rotation = tool.R;
+  const expr::Frame goal = reach_goal_for(expr::Frame{R_obj, target.p}, depth);
   const double distance = (goal.p - tool.p).norm();
   controller->set_input(reach_start, tool);
-  controller->set_input(reach_goal, expr::Frame{closest_symmetric_rotation(R_obj, tool.R), goal.p});
+  controller->set_input(reach_goal, goal);
   controller->set_input(reach_object, R_obj);
   controller->set_input(reach_t0, t);
   controller->set_input(reach_duration,
@@ -264,7 +276,7 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
     case State::idle:
       if (object_inside && !holding) {
         enter(State::reaching, Reason::object_entered_workspace, t);
-        plan_reach(t, tool, in.object, in.object.R);
+        plan_reach(t, tool, in.object, in.object.R, params.reach_contact_depth);
         activate(reach_group);
       }
       break;
@@ -272,9 +284,7 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
       if (in.object_valid) {
         // Re-planned whenever the object moves: the trajectory's end follows the measured pose;
         // its start and timing stay, so the set point moves continuously.
-        controller->set_input(
-            reach_goal, expr::Frame{closest_symmetric_rotation(in.object.R, reach_start_rotation),
-                                    in.object.p});
+        controller->set_input(reach_goal, reach_goal_for(in.object, params.reach_contact_depth));
         controller->set_input(reach_object, in.object.R);
       }
       if (contact_norm > params.contact_threshold) {
@@ -294,8 +304,11 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
       }
       break;
     case State::passing_receive:
-      if (in.hand == HandState::closed) holding = true;
-      if (holding && contact_norm < params.release_threshold) {
+      if (in.hand == HandState::closed && !holding) {
+        holding = true;
+        closed_at = t;
+      }
+      if (holding && t - closed_at >= params.load_time && contact_norm < params.release_threshold) {
         enter(State::retracting_full, Reason::released, t);
         plan_joint(t, in.q, params.retract_configuration);
         activate(retract_group);
@@ -311,7 +324,7 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
       if (t >= retract_end && (in.q - retract_target).cwiseAbs().maxCoeff() < kRetractTolerance) {
         if (params.robot_to_human) {
           enter(State::presenting, Reason::retracted, t);
-          plan_reach(t, tool, params.present_pose, params.present_pose.R);
+          plan_reach(t, tool, params.present_pose, params.present_pose.R, 0.0);
           activate(reach_group);
         } else {
           enter(State::idle, Reason::retracted, t);

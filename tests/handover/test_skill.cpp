@@ -76,9 +76,10 @@ TEST(HandoverSkill, FullBidirectionalSequence) {
   ASSERT_FALSE(h.run_until(0.5, State::reaching));  // nothing offered: stays idle
   h.visible = true;
   ASSERT_TRUE(h.run_until(0.1, State::reaching));
-  // The robot approaches the rod; touching it gives a contact force.
+  // The robot approaches the rod, aiming 1 cm past its axis (reaching.contact_depth); touching it
+  // gives a contact force.
   ASSERT_TRUE(
-      h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.01; }));
+      h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.015; }));
   h.contact = Vector3(-2.0, 0.0, 0.5);
   ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
   EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::close);

@@ -30,8 +30,11 @@ struct Parameters {
   RetractingParameters retracting;  ///< §3.4; gain 3
   Workspace workspace;
 
-  double reach_speed = 0.4;           ///< mean tool speed of a reaching trajectory [m/s]
-  double reach_min_duration = 1.0;    ///< [s]
+  double reach_speed = 0.4;         ///< mean tool speed of a reaching trajectory [m/s]
+  double reach_min_duration = 1.0;  ///< [s]
+  /// The reach ends this far past the rod's axis along the approach direction (x of {tf}) [m], so
+  /// the palm presses on the offered rod and the contact threshold is crossed at once.
+  double reach_contact_depth = 0.01;
   double retract_speed = 0.6;         ///< mean speed of the fastest joint when retracting [rad/s]
   double retract_min_duration = 1.5;  ///< [s]
   double object_lost_timeout = 0.5;   ///< tracker silent this long while reaching → idle [s]
@@ -41,9 +44,12 @@ struct Parameters {
   double give_release_threshold = 5.0;  ///< the person's pull that makes the robot open [N]
   double filter_cutoff = 5.0;           ///< wrench low-pass cut-off [Hz] (§4.1)
   double passing_timeout = 8.0;  ///< passing without release this long → open and retract [s]
-  double hand_mass = 0.5;        ///< [kg], removed from the wrench
-  double object_mass = 0.2;      ///< [kg], removed once the robot holds the object
-  double gravity = 9.81;         ///< [m/s²]
+  /// After the hand has closed, the release test waits this long while the robot takes the load
+  /// (F_des lifts), so a person still holding on shows a force above the release threshold [s].
+  double load_time = 0.3;
+  double hand_mass = 0.5;    ///< [kg], removed from the wrench
+  double object_mass = 0.2;  ///< [kg], removed once the robot holds the object
+  double gravity = 9.81;     ///< [m/s²]
 
   bool robot_to_human = true;  ///< present the object and hand it back after retracting
 
