@@ -20,6 +20,10 @@ bool Tracker::scheduled_dropout(double t) const noexcept {
   return false;
 }
 
+void Tracker::prime(const Frame& initial_pose) noexcept {
+  std::fill(history_.begin(), history_.end(), initial_pose);
+}
+
 void Tracker::step(std::uint64_t step_index, const Frame& true_pose) noexcept {
   const std::size_t n = history_.size();
   history_[step_index % n] = true_pose;

@@ -73,6 +73,7 @@ World::World(const model::RobotModel& model, const Scenario& scenario)
   }
   resolve_rod();
   rod_velocity_ = Vector3::Zero();
+  tracker_.prime(rod_);
   compute_wrench();
   detect_collisions();
   meas_.wrench.force = truth_.wrench.force + wrench_.bias().force;

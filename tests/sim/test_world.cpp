@@ -443,3 +443,28 @@ TEST(World, BadCommandIsCountedNotThrown) {
 
 }  // namespace
 }  // namespace baton::sim
+
+namespace baton::sim {
+namespace {
+
+// The first samples the tracker delivers (after its latency) are of the pose the world started
+// with, not of an unwritten delay-line slot at the origin.
+TEST(World, FirstTrackerSamplesAreOfTheInitialPose) {
+  Scenario s;
+  s.tracker.position_noise = s.tracker.angle_noise = 0.0;
+  s.tracker.dropout_rate = 0.0;
+  World world(model::RobotModel::panda(std::filesystem::path(BATON_SOURCE_DIR) / "models"), s);
+  const Vector3 start = world.truth().object.p;
+  const Eigen::VectorXd still = Eigen::VectorXd::Zero(7);
+  int valid = 0;
+  for (int k = 0; k < 60; ++k) {
+    const Measurements& m = world.step(still, HandCommand::open);
+    if (!m.object.valid) continue;
+    ++valid;
+    EXPECT_LT((m.object.pose.p - start).norm(), 0.05) << "t = " << m.time;
+  }
+  EXPECT_GT(valid, 5);
+}
+
+}  // namespace
+}  // namespace baton::sim

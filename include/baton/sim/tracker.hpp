@@ -25,6 +25,9 @@ class Tracker {
   /// Allocates the delay line. `dt`: the world's step [s].
   Tracker(const TrackerParams& params, double dt, std::uint64_t seed);
 
+  /// The pose at time 0, before the first step: fills the delay line, so the first samples
+  /// delivered (after the latency) are of the pose the world started with.
+  void prime(const Frame& initial_pose) noexcept;
   /// Records the true pose at step `step_index` (time step_index·dt) and delivers what is due.
   void step(std::uint64_t step_index, const Frame& true_pose) noexcept;
 
