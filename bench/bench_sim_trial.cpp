@@ -23,9 +23,7 @@ const baton::model::RobotModel& panda() {
 void run(benchmark::State& state, bool record) {
   const baton::sim::TrialSpec spec =
       baton::sim::load_trial(kModels / "scenarios" / "demo_fig7.yaml");
-  baton::handover::Parameters params;
-  params.rest_configuration = spec.stages.front().q0;  // as `baton demo`
-  params.retract_configuration = spec.stages.front().q0;
+  const baton::handover::Parameters params;  // as `baton demo`
   const auto csv = std::filesystem::temp_directory_path() / "baton_bench_trial.csv";
   double simulated = 0.0, wall = 0.0;
   bool success = true;

@@ -28,6 +28,7 @@ int main() {
   controller.set_input(controller.input_rotation(In::target_rotation), held.R);
   controller.set_input(controller.input_vector(In::force), f_meas);
   controller.set_input(controller.input_vector(In::moment), expr::Vector3::Zero());
+  controller.set_input(controller.input_scalar(In::desired_share), 1.0);
   controller.reset();
   for (int step = 0; step < 20000; ++step) {
     controller.update(q, step * 1e-3);

@@ -142,15 +142,6 @@ bool plot(const sim::TrialSummary& s, const std::filesystem::path& dir) {
   return true;
 }
 
-// Without a parameter file, a scenario's q0 is also the skill's rest and retract configuration:
-// the skill rests (and retracts with the rod) where the trial starts.
-void rest_at_start(const sim::TrialSpec& spec, handover::Parameters& params) {
-  const Eigen::VectorXd& q0 = spec.stages.front().q0;
-  if (q0.size() == 0) return;
-  params.rest_configuration = q0;
-  params.retract_configuration = q0;
-}
-
 int run(const sim::TrialSpec& spec, const handover::Parameters& params,
         const std::filesystem::path& out_dir, bool with_plot) {
   const model::RobotModel robot = model::RobotModel::panda(models_dir());
@@ -181,21 +172,15 @@ int demo(const std::filesystem::path& out_dir) {
       "retraction.\n\n",
       file.string());
   const sim::TrialSpec spec = sim::load_trial(file);
-  handover::Parameters params;
-  rest_at_start(spec, params);
-  return run(spec, params, out_dir, true);
+  return run(spec, handover::Parameters{}, out_dir, true);
 }
 
 int simulate(const std::filesystem::path& scenario, const std::filesystem::path& params,
              std::optional<std::uint64_t> seed, const std::filesystem::path& out_dir) {
   sim::TrialSpec spec = sim::load_trial(scenario);
   if (seed) sim::set_seed(spec, *seed);
-  handover::Parameters parameters;
-  if (!params.empty()) {
-    parameters = handover::load_parameters(params);
-  } else {
-    rest_at_start(spec, parameters);
-  }
+  const handover::Parameters parameters =
+      params.empty() ? handover::Parameters{} : handover::load_parameters(params);
   return run(spec, parameters, out_dir, true);
 }
 

@@ -7,17 +7,13 @@
 name: demo_fig7
 seed: 3
 duration: 30.0
-# Rest with the palm facing the person and z_tf up: the skill reaches to the rod orientation
-# closest to the tool's about the rod axis; from the Panda's ready pose (palm down) that turns the
-# back of the hand to the rod. `baton demo` also rests and retracts the skill here.
-q0: [0, -0.9, 0, -2.8, 0, 3.4, -2.356]
 human:
   role: giver
   start_time: 0.5
   offer_position: [0.55, 0.0, 0.40]
   offer_axis: [0, 0, 1]
   intent_break_time: 1.5           # (2) withdraws with the rod during the approach
-  reoffer_time: 3.0                # (3) offers again
+  reoffer_time: 4.5                # (3) offers again, once the robot has moved back
   reoffer_position: [0.5, -0.15, 0.45]
   reoffer_axis: [0, 0.5, 1]
 tracker:

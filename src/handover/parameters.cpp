@@ -24,8 +24,10 @@ bool Workspace::contains(const expr::Vector3& p, double margin) const noexcept {
 
 Parameters::Parameters() {
   constexpr double pi = std::numbers::pi;
+  // Holding the rod upright close to the body, the palm facing forward ({tf} ≈ {w}, at
+  // (0.41, 0, 0.62) m): the presenting pose is a short move from here.
   retract_configuration.resize(7);
-  retract_configuration << 0.0, -0.5, 0.0, -2.2, 0.0, 1.7, pi / 4;
+  retract_configuration << 0.0, -0.9, 0.0, -2.8, 0.0, 3.4, -3 * pi / 4;
   rest_configuration = model::panda_ready_configuration();
   // Present the rod upright, 0.55 m in front at chest height, rotated towards the person.
   present_pose.p = {0.55, 0.0, 0.45};
@@ -63,6 +65,15 @@ void Parameters::validate(std::string_view source) const {
   positive(source, "reaching.gain_rotation", reaching.gain_rotation);
   positive(source, "reaching.weight_translation", reaching.weight_translation);
   positive(source, "reaching.weight_rotation", reaching.weight_rotation);
+  non_negative(source, "reaching.weight_axis_rotation", reaching.weight_axis_rotation);
+  non_negative(source, "reaching.approach_cone", reaching.approach_cone);
+  require(reaching.approach_cone <= 3.14159265358979323846, source, "reaching.approach_cone",
+          "must be at most pi rad", reaching.approach_cone);
+  non_negative(source, "reaching.standoff", reaching.standoff);
+  require(reaching.standoff <= 0.3, source, "reaching.standoff", "must be at most 0.3 m",
+          reaching.standoff);
+  require(reaching.approach_share > 0.0 && reaching.approach_share < 1.0, source,
+          "reaching.approach_share", "must be in (0, 1)", reaching.approach_share);
   positive(source, "reaching.speed", reach_speed);
   positive(source, "reaching.min_duration", reach_min_duration);
   non_negative(source, "reaching.contact_depth", reach_contact_depth);
@@ -91,6 +102,9 @@ void Parameters::validate(std::string_view source) const {
   }
   positive(source, "passing.timeout", passing_timeout);
   non_negative(source, "passing.load_time", load_time);
+  non_negative(source, "passing.release_load_tolerance", release_load_tolerance);
+  require(release_load_tolerance <= 1.0, source, "passing.release_load_tolerance",
+          "must be at most 1", release_load_tolerance);
   require(load_time < passing_timeout, source, "passing.load_time",
           "must be shorter than passing.timeout", load_time);
   positive(source, "retracting.gain", retracting.gain);
@@ -186,6 +200,10 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"gain_rotation", d(p.reaching.gain_rotation)},
         {"weight_translation", d(p.reaching.weight_translation)},
         {"weight_rotation", d(p.reaching.weight_rotation)},
+        {"weight_axis_rotation", d(p.reaching.weight_axis_rotation)},
+        {"approach_cone", d(p.reaching.approach_cone)},
+        {"standoff", d(p.reaching.standoff)},
+        {"approach_share", d(p.reaching.approach_share)},
         {"profile", prof(p.reaching.profile)},
         {"speed", d(p.reach_speed)},
         {"min_duration", d(p.reach_min_duration)},
@@ -205,7 +223,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"desired_force", v3(p.passing.desired_force)},
         {"desired_moment", v3(p.passing.desired_moment)},
         {"timeout", d(p.passing_timeout)},
-        {"load_time", d(p.load_time)}}},
+        {"load_time", d(p.load_time)},
+        {"release_load_tolerance", d(p.release_load_tolerance)}}},
       {"retracting",
        {{"gain", d(p.retracting.gain)},
         {"weight", d(p.retracting.weight)},

@@ -43,6 +43,7 @@ PhaseBenchmark::PhaseBenchmark(const std::filesystem::path& models_dir, Phase ph
     inputs_->R_target = controller_->input_rotation(PassingInputs::target_rotation);
     inputs_->force = controller_->input_vector(PassingInputs::force);
     inputs_->moment = controller_->input_vector(PassingInputs::moment);
+    controller_->set_input(controller_->input_scalar(PassingInputs::desired_share), 1.0);
   }
   poses_.resize(static_cast<std::size_t>(robot_.num_links()));
   tool_link_ = robot_.link_index(kTool);

@@ -52,6 +52,7 @@ std::string_view to_string(Reason reason) noexcept {
 namespace {
 constexpr std::size_t kTransitionCapacity = 1024;
 constexpr double kRetractTolerance = 2e-3;  // [rad] joint error at which a retraction is done
+constexpr double kNoPreference = 3.14159265358979323846;  // approach cone of a present [rad]
 }  // namespace
 
 class HandoverSkill::Impl {
@@ -63,6 +64,7 @@ class HandoverSkill::Impl {
   task::TaskSpec spec;
   std::unique_ptr<control::Controller> controller;
   int reach_group = 0, pass_group = 0, retract_group = 0;
+  int axis_group = -1;  // "reach.axis" (absent with weight_axis_rotation = 0)
   int tool_link = 0;
   std::vector<expr::Frame> poses;
 
@@ -71,6 +73,7 @@ class HandoverSkill::Impl {
   expr::Input<expr::Matrix3> reach_object;
   expr::Input<double> reach_t0, reach_duration;
   expr::Input<expr::Vector3> pass_position, pass_force, pass_moment;
+  expr::Input<double> pass_share;
   expr::Input<expr::Matrix3> pass_rotation;
   std::vector<expr::Input<double>> retract_start, retract_goal;
   expr::Input<double> retract_t0, retract_duration;
@@ -86,6 +89,8 @@ class HandoverSkill::Impl {
   double closed_at = 0.0;  // when the hand reported closed in passing(receive) [s]
   Eigen::VectorXd retract_target;
   expr::Matrix3 reach_start_rotation = expr::Matrix3::Identity();
+  expr::Vector3 reach_direction = expr::Vector3::Zero();  // preferred approach [m], in {w}
+  double reach_cone = 0.0;                                // [rad]
   expr::Vector3 force_filtered = expr::Vector3::Zero(), moment_filtered = expr::Vector3::Zero();
   expr::Vector3 force_baseline = expr::Vector3::Zero(), moment_baseline = expr::Vector3::Zero();
   std::vector<Transition> transitions;
@@ -99,7 +104,7 @@ class HandoverSkill::Impl {
   void enter(State to, Reason reason, double t) noexcept;
   void activate(int group) noexcept;
   void plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
-                  const expr::Matrix3& R_obj, double depth) noexcept;
+                  const expr::Matrix3& R_obj, double depth, double cone) noexcept;
   expr::Frame reach_goal_for(const expr::Frame& object, double depth) const noexcept;
   void plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::VectorXd& goal) noexcept;
@@ -126,6 +131,7 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   add_retracting(spec, params.retracting, "retract");
   controller = std::make_unique<control::Controller>(spec);
   reach_group = controller->group("reach");
+  if (params.reaching.weight_axis_rotation > 0.0) axis_group = controller->group("reach.axis");
   pass_group = controller->group("pass");
   retract_group = controller->group("retract");
 
@@ -138,6 +144,7 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   pass_rotation = controller->input_rotation(PassingInputs::target_rotation);
   pass_force = controller->input_vector(PassingInputs::force);
   pass_moment = controller->input_vector(PassingInputs::moment);
+  pass_share = controller->input_scalar(PassingInputs::desired_share);
   for (int i = 0; i < r.num_joints(); ++i) {
     retract_start.push_back(controller->input_scalar(RetractingInputs::q_start(i)));
     retract_goal.push_back(controller->input_scalar(RetractingInputs::q_goal(i)));
@@ -155,6 +162,10 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
 
 void HandoverSkill::Impl::activate(int group) noexcept {
   controller->set_group_active(reach_group, group == reach_group);
+  // The axis rotation is tracked when reaching for the rod; presenting leaves it free (eq. 7–8).
+  if (axis_group >= 0) {
+    controller->set_group_active(axis_group, group == reach_group && state == State::reaching);
+  }
   controller->set_group_active(pass_group, group == pass_group);
   controller->set_group_active(retract_group, group == retract_group);
 }
@@ -188,19 +199,26 @@ void HandoverSkill::Impl::enter(State to, Reason reason, double t) noexcept {
 }
 
 // The end of a reach: the member of the rod's symmetric family closest to the tool's orientation
-// when the reach started, `depth` past the rod's axis along its approach direction (x of {tf}).
+// when the reach started whose approach direction is within the cone around the direction of
+// travel, `depth` past the rod's axis along that approach direction (x of {tf}).
 expr::Frame HandoverSkill::Impl::reach_goal_for(const expr::Frame& object,
                                                 double depth) const noexcept {
-  expr::Frame goal{closest_symmetric_rotation(object.R, reach_start_rotation), object.p};
+  expr::Frame goal{
+      closest_symmetric_rotation(object.R, reach_start_rotation, reach_direction, reach_cone),
+      object.p};
   goal.p += depth * goal.R.col(0);
   return goal;
 }
 
 void HandoverSkill::Impl::plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
-                                     const expr::Matrix3& R_obj, double depth) noexcept {
+                                     const expr::Matrix3& R_obj, double depth,
+                                     double cone) noexcept {
   reach_start_rotation = tool.R;
+  reach_direction = target.p - tool.p;
+  reach_cone = cone;
   const expr::Frame goal = reach_goal_for(expr::Frame{R_obj, target.p}, depth);
-  const double distance = (goal.p - tool.p).norm();
+  const double standoff = params.reaching.standoff;
+  const double distance = (goal.p - standoff * goal.R.col(0) - tool.p).norm() + standoff;
   controller->set_input(reach_start, tool);
   controller->set_input(reach_goal, goal);
   controller->set_input(reach_object, R_obj);
@@ -264,8 +282,11 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
     force_baseline = force_filtered;
     moment_baseline = moment_filtered;
   }
+  // While the hand opens to give the object, the person takes its weight.
+  const bool giving_up = state == State::passing_give && output.hand == HandCommand::open;
+  const double weight = params.object_mass * params.gravity;
   expr::Vector3 expected = force_baseline;
-  if (holding) expected.z() += params.object_mass * params.gravity;
+  if (holding && !giving_up) expected.z() += weight;
   const expr::Vector3 contact = force_filtered - expected;
   const expr::Vector3 contact_moment = moment_filtered - moment_baseline;
   const double contact_norm = contact.norm();
@@ -276,7 +297,8 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
     case State::idle:
       if (object_inside && !holding) {
         enter(State::reaching, Reason::object_entered_workspace, t);
-        plan_reach(t, tool, in.object, in.object.R, params.reach_contact_depth);
+        plan_reach(t, tool, in.object, in.object.R, params.reach_contact_depth,
+                   params.reaching.approach_cone);
         activate(reach_group);
       }
       break;
@@ -308,7 +330,11 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
         holding = true;
         closed_at = t;
       }
-      if (holding && t - closed_at >= params.load_time && contact_norm < params.release_threshold) {
+      // Released: the lift has been applied for load_time, the contact force is low and the robot
+      // carries the object's weight (a person holding on either resists the lift, which raises
+      // the contact force, or still carries part of the weight, which lowers the vertical load).
+      if (holding && t - closed_at >= params.load_time && contact_norm < params.release_threshold &&
+          contact.z() > -params.release_load_tolerance * weight) {
         enter(State::retracting_full, Reason::released, t);
         plan_joint(t, in.q, params.retract_configuration);
         activate(retract_group);
@@ -324,7 +350,7 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
       if (t >= retract_end && (in.q - retract_target).cwiseAbs().maxCoeff() < kRetractTolerance) {
         if (params.robot_to_human) {
           enter(State::presenting, Reason::retracted, t);
-          plan_reach(t, tool, params.present_pose, params.present_pose.R, 0.0);
+          plan_reach(t, tool, params.present_pose, params.present_pose.R, 0.0, kNoPreference);
           activate(reach_group);
         } else {
           enter(State::idle, Reason::retracted, t);
@@ -360,6 +386,13 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
       break;
   }
 
+  // F_des lifts only once the hand has closed on the object, ramped in over load_time: while the
+  // hand closes the palm stays where contact was made (eq. 11 with s = 0).
+  double share = 0.0;
+  if (state == State::passing_receive && holding) {
+    share = params.load_time > 0.0 ? std::clamp((t - closed_at) / params.load_time, 0.0, 1.0) : 1.0;
+  }
+  controller->set_input(pass_share, share);
   controller->set_input(pass_force, contact);
   controller->set_input(pass_moment, contact_moment);
   output.control_status = controller->update(in.q, t);

@@ -151,7 +151,8 @@ Trial::Trial(const model::RobotModel& model, TrialSpec spec, const handover::Par
   skill_ = std::make_unique<handover::HandoverSkill>(model_, params_);
   collisions_.reserve(kCollisionCapacity);
   const Scenario& first = spec_.stages.front();
-  start_stage(0, first.q0);  // empty: the World's default (the Panda's ready pose)
+  // Without a q0 the robot starts where the skill rests, waiting for a handover.
+  start_stage(0, first.q0.size() > 0 ? first.q0 : params_.rest_configuration);
   skill_->reset(world_->measurements().q, 0.0);
   input_.q = world_->measurements().q;
 }
@@ -342,27 +343,29 @@ const TrialSummary& Trial::finish() {
                 std::to_string(s.violations.acceleration) + ", jerk " +
                 std::to_string(s.violations.jerk) + ", rejected " +
                 std::to_string(s.violations.rejected);
-  } else if (end_ == End::time_up) {
-    s.failure = "timeout: still " + std::string(handover::to_string(state)) + " at " +
-                fmt_seconds(s.duration_s) + " s (person " + to_string(world_->truth().human_phase) +
-                ", rod held by " + to_string(world_->truth().holder) + ")";
   } else if (const auto timed_out = std::find_if(
                  s.transitions.begin(), s.transitions.end(),
                  [](const auto& tr) { return tr.reason == handover::Reason::timeout; });
              timed_out != s.transitions.end()) {
     s.failure = "timeout: " + std::string(handover::to_string(timed_out->from)) + " ran out at " +
                 fmt_seconds(timed_out->t) + " s (passing_timeout " +
-                fmt_seconds(params_.passing_timeout) + " s; the person did not let go)";
+                fmt_seconds(params_.passing_timeout) + " s; " +
+                (timed_out->from == State::passing_give ? "the person did not take the rod)"
+                                                        : "the person did not let go)");
+  } else if (!s.grasped && s.failed_grasps > 0) {
+    s.failure = "not grasped: the hand closed " + std::to_string(s.failed_grasps) +
+                " time(s) without capturing the rod";
   } else if (not_released_) {
     s.failure =
         "not released: the person still held the rod when the retraction ended (max "
         "contact force " +
         fmt_seconds(s.max_contact_force_n) + " N)";
+  } else if (end_ == End::time_up) {
+    s.failure = "timeout: still " + std::string(handover::to_string(state)) + " at " +
+                fmt_seconds(s.duration_s) + " s (person " + to_string(world_->truth().human_phase) +
+                ", rod held by " + to_string(world_->truth().holder) + ")";
   } else if (!s.grasped) {
-    s.failure = s.failed_grasps > 0
-                    ? "not grasped: the hand closed " + std::to_string(s.failed_grasps) +
-                          " time(s) without capturing the rod"
-                    : std::string("not grasped");
+    s.failure = "not grasped";
   } else if (!s.retracted) {
     s.failure = "not retracted";
   } else if (s.bidirectional && !s.taken) {

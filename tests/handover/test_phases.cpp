@@ -47,13 +47,15 @@ class PhaseTest : public ::testing::Test {
   expr::FrameExpr tool = panda.pose("panda_grasp_centre");
 };
 
-// Reaching a rod: the grasp centre ends on the rod's axis point with z_tf along the rod's axis;
-// the rotation about that axis is left to the controller (rod symmetry, eq. 7–8).
+// Reaching a rod as in the paper (eq. 7–8, no standoff): the grasp centre ends on the rod's axis
+// point with z_tf along the rod's axis; the rotation about that axis is left to the controller.
 TEST_F(PhaseTest, ReachingAlignsWithTheRodAndLeavesItsAxisFree) {
   for (const Profile profile : {Profile::minimum_jerk, Profile::linear}) {
     task::TaskSpec spec(panda);
     spec.add_group("reach");
-    add_reaching(spec, tool, {.profile = profile}, "reach");
+    ReachingParameters parameters = ReachingParameters::paper();
+    parameters.profile = profile;
+    add_reaching(spec, tool, parameters, "reach");
     control::Controller controller(spec);
     Eigen::VectorXd q = model::panda_ready_configuration();
     const Frame start = panda.link_pose("panda_grasp_centre", q);
@@ -82,6 +84,59 @@ TEST_F(PhaseTest, ReachingAlignsWithTheRodAndLeavesItsAxisFree) {
   }
 }
 
+// The default reaching: the goal's approach direction within the cone around the direction of
+// travel, the set point turning on the way to the pre-grasp point (standoff behind the goal along
+// x_goal), then straight along x_goal; the axis rotation row follows at its low weight.
+TEST_F(PhaseTest, ReachingTurnsFirstThenApproachesAlongThePalm) {
+  const ReachingParameters parameters;  // standoff 0.1 m, approach share 0.35, cone 20°
+  task::TaskSpec spec(panda);
+  spec.add_group("reach");
+  add_reaching(spec, tool, parameters, "reach");
+  ASSERT_EQ(spec.rows().size(), 6u);
+  EXPECT_EQ(spec.rows().back().name, "reach.axis_rotation.z");
+  control::Controller controller(spec);
+  Eigen::VectorXd q = model::panda_ready_configuration();
+  const Frame start = panda.link_pose("panda_grasp_centre", q);
+  Frame object;
+  object.p = Vector3(0.55, -0.05, 0.42);
+  object.R = Eigen::AngleAxisd(0.2, Vector3::UnitX()).toRotationMatrix();
+  const Vector3 travel = object.p - start.p;
+  const Frame goal{closest_symmetric_rotation(object.R, start.R, travel, parameters.approach_cone),
+                   object.p};
+  // The closest member would turn the back of the hand to the rod (x_tf points down at the ready
+  // pose, y_tf to −y); the cone turns the palm to the direction of travel.
+  const Vector3 along = (travel - travel.dot(object.R.col(2)) * object.R.col(2)).normalized();
+  EXPECT_LT(closest_symmetric_rotation(object.R, start.R).col(0).dot(along), 0.0);
+  EXPECT_GE(goal.R.col(0).dot(along), std::cos(parameters.approach_cone) - 1e-12);
+  const double duration = 2.0;
+  controller.set_input(controller.input_frame(ReachingInputs::start), start);
+  controller.set_input(controller.input_frame(ReachingInputs::goal), goal);
+  controller.set_input(controller.input_rotation(ReachingInputs::object), object.R);
+  controller.set_input(controller.input_scalar(ReachingInputs::t0), 0.0);
+  controller.set_input(controller.input_scalar(ReachingInputs::duration), duration);
+  controller.reset();
+  const double turn_end = (1.0 - parameters.approach_share) * duration;
+  double worst_off_axis = 0.0;
+  for (int step = 0; step < 4000; ++step) {
+    const double t = step * kDt;
+    ASSERT_EQ(controller.update(q, t), control::Status::ok);
+    q += controller.command() * kDt;
+    const Frame now = panda.link_pose("panda_grasp_centre", q);
+    if (t > turn_end + 0.1 && t < duration) {
+      // On the final segment the tool stays on the approach line through the goal.
+      const Vector3 d = now.p - goal.p;
+      worst_off_axis = std::max(worst_off_axis, (d - d.dot(goal.R.col(0)) * goal.R.col(0)).norm());
+    }
+    if (step == static_cast<int>(turn_end / kDt)) {
+      EXPECT_LT((now.p - (goal.p - parameters.standoff * goal.R.col(0))).norm(), 0.02);
+    }
+  }
+  EXPECT_LT(worst_off_axis, 0.01);
+  const Frame end = panda.link_pose("panda_grasp_centre", q);
+  EXPECT_LT((end.p - goal.p).norm(), 1e-3);
+  EXPECT_LT((end.R - goal.R).norm(), 5e-3);  // the axis rotation followed too
+}
+
 TEST_F(PhaseTest, PassingHasTheStiffnessOfEquation15) {
   const PassingParameters parameters;
   const Vector3 k_f = parameters.equivalent_stiffness_force();
@@ -99,6 +154,7 @@ TEST_F(PhaseTest, PassingHasTheStiffnessOfEquation15) {
   controller.set_input(controller.input_rotation(PassingInputs::target_rotation), start.R);
   controller.set_input(controller.input_vector(PassingInputs::force), force);
   controller.set_input(controller.input_vector(PassingInputs::moment), Vector3::Zero());
+  controller.set_input(controller.input_scalar(PassingInputs::desired_share), 1.0);
   controller.reset();
   for (int step = 0; step < 30000; ++step) {
     controller.update(q, step * kDt);

@@ -89,11 +89,13 @@ TEST(HandoverSkill, FullBidirectionalSequence) {
   h.contact = Vector3::Zero();
   ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
   h.visible = false;
-  ASSERT_TRUE(h.run_until(6.0, State::presenting));
+  ASSERT_TRUE(h.run_until(10.0, State::presenting));
   EXPECT_LT((h.input_.q - Parameters{}.retract_configuration).norm(), 1e-2);
-  ASSERT_TRUE(h.run(4.0, [&](const SkillOutput&) {
+  const bool presented = h.run(4.0, [&](const SkillOutput&) {
     return (h.tool().p - Parameters{}.present_pose.p).norm() < 0.01;
-  }));
+  });
+  ASSERT_TRUE(presented) << (h.tool().p - Parameters{}.present_pose.p).transpose() << " q "
+                         << h.input_.q.transpose();
   // The person grasps (contact), then pulls: the robot opens, then retracts empty.
   h.contact = Vector3(1.5, 0.0, 0.0);
   ASSERT_TRUE(h.run_until(0.5, State::passing_give));

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,7 @@
 namespace baton::sim {
 namespace {
 
+using expr::Vector3;
 using handover::Reason;
 using handover::State;
 
@@ -28,29 +31,18 @@ TrialSpec demo_spec() {
   return load_trial(kModels / "scenarios" / "demo_fig7.yaml");
 }
 
-// The demo's start: the palm facing the person, z_tf up; the skill rests and retracts there (as
-// `baton demo` does).
-Eigen::VectorXd front_rest() {
-  return demo_spec().stages.front().q0;
-}
-
-handover::Parameters front_parameters(bool robot_to_human = true) {
+handover::Parameters parameters(bool robot_to_human = true) {
   handover::Parameters params;
-  params.rest_configuration = front_rest();
-  params.retract_configuration = front_rest();
   params.robot_to_human = robot_to_human;
   return params;
 }
 
-TrialSpec front_spec(const std::string& file) {
-  TrialSpec spec = load_trial(kModels / "scenarios" / file);
-  for (Scenario& s : spec.stages)
-    s.q0 = front_rest();
-  return spec;
+TrialSpec scenario(const std::string& file) {
+  return load_trial(kModels / "scenarios" / file);
 }
 
 const TrialSummary& demo_summary() {
-  static const TrialSummary summary = run_trial(panda(), demo_spec(), front_parameters());
+  static const TrialSummary summary = run_trial(panda(), demo_spec(), parameters());
   return summary;
 }
 
@@ -116,18 +108,17 @@ TEST(Trial, HandoverTimeIsFromTheLastApproachToTheRetraction) {
 }
 
 TEST(Trial, SameSeedSameSummaryDifferentSeedDifferentRun) {
-  const TrialSummary again = run_trial(panda(), demo_spec(), front_parameters());
+  const TrialSummary again = run_trial(panda(), demo_spec(), parameters());
   EXPECT_EQ(summary_json(again), summary_json(demo_summary()));
   TrialSpec other = demo_spec();
   set_seed(other, 8);
   EXPECT_EQ(other.stages.back().seed, 8u);
-  const TrialSummary different = run_trial(panda(), other, front_parameters());
+  const TrialSummary different = run_trial(panda(), other, parameters());
   EXPECT_NE(summary_json(different), summary_json(demo_summary()));
 }
 
 TEST(Trial, HumanToRobotOnlyEndsAfterTheRetraction) {
-  const TrialSummary s =
-      run_trial(panda(), front_spec("giver_default.yaml"), front_parameters(false));
+  const TrialSummary s = run_trial(panda(), scenario("giver_default.yaml"), parameters(false));
   ASSERT_TRUE(s.success) << s.failure.value_or("");
   EXPECT_FALSE(s.bidirectional);
   ASSERT_FALSE(s.transitions.empty());
@@ -135,27 +126,102 @@ TEST(Trial, HumanToRobotOnlyEndsAfterTheRetraction) {
   EXPECT_EQ(s.transitions.back().to, State::idle);
 }
 
-TEST(Trial, PersonWhoNeverLetsGoIsAFailure) {
-  // The skill retracts once its hand has closed and the force is low; the person holds on, so
-  // the robot drags the rod against the person's arm: not a handover.
-  const TrialSummary s =
-      run_trial(panda(), front_spec("giver_hold_forever.yaml"), front_parameters());
+TEST(Trial, PersonWhoNeverLetsGoIsAPassingTimeout) {
+  // The hand closes and F_des lifts, but the person holds on: the lift raises the contact force
+  // (or the person still carries the weight), so the release test never passes; after
+  // passing_timeout the robot opens its hand and retracts empty.
+  const TrialSummary s = run_trial(panda(), scenario("giver_hold_forever.yaml"), parameters());
   EXPECT_FALSE(s.success);
   ASSERT_TRUE(s.failure);
-  EXPECT_EQ(s.failure->rfind("not released:", 0), 0u) << *s.failure;
-  EXPECT_GT(s.max_contact_force_n, 20.0);
+  EXPECT_EQ(s.failure->rfind("timeout: passing (receive) ran out at", 0), 0u) << *s.failure;
+  EXPECT_NE(s.failure->find("the person did not let go"), std::string::npos) << *s.failure;
+  EXPECT_FALSE(s.retracted);
+  const auto timeout = std::find_if(s.transitions.begin(), s.transitions.end(),
+                                    [](const auto& tr) { return tr.reason == Reason::timeout; });
+  ASSERT_NE(timeout, s.transitions.end());
+  EXPECT_EQ(timeout->from, State::passing_receive);
+  EXPECT_EQ(timeout->to, State::retracting_empty);
+  const auto contact = std::find_if(s.transitions.begin(), s.transitions.end(),
+                                    [](const auto& tr) { return tr.to == State::passing_receive; });
+  ASSERT_NE(contact, s.transitions.end());
+  EXPECT_NEAR(timeout->t - contact->t, handover::Parameters{}.passing_timeout, 2e-3);
 }
 
-TEST(Trial, ApproachFromTheReadyPoseHitsTheRod) {
-  // From the Panda's ready pose (palm down) the skill turns the back of the hand to the rod: the
-  // rod touches link 7 during the approach (see docs/sim.md) — a collision ends the trial.
-  const TrialSummary s = run_trial(
-      panda(), load_trial(kModels / "scenarios" / "giver_default.yaml"), handover::Parameters{});
+TEST(Trial, PassingHasTheStiffnessOfEquation15InTheWorld) {
+  // A person who holds on: once the lift is in, robot and person settle where the admittance of
+  // eq. 11 balances the pose rows of eq. 9, F − F_des = K_eq,f (p_target − p_tf) (eq. 13–15 with
+  // DESIGN.md §3's sign), K_eq,z = 170 N/m. Measured in the simulated world: filtered, bias-tared
+  // wrench estimate against the true tool pose, averaged over the last second before the timeout.
+  const handover::Parameters params = parameters();
+  Trial trial(panda(), scenario("giver_hold_forever.yaml"), params);
+  std::optional<double> contact_at;
+  Vector3 p_target = Vector3::Zero();
+  Vector3 force_sum = Vector3::Zero(), deflection_sum = Vector3::Zero();
+  int samples = 0;
+  while (trial.step()) {
+    const double t = trial.time();
+    if (!contact_at && trial.skill().state() == State::passing_receive) {
+      contact_at = t;
+      p_target = trial.world().truth().tool.p;
+    }
+    if (contact_at && t > *contact_at + params.passing_timeout - 1.0 &&
+        trial.skill().state() == State::passing_receive) {
+      force_sum += trial.output().contact_force;
+      deflection_sum += p_target - trial.world().truth().tool.p;
+      ++samples;
+    }
+  }
+  ASSERT_TRUE(contact_at);
+  ASSERT_GT(samples, 900);
+  const Vector3 force = force_sum / samples, deflection = deflection_sum / samples;
+  const Vector3 k_eq = params.passing.equivalent_stiffness_force();
+  const double lifted = params.passing.desired_force.z();
+  // The person resists the lift: the hand rose (deflection < 0) by about (10 N − F_z)/170 N/m.
+  ASSERT_LT(deflection.z(), -0.005) << deflection.transpose();
+  EXPECT_NEAR((force.z() - lifted) / deflection.z(), k_eq.z(), 0.05 * k_eq.z())
+      << "F " << force.transpose() << " N, deflection " << deflection.transpose() << " m";
+}
+
+TEST(Trial, GivingHoldsTheHandWhereTheReceiverTookIt) {
+  // Robot-to-human: no lift (F_des is not applied), and once the hand opens the object's weight
+  // is no longer expected, so the hand neither rises with F_des nor reacts to the weight leaving.
+  Trial trial(panda(), demo_spec(), parameters());
+  std::optional<double> z0;
+  double lowest = 0.0, highest = 0.0;
+  while (trial.step()) {
+    if (trial.skill().state() != State::passing_give) continue;
+    const double z = trial.world().truth().tool.p.z();
+    if (!z0) z0 = z;
+    lowest = std::min(lowest, z - *z0);
+    highest = std::max(highest, z - *z0);
+  }
+  ASSERT_TRUE(z0);
+  ASSERT_TRUE(trial.finish().success) << trial.summary().failure.value_or("");
+  EXPECT_LT(highest, 0.01);
+  EXPECT_GT(lowest, -0.01);
+}
+
+TEST(Trial, ApproachFromTheReadyPoseTurnsThePalmToTheRod) {
+  // giver_default starts at the Panda's ready pose (palm down): the closest member of the rod's
+  // symmetric family would turn the back of the hand to the rod; the approach cone keeps the palm
+  // facing the direction of travel.
+  const TrialSummary s = run_trial(panda(), scenario("giver_default.yaml"), parameters());
+  ASSERT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_TRUE(s.collisions.empty());
+  EXPECT_TRUE(s.grasped && s.retracted && s.taken);
+}
+
+TEST(Trial, ThePapersReachingFromTheReadyPoseHitsTheRod) {
+  // Eq. 7–8 as in the paper: the rotation about the rod's axis free, the goal the closest member
+  // of the family, a linear profile. From the ready pose that approaches with the back of the
+  // hand, and the rod strikes it — the paper's collision failures (§4.2).
+  handover::Parameters paper = parameters();
+  paper.reaching = handover::ReachingParameters::paper();
+  const TrialSummary s = run_trial(panda(), scenario("giver_default.yaml"), paper);
   EXPECT_FALSE(s.success);
   ASSERT_TRUE(s.failure);
-  EXPECT_EQ(s.failure->rfind("collision: rod_link", 0), 0u) << *s.failure;
+  EXPECT_EQ(s.failure->rfind("collision: rod_", 0), 0u) << *s.failure;
   ASSERT_EQ(s.collisions.size(), 1u);
-  EXPECT_EQ(s.collisions.front().kind, "rod_link");
 }
 
 TEST(Trial, LostObjectIsATimeout) {
@@ -166,8 +232,7 @@ duration: 6.0
 human: {role: giver, offer_position: [0.55, 0.0, 0.40]}
 tracker: {dropout_rate: 0.0, dropouts: [[1.0, 100.0]]}
 )");
-  spec.stages.front().q0 = front_rest();
-  const TrialSummary s = run_trial(panda(), spec, front_parameters());
+  const TrialSummary s = run_trial(panda(), spec, parameters());
   EXPECT_FALSE(s.success);
   ASSERT_TRUE(s.failure);
   EXPECT_EQ(s.failure->rfind("timeout:", 0), 0u) << *s.failure;
@@ -175,7 +240,7 @@ tracker: {dropout_rate: 0.0, dropouts: [[1.0, 100.0]]}
 }
 
 TEST(Trial, RecordingOffAllocatesNothingPerCycle) {
-  Trial trial(panda(), front_spec("giver_default.yaml"), front_parameters(false));
+  Trial trial(panda(), scenario("giver_default.yaml"), parameters(false));
   std::uint64_t allocations = 0;
   long cycles = 0;
   while (true) {
@@ -192,7 +257,7 @@ TEST(Trial, RecordingOffAllocatesNothingPerCycle) {
 
 TEST(Trial, RecordingOnWritesOneRowPerCycleWithoutAllocating) {
   const auto file = std::filesystem::temp_directory_path() / "baton_test_trial.csv";
-  Trial trial(panda(), front_spec("giver_default.yaml"), front_parameters(false));
+  Trial trial(panda(), scenario("giver_default.yaml"), parameters(false));
   Recorder recorder(file);
   std::uint64_t allocations = 0;
   while (true) {

@@ -46,7 +46,10 @@ struct Parameters {
   double passing_timeout = 8.0;  ///< passing without release this long → open and retract [s]
   /// After the hand has closed, the release test waits this long while the robot takes the load
   /// (F_des lifts), so a person still holding on shows a force above the release threshold [s].
-  double load_time = 0.3;
+  double load_time = 0.5;
+  /// ... and the release test needs the robot to carry the object's weight but at most this share
+  /// of it (the vertical contact force above −share·m g).
+  double release_load_tolerance = 0.3;
   double hand_mass = 0.5;    ///< [kg], removed from the wrench
   double object_mass = 0.2;  ///< [kg], removed once the robot holds the object
   double gravity = 9.81;     ///< [m/s²]

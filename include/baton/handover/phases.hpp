@@ -37,14 +37,37 @@ struct ReachingParameters {
   double gain_rotation = 2.0;     ///< k of eq. 7–8 [1/s] (Table 1)
   double weight_translation = 1.0;
   double weight_rotation = 1.0;
+  /// Weight of the rotation about the rod's axis (row "reach.axis_rotation.z"), which follows the
+  /// trajectory to the goal chosen within `approach_cone`. 0 leaves it free, as in eq. 7–8 (the
+  /// paper); a low weight lets it yield first when the rows conflict.
+  double weight_axis_rotation = 0.05;
+  /// The goal's approach direction (x of {tf}) stays within this angle of the direction of travel
+  /// (from the tool to the object when the reach is planned), so the palm, not the back or the
+  /// side of the hand, meets the rod [rad]. π: no preference (the paper).
+  double approach_cone = 0.3490658503988659;  // 20°
+  /// Pre-grasp standoff [m]: the set point first goes (turning to the goal orientation) to the
+  /// point this far behind the goal along its approach direction, then straight along it to the
+  /// goal, so the hand turns away from the rod and the palm leads. 0: one straight segment (the
+  /// paper).
+  double standoff = 0.10;
+  /// Share of the trajectory's duration spent on the final straight approach (with a standoff).
+  double approach_share = 0.35;
   Profile profile = Profile::minimum_jerk;
+
+  /// The paper's reaching (§3.2): a linear profile and the axis rotation left free.
+  static ReachingParameters paper();
 };
 
-/// Reaching (eq. 5–8): the tool frame follows p_traj(t), R_traj(t) from `start` to `goal`;
+/// Reaching (eq. 5–8): the tool frame follows p_traj(t), R_traj(t) from `start` to `goal`
+/// (with a standoff d: p_traj goes to p_goal − d x_goal while R_traj turns to R_goal, in the first
+/// 1 − approach_share of the duration, then straight to p_goal);
 /// e_transl = p_tf − p_traj (3 rows); ω_error = log(R_trajᵀ R_tf)^∨ and only its x and y
 /// components in {obj} are constrained (rows "reach.rotation.x/.y"), so the rotation about the
 /// rod's axis stays free. ω_error is taken to {obj} through {w} (R_objᵀ R_traj ω_error), the
-/// frame-consistent reading of eq. 7–8 (identical to it when R_traj = R_obj).
+/// frame-consistent reading of eq. 7–8 (identical to it when R_traj = R_obj). With
+/// weight_axis_rotation > 0 the z component is a separate soft row of that weight
+/// ("reach.axis_rotation.z") in its own group `<group>.axis` (added active), so that a reach that
+/// does not care about the axis (presenting a held rod) can switch it off.
 void add_reaching(task::TaskSpec& spec, const expr::FrameExpr& tool,
                   const ReachingParameters& parameters, const std::string& group);
 
@@ -55,6 +78,9 @@ struct PassingInputs {
   static constexpr const char* force =
       "pass.force";  ///< vector: F_meas in {w} [N], the force the robot exerts
   static constexpr const char* moment = "pass.moment";  ///< vector: M_meas in {w} [N·m]
+  /// scalar: the share s ∈ [0, 1] of F_des and M_des applied (the skill ramps the lift in once the
+  /// hand has closed on the object)
+  static constexpr const char* desired_share = "pass.desired_share";
 };
 
 struct PassingParameters {
@@ -74,7 +100,8 @@ struct PassingParameters {
   expr::Vector3 equivalent_stiffness_moment() const;
 };
 
-/// Passing (eq. 9–12): the pose held at the captured target plus force and moment admittance.
+/// Passing (eq. 9–12): the pose held at the captured target plus force and moment admittance,
+/// F_meas − s F_des and M_meas − s M_des with s the input PassingInputs::desired_share.
 /// The combination is an impedance with the stiffness of eq. 13–15.
 void add_passing(task::TaskSpec& spec, const expr::FrameExpr& tool,
                  const PassingParameters& parameters, const std::string& group);
@@ -101,5 +128,11 @@ void add_retracting(task::TaskSpec& spec, const RetractingParameters& parameters
 /// The member of the symmetric family {R_obj · Rz(θ)} closest to R_tf (the goal orientation of a
 /// reach, DESIGN.md §3): θ maximises tr(R_tfᵀ R_obj Rz(θ)).
 expr::Matrix3 closest_symmetric_rotation(const expr::Matrix3& R_obj, const expr::Matrix3& R_tf);
+
+/// The member of {R_obj · Rz(θ)} closest to R_tf among those whose x axis (the approach direction)
+/// is within `cone` [rad] of `approach` (in {w}) projected onto the plane normal to the rod's axis.
+/// Without a preference (`approach` along the axis or zero, or cone ≥ π) the closest member.
+expr::Matrix3 closest_symmetric_rotation(const expr::Matrix3& R_obj, const expr::Matrix3& R_tf,
+                                         const expr::Vector3& approach, double cone);
 
 }  // namespace baton::handover
