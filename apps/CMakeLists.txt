@@ -2,6 +2,7 @@ add_executable(baton_cli
   baton/main.cpp
   baton/model_command.cpp
   baton/simulate_command.cpp
+  baton/campaign_command.cpp
   baton/bench_qp_command.cpp
   baton/bench_control_command.cpp
   # The allocation counter of the tests: `baton bench control` reports allocations per cycle.

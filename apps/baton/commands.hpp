@@ -1,6 +1,7 @@
 #pragma once
 // The subcommands of the `baton` program. Each returns the process exit status.
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -35,6 +36,33 @@ int demo(const std::filesystem::path& out_dir);
 /// overrides the scenario's. Exit status 0 if the trial succeeded, 2 if it failed.
 int simulate(const std::filesystem::path& scenario, const std::filesystem::path& params,
              std::optional<std::uint64_t> seed, const std::filesystem::path& out_dir);
+
+/// Options of `baton campaign` (docs/campaign.md).
+struct CampaignCommandOptions {
+  std::string protocol;  ///< paper28, random or a protocol file
+  std::size_t n = 100;   ///< random: offers; others: the first n offers (if n_given)
+  bool n_given = false;
+  std::uint64_t seed = 1;
+  std::filesystem::path params;  ///< skill parameter file; empty: the paper's defaults
+  std::size_t jobs = 1;
+  std::string shard;                     ///< "K/N" or empty (the whole campaign)
+  std::filesystem::path replay;          ///< motion recording (CSV) or empty
+  std::vector<double> replay_transform;  ///< X Y Z [ROLL PITCH YAW] placing it in {w}
+  bool linear = false;                   ///< the paper's reaching (ReachingParameters::paper())
+  bool bidirectional = false;            ///< also hand the rod back (robot_to_human)
+  double duration = 0.0;                 ///< time limit per trial [s]; 0: the protocol's (15 s)
+  bool no_figures = false;
+  std::filesystem::path out = "out/campaign";
+};
+
+/// `baton campaign`: runs the protocol's trials (or the shard's), prints the table and writes
+/// trials.csv, summary.json and the figures into `out`. Exit status 0 when it ran (trials may
+/// fail; that is the result), 1 for bad input.
+int campaign(const CampaignCommandOptions& options);
+
+/// `baton campaign merge DIR... --out DIR`: combines shard outputs into the unsharded report.
+int campaign_merge(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
+                   bool figures);
 
 /// `baton bench qp FILE...`: solves every instance of each QP instance file and prints timings
 /// and agreement with the reference solutions.

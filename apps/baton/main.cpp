@@ -47,6 +47,52 @@ int main(int argc, char** argv) {
   auto* sim_seed_opt = sim_cmd->add_option("--seed", sim_seed, "Seed (overrides the scenario's)");
   sim_cmd->add_option("--out", sim_out, "Output folder")->capture_default_str();
 
+  CampaignCommandOptions campaign_options;
+  auto* campaign_cmd = app.add_subcommand(
+      "campaign", "Run an evaluation campaign of simulated handovers (paper28, random, a file)");
+  campaign_cmd->require_subcommand(0, 1);
+  campaign_cmd->add_option("--protocol", campaign_options.protocol,
+                           "paper28, random, or a protocol file (YAML)");
+  auto* campaign_n = campaign_cmd->add_option(
+      "--n", campaign_options.n, "Offers of the random protocol (others: the first N offers)");
+  campaign_n->check(CLI::PositiveNumber)->capture_default_str();
+  campaign_cmd->add_option("--seed", campaign_options.seed, "Campaign seed")->capture_default_str();
+  campaign_cmd->add_option("--params", campaign_options.params, "Skill parameter file, YAML")
+      ->check(CLI::ExistingFile);
+  campaign_cmd->add_option("--jobs", campaign_options.jobs, "Worker threads")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  campaign_cmd->add_option("--shard", campaign_options.shard,
+                           "Run the slice K/N: trials i with i mod N = K - 1");
+  campaign_cmd
+      ->add_option("--replay", campaign_options.replay,
+                   "Recorded object motion t,x,y,z,qx,qy,qz,qw (CSV) driving the giver")
+      ->check(CLI::ExistingFile);
+  campaign_cmd
+      ->add_option("--replay-transform", campaign_options.replay_transform,
+                   "Places the recording in {w}: X Y Z [ROLL PITCH YAW] ([m], [rad])")
+      ->expected(3, 6);
+  campaign_cmd->add_flag("--linear", campaign_options.linear,
+                         "The paper's reaching: linear profile, axis rotation free, no standoff");
+  campaign_cmd->add_flag("--bidirectional", campaign_options.bidirectional,
+                         "Also hand the rod back to the person (default: human-to-robot only)");
+  campaign_cmd
+      ->add_option("--duration", campaign_options.duration,
+                   "Time limit per trial [s] (default: the protocol's, 15 s)")
+      ->check(CLI::PositiveNumber);
+  campaign_cmd->add_flag("--no-figures", campaign_options.no_figures, "Skip the gnuplot figures");
+  campaign_cmd->add_option("--out", campaign_options.out, "Output folder")->capture_default_str();
+  std::vector<std::filesystem::path> merge_dirs;
+  std::filesystem::path merge_out = "out/campaign";
+  bool merge_no_figures = false;
+  auto* merge_cmd = campaign_cmd->add_subcommand(
+      "merge", "Combine shard outputs (trials.csv, summary.json) into one campaign report");
+  merge_cmd->add_option("dirs", merge_dirs, "Shard output folders")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  merge_cmd->add_option("--out", merge_out, "Output folder")->capture_default_str();
+  merge_cmd->add_flag("--no-figures", merge_no_figures, "Skip the gnuplot figures");
+
   ModelOptions model_options;
   auto* model_cmd = app.add_subcommand(
       "model", "Show a robot model: joints, limits, and a link's pose and Jacobian at q");
@@ -92,6 +138,15 @@ int main(int argc, char** argv) {
       return simulate(sim_scenario, sim_params,
                       sim_seed_opt->count() ? std::optional<std::uint64_t>(sim_seed) : std::nullopt,
                       sim_out);
+    }
+    if (merge_cmd->parsed()) return campaign_merge(merge_dirs, merge_out, !merge_no_figures);
+    if (campaign_cmd->parsed()) {
+      if (campaign_options.protocol.empty()) {
+        std::cerr << "baton campaign: --protocol NAME|FILE is required (paper28, random, a file)\n";
+        return 1;
+      }
+      campaign_options.n_given = campaign_n->count() > 0;
+      return campaign(campaign_options);
     }
     if (model_cmd->parsed()) return model(model_options);
     if (bench_qp_cmd->parsed()) return bench_qp(qp_files, qp_repeats, qp_json);

@@ -1,5 +1,7 @@
 #include "baton/sim/human.hpp"
 
+#include "baton/sim/replay.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -54,6 +56,7 @@ Human::Human(const HumanParams& params, const RodParams& rod, std::uint64_t seed
     : p_(params), rod_(rod), grip_(0.0, 0.0, rod.grip_height - rod.grasp_height), rng_(seed) {
   rest_.p = p_.start_position;
   rest_.R = p_.role == HumanRole::giver ? p_.offer_orientation : Matrix3::Identity();
+  if (p_.role == HumanRole::giver && p_.replay) rest_ = p_.replay->front();
   base_ = rest_;
   target_ = rest_;
   holds_ = p_.role == HumanRole::giver;
@@ -128,6 +131,7 @@ void Human::step_giver(double t, double /*dt*/, const HumanPerception& in) noexc
       start_move(base_, rest_, t, p_.withdraw_duration);
       phase_ = HumanPhase::breaking;
       break_time_ = t;
+      replaying_ = false;
     }
   }
   // Release decision: the robot's hand holds the rod and the load the person carries has dropped
@@ -148,7 +152,12 @@ void Human::step_giver(double t, double /*dt*/, const HumanPerception& in) noexc
   switch (phase_) {
     case HumanPhase::waiting:
       if (!break_done_ && t >= p_.start_time) {
-        start_move(rest_, offer, t, p_.reach_duration);
+        if (p_.replay) {
+          replaying_ = true;
+          replay_t0_ = t;
+        } else {
+          start_move(rest_, offer, t, p_.reach_duration);
+        }
         phase_ = HumanPhase::reaching;
       } else if (break_done_ && !reoffer_done_ && p_.reoffer_time >= 0.0 && t >= p_.reoffer_time) {
         reoffer_done_ = true;
@@ -157,6 +166,17 @@ void Human::step_giver(double t, double /*dt*/, const HumanPerception& in) noexc
       }
       break;
     case HumanPhase::reaching:
+      if (replaying_) {
+        // The recording replaces the reach; the person holds where it ends.
+        const double tr = t - replay_t0_;
+        base_ = p_.replay->at(p_.replay->start_time() + tr, replay_cursor_);
+        if (tr >= p_.replay->duration()) {
+          replaying_ = false;
+          phase_ = HumanPhase::holding;
+          hold_t0_ = t;
+        }
+        break;
+      }
       base_ = move_pose(t);
       if (move_done(t)) {
         phase_ = HumanPhase::holding;

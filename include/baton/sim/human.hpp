@@ -4,6 +4,7 @@
 // with tremor and slow drift while holding. The person is quasi-static (no mass): the World
 // resolves where the rod is from who holds it, and reports back what the person feels.
 
+#include <cstddef>
 #include <cstdint>
 
 #include "baton/sim/geometry.hpp"
@@ -94,6 +95,10 @@ class Human {
   double release_time_ = -1.0;
   double break_time_ = -1.0;
   bool break_done_ = false, reoffer_done_ = false;
+  // Giver replaying a recorded motion (HumanParams::replay).
+  bool replaying_ = false;
+  double replay_t0_ = 0.0;
+  std::size_t replay_cursor_ = 0;
   // Receiver.
   double still_since_ = -1.0;
   double grasp_start_ = -1.0;

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,6 +16,8 @@
 namespace baton::sim {
 
 enum class HumanRole { giver, receiver };
+
+class MotionRecording;
 
 /// The rod (a cylinder). Its frame {obj} is on the axis at the robot's grasp height, z = the axis
 /// (pointing from the bottom end to the top, where the tracker sits).
@@ -110,6 +113,10 @@ struct HumanParams {
   double pull_max = 40.0;         ///< [N]
   double still_speed = 0.05;      ///< the rod counts as presented below this speed [m/s]
   double still_time = 0.3;        ///< ... for this long [s]
+  /// Giver: a recorded object motion (replay.hpp) that replaces the reach. The person waits at its
+  /// first pose, replays it from `start_time` until it ends, then holds at its last pose and
+  /// releases as usual. Shared and read-only; null: the minimum-jerk reach to the offer pose.
+  std::shared_ptr<const MotionRecording> replay;
 };
 
 struct Scenario {

@@ -1,0 +1,348 @@
+// `baton campaign` and `baton campaign merge`: many simulated handovers (a protocol of offers),
+// their table, trials.csv, summary.json and (gnuplot) the workspace figure — the paper's Fig. 6 —
+// and the handover-time histogram (docs/campaign.md).
+
+#include <fmt/format.h>
+
+#include <unistd.h>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include "baton/error.hpp"
+#include "baton/handover/parameters.hpp"
+#include "baton/model/robot_model.hpp"
+#include "baton/sim/campaign.hpp"
+#include "baton/sim/replay.hpp"
+#include "commands.hpp"
+
+namespace baton::app {
+namespace {
+
+constexpr double kRodPiece = 0.06;  // half length of a rod's line piece in the figure [m]
+constexpr double kBin = 0.25;       // handover-time histogram bin [s]
+
+// Progress on stderr: a line rewritten in place on a terminal, else a line per 10 %.
+class Progress {
+ public:
+  explicit Progress(std::size_t total)
+      : total_(total), tty_(isatty(STDERR_FILENO) != 0), start_(Clock::now()) {}
+
+  void operator()(std::size_t done, std::size_t total) {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double rate = elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0;
+    const double left = rate > 0.0 ? static_cast<double>(total - done) / rate : 0.0;
+    const std::string line =
+        fmt::format("  {}/{} trials, {:.1f} trials/s, {:.0f} s left", done, total, rate, left);
+    if (tty_) {
+      fmt::print(stderr, "\r{:<60}", line);
+      if (done == total) fmt::print(stderr, "\n");
+    } else if (done == total || done * 10 / std::max<std::size_t>(total, 1) > reported_) {
+      reported_ = done * 10 / std::max<std::size_t>(total, 1);
+      if (done != last_) fmt::print(stderr, "{}\n", line);
+      last_ = done;
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::size_t total_;
+  bool tty_;
+  Clock::time_point start_;
+  std::size_t reported_ = 0;
+  std::size_t last_ = static_cast<std::size_t>(-1);
+};
+
+std::string stats_line(const sim::Statistics& s, const char* unit, int digits) {
+  if (s.count == 0) return "-";
+  return fmt::format(
+      "mean {:.{}f} {}, std {:.{}f}, median {:.{}f}, min {:.{}f}, max {:.{}f}  (n={})", s.mean,
+      digits, unit, s.std, digits, s.median, digits, s.min, digits, s.max, digits, s.count);
+}
+
+void print_table(const sim::CampaignSummary& s, const sim::Shard& shard) {
+  const sim::CampaignInfo& i = s.info;
+  fmt::print(
+      "\ncampaign: protocol {}, seed {}, {} offers{}, reaching {}, {}{}{}\n", i.protocol, i.seed,
+      i.offers,
+      shard.whole() ? std::string() : fmt::format(" (shard {}/{})", shard.index, shard.count),
+      i.reaching, i.bidirectional ? "bidirectional" : "human-to-robot",
+      i.params.empty() ? "" : ", parameters " + i.params,
+      i.replay.empty() ? "" : ", replay " + i.replay);
+  fmt::print("  trials                  {}\n", s.trials);
+  fmt::print("  successes               {} ({:.1f} %)\n", s.successes, 100.0 * s.success_rate);
+  fmt::print("  failures                {}\n", s.trials - s.successes);
+  for (const auto& [reason, count] : s.failures_by_reason) {
+    fmt::print("    {:>5}  {}\n", count, reason);
+  }
+  fmt::print("  handover time [s]       {}\n", stats_line(s.handover_time_s, "s", 3));
+  fmt::print("  max contact force [N]   {}\n", stats_line(s.max_contact_force_n, "N", 2));
+  fmt::print("  mean contact force [N]  {}\n", stats_line(s.mean_contact_force_n, "N", 2));
+  fmt::print("  peak approach speed     {}\n", stats_line(s.peak_approach_speed_mps, "m/s", 3));
+  fmt::print("  ... within 10 cm of hand {}\n", stats_line(s.peak_speed_near_hand_mps, "m/s", 3));
+  fmt::print("  both hold the rod [s]   {}\n", stats_line(s.both_hold_time_s, "s", 3));
+  fmt::print(
+      "  limit violations        position {}, velocity {}, acceleration {}, jerk {}, rejected {} "
+      "(in {} trials)\n",
+      s.violations.position, s.violations.velocity, s.violations.acceleration, s.violations.jerk,
+      s.violations.rejected, s.trials_with_violations);
+  fmt::print("  collisions              {}\n", s.collisions);
+  if (!s.missing.empty() && shard.whole()) {
+    fmt::print("  missing trials          {} (of {})\n", s.missing.size(), i.offers);
+  }
+}
+
+// The robot at its start configuration as link-origin polylines in {w}, for the figure.
+std::string robot_polyline(const Eigen::VectorXd& q) {
+  const model::RobotModel robot = model::RobotModel::panda(models_dir());
+  const Eigen::VectorXd config = q.size() ? q : model::panda_ready_configuration();
+  std::string out;
+  for (const char* link :
+       {"panda_link0", "panda_link1", "panda_link2", "panda_link3", "panda_link4", "panda_link5",
+        "panda_link6", "panda_link7", "panda_link8", "panda_hand", "panda_grasp_centre"}) {
+    const expr::Vector3 p = robot.link_pose(link, config).p;
+    out += fmt::format("{} {} {}\n", p.x(), p.y(), p.z());
+  }
+  return out;
+}
+
+void write_text(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file);
+  if (!(out << text)) throw Error("cannot write '" + file.string() + "'");
+}
+
+bool run_gnuplot(const std::filesystem::path& dir, const char* script, const char* png) {
+  const std::string command = fmt::format("cd '{}' && gnuplot {}", dir.string(), script);
+  if (std::system(command.c_str()) != 0) {
+    fmt::print("gnuplot failed on {}\n", (dir / script).string());
+    return false;
+  }
+  fmt::print("wrote {}\n", (dir / png).string());
+  return true;
+}
+
+// workspace.png (Fig. 6: offers over the quarter sphere, success blue / failure red, each with a
+// line piece along the rod axis; top, side and front views with the robot at its start pose) and
+// handover_times.png (histogram). Scripts and data files stay next to them.
+void plot(const sim::CampaignSummary& s, const std::vector<sim::TrialRow>& rows,
+          const Eigen::VectorXd& q0, const std::filesystem::path& dir) {
+  std::string offers, times;
+  for (const sim::TrialRow& r : rows) {
+    const expr::Vector3 a = r.offer_axis.normalized() * kRodPiece;
+    const expr::Vector3 p = r.offer_position;
+    // Outcome: 0 success, 1 collision, 2 another failure.
+    const int outcome = r.success ? 0 : (r.collisions > 0 ? 1 : 2);
+    offers += fmt::format("{} {} {} {} {} {} {} {}\n", p.x(), p.y(), p.z(), a.x(), a.y(), a.z(),
+                          outcome, r.index);
+    if (r.success && r.handover_time_s) times += fmt::format("{}\n", *r.handover_time_s);
+  }
+  write_text(dir / "offers.dat", offers);
+  write_text(dir / "robot.dat", robot_polyline(q0));
+  write_text(dir / "handover_times.dat", times);
+  const std::string title = fmt::format(
+      "{}: {}/{} succeeded ({} reaching){}", s.info.protocol, s.successes, s.trials,
+      s.info.reaching,
+      s.handover_time_s.count ? fmt::format(", handover time {:.2f} ± {:.2f} s",
+                                            s.handover_time_s.mean, s.handover_time_s.std)
+                              : std::string());
+  // One view: columns (h, v) of offers.dat / robot.dat, the workspace boundary as a parametric
+  // curve, and the rods as line pieces (blue success, red collision, orange another failure).
+  auto view = [](const char* name, int h, int v, const char* hl, const char* vl,
+                 const char* boundary) {
+    std::string plot = fmt::format(
+        "set title \"{}\"\nset xlabel \"{}\"\nset ylabel \"{}\"\n"
+        "plot {} with lines lw 2 lc rgb '#2ca02c' title 'workspace r = 0.8 m', \\\n"
+        "  'robot.dat' using {}:{} with linespoints lw 4 pt 7 ps 0.6 lc rgb '#555555' "
+        "title 'robot (start)'",
+        name, hl, vl, boundary, h, v);
+    const struct {
+      int outcome;
+      const char* colour;
+      const char* title;
+    } kinds[] = {{0, "#1f77b4", "success"},
+                 {1, "#d62728", "failure: collision"},
+                 {2, "#ff7f0e", "failure: other"}};
+    for (const auto& k : kinds) {
+      plot += fmt::format(
+          ", \\\n  'offers.dat' using ($7=={0} ? ${1}-${3} : NaN):(${2}-${4}):(2*${3}):(2*${4}) "
+          "with vectors nohead lw 3 lc rgb '{5}' title '{6}', \\\n"
+          "  '' using ($7=={0} ? ${1} : NaN):{2} with points pt 7 ps 0.6 lc rgb '{5}' notitle",
+          k.outcome, h, v, h + 3, v + 3, k.colour, k.title);
+    }
+    return plot + "\n";
+  };
+  std::string gp;
+  gp += "# Generated by `baton campaign`: the offers over the workspace (the paper's Fig. 6).\n";
+  gp += "set terminal pngcairo size 1800,640 enhanced font 'Sans,11'\n";
+  gp +=
+      "set output 'workspace.png'\nset size ratio -1\nset grid\nset key bottom left opaque font "
+      "',9'\n";
+  gp += "set parametric\nset trange [0:pi]\n";
+  gp += fmt::format("set multiplot layout 1,3 title \"{}\" noenhanced\n", title);
+  gp += "set xrange [-0.1:0.9]\nset yrange [-0.85:0.85]\n";
+  gp += view("top view (from above)", 1, 2, "x_w [m] (forward)", "y_w [m] (+: robot's left)",
+             "0.8*sin(t), 0.8*cos(t)");
+  gp += "set xrange [-0.3:0.9]\nset yrange [-0.1:0.9]\n";
+  gp += view("side view (from the robot's right)", 1, 3, "x_w [m] (forward)", "z_w [m] (up)",
+             "0.8*sin(t/2), 0.8*cos(t/2)");
+  gp += "set xrange [-0.85:0.85]\nset yrange [-0.1:0.9]\n";
+  gp += view("front view (the person's, facing the robot)", 2, 3, "y_w [m] (+: robot's left)",
+             "z_w [m] (up)", "0.8*cos(t), 0.8*sin(t)");
+  gp += "unset multiplot\n";
+  write_text(dir / "workspace.gp", gp);
+
+  // Bins of kBin seconds, counted here so the axes fit them.
+  std::map<long, int> bins;
+  for (const sim::TrialRow& r : rows) {
+    if (r.success && r.handover_time_s) ++bins[std::lround(std::floor(*r.handover_time_s / kBin))];
+  }
+  int tallest = 1;
+  for (const auto& [bin, count] : bins)
+    tallest = std::max(tallest, count);
+  std::string hist;
+  hist += "# Generated by `baton campaign`: the handover times of the successful trials.\n";
+  hist += "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\n";
+  hist += "set output 'handover_times.png'\nset grid\nset style fill solid 0.6 border -1\n";
+  hist += "set xlabel 'handover time [s] (last approach start -> retraction start)'\n";
+  hist += fmt::format("set ylabel 'trials'\nset yrange [0:{}]\nset ytics {}\n",
+                      tallest + 1 + tallest / 10, std::max(1, (tallest + 9) / 10));
+  hist += fmt::format("bin = {}\nset boxwidth 0.9 * bin absolute\n", kBin);
+  if (!bins.empty()) {
+    hist += fmt::format("set xrange [{}:{}]\n", kBin * static_cast<double>(bins.begin()->first - 1),
+                        kBin * static_cast<double>(bins.rbegin()->first + 2));
+  }
+  // The paper's mean (§4.2: 2.87 s ± 0.98 s over 12 handovers) for comparison.
+  hist +=
+      "set arrow 1 from 2.87, graph 0 to 2.87, graph 1 nohead dt 2 lw 2 lc rgb '#d62728'\n"
+      "set label 1 'paper: 2.87 ± 0.98 s' at 2.87, graph 0.95 left offset 0.5,0 "
+      "textcolor rgb '#d62728'\n";
+  if (s.handover_time_s.count) {
+    hist += fmt::format(
+        "set arrow 2 from {0}, graph 0 to {0}, graph 1 nohead lw 2 lc rgb '#2ca02c'\n"
+        "set label 2 'mean {0:.2f} ± {1:.2f} s, median {2:.2f} s' at {0}, graph 0.88 left "
+        "offset 0.5,0 textcolor rgb '#2ca02c'\n",
+        s.handover_time_s.mean, s.handover_time_s.std, s.handover_time_s.median);
+  }
+  hist += fmt::format("set title \"{}\" noenhanced\n", title);
+  hist +=
+      "plot 'handover_times.dat' using (bin*floor($1/bin)+bin/2):(1.0) smooth frequency "
+      "with boxes lc rgb '#1f77b4' title sprintf('bin %.2f s', bin)\n";
+  write_text(dir / "handover_times.gp", hist);
+
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+    fmt::print("gnuplot not found: no PNGs (install gnuplot-nox; the scripts are in {})\n",
+               dir.string());
+    return;
+  }
+  run_gnuplot(dir, "workspace.gp", "workspace.png");
+  if (times.empty()) {
+    fmt::print("no successful trial: no handover_times.png\n");
+  } else {
+    run_gnuplot(dir, "handover_times.gp", "handover_times.png");
+  }
+}
+
+// Writes the outputs of a campaign (or a merge) and prints its table.
+void report(const sim::CampaignInfo& info, const std::vector<sim::TrialRow>& rows,
+            const sim::Shard& shard, const Eigen::VectorXd& q0, const std::filesystem::path& dir,
+            bool figures) {
+  const sim::CampaignSummary s = sim::write_campaign(dir, info, rows, shard);
+  print_table(s, shard);
+  fmt::print("\nwrote {}\nwrote {}\n", (dir / "trials.csv").string(),
+             (dir / "summary.json").string());
+  if (figures) plot(s, rows, q0, dir);
+}
+
+}  // namespace
+
+int campaign(const CampaignCommandOptions& o) {
+  sim::Protocol protocol = sim::make_protocol(o.protocol, o.n, o.seed);
+  if (o.n_given && o.protocol != "random" && o.n < protocol.offers.size()) {
+    protocol.offers.resize(o.n);  // the first N offers of a fixed protocol
+  }
+  if (o.duration > 0.0) {
+    for (sim::Offer& offer : protocol.offers)
+      offer.scenario.duration = o.duration;
+  }
+  sim::CampaignInfo info;
+  info.protocol = protocol.name;
+  info.seed = o.seed;
+  info.offers = protocol.offers.size();
+  info.params = o.params.string();
+  info.replay = o.replay.string();
+  if (!o.replay.empty()) {
+    expr::Frame transform;
+    if (!o.replay_transform.empty()) {
+      const std::vector<double>& v = o.replay_transform;
+      if (v.size() != 3 && v.size() != 6) {
+        throw Error("--replay-transform: expected X Y Z [ROLL PITCH YAW] ([m], [rad])");
+      }
+      transform.p = expr::Vector3(v[0], v[1], v[2]);
+      if (v.size() == 6) transform.R = sim::rotation_from_rpy(v[3], v[4], v[5]);
+    }
+    sim::apply_replay(protocol, std::make_shared<const sim::MotionRecording>(
+                                    sim::load_recording(o.replay, transform)));
+  }
+  sim::CampaignOptions run;
+  run.seed = o.seed;
+  run.jobs = o.jobs;
+  run.shard = o.shard.empty() ? sim::Shard{} : sim::parse_shard(o.shard);
+  if (!o.params.empty()) run.parameters = handover::load_parameters(o.params);
+  if (o.linear) {
+    // The paper's reaching (§3.2): linear profile, the rotation about the rod's axis free, the
+    // closest member of the symmetric family, no pre-grasp standoff; the gains stay.
+    const handover::ReachingParameters paper = handover::ReachingParameters::paper();
+    run.parameters.reaching.profile = paper.profile;
+    run.parameters.reaching.weight_axis_rotation = paper.weight_axis_rotation;
+    run.parameters.reaching.approach_cone = paper.approach_cone;
+    run.parameters.reaching.standoff = paper.standoff;
+  }
+  run.parameters.robot_to_human = o.bidirectional;
+  info.reaching = o.linear                                                       ? "paper (linear)"
+                  : run.parameters.reaching.profile == handover::Profile::linear ? "linear"
+                                                                                 : "minimum_jerk";
+  info.bidirectional = o.bidirectional;
+
+  std::size_t in_shard = 0;
+  for (std::size_t i = 0; i < protocol.offers.size(); ++i)
+    in_shard += run.shard.contains(i) ? 1 : 0;
+  fmt::print("baton campaign: {} offers of protocol {}{}, {} worker(s)\n", in_shard, info.protocol,
+             run.shard.whole() ? std::string()
+                               : fmt::format(" (shard {}/{} of {})", run.shard.index,
+                                             run.shard.count, info.offers),
+             o.jobs);
+  std::fflush(stdout);
+  const model::RobotModel robot = model::RobotModel::panda(models_dir());
+  Progress progress(in_shard);
+  run.progress = [&progress](std::size_t done, std::size_t total) { progress(done, total); };
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<sim::TrialRow> rows = sim::run_campaign(robot, protocol, run);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  fmt::print(
+      "ran {} trials in {:.1f} s wall time ({:.1f} ms per trial per worker)\n", rows.size(), wall,
+      rows.empty() ? 0.0
+                   : 1e3 * wall * static_cast<double>(o.jobs) / static_cast<double>(rows.size()));
+  const Eigen::VectorXd q0 =
+      protocol.offers.empty() || protocol.offers.front().scenario.q0.size() == 0
+          ? run.parameters.rest_configuration
+          : protocol.offers.front().scenario.q0;
+  report(info, rows, run.shard, q0, o.out, !o.no_figures);
+  return 0;
+}
+
+int campaign_merge(const std::vector<std::filesystem::path>& dirs, const std::filesystem::path& out,
+                   bool figures) {
+  const auto [info, rows] = sim::read_campaigns(dirs);
+  fmt::print("baton campaign merge: {} trials from {} folder(s)\n", rows.size(), dirs.size());
+  report(info, rows, sim::Shard{}, handover::Parameters{}.rest_configuration, out, figures);
+  return 0;
+}
+
+}  // namespace baton::app

@@ -1,0 +1,216 @@
+#pragma once
+// Evaluation campaigns (docs/campaign.md): many simulated handovers, each an offer of the rod by
+// the simulated giver, run with the handover skill and summarised. A protocol is the list of
+// offers (`paper28`: the paper's 28 offers over its quarter-sphere workspace, §4.2 and Fig. 6;
+// `random`: N offers with the person and the sensors varied from the seed; or a YAML file). Trial
+// i's seed depends only on the campaign seed and i, so a campaign gives the same rows with any
+// number of worker threads and in any shard; the summary is computed from the rows in index order,
+// and every number in trials.csv round-trips exactly, so merged shards equal the unsharded run.
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "baton/handover/parameters.hpp"
+#include "baton/model/robot_model.hpp"
+#include "baton/sim/geometry.hpp"
+#include "baton/sim/scenario.hpp"
+#include "baton/sim/trial.hpp"
+
+namespace baton::sim {
+
+class MotionRecording;
+
+/// Where the protocols put offers: the part of the paper's workspace (the quarter sphere of radius
+/// 0.8 m centred at the robot base, x ≥ 0 in front of the robot, z ≥ 0 above its base: the skill's
+/// handover::Workspace) where a person standing in front of the robot offers a rod and the Panda
+/// reaches it comfortably: within `max_radius` of the base (inside the sphere by more than the
+/// skill's hysteresis and the tracker's noise), at least `min_reach` from the base's vertical axis
+/// (clear of the robot's resting hand at (0.41, 0, 0.62) and its body), between `min_height` and
+/// `max_height` above the base (around the default offer's 0.40 m), and within `max_azimuth` of
+/// +x_w either side (azimuth φ from +x_w towards +y_w, the robot's left). All in {w}.
+struct OfferRegion {
+  double max_radius = 0.76;   ///< [m]
+  double min_reach = 0.48;    ///< [m]
+  double min_height = 0.22;   ///< [m]
+  double max_height = 0.55;   ///< [m]
+  double max_azimuth = 1.22;  ///< 70° [rad]
+  double max_tilt = 0.79;     ///< rod axis up to 45° from vertical (random protocol) [rad]
+
+  /// Whether p ({w}) is in the region (within `tolerance` [m, rad]).
+  bool contains(const Vector3& p, double tolerance = 1e-9) const noexcept;
+};
+
+/// The point at horizontal distance `reach` [m] from the base's vertical axis, azimuth [rad] and
+/// height [m], in {w}.
+Vector3 cylindrical_point(double reach, double azimuth, double height) noexcept;
+
+/// One offer: the giver's scenario of a trial (its seed is set per trial) and a label.
+struct Offer {
+  std::string label;
+  Scenario scenario;
+};
+
+struct Protocol {
+  std::string name;  ///< "paper28", "random" or the file's `name`
+  std::vector<Offer> offers;
+};
+
+/// The scenario every protocol's offer starts from: a giver with the defaults of docs/sim.md, a
+/// 15 s time limit, and the robot starting at the palm-forward rest of the demo (the palm towards
+/// the person, z_tf up).
+Scenario campaign_base_scenario();
+
+/// The base scenario with the offer at `position` ({obj} in {w}) and `orientation`; the person
+/// starts 0.40 m further out (horizontally, along the offer's azimuth) and 0.25 m lower, with the
+/// forearm pointing outwards and down along that azimuth, as the default giver does along +x_w.
+Offer make_offer(const Scenario& base, const Vector3& position, const Matrix3& orientation,
+                 std::string label);
+
+/// The paper's 28 offers (§4.2): 4 height layers (0.25–0.50 m) of 7 azimuths each, −67.5° (right)
+/// to +67.5° (left), staggered between layers, inside the offer region; each with its own rod tilt
+/// (0–40°) and tilt direction (docs/campaign.md).
+Protocol paper28_protocol(const Scenario& base = campaign_base_scenario());
+/// N offers drawn from the seed (offer i from its own stream: the first offers of a larger
+/// campaign are the same): position uniform in the offer region's volume, rod axis uniform over
+/// the directions within max_tilt of vertical, and the person's timing, stiffness, tremor and
+/// drift, the tracker's noise, latency and dropouts, and the wrench sensor's bias and noise varied
+/// over the ranges of DESIGN.md §5.1.
+Protocol random_protocol(std::size_t n, std::uint64_t seed,
+                         const Scenario& base = campaign_base_scenario());
+/// A protocol file (YAML): `name`, an optional `base` scenario (docs/sim.md keys) and `offers`, a
+/// list of {position, axis | rpy, label, and per-offer person keys}. Throws baton::Error naming
+/// the file, the line and the key.
+Protocol load_protocol(const std::filesystem::path& file);
+Protocol protocol_from_string(std::string_view yaml, std::string_view source = "<string>");
+/// `paper28`, `random` (n offers from `seed`) or a protocol file.
+Protocol make_protocol(std::string_view name_or_file, std::size_t n, std::uint64_t seed);
+/// Every offer replays `recording` (HumanParams::replay); its last pose becomes the offer pose.
+void apply_replay(Protocol& protocol, const std::shared_ptr<const MotionRecording>& recording);
+
+/// Trial i's seed: campaign seed and index mixed by splitmix64.
+std::uint64_t trial_seed(std::uint64_t campaign_seed, std::size_t index) noexcept;
+/// The one-stage trial of an offer, with trial_seed(campaign_seed, index).
+TrialSpec trial_spec(const Offer& offer, std::uint64_t campaign_seed, std::size_t index);
+
+/// The slice `index`/`count` (1-based) of a campaign: trial i belongs to shard (i mod count) + 1.
+struct Shard {
+  std::size_t index = 1;
+  std::size_t count = 1;
+  bool contains(std::size_t trial) const noexcept { return trial % count == index - 1; }
+  bool whole() const noexcept { return count == 1; }
+};
+/// Parses "K/N" (1 ≤ K ≤ N). Throws baton::Error.
+Shard parse_shard(std::string_view text);
+
+/// One trial's result: a row of trials.csv.
+struct TrialRow {
+  std::size_t index = 0;
+  std::string label;
+  Vector3 offer_position = Vector3::Zero();  ///< {obj} at the offer, {w} [m]
+  Vector3 offer_axis = Vector3::UnitZ();     ///< rod axis at the offer, {w}
+  std::uint64_t seed = 0;
+  bool success = false;
+  std::string failure_reason;  ///< failure_reason(failure); empty on success
+  std::string failure;         ///< TrialSummary::failure; empty on success
+  bool grasped = false, retracted = false, taken = false;
+  std::optional<double> handover_time_s;  ///< the paper's (TrialSummary::handover_time_s) [s]
+  double duration_s = 0.0;                ///< [s]
+  double max_contact_force_n = 0.0;       ///< [N]
+  double mean_contact_force_n = 0.0;      ///< [N]
+  double peak_approach_speed_mps = 0.0;   ///< [m/s]
+  double peak_speed_near_hand_mps = 0.0;  ///< [m/s]
+  double both_hold_time_s = 0.0;          ///< [s]
+  Violations violations;
+  std::uint64_t failed_grasps = 0;
+  std::size_t collisions = 0;
+};
+/// Field by field, doubles exactly.
+bool operator==(const TrialRow& a, const TrialRow& b) noexcept;
+
+/// A failure's category: "collision: <kind> (<link>)", "timeout: <what>", or the text before the
+/// first ':' ("not released", "not grasped", "limit violation", "rod dropped", ...).
+std::string failure_reason(std::string_view failure);
+TrialRow make_row(std::size_t index, const Offer& offer, const TrialSummary& summary);
+
+/// Runs every trial of `protocol` in `shard` with `jobs` worker threads, each building its own
+/// Trial (the model is shared read-only: its expression nodes are immutable). `progress` (if set)
+/// is called from the calling thread about 5 times a second and at the end with (done, total).
+struct CampaignOptions {
+  handover::Parameters parameters;
+  std::uint64_t seed = 1;
+  std::size_t jobs = 1;
+  Shard shard;
+  std::function<void(std::size_t done, std::size_t total)> progress;
+};
+/// The rows of the shard's trials, in index order.
+std::vector<TrialRow> run_campaign(const model::RobotModel& model, const Protocol& protocol,
+                                   const CampaignOptions& options);
+
+/// Mean, sample standard deviation (n − 1; 0 for n < 2), median (mean of the middle two for even
+/// n), min and max; all 0 for no values.
+struct Statistics {
+  std::size_t count = 0;
+  double mean = 0.0, std = 0.0, median = 0.0, min = 0.0, max = 0.0;
+  bool operator==(const Statistics&) const = default;
+};
+/// Sums in the given order (the campaign passes values in index order).
+Statistics statistics(std::vector<double> values);
+
+/// What identifies a campaign (the same in all its shards).
+struct CampaignInfo {
+  std::string protocol;
+  std::uint64_t seed = 1;
+  std::size_t offers = 0;                 ///< trials of the whole campaign
+  std::string reaching = "minimum_jerk";  ///< the skill's reaching profile
+  bool bidirectional = false;             ///< robot_to_human (a receiver stage)
+  std::string params;                     ///< parameter file, or empty
+  std::string replay;                     ///< motion recording, or empty
+  bool operator==(const CampaignInfo&) const = default;
+};
+
+struct CampaignSummary {
+  CampaignInfo info;
+  std::size_t trials = 0, successes = 0;
+  double success_rate = 0.0;  ///< successes / trials
+  std::map<std::string, std::size_t> failures_by_reason;
+  Statistics handover_time_s;       ///< over the successful trials
+  Statistics max_contact_force_n;   ///< per-trial maxima, all trials
+  Statistics mean_contact_force_n;  ///< all trials
+  Statistics peak_approach_speed_mps;
+  Statistics peak_speed_near_hand_mps;
+  Statistics both_hold_time_s;  ///< successful trials
+  Violations violations;        ///< summed over trials
+  std::size_t trials_with_violations = 0;
+  std::size_t collisions = 0;
+  std::vector<std::size_t> missing;  ///< indices < info.offers without a row (partial merge)
+};
+/// The summary of `rows` (sorted by index first).
+CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows);
+
+/// trials.csv: header and one row per trial (sorted by index); numbers in the shortest form that
+/// reads back to the same double.
+std::string rows_csv(std::vector<TrialRow> rows);
+/// Reads trials.csv. Throws baton::Error naming the file and the line.
+std::vector<TrialRow> rows_from_csv(std::string_view csv, std::string_view source = "<string>");
+/// summary.json text (2-space indent); `shard` is written only when not the whole campaign.
+std::string campaign_summary_json(const CampaignSummary& summary, const Shard& shard = {});
+
+/// Writes trials.csv and summary.json into `dir` (created). Throws baton::Error.
+CampaignSummary write_campaign(const std::filesystem::path& dir, const CampaignInfo& info,
+                               const std::vector<TrialRow>& rows, const Shard& shard = {});
+/// Reads the shard outputs in `dirs` (trials.csv and summary.json each), checks that they are of
+/// the same campaign and do not overlap, and returns the info and all rows sorted by index.
+/// Throws baton::Error naming the folder.
+std::pair<CampaignInfo, std::vector<TrialRow>> read_campaigns(
+    const std::vector<std::filesystem::path>& dirs);
+
+}  // namespace baton::sim

@@ -1,0 +1,544 @@
+// Campaign runs, per-trial rows, statistics, trials.csv / summary.json and the merge of shards
+// (docs/campaign.md). Protocols are in protocol.cpp.
+
+#include "baton/sim/campaign.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <fstream>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "baton/error.hpp"
+
+namespace baton::sim {
+
+namespace {
+
+const std::vector<std::string>& row_columns() {
+  static const std::vector<std::string> columns = {"index",
+                                                   "label",
+                                                   "offer_x",
+                                                   "offer_y",
+                                                   "offer_z",
+                                                   "axis_x",
+                                                   "axis_y",
+                                                   "axis_z",
+                                                   "seed",
+                                                   "success",
+                                                   "failure_reason",
+                                                   "failure",
+                                                   "grasped",
+                                                   "retracted",
+                                                   "taken",
+                                                   "handover_time_s",
+                                                   "duration_s",
+                                                   "max_contact_force_n",
+                                                   "mean_contact_force_n",
+                                                   "peak_approach_speed_mps",
+                                                   "peak_speed_near_hand_mps",
+                                                   "both_hold_time_s",
+                                                   "violations_position",
+                                                   "violations_velocity",
+                                                   "violations_acceleration",
+                                                   "violations_jerk",
+                                                   "violations_rejected",
+                                                   "failed_grasps",
+                                                   "collisions"};
+  return columns;
+}
+
+// The shortest text that reads back to the same double.
+std::string number(double v) {
+  char text[32];
+  const auto [end, ec] = std::to_chars(text, text + sizeof text, v);
+  return ec == std::errc() ? std::string(text, end) : std::string("nan");
+}
+
+std::string csv_cell(std::string_view s) {
+  if (s.find_first_of(",\"") == std::string_view::npos) return std::string(s);
+  std::string q = "\"";
+  for (const char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + '"';
+}
+
+// One CSV line's cells (quoted cells with "" for a quote). False on an unterminated quote.
+bool split_csv(std::string_view line, std::vector<std::string>& cells) {
+  cells.clear();
+  std::string cell;
+  bool in_quotes = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (in_quotes) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell += '"';
+        ++i;
+      } else if (c == '"') {
+        in_quotes = false;
+      } else {
+        cell += c;
+      }
+    } else if (c == '"') {
+      in_quotes = true;
+    } else if (c == ',') {
+      cells.push_back(std::move(cell));
+      cell.clear();
+    } else {
+      cell += c;
+    }
+  }
+  cells.push_back(std::move(cell));
+  return !in_quotes;
+}
+
+nlohmann::ordered_json stats_json(const Statistics& s) {
+  return {{"count", s.count},   {"mean", s.mean}, {"std", s.std},
+          {"median", s.median}, {"min", s.min},   {"max", s.max}};
+}
+
+void write_file(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  if (!(out << text) || !out.flush()) throw Error(file.string() + ": cannot write");
+}
+
+std::string read_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(file.string() + ": cannot read");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+bool operator==(const TrialRow& a, const TrialRow& b) noexcept {
+  const Violations &va = a.violations, &vb = b.violations;
+  return a.index == b.index && a.label == b.label && a.offer_position == b.offer_position &&
+         a.offer_axis == b.offer_axis && a.seed == b.seed && a.success == b.success &&
+         a.failure_reason == b.failure_reason && a.failure == b.failure && a.grasped == b.grasped &&
+         a.retracted == b.retracted && a.taken == b.taken &&
+         a.handover_time_s == b.handover_time_s && a.duration_s == b.duration_s &&
+         a.max_contact_force_n == b.max_contact_force_n &&
+         a.mean_contact_force_n == b.mean_contact_force_n &&
+         a.peak_approach_speed_mps == b.peak_approach_speed_mps &&
+         a.peak_speed_near_hand_mps == b.peak_speed_near_hand_mps &&
+         a.both_hold_time_s == b.both_hold_time_s && va.position == vb.position &&
+         va.velocity == vb.velocity && va.acceleration == vb.acceleration && va.jerk == vb.jerk &&
+         va.rejected == vb.rejected && a.failed_grasps == b.failed_grasps &&
+         a.collisions == b.collisions;
+}
+
+Shard parse_shard(std::string_view text) {
+  const std::size_t slash = text.find('/');
+  std::size_t k = 0, n = 0;
+  const char* end = text.data() + text.size();
+  bool ok = slash != std::string_view::npos;
+  if (ok) {
+    const auto a = std::from_chars(text.data(), text.data() + slash, k);
+    const auto b = std::from_chars(text.data() + slash + 1, end, n);
+    ok = a.ec == std::errc() && a.ptr == text.data() + slash && b.ec == std::errc() &&
+         b.ptr == end && n >= 1 && k >= 1 && k <= n;
+  }
+  if (!ok) {
+    throw Error("shard '" + std::string(text) + "': expected K/N with 1 <= K <= N, e.g. 2/8");
+  }
+  return {k, n};
+}
+
+std::string failure_reason(std::string_view failure) {
+  if (failure.empty()) return {};
+  if (failure.starts_with("collision") || failure.starts_with("timeout")) {
+    // "collision: rod_link (panda_link7) at 3.100 s" → "collision: rod_link (panda_link7)"
+    std::string_view f = failure;
+    if (const std::size_t at = f.find(" at "); at != std::string_view::npos) f = f.substr(0, at);
+    if (const std::size_t ran = f.find(" ran out"); ran != std::string_view::npos) {
+      f = f.substr(0, ran);
+    }
+    return std::string(f);
+  }
+  return std::string(failure.substr(0, failure.find(':')));
+}
+
+TrialRow make_row(std::size_t index, const Offer& offer, const TrialSummary& s) {
+  TrialRow r;
+  r.index = index;
+  r.label = offer.label;
+  r.offer_position = offer.scenario.human.offer_position;
+  r.offer_axis = offer.scenario.human.offer_orientation.col(2);
+  r.seed = s.seed;
+  r.success = s.success;
+  r.failure = s.failure.value_or("");
+  r.failure_reason = failure_reason(r.failure);
+  r.grasped = s.grasped;
+  r.retracted = s.retracted;
+  r.taken = s.taken;
+  r.handover_time_s = s.handover_time_s;
+  r.duration_s = s.duration_s;
+  r.max_contact_force_n = s.max_contact_force_n;
+  r.mean_contact_force_n = s.mean_contact_force_n;
+  r.peak_approach_speed_mps = s.peak_approach_speed_mps;
+  r.peak_speed_near_hand_mps = s.peak_speed_near_hand_mps;
+  r.both_hold_time_s = s.both_hold_time_s;
+  r.violations = s.violations;
+  r.failed_grasps = s.failed_grasps;
+  r.collisions = s.collisions.size();
+  return r;
+}
+
+std::vector<TrialRow> run_campaign(const model::RobotModel& model, const Protocol& protocol,
+                                   const CampaignOptions& options) {
+  std::vector<std::size_t> indices;
+  for (std::size_t i = 0; i < protocol.offers.size(); ++i) {
+    if (options.shard.contains(i)) indices.push_back(i);
+  }
+  std::vector<TrialRow> rows(indices.size());
+  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr error;
+  std::mutex mutex;
+  std::condition_variable finished;
+  auto worker = [&] {
+    try {
+      for (std::size_t k = next++; k < indices.size() && !stop; k = next++) {
+        const std::size_t i = indices[k];
+        const Offer& offer = protocol.offers[i];
+        Trial trial(model, trial_spec(offer, options.seed, i), options.parameters);
+        rows[k] = make_row(i, offer, trial.run());
+        ++done;
+        finished.notify_one();
+      }
+    } catch (...) {
+      const std::lock_guard lock(mutex);
+      if (!error) error = std::current_exception();
+      stop = true;
+    }
+    finished.notify_one();
+  };
+  const std::size_t jobs =
+      std::clamp<std::size_t>(options.jobs, 1, std::max<std::size_t>(1, indices.size()));
+  std::vector<std::thread> threads;
+  threads.reserve(jobs);
+  for (std::size_t j = 0; j < jobs; ++j)
+    threads.emplace_back(worker);
+  if (options.progress) {
+    std::unique_lock lock(mutex);
+    while (true) {
+      finished.wait_for(lock, std::chrono::milliseconds(200));
+      const std::size_t d = done;
+      if (d >= indices.size() || stop) break;
+      lock.unlock();
+      options.progress(d, indices.size());
+      lock.lock();
+    }
+  }
+  for (std::thread& t : threads)
+    t.join();
+  if (error) std::rethrow_exception(error);
+  if (options.progress) options.progress(indices.size(), indices.size());
+  return rows;
+}
+
+Statistics statistics(std::vector<double> values) {
+  Statistics s;
+  s.count = values.size();
+  if (values.empty()) return s;
+  double sum = 0.0;
+  for (const double v : values)
+    sum += v;
+  const double n = static_cast<double>(values.size());
+  s.mean = sum / n;
+  if (values.size() > 1) {
+    double squares = 0.0;
+    for (const double v : values)
+      squares += (v - s.mean) * (v - s.mean);
+    s.std = std::sqrt(squares / (n - 1.0));
+  }
+  std::sort(values.begin(), values.end());
+  const std::size_t mid = values.size() / 2;
+  s.median = values.size() % 2 ? values[mid] : 0.5 * (values[mid - 1] + values[mid]);
+  s.min = values.front();
+  s.max = values.back();
+  return s;
+}
+
+CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows) {
+  std::sort(rows.begin(), rows.end(),
+            [](const auto& a, const auto& b) { return a.index < b.index; });
+  CampaignSummary s;
+  s.info = info;
+  s.trials = rows.size();
+  std::vector<double> handover, max_force, mean_force, approach, near, both;
+  std::set<std::size_t> present;
+  for (const TrialRow& r : rows) {
+    present.insert(r.index);
+    if (r.success) {
+      ++s.successes;
+      if (r.handover_time_s) handover.push_back(*r.handover_time_s);
+      both.push_back(r.both_hold_time_s);
+    } else {
+      ++s.failures_by_reason[r.failure_reason.empty() ? "unknown" : r.failure_reason];
+    }
+    max_force.push_back(r.max_contact_force_n);
+    mean_force.push_back(r.mean_contact_force_n);
+    approach.push_back(r.peak_approach_speed_mps);
+    near.push_back(r.peak_speed_near_hand_mps);
+    s.violations.position += r.violations.position;
+    s.violations.velocity += r.violations.velocity;
+    s.violations.acceleration += r.violations.acceleration;
+    s.violations.jerk += r.violations.jerk;
+    s.violations.rejected += r.violations.rejected;
+    if (r.violations.total() > 0) ++s.trials_with_violations;
+    s.collisions += r.collisions;
+  }
+  s.success_rate =
+      s.trials ? static_cast<double>(s.successes) / static_cast<double>(s.trials) : 0.0;
+  s.handover_time_s = statistics(std::move(handover));
+  s.max_contact_force_n = statistics(std::move(max_force));
+  s.mean_contact_force_n = statistics(std::move(mean_force));
+  s.peak_approach_speed_mps = statistics(std::move(approach));
+  s.peak_speed_near_hand_mps = statistics(std::move(near));
+  s.both_hold_time_s = statistics(std::move(both));
+  for (std::size_t i = 0; i < info.offers; ++i) {
+    if (!present.count(i)) s.missing.push_back(i);
+  }
+  return s;
+}
+
+std::string rows_csv(std::vector<TrialRow> rows) {
+  std::sort(rows.begin(), rows.end(),
+            [](const auto& a, const auto& b) { return a.index < b.index; });
+  std::string out;
+  const auto& columns = row_columns();
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    out += (c ? "," : "") + columns[c];
+  out += '\n';
+  for (const TrialRow& r : rows) {
+    const Violations& v = r.violations;
+    const std::vector<std::string> cells = {
+        std::to_string(r.index),
+        csv_cell(r.label),
+        number(r.offer_position.x()),
+        number(r.offer_position.y()),
+        number(r.offer_position.z()),
+        number(r.offer_axis.x()),
+        number(r.offer_axis.y()),
+        number(r.offer_axis.z()),
+        std::to_string(r.seed),
+        r.success ? "1" : "0",
+        csv_cell(r.failure_reason),
+        csv_cell(r.failure),
+        r.grasped ? "1" : "0",
+        r.retracted ? "1" : "0",
+        r.taken ? "1" : "0",
+        r.handover_time_s ? number(*r.handover_time_s) : std::string(),
+        number(r.duration_s),
+        number(r.max_contact_force_n),
+        number(r.mean_contact_force_n),
+        number(r.peak_approach_speed_mps),
+        number(r.peak_speed_near_hand_mps),
+        number(r.both_hold_time_s),
+        std::to_string(v.position),
+        std::to_string(v.velocity),
+        std::to_string(v.acceleration),
+        std::to_string(v.jerk),
+        std::to_string(v.rejected),
+        std::to_string(r.failed_grasps),
+        std::to_string(r.collisions)};
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      out += (c ? "," : "") + cells[c];
+    out += '\n';
+  }
+  return out;
+}
+
+std::vector<TrialRow> rows_from_csv(std::string_view csv, std::string_view source) {
+  std::vector<TrialRow> rows;
+  std::vector<std::string> cells;
+  std::size_t start = 0, line_number = 0;
+  bool header = true;
+  const auto& columns = row_columns();
+  while (start < csv.size()) {
+    const std::size_t end = std::min(csv.find('\n', start), csv.size());
+    std::string_view line = csv.substr(start, end - start);
+    start = end + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.empty()) continue;
+    const std::string where = std::string(source) + ":" + std::to_string(line_number) + ": ";
+    if (!split_csv(line, cells)) throw Error(where + "unterminated quote");
+    if (header) {
+      if (cells != columns) throw Error(where + "not a campaign trials.csv header");
+      header = false;
+      continue;
+    }
+    if (cells.size() != columns.size()) {
+      throw Error(where + "expected " + std::to_string(columns.size()) + " columns, got " +
+                  std::to_string(cells.size()));
+    }
+    std::size_t c = 0;
+    auto fail = [&](const char* what) -> void {
+      throw Error(where + "column '" + columns[c] + "': " + what + ", got '" + cells[c] + "'");
+    };
+    auto real = [&]() {
+      double v = 0.0;
+      const std::string& s = cells[c];
+      const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+      if (ec != std::errc() || ptr != s.data() + s.size()) fail("expected a number");
+      ++c;
+      return v;
+    };
+    auto integer = [&]() {
+      std::uint64_t v = 0;
+      const std::string& s = cells[c];
+      const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+      if (ec != std::errc() || ptr != s.data() + s.size()) fail("expected an integer >= 0");
+      ++c;
+      return v;
+    };
+    auto flag = [&]() {
+      if (cells[c] != "0" && cells[c] != "1") fail("expected 0 or 1");
+      return cells[c++] == "1";
+    };
+    auto text = [&]() { return cells[c++]; };
+    TrialRow r;
+    r.index = integer();
+    r.label = text();
+    r.offer_position.x() = real();
+    r.offer_position.y() = real();
+    r.offer_position.z() = real();
+    r.offer_axis.x() = real();
+    r.offer_axis.y() = real();
+    r.offer_axis.z() = real();
+    r.seed = integer();
+    r.success = flag();
+    r.failure_reason = text();
+    r.failure = text();
+    r.grasped = flag();
+    r.retracted = flag();
+    r.taken = flag();
+    if (cells[c].empty()) {
+      ++c;
+    } else {
+      r.handover_time_s = real();
+    }
+    r.duration_s = real();
+    r.max_contact_force_n = real();
+    r.mean_contact_force_n = real();
+    r.peak_approach_speed_mps = real();
+    r.peak_speed_near_hand_mps = real();
+    r.both_hold_time_s = real();
+    r.violations.position = integer();
+    r.violations.velocity = integer();
+    r.violations.acceleration = integer();
+    r.violations.jerk = integer();
+    r.violations.rejected = integer();
+    r.failed_grasps = integer();
+    r.collisions = integer();
+    rows.push_back(std::move(r));
+  }
+  if (header) throw Error(std::string(source) + ": empty (no trials.csv header)");
+  return rows;
+}
+
+std::string campaign_summary_json(const CampaignSummary& s, const Shard& shard) {
+  nlohmann::ordered_json j;
+  j["protocol"] = s.info.protocol;
+  j["seed"] = s.info.seed;
+  j["offers"] = s.info.offers;
+  j["reaching"] = s.info.reaching;
+  j["bidirectional"] = s.info.bidirectional;
+  j["params"] = s.info.params;
+  j["replay"] = s.info.replay;
+  if (!shard.whole()) j["shard"] = std::to_string(shard.index) + "/" + std::to_string(shard.count);
+  j["trials"] = s.trials;
+  j["successes"] = s.successes;
+  j["success_rate"] = s.success_rate;
+  nlohmann::ordered_json failures = nlohmann::ordered_json::object();
+  for (const auto& [reason, count] : s.failures_by_reason)
+    failures[reason] = count;
+  j["failures_by_reason"] = failures;
+  j["handover_time_s"] = stats_json(s.handover_time_s);
+  j["max_contact_force_n"] = stats_json(s.max_contact_force_n);
+  j["mean_contact_force_n"] = stats_json(s.mean_contact_force_n);
+  j["peak_approach_speed_mps"] = stats_json(s.peak_approach_speed_mps);
+  j["peak_speed_near_hand_mps"] = stats_json(s.peak_speed_near_hand_mps);
+  j["both_hold_time_s"] = stats_json(s.both_hold_time_s);
+  j["violations"] = {
+      {"position", s.violations.position},         {"velocity", s.violations.velocity},
+      {"acceleration", s.violations.acceleration}, {"jerk", s.violations.jerk},
+      {"rejected", s.violations.rejected},         {"total", s.violations.total()},
+      {"trials", s.trials_with_violations}};
+  j["collisions"] = s.collisions;
+  if (shard.whole()) j["missing_trials"] = s.missing;
+  return j.dump(2) + "\n";
+}
+
+CampaignSummary write_campaign(const std::filesystem::path& dir, const CampaignInfo& info,
+                               const std::vector<TrialRow>& rows, const Shard& shard) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error("cannot create the output folder '" + dir.string() + "': " + ec.message());
+  CampaignSummary s = summarize(info, rows);
+  write_file(dir / "trials.csv", rows_csv(rows));
+  write_file(dir / "summary.json", campaign_summary_json(s, shard));
+  return s;
+}
+
+std::pair<CampaignInfo, std::vector<TrialRow>> read_campaigns(
+    const std::vector<std::filesystem::path>& dirs) {
+  if (dirs.empty()) throw Error("merge: no campaign folders given");
+  CampaignInfo info;
+  std::vector<TrialRow> rows;
+  std::set<std::size_t> seen;
+  for (std::size_t d = 0; d < dirs.size(); ++d) {
+    const std::filesystem::path& dir = dirs[d];
+    const auto json_file = dir / "summary.json";
+    CampaignInfo here;
+    try {
+      const nlohmann::json j = nlohmann::json::parse(read_file(json_file));
+      here.protocol = j.at("protocol").get<std::string>();
+      here.seed = j.at("seed").get<std::uint64_t>();
+      here.offers = j.at("offers").get<std::size_t>();
+      here.reaching = j.at("reaching").get<std::string>();
+      here.bidirectional = j.at("bidirectional").get<bool>();
+      here.params = j.at("params").get<std::string>();
+      here.replay = j.at("replay").get<std::string>();
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(json_file.string() + ": not a campaign summary: " + e.what());
+    }
+    if (d == 0) {
+      info = here;
+    } else if (!(here == info)) {
+      throw Error("merge: " + dir.string() + " is from another campaign than " +
+                  dirs.front().string() + " (protocol, seed, offers, reaching, params or replay)");
+    }
+    const auto csv_file = dir / "trials.csv";
+    for (TrialRow& r : rows_from_csv(read_file(csv_file), csv_file.string())) {
+      if (r.index >= info.offers) {
+        throw Error(csv_file.string() + ": trial " + std::to_string(r.index) +
+                    " is beyond the campaign's " + std::to_string(info.offers) + " offers");
+      }
+      if (!seen.insert(r.index).second) {
+        throw Error("merge: trial " + std::to_string(r.index) + " appears twice (again in " +
+                    csv_file.string() + ")");
+      }
+      rows.push_back(std::move(r));
+    }
+  }
+  std::sort(rows.begin(), rows.end(),
+            [](const auto& a, const auto& b) { return a.index < b.index; });
+  return {info, rows};
+}
+
+}  // namespace baton::sim

@@ -1,0 +1,417 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "baton/error.hpp"
+#include "baton/handover/parameters.hpp"
+#include "baton/model/robot_model.hpp"
+#include "baton/sim/campaign.hpp"
+
+namespace baton::sim {
+namespace {
+
+const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
+
+const model::RobotModel& panda() {
+  static const model::RobotModel model = model::RobotModel::panda(kModels);
+  return model;
+}
+
+double azimuth(const Vector3& p) {
+  return std::atan2(p.y(), p.x());
+}
+double tilt(const Matrix3& R) {
+  return std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+}
+
+std::string read(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// A fresh folder under the build tree's temp area.
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("baton_test_campaign_" + name);
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+// Expects protocol_from_string(yaml) to fail with a message containing every one of `parts`.
+void expect_protocol_error(const std::string& yaml, std::initializer_list<const char*> parts) {
+  try {
+    protocol_from_string(yaml, "p.yaml");
+    ADD_FAILURE() << "no error for:\n" << yaml;
+  } catch (const Error& e) {
+    for (const char* part : parts)
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+TEST(Campaign, Paper28CoversTheQuarterSphereWorkspace) {
+  const Protocol p = paper28_protocol();
+  ASSERT_EQ(p.offers.size(), 28u);
+  const handover::Workspace workspace;  // the skill's: quarter sphere r = 0.8 m at the base
+  const OfferRegion region;
+  double min_az = 10, max_az = -10, min_z = 10, max_z = -10;
+  std::set<long> tilts;
+  std::set<std::string> labels;
+  for (const Offer& o : p.offers) {
+    const HumanParams& h = o.scenario.human;
+    EXPECT_TRUE(workspace.contains(h.offer_position, -0.03)) << o.label;  // well inside
+    EXPECT_TRUE(region.contains(h.offer_position)) << o.label;
+    // The person starts outside the workspace, so the rod enters it.
+    EXPECT_FALSE(workspace.contains(h.start_position, 0.03)) << o.label;
+    EXPECT_EQ(h.role, HumanRole::giver);
+    EXPECT_NEAR(h.offer_orientation.determinant(), 1.0, 1e-12);
+    EXPECT_GT(h.offer_orientation(2, 2), 0.0);  // the rod points up
+    min_az = std::min(min_az, azimuth(h.offer_position));
+    max_az = std::max(max_az, azimuth(h.offer_position));
+    min_z = std::min(min_z, h.offer_position.z());
+    max_z = std::max(max_z, h.offer_position.z());
+    tilts.insert(std::lround(tilt(h.offer_orientation) * 180 / std::numbers::pi));
+    labels.insert(o.label);
+  }
+  // Spread: both sides beyond ±60°, 0.25 m of heights, four tilts (0–40°), distinct labels.
+  EXPECT_LT(min_az, -60.0 * std::numbers::pi / 180);
+  EXPECT_GT(max_az, 60.0 * std::numbers::pi / 180);
+  EXPECT_GE(max_z - min_z, 0.25 - 1e-12);
+  EXPECT_EQ(tilts, (std::set<long>{0, 20, 30, 40}));
+  EXPECT_EQ(labels.size(), 28u);
+  // Every offer has its own position and rod orientation.
+  for (std::size_t i = 0; i < p.offers.size(); ++i) {
+    for (std::size_t j = i + 1; j < p.offers.size(); ++j) {
+      const HumanParams& a = p.offers[i].scenario.human;
+      const HumanParams& b = p.offers[j].scenario.human;
+      EXPECT_GT((a.offer_position - b.offer_position).norm(), 0.05) << i << " " << j;
+    }
+  }
+}
+
+TEST(Campaign, RandomProtocolIsDeterministicAndInsideTheRegion) {
+  const Protocol a = random_protocol(200, 7), b = random_protocol(200, 7),
+                 c = random_protocol(200, 8), prefix = random_protocol(5, 7);
+  const OfferRegion region;
+  int different = 0, left = 0, right = 0, dropouts = 0;
+  double min_start = 10, max_start = -10, min_k = 1e9, max_k = 0, max_tilt = 0;
+  for (std::size_t i = 0; i < a.offers.size(); ++i) {
+    const HumanParams& h = a.offers[i].scenario.human;
+    const HumanParams& hb = b.offers[i].scenario.human;
+    EXPECT_EQ(h.offer_position, hb.offer_position);
+    EXPECT_EQ(h.offer_orientation, hb.offer_orientation);
+    EXPECT_EQ(h.start_time, hb.start_time);
+    EXPECT_EQ(a.offers[i].scenario.tracker.position_noise,
+              b.offers[i].scenario.tracker.position_noise);
+    if (h.offer_position != c.offers[i].scenario.human.offer_position) ++different;
+    if (i < prefix.offers.size()) {
+      EXPECT_EQ(h.offer_position, prefix.offers[i].scenario.human.offer_position);
+    }
+    EXPECT_TRUE(region.contains(h.offer_position)) << i;
+    EXPECT_FALSE(handover::Workspace{}.contains(h.start_position, 0.03)) << i;
+    max_tilt = std::max(max_tilt, tilt(h.offer_orientation));
+    (h.offer_position.y() > 0 ? left : right) += 1;
+    min_start = std::min(min_start, h.start_time);
+    max_start = std::max(max_start, h.start_time);
+    min_k = std::min(min_k, h.stiffness);
+    max_k = std::max(max_k, h.stiffness);
+    dropouts += a.offers[i].scenario.tracker.dropouts.empty() ? 0 : 1;
+    validate(a.offers[i].scenario, "random");
+  }
+  EXPECT_EQ(different, 200);
+  EXPECT_GT(left, 60);
+  EXPECT_GT(right, 60);
+  EXPECT_LE(max_tilt, region.max_tilt);
+  EXPECT_GT(max_tilt, 0.6);
+  EXPECT_LT(min_start, 0.5);
+  EXPECT_GT(max_start, 1.3);
+  EXPECT_LT(min_k, 260.0);
+  EXPECT_GT(max_k, 740.0);
+  EXPECT_GT(dropouts, 25);
+  EXPECT_LT(dropouts, 80);
+}
+
+TEST(Campaign, TrialSeedsDependOnSeedAndIndexOnly) {
+  EXPECT_EQ(trial_seed(1, 5), trial_seed(1, 5));
+  EXPECT_NE(trial_seed(1, 5), trial_seed(1, 6));
+  EXPECT_NE(trial_seed(1, 5), trial_seed(2, 5));
+  const Protocol p = paper28_protocol();
+  const TrialSpec spec = trial_spec(p.offers[3], 9, 3);
+  EXPECT_EQ(spec.seed, trial_seed(9, 3));
+  ASSERT_EQ(spec.stages.size(), 1u);
+  EXPECT_EQ(spec.stages[0].seed, spec.seed);
+  EXPECT_EQ(spec.name, "paper28-04");
+}
+
+TEST(Campaign, StatisticsOnKnownValues) {
+  const Statistics s = statistics({4.0, 1.0, 3.0, 2.0});
+  EXPECT_EQ(s.count, 4u);
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_DOUBLE_EQ(s.std, std::sqrt(5.0 / 3.0));  // sample standard deviation
+  EXPECT_DOUBLE_EQ(s.median, 2.5);
+  EXPECT_DOUBLE_EQ(s.min, 1.0);
+  EXPECT_DOUBLE_EQ(s.max, 4.0);
+  EXPECT_DOUBLE_EQ(statistics({3.0, 1.0, 2.0}).median, 2.0);
+  EXPECT_DOUBLE_EQ(statistics({7.0}).std, 0.0);
+  EXPECT_EQ(statistics({}), Statistics{});
+}
+
+TEST(Campaign, FailureReasons) {
+  EXPECT_EQ(failure_reason("collision: rod_hand_back (panda_hand) at 2.057 s"),
+            "collision: rod_hand_back (panda_hand)");
+  EXPECT_EQ(failure_reason("timeout: still reaching at 15.000 s (person holding, rod held by "
+                           "human)"),
+            "timeout: still reaching");
+  EXPECT_EQ(failure_reason("timeout: passing (receive) ran out at 9.1 s (passing_timeout 8 s)"),
+            "timeout: passing (receive)");
+  EXPECT_EQ(failure_reason("not released: the person still held the rod"), "not released");
+  EXPECT_EQ(failure_reason("limit violation: position 0, velocity 3"), "limit violation");
+  EXPECT_EQ(failure_reason("rod dropped"), "rod dropped");
+  EXPECT_EQ(failure_reason(""), "");
+}
+
+std::vector<TrialRow> known_rows() {
+  std::vector<TrialRow> rows(5);
+  const double times[5] = {2.0, 3.0, 0.0, 4.0, 0.0};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    TrialRow& r = rows[i];
+    r.index = i;
+    r.label = "offer, \"" + std::to_string(i) + "\"";  // a comma and quotes
+    r.offer_position = Vector3(0.1 + 0.2, 1e-300, std::numbers::pi);
+    r.offer_axis = Vector3(0.0, -0.0, 1.0 / 3.0);
+    r.seed = trial_seed(1, i);
+    r.success = i != 2 && i != 4;
+    r.max_contact_force_n = 1.0 + static_cast<double>(i);
+    r.peak_approach_speed_mps = 0.1 * static_cast<double>(i);
+    if (r.success) {
+      r.handover_time_s = times[i];
+      r.grasped = r.retracted = true;
+    }
+  }
+  rows[2].failure = "collision: rod_link (panda_link7) at 3.100 s";
+  rows[2].failure_reason = failure_reason(rows[2].failure);
+  rows[2].collisions = 1;
+  rows[4].failure = "limit violation: position 0, velocity 3, acceleration 0, jerk 0, rejected 0";
+  rows[4].failure_reason = failure_reason(rows[4].failure);
+  rows[4].violations.velocity = 3;
+  return rows;
+}
+
+TEST(Campaign, SummaryCountsFailuresByReason) {
+  CampaignInfo info;
+  info.protocol = "test";
+  info.offers = 6;
+  std::vector<TrialRow> rows = known_rows();
+  std::reverse(rows.begin(), rows.end());  // the order of the rows does not matter
+  const CampaignSummary s = summarize(info, rows);
+  EXPECT_EQ(s.trials, 5u);
+  EXPECT_EQ(s.successes, 3u);
+  EXPECT_DOUBLE_EQ(s.success_rate, 0.6);
+  EXPECT_EQ(s.failures_by_reason,
+            (std::map<std::string, std::size_t>{{"collision: rod_link (panda_link7)", 1},
+                                                {"limit violation", 1}}));
+  EXPECT_DOUBLE_EQ(s.handover_time_s.mean, 3.0);  // successes only: 2, 3, 4
+  EXPECT_DOUBLE_EQ(s.handover_time_s.std, 1.0);
+  EXPECT_DOUBLE_EQ(s.handover_time_s.median, 3.0);
+  EXPECT_DOUBLE_EQ(s.max_contact_force_n.max, 5.0);  // all trials
+  EXPECT_EQ(s.max_contact_force_n.count, 5u);
+  EXPECT_EQ(s.violations.velocity, 3u);
+  EXPECT_EQ(s.trials_with_violations, 1u);
+  EXPECT_EQ(s.collisions, 1u);
+  EXPECT_EQ(s.missing, std::vector<std::size_t>{5});
+  const std::string json = campaign_summary_json(s);
+  for (const char* key :
+       {"\"trials\": 5", "\"successes\": 3", "\"success_rate\": 0.6", "\"failures_by_reason\"",
+        "\"handover_time_s\"", "\"median\": 3.0", "\"max_contact_force_n\"", "\"violations\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  }
+}
+
+TEST(Campaign, RowsRoundTripThroughCsvExactly) {
+  const std::vector<TrialRow> rows = known_rows();
+  const std::string csv = rows_csv(rows);
+  EXPECT_EQ(rows_from_csv(csv, "trials.csv"), rows);
+  EXPECT_EQ(rows_csv(rows_from_csv(csv, "trials.csv")), csv);
+}
+
+TEST(Campaign, BadTrialsCsvNamesTheLine) {
+  std::string csv = rows_csv(known_rows());
+  const std::size_t line3 = csv.find('\n', csv.find('\n') + 1) + 1;
+  const std::size_t cell = csv.find(",0.30000000000000004,", line3);
+  ASSERT_NE(cell, std::string::npos);
+  csv.replace(cell, 21, ",zero,");
+  try {
+    rows_from_csv(csv, "trials.csv");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("trials.csv:3: column 'offer_x'"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(rows_from_csv("index,label\n", "trials.csv"), Error);
+}
+
+TEST(Campaign, ShardsPartitionTheTrials) {
+  EXPECT_EQ(parse_shard("2/3").index, 2u);
+  EXPECT_EQ(parse_shard("2/3").count, 3u);
+  for (const char* bad : {"0/3", "4/3", "3", "a/b", "1/0", "1/3x", ""}) {
+    EXPECT_THROW(parse_shard(bad), Error) << bad;
+  }
+  for (std::size_t i = 0; i < 20; ++i) {
+    int owners = 0;
+    for (std::size_t k = 1; k <= 3; ++k)
+      owners += Shard{k, 3}.contains(i) ? 1 : 0;
+    EXPECT_EQ(owners, 1);
+  }
+}
+
+TEST(Campaign, ProtocolFile) {
+  const Protocol p = protocol_from_string(R"(
+name: mine
+base:
+  duration: 9.0
+  tracker: {dropout_rate: 0.0}
+offers:
+  - position: [0.55, 0.1, 0.40]
+    axis: [0, 0.3, 1]
+    label: left
+    start_time: 1.2
+    reach_duration: 0.7
+  - position: [0.5, -0.2, 0.35]
+    rpy: [0.2, 0, 0]
+    reaction_delay: 0.2
+    hold_forever: true
+)",
+                                          "p.yaml");
+  EXPECT_EQ(p.name, "mine");
+  ASSERT_EQ(p.offers.size(), 2u);
+  const Scenario& a = p.offers[0].scenario;
+  EXPECT_EQ(p.offers[0].label, "left");
+  EXPECT_EQ(p.offers[1].label, "offer-2");
+  EXPECT_DOUBLE_EQ(a.duration, 9.0);
+  EXPECT_DOUBLE_EQ(a.tracker.dropout_rate, 0.0);
+  EXPECT_EQ(a.q0.size(), 0);  // starts at the skill's rest unless the base says
+  EXPECT_DOUBLE_EQ(a.human.start_time, 1.2);
+  EXPECT_DOUBLE_EQ(a.human.reach_duration, 0.7);
+  EXPECT_NEAR((a.human.offer_orientation.col(2) - Vector3(0, 0.3, 1).normalized()).norm(), 0.0,
+              1e-12);
+  const HumanParams& b = p.offers[1].scenario.human;
+  EXPECT_NEAR(tilt(b.offer_orientation), 0.2, 1e-12);
+  EXPECT_DOUBLE_EQ(b.reaction_delay, 0.2);
+  EXPECT_TRUE(b.hold_forever);
+}
+
+TEST(Campaign, BadProtocolFilesNameTheLineAndKey) {
+  expect_protocol_error("offers:\n  - position: [0.5, 0, 0.4]\n    axiz: [0, 0, 1]\n",
+                        {"p.yaml:3:", "offers[0].axiz", "unknown key"});
+  expect_protocol_error("offers:\n  - axis: [0, 0, 1]\n", {"p.yaml:2:", "offers[0].position"});
+  expect_protocol_error("offers:\n  - position: [0.5, 0, 0.4]\n  - position: [0.5, 0]\n",
+                        {"p.yaml:3:", "offers[1].position", "3 numbers"});
+  expect_protocol_error("offers:\n  - {position: [0.5, 0, 0.4], axis: [0, 0, 0]}\n",
+                        {"p.yaml:2:", "axis", "zero"});
+  expect_protocol_error("offers:\n  - {position: [0.5, 0, 0.4], start_time: -3}\n",
+                        {"p.yaml:2", "offers[0]", "human.start_time", "out of range"});
+  expect_protocol_error("name: x\noffer: []\n", {"p.yaml:2:", "'offer'", "unknown key"});
+  expect_protocol_error("offers: []\n", {"p.yaml:1:", "offers", "non-empty"});
+  expect_protocol_error("base:\n  human: {stifness: 3}\noffers:\n  - {position: [0.5, 0, 0.4]}\n",
+                        {"p.yaml", "base", "human.stifness"});
+  expect_protocol_error("offers:\n  - position: [0.5, 0, 0.4\n", {"p.yaml", "not valid YAML"});
+  EXPECT_THROW(make_protocol("no_such_protocol", 1, 1), Error);
+}
+
+// A tiny campaign: the first 6 paper28 offers with a 2.5 s time limit (the approaches start;
+// rows differ per offer and seed).
+Protocol tiny() {
+  Protocol p = paper28_protocol();
+  p.offers.resize(6);
+  for (Offer& o : p.offers)
+    o.scenario.duration = 2.5;
+  return p;
+}
+
+CampaignInfo tiny_info() {
+  CampaignInfo info;
+  info.protocol = "paper28";
+  info.seed = 11;
+  info.offers = 6;
+  return info;
+}
+
+TEST(Campaign, ResultsDoNotDependOnJobsAndShardsMergeExactly) {
+  const Protocol p = tiny();
+  CampaignOptions options;
+  options.seed = 11;
+  options.parameters.robot_to_human = false;
+  options.jobs = 1;
+  std::size_t reported = 0;
+  options.progress = [&reported](std::size_t done, std::size_t total) {
+    EXPECT_LE(done, total);
+    reported = done;
+  };
+  const std::vector<TrialRow> one = run_campaign(panda(), p, options);
+  EXPECT_EQ(reported, 6u);
+  options.jobs = 2;
+  options.progress = nullptr;
+  const std::vector<TrialRow> two = run_campaign(panda(), p, options);
+  ASSERT_EQ(one.size(), 6u);
+  EXPECT_EQ(one, two);
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].index, i);
+    EXPECT_EQ(one[i].seed, trial_seed(11, i));
+  }
+
+  const auto whole = scratch("whole");
+  write_campaign(whole, tiny_info(), one);
+  std::vector<std::filesystem::path> shards;
+  for (std::size_t k = 1; k <= 3; ++k) {
+    options.shard = {k, 3};
+    const std::vector<TrialRow> rows = run_campaign(panda(), p, options);
+    EXPECT_EQ(rows.size(), 2u);
+    shards.push_back(scratch("shard" + std::to_string(k)));
+    write_campaign(shards.back(), tiny_info(), rows, options.shard);
+  }
+  const auto [info, rows] = read_campaigns(shards);
+  EXPECT_EQ(info, tiny_info());
+  const auto merged = scratch("merged");
+  write_campaign(merged, info, rows);
+  EXPECT_EQ(read(merged / "trials.csv"), read(whole / "trials.csv"));
+  EXPECT_EQ(read(merged / "summary.json"), read(whole / "summary.json"));
+  EXPECT_NE(read(shards[0] / "summary.json").find("\"shard\": \"1/3\""), std::string::npos);
+
+  // Overlapping shards and shards of another campaign are refused.
+  EXPECT_THROW(read_campaigns({shards[0], shards[0]}), Error);
+  CampaignInfo other = tiny_info();
+  other.seed = 12;
+  const auto foreign = scratch("foreign");
+  write_campaign(foreign, other, {}, Shard{1, 3});
+  EXPECT_THROW(read_campaigns({shards[0], foreign}), Error);
+  for (const auto& dir : {whole, merged, foreign})
+    std::filesystem::remove_all(dir);
+  for (const auto& dir : shards)
+    std::filesystem::remove_all(dir);
+}
+
+TEST(Campaign, DifferentSeedsGiveDifferentTrials) {
+  Protocol p = tiny();
+  p.offers.resize(2);
+  CampaignOptions options;
+  options.parameters.robot_to_human = false;
+  options.seed = 1;
+  const auto a = run_campaign(panda(), p, options);
+  options.seed = 2;
+  const auto b = run_campaign(panda(), p, options);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_NE(a[0].seed, b[0].seed);
+  // The sensor noise differs: so does the robot's motion.
+  EXPECT_NE(a[0].peak_approach_speed_mps, b[0].peak_approach_speed_mps);
+}
+
+}  // namespace
+}  // namespace baton::sim
