@@ -29,8 +29,16 @@ Robot::Robot(const model::RobotModel& model, const Eigen::VectorXd& q0, std::str
   update_poses();
 }
 
+void Robot::set_motion(const Eigen::VectorXd& qdot, const Eigen::VectorXd& qddot) noexcept {
+  if (qdot.size() != q_.size() || qddot.size() != q_.size() || !qdot.allFinite() ||
+      !qddot.allFinite()) {
+    return;
+  }
+  qdot_ = qdot;
+  qddot_ = qddot;
+}
+
 void Robot::update_poses() noexcept {
-  const Vector3 p_old = poses_[static_cast<std::size_t>(tool_index_)].p;
   model_->forward_kinematics(q_, poses_);
   const auto& defs = model_->collision_capsules();
   for (std::size_t i = 0; i < capsules_.size(); ++i) {
@@ -39,7 +47,6 @@ void Robot::update_poses() noexcept {
     capsules_[i].b = T.R * defs[i].b + T.p;
     capsules_[i].radius = defs[i].radius;
   }
-  (void)p_old;
 }
 
 void Robot::step(const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept {

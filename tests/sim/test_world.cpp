@@ -441,6 +441,25 @@ TEST(World, BadCommandIsCountedNotThrown) {
   EXPECT_GE(world.status().robot.velocity_violations, 1u);
 }
 
+// A trial's next stage builds a new world; the robot there continues the previous one's motion,
+// so the limit checks of its first step see no jump in acceleration.
+TEST(World, ContinuedMotionHasNoJumpAtTheStageSwitch) {
+  const Eigen::VectorXd ramp = Eigen::VectorXd::Constant(7, 2e-3);  // a = 2 rad/s², j = 2000
+  World first(panda(), quiet());
+  first.step(ramp, HandCommand::open);
+  first.step(2.0 * ramp, HandCommand::open);  // constant acceleration
+  EXPECT_EQ(first.status().robot.jerk_violations, 0u);
+  Scenario next = quiet();
+  next.q0 = first.measurements().q;
+  World continued(panda(), next), restarted(panda(), next);
+  continued.continue_motion(first.robot());
+  continued.step(3.0 * ramp, HandCommand::open);
+  restarted.step(3.0 * ramp, HandCommand::open);  // from rest: a = 6 rad/s² at once, j = 6000
+  EXPECT_EQ(continued.status().robot.jerk_violations, 0u);
+  EXPECT_EQ(continued.status().robot.acceleration_violations, 0u);
+  EXPECT_GT(restarted.status().robot.jerk_violations, 0u);
+}
+
 }  // namespace
 }  // namespace baton::sim
 

@@ -33,6 +33,12 @@ class Robot {
   const model::RobotModel& model() const noexcept { return *model_; }
   const Eigen::VectorXd& q() const noexcept { return q_; }
   const Eigen::VectorXd& qdot() const noexcept { return qdot_; }
+  /// The last step's joint acceleration (backward difference) [rad/s²].
+  const Eigen::VectorXd& qddot() const noexcept { return qddot_; }
+  /// Sets the joint velocity and acceleration the limit checks of the next step difference
+  /// against (a robot already moving, e.g. continuing from another world) [rad/s, rad/s²].
+  /// Ignored unless both have the model's dimension and are finite.
+  void set_motion(const Eigen::VectorXd& qdot, const Eigen::VectorXd& qddot) noexcept;
   /// {tf} in {w}.
   const Frame& tool() const noexcept { return poses_[static_cast<std::size_t>(tool_index_)]; }
   /// Tool velocity in {w} [m/s] (finite difference of the last step).

@@ -112,6 +112,11 @@ class World {
   const Scenario& scenario() const noexcept { return scenario_; }
   const model::RobotModel& model() const noexcept { return model_; }
   const Robot& robot() const noexcept { return robot_; }
+  /// The robot continues the motion of `previous` (its joint velocity and acceleration), so the
+  /// limit checks of the first step see no jump; for a trial's next stage (setup).
+  void continue_motion(const Robot& previous) noexcept {
+    robot_.set_motion(previous.qdot(), previous.qddot());
+  }
   const Human& human() const noexcept { return human_; }
   const SoftHand& hand() const noexcept { return hand_; }
   const Tracker& tracker() const noexcept { return tracker_; }
