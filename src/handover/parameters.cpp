@@ -76,6 +76,7 @@ void Parameters::validate(std::string_view source) const {
           "reaching.approach_share", "must be in (0, 1)", reaching.approach_share);
   positive(source, "reaching.speed", reach_speed);
   positive(source, "reaching.min_duration", reach_min_duration);
+  positive(source, "reaching.approach_speed", reach_approach_speed);
   non_negative(source, "reaching.contact_depth", reach_contact_depth);
   require(reach_contact_depth <= 0.05, source, "reaching.contact_depth", "must be at most 0.05 m",
           reach_contact_depth);
@@ -207,6 +208,7 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"profile", prof(p.reaching.profile)},
         {"speed", d(p.reach_speed)},
         {"min_duration", d(p.reach_min_duration)},
+        {"approach_speed", d(p.reach_approach_speed)},
         {"contact_depth", d(p.reach_contact_depth)},
         {"lost_timeout", d(p.object_lost_timeout)}}},
       {"passing",

@@ -106,6 +106,7 @@ class HandoverSkill::Impl {
   void plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
                   const expr::Matrix3& R_obj, double depth, double cone) noexcept;
   expr::Frame reach_goal_for(const expr::Frame& object, double depth) const noexcept;
+  double approach_time(double standoff) const noexcept;
   void plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::VectorXd& goal) noexcept;
   void capture_passing_target(const expr::Frame& tool) noexcept;
@@ -210,6 +211,13 @@ expr::Frame HandoverSkill::Impl::reach_goal_for(const expr::Frame& object,
   return goal;
 }
 
+// The shortest reach whose final straight approach (approach_share of the duration, over the
+// standoff) keeps to the mean approach speed [s].
+double HandoverSkill::Impl::approach_time(double standoff) const noexcept {
+  if (standoff <= 0.0) return 0.0;
+  return standoff / (params.reaching.approach_share * params.reach_approach_speed);
+}
+
 void HandoverSkill::Impl::plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
                                      const expr::Matrix3& R_obj, double depth,
                                      double cone) noexcept {
@@ -224,7 +232,8 @@ void HandoverSkill::Impl::plan_reach(double t, const expr::Frame& tool, const ex
   controller->set_input(reach_object, R_obj);
   controller->set_input(reach_t0, t);
   controller->set_input(reach_duration,
-                        std::max(params.reach_min_duration, distance / params.reach_speed));
+                        std::max({params.reach_min_duration, distance / params.reach_speed,
+                                  approach_time(standoff)}));
 }
 
 void HandoverSkill::Impl::plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -350,6 +359,11 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
       if (t >= retract_end && (in.q - retract_target).cwiseAbs().maxCoeff() < kRetractTolerance) {
         if (params.robot_to_human) {
           enter(State::presenting, Reason::retracted, t);
+          // Re-tare with the object held and nobody touching it: the estimate's bias has drifted
+          // since idle (on a Panda, the external-wrench estimate drifts by ~1 N over seconds).
+          force_baseline = force_filtered;
+          force_baseline.z() -= weight;
+          moment_baseline = moment_filtered;
           plan_reach(t, tool, params.present_pose, params.present_pose.R, 0.0, kNoPreference);
           activate(reach_group);
         } else {

@@ -169,7 +169,7 @@ void Trial::start_stage(std::size_t k, const Eigen::VectorXd& q) {
   // The trial's time limit rules (the world stops at its own duration).
   s.duration = std::max(s.dt, spec_.duration - t_offset_) + s.dt;
   auto next = std::make_unique<World>(model_, s);
-  if (world_) next->continue_motion(world_->robot());  // the robot does not stop between stages
+  if (world_) next->continue_from(*world_);  // the robot and the wrench sensor carry on
   world_ = std::move(next);
   stage_ = k;
   seen_collisions_ = 0;

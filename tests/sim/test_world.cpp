@@ -442,8 +442,9 @@ TEST(World, BadCommandIsCountedNotThrown) {
 }
 
 // A trial's next stage builds a new world; the robot there continues the previous one's motion,
-// so the limit checks of its first step see no jump in acceleration.
-TEST(World, ContinuedMotionHasNoJumpAtTheStageSwitch) {
+// so the limit checks of its first step see no jump in acceleration, and the wrench sensor its
+// drifted bias.
+TEST(World, ContinuedWorldHasNoJumpAtTheStageSwitch) {
   const Eigen::VectorXd ramp = Eigen::VectorXd::Constant(7, 2e-3);  // a = 2 rad/s², j = 2000
   World first(panda(), quiet());
   first.step(ramp, HandCommand::open);
@@ -452,12 +453,24 @@ TEST(World, ContinuedMotionHasNoJumpAtTheStageSwitch) {
   Scenario next = quiet();
   next.q0 = first.measurements().q;
   World continued(panda(), next), restarted(panda(), next);
-  continued.continue_motion(first.robot());
+  continued.continue_from(first);
   continued.step(3.0 * ramp, HandCommand::open);
   restarted.step(3.0 * ramp, HandCommand::open);  // from rest: a = 6 rad/s² at once, j = 6000
   EXPECT_EQ(continued.status().robot.jerk_violations, 0u);
   EXPECT_EQ(continued.status().robot.acceleration_violations, 0u);
   EXPECT_GT(restarted.status().robot.jerk_violations, 0u);
+  // The bias drifts; a world that continues keeps the drifted value.
+  Scenario drifting;
+  drifting.wrench.drift_time_constant = 0.5;
+  drifting.wrench.drift_force = 1.0;
+  World before(panda(), drifting);
+  for (int i = 0; i < 2000; ++i)
+    before.step(Eigen::VectorXd::Zero(7), HandCommand::open);
+  drifting.q0 = before.measurements().q;
+  World after(panda(), drifting);
+  EXPECT_GT((after.wrench_sensor().bias().force - before.wrench_sensor().bias().force).norm(), 0.1);
+  after.continue_from(before);
+  EXPECT_EQ(after.wrench_sensor().bias().force, before.wrench_sensor().bias().force);
 }
 
 }  // namespace

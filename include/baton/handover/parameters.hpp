@@ -32,6 +32,8 @@ struct Parameters {
 
   double reach_speed = 0.4;         ///< mean tool speed of a reaching trajectory [m/s]
   double reach_min_duration = 1.0;  ///< [s]
+  /// Mean tool speed of the final straight approach over the pre-grasp standoff [m/s].
+  double reach_approach_speed = 0.2;
   /// The reach ends this far past the rod's axis along the approach direction (x of {tf}) [m], so
   /// the palm presses on the offered rod and the contact threshold is crossed at once.
   double reach_contact_depth = 0.01;

@@ -112,10 +112,13 @@ class World {
   const Scenario& scenario() const noexcept { return scenario_; }
   const model::RobotModel& model() const noexcept { return model_; }
   const Robot& robot() const noexcept { return robot_; }
-  /// The robot continues the motion of `previous` (its joint velocity and acceleration), so the
-  /// limit checks of the first step see no jump; for a trial's next stage (setup).
-  void continue_motion(const Robot& previous) noexcept {
-    robot_.set_motion(previous.qdot(), previous.qddot());
+  /// Continues from `previous` (a trial's next stage, setup): the robot keeps its joint velocity
+  /// and acceleration, so the limit checks of the first step see no jump, and the wrench sensor
+  /// its drifted bias and noise stream, so the measured wrench does not jump back to the initial
+  /// bias.
+  void continue_from(const World& previous) noexcept {
+    robot_.set_motion(previous.robot_.qdot(), previous.robot_.qddot());
+    wrench_ = previous.wrench_;
   }
   const Human& human() const noexcept { return human_; }
   const SoftHand& hand() const noexcept { return hand_; }
