@@ -345,6 +345,9 @@ const TrialSummary& Trial::finish() {
                 std::to_string(s.violations.acceleration) + ", jerk " +
                 std::to_string(s.violations.jerk) + ", rejected " +
                 std::to_string(s.violations.rejected);
+  } else if (!s.grasped && s.failed_grasps > 0) {
+    s.failure = "not grasped: the hand closed " + std::to_string(s.failed_grasps) +
+                " time(s) without capturing the rod";
   } else if (const auto timed_out = std::find_if(
                  s.transitions.begin(), s.transitions.end(),
                  [](const auto& tr) { return tr.reason == handover::Reason::timeout; });
@@ -354,9 +357,6 @@ const TrialSummary& Trial::finish() {
                 fmt_seconds(params_.passing_timeout) + " s; " +
                 (timed_out->from == State::passing_give ? "the person did not take the rod)"
                                                         : "the person did not let go)");
-  } else if (!s.grasped && s.failed_grasps > 0) {
-    s.failure = "not grasped: the hand closed " + std::to_string(s.failed_grasps) +
-                " time(s) without capturing the rod";
   } else if (not_released_) {
     s.failure =
         "not released: the person still held the rod when the retraction ended (max "

@@ -147,6 +147,21 @@ TEST(Trial, PersonWhoNeverLetsGoIsAPassingTimeout) {
   EXPECT_NEAR(timeout->t - contact->t, handover::Parameters{}.passing_timeout, 2e-3);
 }
 
+TEST(Trial, AMissedGraspIsNamedAsSuchNotAsThePassingTimeout) {
+  // The hand closes outside its capture region: it holds nothing, the release test sees no load
+  // (the robot does not retract with an empty hand) and the passing timeout follows; the cause is
+  // the missed grasp.
+  TrialSpec spec = scenario("giver_default.yaml");
+  spec.stages.front().hand.capture_radius = 0.002;
+  const TrialSummary s = run_trial(panda(), spec, parameters(false));
+  EXPECT_FALSE(s.success);
+  ASSERT_TRUE(s.failure);
+  EXPECT_EQ(s.failure->rfind("not grasped: the hand closed 1 time(s)", 0), 0u) << *s.failure;
+  EXPECT_FALSE(s.grasped);
+  EXPECT_TRUE(std::any_of(s.transitions.begin(), s.transitions.end(),
+                          [](const auto& tr) { return tr.reason == Reason::timeout; }));
+}
+
 TEST(Trial, PassingHasTheStiffnessOfEquation15InTheWorld) {
   // A person who holds on: once the lift is in, robot and person settle where the admittance of
   // eq. 11 balances the pose rows of eq. 9, F − F_des = K_eq,f (p_target − p_tf) (eq. 13–15 with
