@@ -13,9 +13,12 @@
 #include "baton/control/joint_limits.hpp"
 #include "baton/error.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/expect_error.hpp"
 
 namespace baton::control {
 namespace {
+
+using test::expect_error;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDt = 1e-3;
@@ -571,20 +574,6 @@ TEST(JointLimits, PerCycleCallsDoNotAllocate) {
   shaper.compute_box(q, lo, hi);
   shaper.commit(cmd);
   EXPECT_EQ(allocations + counter.count(), 0u);
-}
-
-// Expects `make` to throw baton::Error whose message contains every one of `parts`.
-template <typename Make>
-void expect_error(Make make, std::initializer_list<const char*> parts) {
-  try {
-    make();
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    const std::string message = e.what();
-    for (const char* part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
 }
 
 TEST(JointLimits, InvalidLimitSetsNameJointAndField) {

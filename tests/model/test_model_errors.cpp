@@ -5,9 +5,12 @@
 
 #include "baton/error.hpp"
 #include "baton/model/robot_model.hpp"
+#include "support/expect_error.hpp"
 
 namespace baton::model {
 namespace {
+
+using test::expect_error;
 
 const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
 
@@ -16,20 +19,6 @@ constexpr const char* kLimits = "joints:\n  j1: {acceleration: 10, jerk: 100}\n"
 std::string one_joint(const std::string& joint_body, const std::string& type = "revolute") {
   return R"(<robot name="r"><link name="a"/><link name="b"/><joint name="j1" type=")" + type +
          R"("><parent link="a"/><child link="b"/>)" + joint_body + "</joint></robot>";
-}
-
-// Expects `load` to throw baton::Error whose message contains every one of `parts`.
-template <typename Load>
-void expect_error(Load load, std::initializer_list<const char*> parts) {
-  try {
-    load();
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    const std::string message = e.what();
-    for (const char* part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' not in: " << message;
-    }
-  }
 }
 
 TEST(UrdfErrors, NotXml) {

@@ -14,6 +14,7 @@
 #include "baton/handover/parameters.hpp"
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/campaign.hpp"
+#include "support/expect_error.hpp"
 
 namespace baton::sim {
 namespace {
@@ -48,13 +49,7 @@ std::filesystem::path scratch(const std::string& name) {
 
 // Expects protocol_from_string(yaml) to fail with a message containing every one of `parts`.
 void expect_protocol_error(const std::string& yaml, std::initializer_list<const char*> parts) {
-  try {
-    protocol_from_string(yaml, "p.yaml");
-    ADD_FAILURE() << "no error for:\n" << yaml;
-  } catch (const Error& e) {
-    for (const char* part : parts)
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { protocol_from_string(yaml, "p.yaml"); }, parts);
 }
 
 TEST(Campaign, Paper28CoversTheQuarterSphereWorkspace) {

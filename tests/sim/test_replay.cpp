@@ -13,6 +13,7 @@
 #include "baton/sim/replay.hpp"
 #include "baton/sim/world.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/expect_error.hpp"
 
 namespace baton::sim {
 namespace {
@@ -26,13 +27,7 @@ const model::RobotModel& panda() {
 
 // Expects `text` to fail with a message containing every one of `parts`.
 void expect_error(const std::string& text, std::initializer_list<const char*> parts) {
-  try {
-    recording_from_string(text, "rec.csv");
-    ADD_FAILURE() << "no error for:\n" << text;
-  } catch (const Error& e) {
-    for (const char* part : parts)
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-  }
+  test::expect_error([&] { recording_from_string(text, "rec.csv"); }, parts);
 }
 
 // A person's reach recorded at 100 Hz: from (0.95, 0.05, 0.15) to (0.55, 0, 0.40) in 1 s

@@ -12,6 +12,7 @@
 #include "baton/sim/recorder.hpp"
 #include "baton/sim/trial.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/expect_error.hpp"
 
 namespace baton::sim {
 namespace {
@@ -44,15 +45,6 @@ TrialSpec scenario(const std::string& file) {
 const TrialSummary& demo_summary() {
   static const TrialSummary summary = run_trial(panda(), demo_spec(), parameters());
   return summary;
-}
-
-std::string message_of(auto&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(Trial, DemoSucceedsWithTheFig7Sequence) {
@@ -288,24 +280,24 @@ TEST(Trial, RecordingOnWritesOneRowPerCycleWithoutAllocating) {
 }
 
 TEST(Trial, BadFilesNameFileAndKey) {
-  const std::string unknown = message_of([] {
+  const std::string unknown = test::error_of([] {
     trial_from_string("name: x\nstages:\n  - human: {role: giver, stifness: 400}\n", "t.yaml");
   });
   EXPECT_NE(unknown.find("t.yaml"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("stages[0]"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("human.stifness"), std::string::npos) << unknown;
-  const std::string top = message_of([] { trial_from_string("stages: []\n", "t.yaml"); });
+  const std::string top = test::error_of([] { trial_from_string("stages: []\n", "t.yaml"); });
   EXPECT_NE(top.find("'stages'"), std::string::npos) << top;
-  const std::string extra = message_of(
+  const std::string extra = test::error_of(
       [] { trial_from_string("stagez: 1\nstages:\n  - human: {role: giver}\n", "t.yaml"); });
   EXPECT_NE(extra.find("'stagez'"), std::string::npos) << extra;
   const std::string order =
-      message_of([] { trial_from_string("stages:\n  - human: {role: receiver}\n", "t.yaml"); });
+      test::error_of([] { trial_from_string("stages:\n  - human: {role: receiver}\n", "t.yaml"); });
   EXPECT_NE(order.find("giver"), std::string::npos) << order;
-  const std::string missing = message_of([] { load_trial("/nonexistent/trial.yaml"); });
+  const std::string missing = test::error_of([] { load_trial("/nonexistent/trial.yaml"); });
   EXPECT_NE(missing.find("/nonexistent/trial.yaml"), std::string::npos) << missing;
   const std::string params =
-      message_of([] { handover::parse_parameters("contact_treshold: 1.0\n", "p.yaml"); });
+      test::error_of([] { handover::parse_parameters("contact_treshold: 1.0\n", "p.yaml"); });
   EXPECT_NE(params.find("p.yaml"), std::string::npos) << params;
   EXPECT_NE(params.find("contact_treshold"), std::string::npos) << params;
 }

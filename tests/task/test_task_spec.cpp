@@ -4,21 +4,14 @@
 
 #include "baton/error.hpp"
 #include "baton/task/task_spec.hpp"
+#include "support/expect_error.hpp"
 
 namespace baton::task {
 namespace {
 
 const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
 
-template <typename F>
-std::string error_of(F f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using test::error_of;
 
 class TaskSpecTest : public ::testing::Test {
  protected:
