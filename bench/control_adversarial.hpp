@@ -38,7 +38,7 @@ class Rig {
  public:
   explicit Rig(const std::filesystem::path& models)
       : robot_(model::RobotModel::panda(models)), spec_(robot_) {
-    const expr::FrameExpr tool = robot_.pose("panda_grasp_centre");
+    const expr::FrameExpr tool = robot_.pose(model::kPandaToolLink);
     const expr::VectorExpr p = expr::origin(tool);
     const expr::ScalarExpr k = expr::input_scalar("k");
     spec_.add_target("position", k * (p - expr::input_vector("goal")), {.gain = 2.0});

@@ -52,7 +52,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const baton::model::RobotModel& robot = panda();
   baton::fuzz::expect_only_errors([&] {
     baton::task::TaskSpec spec(robot);
-    const e::FrameExpr tool = robot.pose("panda_grasp_centre");
+    const e::FrameExpr tool = robot.pose(baton::model::kPandaToolLink);
     const auto goal = e::input_vector("goal");
     spec.add_target("position", e::origin(tool) - goal, options(in));
     if (in.ConsumeBool()) {

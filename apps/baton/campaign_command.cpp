@@ -123,10 +123,10 @@ std::string robot_polyline(const Eigen::VectorXd& q) {
   const model::RobotModel robot = model::RobotModel::panda(models_dir());
   const Eigen::VectorXd config = q.size() ? q : model::panda_ready_configuration();
   std::string out;
-  for (const char* link :
-       {"panda_link0", "panda_link1", "panda_link2", "panda_link3", "panda_link4", "panda_link5",
-        "panda_link6", "panda_link7", "panda_link8", "panda_hand", "panda_grasp_centre"}) {
-    const expr::Vector3 p = robot.link_pose(link, config).p;
+  std::vector<expr::Frame> poses(static_cast<std::size_t>(robot.num_links()));
+  robot.forward_kinematics(config, poses);
+  for (const int link : robot.chain_to(model::kPandaToolLink)) {
+    const expr::Vector3& p = poses[static_cast<std::size_t>(link)].p;
     out += fmt::format("{} {} {}\n", p.x(), p.y(), p.z());
   }
   return out;

@@ -8,7 +8,7 @@ namespace baton::handover {
 namespace {
 
 constexpr double kDt = 1e-3;
-constexpr const char* kTool = "panda_grasp_centre";
+constexpr std::string_view kTool = model::kPandaToolLink;
 
 }  // namespace
 

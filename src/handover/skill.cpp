@@ -29,6 +29,24 @@ std::string_view to_string(State state) noexcept {
   return "unknown";
 }
 
+std::string_view to_string(HandState state) noexcept {
+  switch (state) {
+    case HandState::open:
+      return "open";
+    case HandState::closing:
+      return "closing";
+    case HandState::closed:
+      return "closed";
+    case HandState::opening:
+      return "opening";
+  }
+  return "?";
+}
+
+std::string_view to_string(HandCommand command) noexcept {
+  return command == HandCommand::close ? "close" : "open";
+}
+
 std::string_view to_string(Reason reason) noexcept {
   switch (reason) {
     case Reason::object_entered_workspace:

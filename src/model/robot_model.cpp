@@ -376,6 +376,15 @@ bool RobotModel::has_link(std::string_view name) const {
   return std::any_of(links_.begin(), links_.end(), [&](const Link& l) { return l.name == name; });
 }
 
+std::vector<int> RobotModel::chain_to(std::string_view link) const {
+  std::vector<int> chain;
+  for (int i = link_index(link); i >= 0; i = links_[static_cast<std::size_t>(i)].parent) {
+    chain.push_back(i);
+  }
+  std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
 int RobotModel::link_index(std::string_view name) const {
   for (std::size_t i = 0; i < links_.size(); ++i) {
     if (links_[i].name == name) return static_cast<int>(i);

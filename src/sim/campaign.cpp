@@ -448,7 +448,7 @@ std::string rows_csv(std::vector<TrialRow> rows) {
         number(r.offer_axis.z()),
         std::to_string(r.seed),
         r.success ? "1" : "0",
-        to_string(r.failure_kind),
+        std::string(to_string(r.failure_kind)),
         csv_cell(r.failure_reason),
         csv_cell(r.failure),
         r.failure_time_s ? number(*r.failure_time_s) : std::string(),

@@ -28,7 +28,7 @@ Frame interpolate(const Frame& a, const Frame& b, double s) noexcept {
 }
 }  // namespace
 
-const char* to_string(HumanPhase phase) noexcept {
+std::string_view to_string(HumanPhase phase) noexcept {
   switch (phase) {
     case HumanPhase::waiting:
       return "waiting";
@@ -54,7 +54,7 @@ const char* to_string(HumanPhase phase) noexcept {
   return "?";
 }
 
-const char* to_string(BodyPart part) noexcept {
+std::string_view to_string(BodyPart part) noexcept {
   switch (part) {
     case BodyPart::hand:
       return "hand";

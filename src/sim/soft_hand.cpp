@@ -4,20 +4,6 @@
 
 namespace baton::sim {
 
-const char* to_string(HandState state) noexcept {
-  switch (state) {
-    case HandState::open:
-      return "open";
-    case HandState::closing:
-      return "closing";
-    case HandState::closed:
-      return "closed";
-    case HandState::opening:
-      return "opening";
-  }
-  return "?";
-}
-
 bool SoftHand::step(HandCommand command, double dt) noexcept {
   if (command == HandCommand::close) {
     if (closure_ >= 1.0) {

@@ -75,7 +75,7 @@ FailureKind collision_kind(CollisionKind kind) noexcept {
 
 }  // namespace
 
-const char* to_string(FailureKind kind) noexcept {
+std::string_view to_string(FailureKind kind) noexcept {
   switch (kind) {
     case FailureKind::none:
       return "none";
@@ -245,24 +245,6 @@ std::string message(const Outcome& o) {
   return "?";
 }
 
-handover::HandState to_skill(HandState state) noexcept {
-  switch (state) {
-    case HandState::open:
-      return handover::HandState::open;
-    case HandState::closing:
-      return handover::HandState::closing;
-    case HandState::closed:
-      return handover::HandState::closed;
-    case HandState::opening:
-      return handover::HandState::opening;
-  }
-  return handover::HandState::open;
-}
-
-HandCommand to_sim(handover::HandCommand command) noexcept {
-  return command == handover::HandCommand::close ? HandCommand::close : HandCommand::open;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Trial files
 
@@ -390,7 +372,7 @@ Trial::Trial(const model::RobotModel& model, TrialSpec spec, const handover::Par
       throw Error("trial '" + spec_.name + "': every stage must have the first stage's dt");
     }
   }
-  skill_ = std::make_unique<handover::HandoverSkill>(model_, params_, "panda_grasp_centre",
+  skill_ = std::make_unique<handover::HandoverSkill>(model_, params_, model::kPandaToolLink,
                                                      spec_.stages.front().dt);
   collisions_.reserve(kCollisionCapacity);
   const Scenario& first = spec_.stages.front();
@@ -427,9 +409,9 @@ bool Trial::step(Recorder* recorder) {
   input_.object_valid = m.object.valid;
   input_.force = m.wrench.force;
   input_.moment = m.wrench.moment;
-  input_.hand = to_skill(m.hand);
+  input_.hand = m.hand;
   out_ = &skill_->step(input_);
-  world_->step(out_->joint_velocity, to_sim(out_->hand));
+  world_->step(out_->joint_velocity, out_->hand);
   ++cycles_;
   accumulate();
 
@@ -454,7 +436,7 @@ bool Trial::step(Recorder* recorder) {
   for (std::size_t i = seen_collisions_; i < events.size(); ++i) {
     if (collisions_.size() < collisions_.capacity()) {
       // Strings built only on a collision (which ends the trial).
-      collisions_.push_back({t_offset_ + events[i].time, to_string(events[i].kind),
+      collisions_.push_back({t_offset_ + events[i].time, std::string(to_string(events[i].kind)),
                              std::string(events[i].link), std::string(events[i].other),
                              events[i].depth, events[i].kind});
     }
@@ -654,8 +636,8 @@ const TrialSummary& Trial::finish() {
     o.kind = FailureKind::timeout;
     o.time = s.duration_s;
     o.other = handover::to_string(state);
-    o.detail = std::string("person ") + to_string(truth.human_phase) + ", rod held by " +
-               to_string(truth.holder);
+    o.detail = "person " + std::string(to_string(truth.human_phase)) + ", rod held by " +
+               std::string(to_string(truth.holder));
   } else if (!s.grasped) {
     o.kind = FailureKind::not_grasped;
   } else if (!s.retracted) {

@@ -25,7 +25,7 @@ std::uint64_t sub_seed(std::uint64_t seed, std::uint64_t stream) noexcept {
 }
 }  // namespace
 
-const char* to_string(RodHolder holder) noexcept {
+std::string_view to_string(RodHolder holder) noexcept {
   switch (holder) {
     case RodHolder::human:
       return "human";
@@ -39,7 +39,7 @@ const char* to_string(RodHolder holder) noexcept {
   return "?";
 }
 
-const char* to_string(CollisionKind kind) noexcept {
+std::string_view to_string(CollisionKind kind) noexcept {
   switch (kind) {
     case CollisionKind::robot_person:
       return "robot_person";
@@ -64,7 +64,13 @@ World::World(const model::RobotModel& model, const Scenario& scenario)
              sub_seed(scenario_.seed, 1)),
       tracker_(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 2)),
       wrench_(scenario_.wrench, scenario_.dt, sub_seed(scenario_.seed, 3)) {
-  if (model_.has_link("panda_hand")) hand_link_ = model_.link_index("panda_hand");
+  // The hand is the tool link itself or its nearest ancestor that carries a capsule.
+  const std::vector<int> tool_chain = model_.chain_to(model_.link_name(robot_.tool_link()));
+  for (auto l = tool_chain.rbegin(); l != tool_chain.rend() && hand_link_ < 0; ++l) {
+    for (std::size_t i = 0; i < robot_.capsules().size(); ++i) {
+      if (robot_.capsule_link(i) == *l) hand_link_ = *l;
+    }
+  }
   events_.resize(kEventCapacity);
   const std::size_t n = robot_.capsules().size();
   // Links in chain order (parents before children) that carry capsules: consecutive ones are

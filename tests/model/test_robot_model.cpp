@@ -4,6 +4,7 @@
 #include <numbers>
 #include <random>
 
+#include "baton/error.hpp"
 #include "baton/expr/plan.hpp"
 #include "baton/model/robot_model.hpp"
 #include "support/allocation_counter.hpp"
@@ -57,6 +58,30 @@ TEST(Panda, JointsAndLimitsMatchTheDatasheet) {
   EXPECT_DOUBLE_EQ(panda.jerk_limits()[1], 3750.0);
   EXPECT_TRUE(panda.has_link("panda_grasp_centre"));
   EXPECT_EQ(panda.collision_capsules().size(), 10u);
+}
+
+TEST(Panda, ChainToTheToolRunsFromTheBase) {
+  const RobotModel robot = RobotModel::panda(kModels);
+  const std::vector<int> chain = robot.chain_to(kPandaToolLink);
+  std::vector<std::string> names;
+  for (const int l : chain)
+    names.push_back(robot.link_name(l));
+  const std::vector<std::string> expected = {"panda_link0",
+                                             "panda_link1",
+                                             "panda_link2",
+                                             "panda_link3",
+                                             "panda_link4",
+                                             "panda_link5",
+                                             "panda_link6",
+                                             "panda_link7",
+                                             "panda_link8",
+                                             "panda_hand",
+                                             std::string(kPandaToolLink)};
+  EXPECT_EQ(names, expected);
+  EXPECT_EQ(robot.link_parent(0), -1);
+  for (std::size_t i = 1; i < chain.size(); ++i)
+    EXPECT_EQ(robot.link_parent(chain[i]), chain[i - 1]);
+  EXPECT_THROW((void)robot.chain_to("no_such_link"), Error);
 }
 
 TEST(Panda, FlangeAtTheReadyPose) {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "baton/control/controller.hpp"
+#include "baton/handover/hand.hpp"
 #include "baton/handover/parameters.hpp"
 #include "baton/model/robot_model.hpp"
 
@@ -59,9 +60,6 @@ struct Transition {
   Reason reason = Reason::contact;
 };
 
-enum class HandState : std::uint8_t { open, closing, closed, opening };
-enum class HandCommand : std::uint8_t { open, close };
-
 /// What the skill reads each cycle (a robot driver's measurements).
 struct SkillInput {
   double t = 0.0;             ///< [s]
@@ -88,7 +86,7 @@ class HandoverSkill {
   /// Builds the phase specs (one group each) and compiles them; `robot` must outlive the skill.
   /// `dt` [s] is the period at which step() is called (the controller's limit box uses it).
   HandoverSkill(const model::RobotModel& robot, const Parameters& parameters,
-                std::string_view tool_link = "panda_grasp_centre", double dt = 1e-3);
+                std::string_view tool_link = model::kPandaToolLink, double dt = 1e-3);
   ~HandoverSkill();
 
   /// Starts in idle at q (at rest) and time t.

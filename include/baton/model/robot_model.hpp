@@ -92,6 +92,11 @@ class RobotModel {
     return links_.at(static_cast<std::size_t>(index)).name;
   }
   bool has_link(std::string_view name) const;
+  /// Index of a link's parent link, -1 for the base.
+  int link_parent(int index) const { return links_.at(static_cast<std::size_t>(index)).parent; }
+  /// The links from the base to `link` (both included), parents first; throws baton::Error if
+  /// the model has no such link.
+  std::vector<int> chain_to(std::string_view link) const;
   /// Index of a link; throws baton::Error if the model has no such link.
   int link_index(std::string_view name) const;
 
@@ -141,6 +146,10 @@ class RobotModel {
 
   friend class ModelBuilder;
 };
+
+/// The shipped Panda's tool link: the grasp centre between the soft hand's fingers, {tf}
+/// (docs/conventions.md). The one place the CLI, the world and the skill take its name from.
+inline constexpr std::string_view kPandaToolLink = "panda_grasp_centre";
 
 /// The Panda's "ready" configuration q = [0, −π/4, 0, −3π/4, 0, π/2, π/4] [rad] (docs/panda.md):
 /// the flange is at (0.3069, 0, 0.5903) m, pointing down.

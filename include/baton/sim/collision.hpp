@@ -27,7 +27,7 @@ enum class CollisionKind {
 };
 constexpr int kCollisionKinds = 5;
 
-const char* to_string(CollisionKind kind) noexcept;
+std::string_view to_string(CollisionKind kind) noexcept;
 
 struct CollisionEvent {
   double time = 0.0;  ///< [s]

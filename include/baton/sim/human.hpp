@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <string_view>
 
 #include "baton/sim/geometry.hpp"
 #include "baton/sim/random.hpp"
@@ -27,12 +28,12 @@ enum class HumanPhase {
   done,         ///< at rest after withdrawing
 };
 
-const char* to_string(HumanPhase phase) noexcept;
+std::string_view to_string(HumanPhase phase) noexcept;
 
 /// The person's body as capsules (BodyPart order).
 enum class BodyPart { hand, forearm, upper_arm, torso, head };
 constexpr std::size_t kBodyParts = 5;
-const char* to_string(BodyPart part) noexcept;
+std::string_view to_string(BodyPart part) noexcept;
 using Body = std::array<WorldCapsule, kBodyParts>;
 
 /// Body proportions of a 1.75 m adult standing on a floor `floor_below_table` under the table's

@@ -23,9 +23,9 @@ struct RobotStatus {
 
 class Robot {
  public:
-  /// `tool_link`: the link whose frame is {tf} (panda_grasp_centre). Allocates.
+  /// `tool_link`: the link whose frame is {tf} (the Panda's: model::kPandaToolLink). Allocates.
   Robot(const model::RobotModel& model, const Eigen::VectorXd& q0,
-        std::string_view tool_link = "panda_grasp_centre");
+        std::string_view tool_link = model::kPandaToolLink);
 
   /// Integrates q̇ over dt and updates all poses. noexcept, allocation-free.
   void step(const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept;
@@ -40,6 +40,8 @@ class Robot {
   /// Ignored unless both have the model's dimension and are finite.
   void set_motion(const Eigen::VectorXd& qdot, const Eigen::VectorXd& qddot) noexcept;
   /// {tf} in {w}.
+  /// Index of the tool link in the model.
+  int tool_link() const noexcept { return tool_index_; }
   const Frame& tool() const noexcept { return poses_[static_cast<std::size_t>(tool_index_)]; }
   /// Tool velocity in {w} [m/s] (finite difference of the last step).
   const Vector3& tool_velocity() const noexcept { return tool_velocity_; }

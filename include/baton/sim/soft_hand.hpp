@@ -2,14 +2,13 @@
 // The one-actuator soft hand: one command (open / close), a closure that moves linearly between 0
 // (open) and 1 (closed) in the configured closing/opening times.
 
+#include "baton/handover/hand.hpp"
 #include "baton/sim/scenario.hpp"
 
 namespace baton::sim {
 
-enum class HandCommand { open, close };
-enum class HandState { open, closing, closed, opening };
-
-const char* to_string(HandState state) noexcept;
+using handover::HandCommand;
+using handover::HandState;
 
 class SoftHand {
  public:

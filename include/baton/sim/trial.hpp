@@ -99,7 +99,7 @@ enum class FailureKind {
   incomplete,
 };
 /// Snake-case name ("collision_robot_person", "dropped_by_person", ...).
-const char* to_string(FailureKind kind) noexcept;
+std::string_view to_string(FailureKind kind) noexcept;
 /// The kind of a name from to_string; nullopt if none.
 std::optional<FailureKind> failure_kind_from_string(std::string_view name) noexcept;
 /// Whether no robot could have won the trial (left out of success rates; reported apart).
@@ -222,9 +222,5 @@ class Trial {
 /// Runs a whole trial.
 TrialSummary run_trial(const model::RobotModel& model, const TrialSpec& spec,
                        const handover::Parameters& parameters, Recorder* recorder = nullptr);
-
-/// Mapping between the sim's and the skill's hand types.
-handover::HandState to_skill(HandState state) noexcept;
-HandCommand to_sim(handover::HandCommand command) noexcept;
 
 }  // namespace baton::sim

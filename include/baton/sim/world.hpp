@@ -48,7 +48,7 @@ struct Measurements {
 
 /// Who supports the rod.
 enum class RodHolder { human, robot, both, none };
-const char* to_string(RodHolder holder) noexcept;
+std::string_view to_string(RodHolder holder) noexcept;
 
 /// Ground truth after a step.
 struct Truth {
