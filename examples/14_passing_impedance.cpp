@@ -10,7 +10,7 @@ using namespace baton;
 
 int main() {
   const auto panda = model::RobotModel::panda(BATON_MODELS_DIR);
-  const expr::FrameExpr tool = panda.pose("panda_grasp_centre");
+  const expr::FrameExpr tool = panda.pose(model::kPandaToolLink);
   const handover::PassingParameters parameters;  // Table 1, C_f⁻¹ = diag(200, 70, 170) N/m
 
   task::TaskSpec spec(panda);
@@ -19,7 +19,7 @@ int main() {
   control::Controller controller(spec);
 
   Eigen::VectorXd q = model::panda_ready_configuration();
-  const expr::Frame held = panda.link_pose("panda_grasp_centre", q);
+  const expr::Frame held = panda.link_pose(model::kPandaToolLink, q);
   // F_meas is the force the robot exerts on the person, in {w} (docs/conventions.md §3): the person
   // pushes the rod towards the robot (−x) and down, so the robot exerts +x and +z on them.
   const expr::Vector3 f_meas(4.0, 0.0, 13.0);
@@ -36,7 +36,7 @@ int main() {
   }
   const expr::Vector3 k = parameters.equivalent_stiffness_force();
   const expr::Vector3 predicted = -(f_meas - parameters.desired_force).cwiseQuotient(k);
-  const expr::Vector3 measured = panda.link_pose("panda_grasp_centre", q).p - held.p;
+  const expr::Vector3 measured = panda.link_pose(model::kPandaToolLink, q).p - held.p;
   std::printf("equivalent stiffness K_eq,f (eq. 15): %.0f %.0f %.0f N/m\n", k.x(), k.y(), k.z());
   std::printf("deflection after 20 s   predicted [mm]  measured [mm]\n");
   const char* axis[3] = {"x", "y", "z"};
@@ -44,5 +44,5 @@ int main() {
     std::printf("  %s                     %13.3f  %13.3f\n", axis[i], 1e3 * predicted[i],
                 1e3 * measured[i]);
   }
-  return 0;
+  return (predicted - measured).norm() < 1e-4 ? 0 : 1;  // within 0.1 mm
 }
