@@ -124,7 +124,7 @@ Recorder::~Recorder() = default;
 
 void Recorder::record(const Trial& trial, const char* events) noexcept {
   if (!file_.stream() || error_ || full_) return;
-  const World& w = trial.world();
+  const WorldBackend& w = trial.world();
   const Measurements& m = w.measurements();
   const Truth& tr = w.truth();
   const handover::SkillOutput& out = trial.output();

@@ -6,8 +6,11 @@
 
 namespace baton::sim {
 
-Robot::Robot(const model::RobotModel& model, const Eigen::VectorXd& q0, std::string_view tool_link)
-    : model_(&model), tool_index_(model.link_index(tool_link)) {
+Robot::Robot(std::shared_ptr<const model::RobotModel> model_ptr, const Eigen::VectorXd& q0,
+             std::string_view tool_link)
+    : model_(model_ptr ? std::move(model_ptr) : throw Error("sim::Robot: no robot model")),
+      tool_index_(model_->link_index(tool_link)) {
+  const model::RobotModel& model = *model_;
   const int n = model.num_joints();
   if (q0.size() != n) {
     throw Error("sim::Robot: q0 has " + std::to_string(q0.size()) + " entries, the model " +
@@ -47,6 +50,17 @@ void Robot::update_poses() noexcept {
     capsules_[i].b = T.R * defs[i].b + T.p;
     capsules_[i].radius = defs[i].radius;
   }
+}
+
+void Robot::set_state(const Eigen::Ref<const Eigen::VectorXd>& q,
+                      const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept {
+  if (q.size() != q_.size() || qdot.size() != q_.size()) return;
+  const Vector3 p_before = tool().p;
+  qddot_ = (qdot - qdot_) / dt;
+  qdot_ = qdot;
+  q_ = q;
+  update_poses();
+  tool_velocity_ = (tool().p - p_before) / dt;
 }
 
 void Robot::step(const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept {

@@ -349,8 +349,12 @@ void set_seed(TrialSpec& spec, std::uint64_t seed) noexcept {
 // ---------------------------------------------------------------------------------------------
 // Trial
 
-Trial::Trial(const model::RobotModel& model, TrialSpec spec, const handover::Parameters& parameters)
-    : model_(model), spec_(std::move(spec)), params_(parameters) {
+Trial::Trial(const model::RobotModel& model, TrialSpec spec, const handover::Parameters& parameters,
+             WorldFactory world)
+    : model_(model),
+      factory_(world ? std::move(world) : kinematic_world_factory()),
+      spec_(std::move(spec)),
+      params_(parameters) {
   if (spec_.stages.empty()) throw Error("trial '" + spec_.name + "': no scenario");
   if (spec_.stages.front().human.role != HumanRole::giver) {
     throw Error("trial '" + spec_.name +
@@ -411,7 +415,9 @@ void Trial::start_stage(std::size_t k, const Eigen::VectorXd& q) {
   if (q.size() > 0) s.q0 = q;
   // The trial's time limit rules (the world stops at its own duration).
   s.duration = std::max(s.dt, spec_.duration - t_offset_) + s.dt;
-  auto next = std::make_unique<World>(model_, s);
+  if (!shared_model_) shared_model_ = std::make_shared<const model::RobotModel>(model_);
+  std::unique_ptr<WorldBackend> next = factory_(shared_model_, s);
+  if (!next) throw Error("trial '" + spec_.name + "': the world factory built no world");
   if (world_) next->continue_from(*world_);  // the robot and the wrench sensor carry on
   world_ = std::move(next);
   stage_ = k;
@@ -671,8 +677,9 @@ const TrialSummary& Trial::finish() {
 }
 
 TrialSummary run_trial(const model::RobotModel& model, const TrialSpec& spec,
-                       const handover::Parameters& parameters, Recorder* recorder) {
-  Trial trial(model, spec, parameters);
+                       const handover::Parameters& parameters, Recorder* recorder,
+                       WorldFactory world) {
+  Trial trial(model, spec, parameters, std::move(world));
   return trial.run(recorder);
 }
 

@@ -56,15 +56,18 @@ const char* to_string(CollisionKind kind) noexcept {
 }
 
 World::World(const model::RobotModel& model, const Scenario& scenario)
-    : model_(model),
+    : World(std::make_shared<const model::RobotModel>(model), scenario) {}
+
+World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario)
+    : model_(model ? std::move(model) : throw Error("sim::World: no robot model")),
       scenario_((validate(scenario, "scenario '" + scenario.name + "'"), scenario)),
-      robot_(model_, initial_q(model_, scenario_)),
+      robot_(model_, initial_q(*model_, scenario_)),
       hand_(scenario_.hand),
       human_(scenario_.human, scenario_.rod, scenario_.world.table_height,
              sub_seed(scenario_.seed, 1)),
       tracker_(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 2)),
       wrench_(scenario_.wrench, scenario_.dt, sub_seed(scenario_.seed, 3)) {
-  if (model_.has_link("panda_hand")) hand_link_ = model_.link_index("panda_hand");
+  if (model_->has_link("panda_hand")) hand_link_ = model_->link_index("panda_hand");
   events_.resize(kEventCapacity);
   const std::size_t n = robot_.capsules().size();
   // Links in chain order (parents before children) that carry capsules: consecutive ones are
@@ -115,6 +118,23 @@ World::World(const model::RobotModel& model, const Scenario& scenario)
   meas_.hand = hand_.state();
   meas_.hand_closure = hand_.closure();
   fill_truth();
+}
+
+void World::continue_from(const WorldBackend& previous) {
+  const auto* p = dynamic_cast<const World*>(&previous);
+  if (!p) {
+    throw Error("sim::World: cannot continue from a '" + std::string(previous.name()) +
+                "' world (a trial's stages run in one kind of world)");
+  }
+  robot_.set_motion(p->robot_.qdot(), p->robot_.qddot());
+  wrench_ = p->wrench_;
+  hand_motion_ = p->hand_motion_;
+}
+
+WorldFactory kinematic_world_factory() {
+  return [](std::shared_ptr<const model::RobotModel> model, const Scenario& scenario) {
+    return std::make_unique<World>(std::move(model), scenario);
+  };
 }
 
 void World::rod_axis(Vector3& bottom, Vector3& top) const noexcept {
@@ -261,7 +281,7 @@ void World::record(CollisionKind kind, int capsule, std::string_view other, doub
   e.time = meas_.time;
   e.kind = kind;
   e.capsule = capsule;
-  e.link = model_.collision_capsules()[static_cast<std::size_t>(capsule)].link;
+  e.link = model_->collision_capsules()[static_cast<std::size_t>(capsule)].link;
   e.other = other;
   e.depth = depth;
 }
@@ -346,7 +366,7 @@ void World::detect_collisions() noexcept {
     }
     char& ts = touching_self_[k];
     if (touch && !ts) {
-      record(CollisionKind::self, i, model_.collision_capsules()[static_cast<std::size_t>(j)].link,
+      record(CollisionKind::self, i, model_->collision_capsules()[static_cast<std::size_t>(j)].link,
              -d);
     }
     ts = touch;

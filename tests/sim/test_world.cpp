@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -416,6 +417,37 @@ TEST(World, SameSeedSameRunDifferentSeedDifferentRun) {
   ASSERT_EQ(a.size(), b.size());
   EXPECT_TRUE(a == b);  // bit for bit
   EXPECT_FALSE(a == c);
+}
+
+TEST(World, AMovedWorldRunsOnAsTheOriginalWould) {
+  // Two identical worlds step alike; one is moved (construction and assignment) halfway, and its
+  // original storage is destroyed: the moved world must continue bit for bit.
+  const Scenario s = quiet();
+  World reference(panda(), s);
+  auto moved_from = std::make_unique<World>(panda(), s);
+  Scripted robot(panda());
+  const Frame goal = offer_grasp(s);
+  const auto command = [&](World& w) { return robot.qdot(w.measurements().q, goal); };
+  for (int k = 0; k < 1000; ++k) {
+    reference.step(command(reference), HandCommand::open);
+    moved_from->step(command(*moved_from), HandCommand::open);
+  }
+  World moved(std::move(*moved_from));
+  moved_from.reset();
+  World assigned(panda(), quiet(HumanRole::receiver));
+  assigned = std::move(moved);
+  for (int k = 0; k < 1500; ++k) {
+    reference.step(command(reference), k > 500 ? HandCommand::close : HandCommand::open);
+    assigned.step(command(assigned), k > 500 ? HandCommand::close : HandCommand::open);
+  }
+  EXPECT_EQ(assigned.time(), reference.time());
+  EXPECT_TRUE(assigned.measurements().q == reference.measurements().q);
+  EXPECT_TRUE(assigned.truth().tool.p == reference.truth().tool.p);
+  EXPECT_TRUE(assigned.truth().object.p == reference.truth().object.p);
+  EXPECT_EQ(assigned.robot().capsules().size(), reference.robot().capsules().size());
+  EXPECT_TRUE(assigned.robot().capsules().back().a == reference.robot().capsules().back().a);
+  EXPECT_EQ(&assigned.robot().model(), &assigned.model());
+  EXPECT_GT((assigned.truth().tool.p - World(panda(), s).truth().tool.p).norm(), 0.05);
 }
 
 // Runs a scripted grasp of the offered rod (approach until contact, close where it is) and

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -24,7 +25,7 @@ struct RobotStatus {
 class Robot {
  public:
   /// `tool_link`: the link whose frame is {tf} (panda_grasp_centre). Allocates.
-  Robot(const model::RobotModel& model, const Eigen::VectorXd& q0,
+  Robot(std::shared_ptr<const model::RobotModel> model, const Eigen::VectorXd& q0,
         std::string_view tool_link = "panda_grasp_centre");
 
   /// Integrates q̇ over dt and updates all poses. noexcept, allocation-free.
@@ -39,6 +40,11 @@ class Robot {
   /// against (a robot already moving, e.g. continuing from another world) [rad/s, rad/s²].
   /// Ignored unless both have the model's dimension and are finite.
   void set_motion(const Eigen::VectorXd& qdot, const Eigen::VectorXd& qddot) noexcept;
+  /// Sets the measured state of a robot simulated elsewhere (a physics world): q, q̇ [rad,
+  /// rad/s], q̈ the backward difference over dt [s]; updates the poses and the tool velocity. No
+  /// command checks. Ignored unless the sizes match.
+  void set_state(const Eigen::Ref<const Eigen::VectorXd>& q,
+                 const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept;
   /// {tf} in {w}.
   const Frame& tool() const noexcept { return poses_[static_cast<std::size_t>(tool_index_)]; }
   /// Tool velocity in {w} [m/s] (finite difference of the last step).
@@ -53,7 +59,7 @@ class Robot {
  private:
   void update_poses() noexcept;
 
-  const model::RobotModel* model_;
+  std::shared_ptr<const model::RobotModel> model_;
   int tool_index_;
   Eigen::VectorXd q_, qdot_, qddot_, lower_, upper_, vmax_, amax_, jmax_;
   std::vector<Frame> poses_;

@@ -161,8 +161,10 @@ struct TrialSummary {
 
 class Trial {
  public:
-  /// Builds the skill and the first stage's world. Throws baton::Error on bad input.
-  Trial(const model::RobotModel& model, TrialSpec spec, const handover::Parameters& parameters);
+  /// Builds the skill and the first stage's world with `world` (the kinematic world if empty).
+  /// Throws baton::Error on bad input.
+  Trial(const model::RobotModel& model, TrialSpec spec, const handover::Parameters& parameters,
+        WorldFactory world = {});
   ~Trial();
   Trial(const Trial&) = delete;
   Trial& operator=(const Trial&) = delete;
@@ -179,7 +181,7 @@ class Trial {
   const TrialSummary& summary() const noexcept { return summary_; }
   double time() const noexcept;
   bool done() const noexcept { return done_; }
-  const World& world() const noexcept { return *world_; }
+  const WorldBackend& world() const noexcept { return *world_; }
   const handover::HandoverSkill& skill() const noexcept { return *skill_; }
   const handover::SkillOutput& output() const noexcept { return *out_; }
   const TrialSpec& spec() const noexcept { return spec_; }
@@ -191,10 +193,12 @@ class Trial {
   void accumulate() noexcept;
 
   const model::RobotModel& model_;
+  std::shared_ptr<const model::RobotModel> shared_model_;  // the worlds' (one copy per trial)
+  WorldFactory factory_;
   TrialSpec spec_;
   handover::Parameters params_;
   std::unique_ptr<handover::HandoverSkill> skill_;
-  std::unique_ptr<World> world_;
+  std::unique_ptr<WorldBackend> world_;
   std::size_t stage_ = 0;
   double t_offset_ = 0.0;
   handover::SkillInput input_;
@@ -221,7 +225,8 @@ class Trial {
 
 /// Runs a whole trial.
 TrialSummary run_trial(const model::RobotModel& model, const TrialSpec& spec,
-                       const handover::Parameters& parameters, Recorder* recorder = nullptr);
+                       const handover::Parameters& parameters, Recorder* recorder = nullptr,
+                       WorldFactory world = {});
 
 /// Mapping between the sim's and the skill's hand types.
 handover::HandState to_skill(HandState state) noexcept;

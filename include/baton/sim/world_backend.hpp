@@ -1,0 +1,158 @@
+#pragma once
+// The seam between a trial and the world it runs in (docs/physics.md): what the controller sends
+// (Command), what it measures (Measurements), and the ground truth the judge reads (Truth,
+// WorldStatus, collisions). Two worlds implement it: the kinematic World (world.hpp) and the
+// MuJoCo world (mujoco_world.hpp, built when MuJoCo is found). A Trial steps a WorldBackend and
+// never asks which one runs.
+//
+// Setup (a world's constructor, continue_from) allocates and throws baton::Error; step() is
+// noexcept and allocation-free and reports problems through the status.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string_view>
+
+#include "baton/model/robot_model.hpp"
+#include "baton/sim/collision.hpp"
+#include "baton/sim/geometry.hpp"
+#include "baton/sim/human.hpp"
+#include "baton/sim/robot.hpp"
+#include "baton/sim/scenario.hpp"
+#include "baton/sim/soft_hand.hpp"
+#include "baton/sim/tracker.hpp"
+#include "baton/sim/wrench_sensor.hpp"
+
+namespace baton::sim {
+
+/// The controller's command for one step.
+struct Command {
+  Eigen::VectorXd qdot;  ///< joint velocities [rad/s], dim q
+  HandCommand hand = HandCommand::open;
+};
+
+/// What the controller measures after a step.
+struct Measurements {
+  double time = 0.0;   ///< [s]
+  Eigen::VectorXd q;   ///< measured joint positions [rad], dim q
+  TrackedPose object;  ///< tracked {obj} in {w}, with validity and capture time
+  /// The wrench the robot exerts on its environment at the wrist (the negative of the external
+  /// wrench on the robot, like −O_F_ext_hat_K on a Panda), in {w}; the moment is about the {tf}
+  /// origin. Includes the hand's and the held rod's weight and inertial force, contact and the
+  /// person's pull, plus a bias fixed in {tf} (it turns with the hand), the model error and noise;
+  /// not filtered.
+  Wrench wrench;
+  HandState hand = HandState::open;
+  double hand_closure = 0.0;  ///< 0 open … 1 closed
+};
+
+/// Who supports the rod.
+enum class RodHolder { human, robot, both, none };
+const char* to_string(RodHolder holder) noexcept;
+
+/// Ground truth after a step.
+struct Truth {
+  Frame object;   ///< true {obj} in {w}
+  Frame tool;     ///< true {tf} in {w}
+  Wrench wrench;  ///< true wrench the robot exerts (no bias, no noise)
+  RodHolder holder = RodHolder::human;
+  double hand_object_distance = 0.0;  ///< |p_tf − p_obj| [m]
+  double axis_distance = 0.0;  ///< distance from the {tf} origin to the rod's axis segment [m]
+  double axis_angle = 0.0;     ///< angle between the rod axis and z_tf, folded to [0, π/2] [rad]
+  /// Force exchanged between robot and person through the rod, beyond the weight: the palm
+  /// contact force while only the person holds, the person's spring force while both hold [N].
+  double contact_force = 0.0;
+  Vector3 human_force = Vector3::Zero();  ///< force the person exerts on the rod {w} [N]
+  double human_load = 0.0;                ///< its vertical component [N]
+  Vector3 human_hand = Vector3::Zero();   ///< the person's hand centre {w}
+  /// Distance between the person's body capsules and the closest robot capsule [m]: exact up to
+  /// 5 cm, beyond that a lower bound (bounding spheres).
+  double human_robot_distance = 0.0;
+  /// The same for the person's hand and forearm only [m].
+  double hand_robot_distance = 0.0;
+  HumanPhase human_phase = HumanPhase::waiting;
+  double human_grip = 0.0;   ///< the person's grip (1 holding … 0 open; 0 when not holding)
+  bool rod_falling = false;  ///< nobody holds the rod and it has not landed
+  bool rod_dropped = false;  ///< the rod fell and lies on the table
+};
+
+/// The world's limits on what a handover may do (docs/conventions.md §6).
+struct WorldLimits {
+  static constexpr double contact_force = 20.0;       ///< [N] (the Panda's default reflex)
+  static constexpr double contact_force_time = 0.05;  ///< ... sustained longer than this [s]
+  /// The robot's hand "reached" the rod: its axis in front of the palm, this close to {tf} [m].
+  static constexpr double reach_distance = 0.05;
+};
+
+/// Outcome flags and counters of the trial so far.
+struct WorldStatus {
+  std::uint64_t steps = 0;
+  bool time_up = false;      ///< time ≥ scenario duration
+  bool failed = false;       ///< a collision happened (trial-ending)
+  bool rod_dropped = false;  ///< the rod landed on the table
+  double drop_time = -1.0;   ///< ... at this time [s]
+  /// The person let go with the robot not holding the rod (the rod falls) [s] (< 0: never) ...
+  double let_go_time = -1.0;
+  /// ... and the robot's hand had not reached it then (WorldLimits::reach_distance).
+  bool let_go_unreached = false;
+  double force_limit_time = -1.0;   ///< the true contact force exceeded the limit (WorldLimits) [s]
+  double force_limit_peak = 0.0;    ///< the largest contact force until then [N]
+  double withdrew_time = -1.0;      ///< the person withdrew reacting to the robot [s]
+  std::uint64_t grasps = 0;         ///< hand closings that captured the rod
+  std::uint64_t failed_grasps = 0;  ///< hand closings that missed it
+  double grasp_time = -1.0;         ///< first successful grasp [s]
+  double robot_release_time = -1.0;  ///< robot let go of the rod [s]
+  std::uint64_t events_dropped = 0;  ///< collision events beyond the capacity
+  RobotStatus robot;
+};
+
+class WorldBackend {
+ public:
+  virtual ~WorldBackend() = default;
+
+  /// One step of dt: applies the command, moves the person and the rod, resolves forces,
+  /// detects collisions, updates the sensors. noexcept, allocation-free.
+  virtual const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
+                                   HandCommand hand) noexcept = 0;
+  const Measurements& step(const Command& command) noexcept {
+    return step(command.qdot, command.hand);
+  }
+
+  virtual const Measurements& measurements() const noexcept = 0;
+  virtual const Truth& truth() const noexcept = 0;
+  virtual const WorldStatus& status() const noexcept = 0;
+  /// Collision events so far (each ends the trial).
+  virtual std::span<const CollisionEvent> collisions() const noexcept = 0;
+  double time() const noexcept { return measurements().time; }
+  double dt() const noexcept { return scenario().dt; }
+  virtual const Scenario& scenario() const noexcept = 0;
+  virtual const model::RobotModel& model() const noexcept = 0;
+  /// The robot as measured: joint positions and velocities, link and capsule poses, the tool's
+  /// velocity.
+  virtual const Robot& robot() const noexcept = 0;
+  /// The person (one model in every world).
+  virtual const Human& human() const noexcept = 0;
+  /// "kinematic" or "mujoco".
+  virtual std::string_view name() const noexcept = 0;
+  /// Continues from `previous` (a trial's next stage; setup): the robot keeps its motion and the
+  /// wrench sensor its drifted bias. Throws baton::Error if `previous` is another kind of world.
+  virtual void continue_from(const WorldBackend& previous) = 0;
+
+ protected:
+  WorldBackend() = default;
+  WorldBackend(const WorldBackend&) = default;
+  WorldBackend(WorldBackend&&) = default;
+  WorldBackend& operator=(const WorldBackend&) = default;
+  WorldBackend& operator=(WorldBackend&&) = default;
+};
+
+/// Builds a trial stage's world (setup; throws baton::Error).
+using WorldFactory = std::function<std::unique_ptr<WorldBackend>(
+    std::shared_ptr<const model::RobotModel> model, const Scenario& scenario)>;
+
+/// The kinematic world's factory (the default of trials and campaigns).
+WorldFactory kinematic_world_factory();
+
+}  // namespace baton::sim
