@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <bit>
 #include <cfloat>
 #include <cmath>
 #include <iterator>
@@ -135,6 +136,7 @@ struct Compiler {
     bool lowered = false;
     int value = -1;  // index in the pool of the node's type
     int dout = 0;    // derivative block
+    int instr = -1;  // its per-cycle instruction (index in cycle_), or -1
     std::vector<int> cols;
   };
 
@@ -142,6 +144,7 @@ struct Compiler {
   std::unordered_map<const Node*, Info> info;
   std::unordered_map<const Node*, int> column_of;
   std::vector<Instruction> setup;
+  std::vector<std::vector<int>> deps;  // per cycle_ instruction: the cycle_ instructions it reads
 
   explicit Compiler(Plan& p) : plan(p) {}
 
@@ -377,7 +380,14 @@ struct Compiler {
     if (self.constant) {
       setup.push_back(in);
     } else {
+      std::vector<int> reads;
+      for (int k = 0; k < nvalue; ++k) {
+        const int j = at(value_args[static_cast<std::size_t>(k)]).instr;
+        if (j >= 0) reads.push_back(j);
+      }
+      self.instr = static_cast<int>(plan.cycle_.size());
       plan.cycle_.push_back(in);
+      deps.push_back(std::move(reads));
     }
     self.lowered = true;
     return self;
@@ -418,6 +428,28 @@ Plan PlanBuilder::compile() const {
       slot.jac = c.new_block(slot.rows * n);
     }
     plan.outs_.push_back(slot);
+  }
+  // Per output, the mask of the cycle instructions it depends on (cycle_ is in dependency order).
+  const std::size_t ni = plan.cycle_.size();
+  const std::size_t words = (ni + 63) / 64;
+  std::vector<std::uint64_t> mask(ni * words, 0);
+  for (std::size_t i = 0; i < ni; ++i) {
+    std::uint64_t* m = mask.data() + i * words;
+    m[i / 64] |= std::uint64_t{1} << (i % 64);
+    for (const int j : c.deps[i]) {
+      const std::uint64_t* mj = mask.data() + static_cast<std::size_t>(j) * words;
+      for (std::size_t k = 0; k < words; ++k)
+        m[k] |= mj[k];
+    }
+  }
+  plan.words_ = static_cast<int>(words);
+  plan.need_.assign(words, 0);
+  plan.out_mask_.assign(outputs_.size() * words, 0);
+  for (std::size_t o = 0; o < outputs_.size(); ++o) {
+    const int i = c.at(outputs_[o]).instr;
+    if (i < 0) continue;  // a leaf or a folded constant: nothing to run
+    std::copy_n(mask.data() + static_cast<std::size_t>(i) * words, words,
+                plan.out_mask_.data() + o * words);
   }
   plan.num_constant_instructions_ = static_cast<int>(c.setup.size());
   plan.run(c.setup);  // constant folding: evaluated once, here
@@ -473,33 +505,124 @@ void Plan::set_variables(const Eigen::Ref<const Eigen::VectorXd>& values) noexce
   }
 }
 
+void Plan::copy_jacobian(const detail::OutputSlot& o) noexcept {
+  if (o.ncols == num_variables()) return;  // Jacobian is the node's own block
+  double* d = d_.data();
+  const int* cols = columns_.data() + o.cols;
+  for (int k = 0; k < o.ncols; ++k) {
+    const double* src = d + o.dnode + k * o.rows;
+    double* dst = d + o.jac + cols[k] * o.rows;
+    for (int r = 0; r < o.rows; ++r)
+      dst[r] = src[r];
+  }
+}
+
 void Plan::evaluate() noexcept {
   run(cycle_);
-  const int n = num_variables();
-  double* d = d_.data();
-  for (const auto& o : outs_) {
-    if (o.ncols == n) continue;  // Jacobian is the node's own block
-    const int* cols = columns_.data() + o.cols;
-    for (int k = 0; k < o.ncols; ++k) {
-      const double* src = d + o.dnode + k * o.rows;
-      double* dst = d + o.jac + cols[k] * o.rows;
-      for (int r = 0; r < o.rows; ++r)
-        dst[r] = src[r];
+  executed_ += cycle_.size();
+  for (const auto& o : outs_)
+    copy_jacobian(o);
+}
+
+int Plan::select(const OutputSet& set) noexcept {
+  std::fill(need_.begin(), need_.end(), std::uint64_t{0});
+  const std::size_t words = static_cast<std::size_t>(words_);
+  for (std::size_t w = 0; w < set.bits_.size(); ++w) {
+    std::uint64_t bits = set.bits_[w];
+    while (bits != 0) {
+      const std::size_t o = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+      bits &= bits - 1;
+      const std::uint64_t* m = out_mask_.data() + o * words;
+      for (std::size_t k = 0; k < words; ++k)
+        need_[k] |= m[k];
+    }
+  }
+  int count = 0;
+  for (const std::uint64_t word : need_)
+    count += std::popcount(word);
+  return count;
+}
+
+void Plan::evaluate(const OutputSet& set) noexcept {
+  executed_ += static_cast<std::uint64_t>(select(set));
+  run_selected<true>();
+  for (std::size_t w = 0; w < set.bits_.size(); ++w) {
+    std::uint64_t bits = set.bits_[w];
+    while (bits != 0) {
+      const std::size_t o = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+      bits &= bits - 1;
+      copy_jacobian(outs_[o]);
     }
   }
 }
 
-void Plan::run(const std::vector<Instruction>& list) noexcept {
-  double* const s = s_.data();
-  Vector3* const v = v_.data();
-  Matrix3* const r = r_.data();
-  Frame* const f = f_.data();
-  double* const d = d_.data();
-  const std::int32_t* const cm0 = cmap_.data();
+void Plan::evaluate_values(const OutputSet& set) noexcept {
+  executed_ += static_cast<std::uint64_t>(select(set));
+  run_selected<false>();
+}
 
-  for (const Instruction& in : list) {
-    const int nc = in.ncols;
-    const std::int32_t* c = cm0 + in.cmap;
+OutputSet Plan::output_set() const {
+  OutputSet set;
+  set.capacity_ = num_outputs();
+  set.bits_.assign((outs_.size() + 63) / 64, 0);
+  return set;
+}
+
+int Plan::num_instructions(const OutputSet& set) const noexcept {
+  // (select() without the scratch: a setup-time helper)
+  int count = 0;
+  const std::size_t words = static_cast<std::size_t>(words_);
+  for (std::size_t k = 0; k < words; ++k) {
+    std::uint64_t word = 0;
+    for (std::size_t o = 0; o < outs_.size(); ++o) {
+      if ((set.bits_[o / 64] >> (o % 64)) & 1U) word |= out_mask_[o * words + k];
+    }
+    count += std::popcount(word);
+  }
+  return count;
+}
+
+// --- OutputSet ----------------------------------------------------------------------------------
+
+void OutputSet::clear() noexcept {
+  std::fill(bits_.begin(), bits_.end(), std::uint64_t{0});
+}
+
+void OutputSet::insert_all() noexcept {
+  for (int o = 0; o < capacity_; ++o)
+    bits_[word(o)] |= bit(o);
+}
+
+int OutputSet::count() const noexcept {
+  int n = 0;
+  for (const std::uint64_t word : bits_)
+    n += std::popcount(word);
+  return n;
+}
+
+namespace {
+
+// The plan's storage, as seen by one instruction.
+struct Pools {
+  double* s;
+  Vector3* v;
+  Matrix3* r;
+  Frame* f;
+  double* d;
+  const std::int32_t* cmap;
+};
+
+// One instruction: its value and, if kDerivatives, its derivative block.
+template <bool kDerivatives>
+[[gnu::always_inline]] inline void execute(const Instruction& in, const Pools& p) noexcept {
+  double* const s = p.s;
+  Vector3* const v = p.v;
+  Matrix3* const r = p.r;
+  Frame* const f = p.f;
+  double* const d = p.d;
+  {
+    const int nc = kDerivatives ? in.ncols : 0;
+    const std::int32_t* c = p.cmap + in.cmap;
     double* o = d + in.dout;
     const int* a = in.arg;
     switch (in.op) {
@@ -1019,6 +1142,28 @@ void Plan::run(const std::vector<Instruction>& list) noexcept {
       }
       default:
         break;
+    }
+  }
+}
+
+}  // namespace
+
+void Plan::run(const std::vector<Instruction>& list) noexcept {
+  const Pools p{s_.data(), v_.data(), r_.data(), f_.data(), d_.data(), cmap_.data()};
+  for (const Instruction& in : list)
+    execute<true>(in, p);
+}
+
+template <bool kDerivatives>
+void Plan::run_selected() noexcept {
+  const Pools p{s_.data(), v_.data(), r_.data(), f_.data(), d_.data(), cmap_.data()};
+  const Instruction* const list = cycle_.data();
+  for (int w = 0; w < words_; ++w) {
+    std::uint64_t bits = need_[static_cast<std::size_t>(w)];
+    while (bits != 0) {
+      const int i = 64 * w + std::countr_zero(bits);
+      bits &= bits - 1;
+      execute<kDerivatives>(list[i], p);
     }
   }
 }

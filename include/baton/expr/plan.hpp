@@ -3,7 +3,9 @@
 // throws baton::Error) into a flat, topologically sorted instruction list with preallocated
 // storage; per cycle, evaluate() computes all output values and all their partial derivatives
 // w.r.t. the plan's variable columns in one forward sweep — noexcept, no allocation, no locks, no
-// I/O.
+// I/O. evaluate(OutputSet) does the same for a chosen subset of the outputs, running only the
+// instructions they depend on; evaluate_values(OutputSet) computes values only (a cheap pre-check,
+// e.g. a bounding-sphere distance that lets a caller skip a row).
 //
 // Jacobian layout (columns in the order of the PlanBuilder's variable list; a column an output does
 // not depend on is 0):
@@ -34,6 +36,44 @@ struct Input {
 };  ///< typed handle to an input channel of a Plan
 
 class Plan;
+
+/// A subset of a plan's outputs (a bit per output). Made by Plan::output_set() at setup (allocates
+/// once); the per-cycle calls below are noexcept and allocation-free. Handles must belong to the
+/// plan the set was made for (unchecked).
+class OutputSet {
+ public:
+  OutputSet() = default;
+  template <class T>
+  void insert(Output<T> o) noexcept {
+    bits_[word(o.slot)] |= bit(o.slot);
+  }
+  template <class T>
+  void erase(Output<T> o) noexcept {
+    bits_[word(o.slot)] &= ~bit(o.slot);
+  }
+  template <class T>
+  void set(Output<T> o, bool on) noexcept {
+    on ? insert(o) : erase(o);
+  }
+  template <class T>
+  bool contains(Output<T> o) const noexcept {
+    return (bits_[word(o.slot)] & bit(o.slot)) != 0;
+  }
+  void clear() noexcept;
+  /// Every output of the plan.
+  void insert_all() noexcept;
+  /// Number of outputs in the set.
+  int count() const noexcept;
+  /// Number of outputs of the plan the set was made for.
+  int capacity() const noexcept { return capacity_; }
+
+ private:
+  friend class Plan;
+  static std::size_t word(int slot) noexcept { return static_cast<std::size_t>(slot) / 64; }
+  static std::uint64_t bit(int slot) noexcept { return std::uint64_t{1} << (slot % 64); }
+  std::vector<std::uint64_t> bits_;
+  int capacity_ = 0;
+};
 
 /// Collects the variable columns and the outputs of a plan, then compiles it.
 class PlanBuilder {
@@ -104,6 +144,11 @@ class Plan {
   int num_constant_instructions() const noexcept { return num_constant_instructions_; }
   /// Size of the derivative arena [doubles] (a measure of the sparsity exploited).
   int derivative_arena_size() const noexcept { return static_cast<int>(d_.size()); }
+  int num_outputs() const noexcept { return static_cast<int>(outs_.size()); }
+  /// An empty set of this plan's outputs (allocates; setup time).
+  OutputSet output_set() const;
+  /// Per-cycle instructions that evaluate(set) runs: those the outputs in `set` depend on.
+  int num_instructions(const OutputSet& set) const noexcept;
 
   /// Input channel handles; throw baton::Error if the plan has no input of that name or it has
   /// another type.
@@ -131,6 +176,17 @@ class Plan {
 
   /// Values and all partial derivatives of all outputs, in one sweep.
   void evaluate() noexcept;
+  /// Values and all partial derivatives of the outputs in `set` (made by this plan's
+  /// output_set()): runs only the instructions they depend on, in the order of evaluate(), so their
+  /// values and Jacobians are bitwise those of evaluate(). The other outputs keep what an earlier
+  /// evaluation left (stale; a sub-expression shared with an output in `set` is updated).
+  void evaluate(const OutputSet& set) noexcept;
+  /// Values only (no derivative work, Jacobians untouched) of the outputs in `set`: the pre-check
+  /// of a row, e.g. a bounding-sphere distance output, before deciding which rows to evaluate.
+  void evaluate_values(const OutputSet& set) noexcept;
+  /// Instructions executed by this plan's evaluations so far (a counter for tests and
+  /// diagnostics; constant folding at compile is not counted).
+  std::uint64_t instructions_executed() const noexcept { return executed_; }
 
   double value(Output<double> o) const noexcept { return s_[outs_[o.slot].value]; }
   const Vector3& value(Output<Vector3> o) const noexcept { return v_[outs_[o.slot].value]; }
@@ -154,6 +210,11 @@ class Plan {
   friend class PlanBuilder;
   friend struct Compiler;
   void run(const std::vector<detail::Instruction>& list) noexcept;
+  // Collects the instructions of `set` into need_; returns their number.
+  int select(const OutputSet& set) noexcept;
+  template <bool kDerivatives>
+  void run_selected() noexcept;
+  void copy_jacobian(const detail::OutputSlot& o) noexcept;
   int find_input(std::string_view name, int type, const char* what) const;
 
   std::vector<std::string> variable_names_;
@@ -172,6 +233,11 @@ class Plan {
   std::vector<Matrix3> r_;
   std::vector<Frame> f_;
   std::vector<double> d_;
+  // subset evaluation: per output, a mask over cycle_ (words_ words each); scratch for one call
+  int words_ = 0;
+  std::vector<std::uint64_t> out_mask_;
+  std::vector<std::uint64_t> need_;
+  std::uint64_t executed_ = 0;
 };
 
 }  // namespace baton::expr
