@@ -36,16 +36,25 @@ bool all_valid(const ProblemView& p) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     bad |= static_cast<int>(!(p.wq[i] >= 0.0 && p.wq[i] <= kMaxMagnitude));
     bad |=
-        static_cast<int>(!(p.lb[i] >= -kAnyFinite && p.lb[i] <= p.ub[i] && p.ub[i] <= kAnyFinite));
+        static_cast<int>(!(p.lb[i] <= kAnyFinite && p.lb[i] <= p.ub[i] && p.ub[i] >= -kAnyFinite));
   }
   if (mg > 0) {
     if (!all_within(p.A.data(), mg * n, kMaxMagnitude)) return false;
     for (std::size_t r = 0; r < mg; ++r) {
       bad |= static_cast<int>(
-          !(p.lA[r] >= -kAnyFinite && p.lA[r] <= p.uA[r] && p.uA[r] <= kAnyFinite));
+          !(p.lA[r] <= kAnyFinite && p.lA[r] <= p.uA[r] && p.uA[r] >= -kAnyFinite));
     }
     for (std::size_t r = 0; r < ne; ++r)
       bad |= static_cast<int>(!(p.lA[r] == p.uA[r] && std::abs(p.lA[r]) < kInfinity));
+  }
+  const auto me = static_cast<std::size_t>(p.me);
+  if (me > 0) {
+    if (!all_within(p.E.data(), me * n, kMaxMagnitude)) return false;
+    for (std::size_t r = 0; r < me; ++r) {
+      bad |= static_cast<int>(
+          !(p.lE[r] <= kAnyFinite && p.lE[r] <= p.uE[r] && p.uE[r] >= -kAnyFinite));
+      bad |= static_cast<int>(!(p.wE[r] >= 0.0 && p.wE[r] <= kMaxMagnitude));
+    }
   }
   return bad == 0;
 }
@@ -57,6 +66,25 @@ Status fail(Fault& fault, Field field, Reason reason, int row, int column = -1) 
 
 /// Checks a row-major rows × cols array: finite and |v| ≤ limit; fills fault with row/column and
 /// the reason (not_finite or out_of_range) if not.
+/// Checks the sides of `count` constraints: NaN is not a side, nor is +inf as a lower side or −inf
+/// as an upper one (±kUnbounded on the other sides means "absent").
+bool check_sides(const double* lo, const double* hi, int count, Field lo_field, Field hi_field,
+                 Fault& fault) noexcept {
+  constexpr double kAnyFinite = std::numeric_limits<double>::max();
+  for (int i = 0; i < count; ++i) {
+    const auto is = static_cast<std::size_t>(i);
+    if (!(lo[is] <= kAnyFinite)) {
+      fault = Fault{lo_field, Reason::not_finite, i, -1};
+      return false;
+    }
+    if (!(hi[is] >= -kAnyFinite)) {
+      fault = Fault{hi_field, Reason::not_finite, i, -1};
+      return false;
+    }
+  }
+  return true;
+}
+
 bool check_values(const double* v, int rows, int cols, double limit, Field field,
                   Fault& fault) noexcept {
   const auto count = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
@@ -83,7 +111,7 @@ Status check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) n
   const int mg = p.ne + p.ni;
   const auto size_n = static_cast<std::size_t>(n);
   if (n != dims.n || m < 0 || m > dims.m_soft_max || p.ne < 0 || p.ni < 0 ||
-      mg > dims.m_general_max) {
+      mg > dims.m_general_max || p.me < 0 || p.me > dims.m_elastic_max) {
     return fail(fault, Field::dimensions, Reason::bad_dimensions, -1);
   }
   const auto mn = static_cast<std::size_t>(m) * size_n;
@@ -104,12 +132,20 @@ Status check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) n
       return fail(fault, Field::uA, Reason::bad_dimensions, -1);
   }
 
+  const auto me = static_cast<std::size_t>(p.me);
+  if (me > 0) {
+    if (p.E.size() < me * size_n) return fail(fault, Field::E, Reason::bad_dimensions, -1);
+    if (p.lE.size() < me) return fail(fault, Field::lE, Reason::bad_dimensions, -1);
+    if (p.uE.size() < me) return fail(fault, Field::uE, Reason::bad_dimensions, -1);
+    if (p.wE.size() < me) return fail(fault, Field::wE, Reason::bad_dimensions, -1);
+  }
+
   if (all_valid(p)) return Status::optimal;
 
   // Something is wrong: find the first fault, in this order.
   // Finite numbers everywhere; the data of the objective and the rows' normals within
-  // kMaxMagnitude (sides: any finite value, beyond kInfinity absent).
-  constexpr double kAnyFinite = std::numeric_limits<double>::max();
+  // kMaxMagnitude (sides: any number but NaN, beyond kInfinity absent; +inf is no lower side and
+  // −inf no upper side).
   constexpr double kMax = kMaxMagnitude;
   if (!check_values(p.J.data(), m, n, kMax, Field::J, fault)) return Status::invalid_input;
   if (!check_values(p.b.data(), m, 1, kMax, Field::b, fault)) return Status::invalid_input;
@@ -117,20 +153,31 @@ Status check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) n
   if (!check_values(p.wq.data(), n, 1, kMax, Field::wq, fault)) return Status::invalid_input;
   if (!std::isfinite(p.mu)) return fail(fault, Field::mu, Reason::not_finite, -1);
   if (std::abs(p.mu) > kMax) return fail(fault, Field::mu, Reason::out_of_range, -1);
-  if (!check_values(p.lb.data(), n, 1, kAnyFinite, Field::lb, fault)) return Status::invalid_input;
-  if (!check_values(p.ub.data(), n, 1, kAnyFinite, Field::ub, fault)) return Status::invalid_input;
+  if (!check_sides(p.lb.data(), p.ub.data(), n, Field::lb, Field::ub, fault)) {
+    return Status::invalid_input;
+  }
   if (mg > 0) {
     if (!check_values(p.A.data(), mg, n, kMax, Field::A, fault)) return Status::invalid_input;
-    if (!check_values(p.lA.data(), mg, 1, kAnyFinite, Field::lA, fault)) {
-      return Status::invalid_input;
-    }
-    if (!check_values(p.uA.data(), mg, 1, kAnyFinite, Field::uA, fault)) {
+    if (!check_sides(p.lA.data(), p.uA.data(), mg, Field::lA, Field::uA, fault)) {
       return Status::invalid_input;
     }
   }
 
+  if (me > 0) {
+    if (!check_values(p.E.data(), p.me, n, kMax, Field::E, fault)) return Status::invalid_input;
+    if (!check_sides(p.lE.data(), p.uE.data(), p.me, Field::lE, Field::uE, fault)) {
+      return Status::invalid_input;
+    }
+    if (!check_values(p.wE.data(), p.me, 1, kMax, Field::wE, fault)) return Status::invalid_input;
+  }
+
   // Signs of the weights.
   if (p.mu < 0.0) return fail(fault, Field::mu, Reason::negative_weight, -1);
+  for (int r = 0; r < p.me; ++r) {
+    if (p.wE[static_cast<std::size_t>(r)] < 0.0) {
+      return fail(fault, Field::wE, Reason::negative_weight, r);
+    }
+  }
   for (int r = 0; r < m; ++r) {
     if (p.w[static_cast<std::size_t>(r)] < 0.0)
       return fail(fault, Field::w, Reason::negative_weight, r);
@@ -156,6 +203,11 @@ Status check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) n
       }
     } else if (lo > hi) {
       return fail(fault, Field::lA, Reason::inverted_bounds, r);
+    }
+  }
+  for (int r = 0; r < p.me; ++r) {
+    if (p.lE[static_cast<std::size_t>(r)] > p.uE[static_cast<std::size_t>(r)]) {
+      return fail(fault, Field::lE, Reason::inverted_bounds, r);
     }
   }
   return Status::optimal;

@@ -85,19 +85,30 @@ class Core final : public CoreBase {
   // fill_result.hpp
   void fill_result(Status status, Result& out) noexcept;
   // solver.cpp
+  Status solve_inner(const WorkingSet* initial) noexcept;
   [[nodiscard]] bool find_overflow() noexcept;
   [[nodiscard]] int largest_soft_row() const noexcept;
-  void fail_numerically(Fault fault, Result& out) noexcept;
+  void fail_numerically(Fault fault) noexcept;
+  // elastic.hpp
+  [[nodiscard]] bool check_elastic_overflow() noexcept;
+  void start_elastic(const WorkingSet* initial) noexcept;
+  void apply_elastic() noexcept;
+  void elastic_values(const double* x, double* v) const noexcept;
+  [[nodiscard]] bool update_elastic_state() noexcept;
+  void elastic_state_along(double t) noexcept;
+  [[nodiscard]] double line_search() noexcept;
 
   int n_;
   int m_max_;
   int mg_max_;
+  int me_max_;
   Settings settings_;
   int max_iterations_;
 
   // The problem being solved (valid during solve()).
   ProblemView p_{};
   int mg_ = 0;
+  int me_ = 0;
   bool use_rows_ = true;
   bool has_equalities_ = false;      // some row has lA == uA or some bound lb == ub
   bool has_row_equalities_ = false;  // some general row has lA == uA
@@ -120,8 +131,15 @@ class Core final : public CoreBase {
   std::vector<int> skip_;
   int drops_ = 0;
   WorkingSet warm_;  // working set carried between refinement passes
+  // Elastic rows: H and g without their penalties, the previous pass's point and the line
+  // search's direction, each row's norm, value, directional value and state.
+  std::vector<double> H0_, g0_, xk_, dir_, hd_;
+  std::vector<double> e_norm_, e_val_, e_dir_;
+  std::vector<Activity> estate_;
+  WorkingSet inner_;  // the inner working set carried between elastic passes
   int q_ = 0;
   int iterations_ = 0;
+  int passes_ = 1;  // elastic passes of this solve
   Fault fault_{};
 };
 

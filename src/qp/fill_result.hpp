@@ -32,7 +32,25 @@ void Core<N>::fill_result(Status status, Result& out) noexcept {
   double f_reg = 0.0;
   for (int i = 0; i < nn; ++i)
     f_reg += p_.wq[static_cast<std::size_t>(i)] * x[i] * x[i];
-  out.objective = 0.5 * f_soft + 0.5 * p_.mu * f_reg;
+  // Elastic rows: the slack s = E x − clamp(E x, lE, uE) of the slack formulation.
+  double f_elastic = 0.0;
+  for (int k = 0; k < me_; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    const double* __restrict e = p_.E.data() + k * nn;
+    double v = 0.0;
+    for (int i = 0; i < nn; ++i)
+      v += e[i] * x[i];
+    double s = 0.0;
+    if (p_.lE[ks] > -kInfinity && v < p_.lE[ks]) s = v - p_.lE[ks];
+    if (p_.uE[ks] < kInfinity && v > p_.uE[ks]) s = v - p_.uE[ks];
+    out.elastic_value[ks] = v;
+    out.elastic_slack[ks] = s;
+    out.elastic_multiplier[ks] = -p_.wE[ks] * s;
+    out.working_set.elastic[ks] = estate_[ks];
+    f_elastic += p_.wE[ks] * s * s;
+  }
+  out.elastic_passes = passes_;
+  out.objective = 0.5 * f_soft + 0.5 * p_.mu * f_reg + 0.5 * f_elastic;
   // Bounds.
   double max_violation = 0.0;
   for (int i = 0; i < nn; ++i) {

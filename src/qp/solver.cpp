@@ -14,6 +14,7 @@
 #include "qp/core.hpp"
 #include "qp/drop_constraint.hpp"
 #include "qp/dual_active_set.hpp"
+#include "qp/elastic.hpp"
 #include "qp/factorize.hpp"
 #include "qp/fill_result.hpp"
 #include "qp/form_normal_equations.hpp"
@@ -24,7 +25,11 @@ namespace detail {
 
 template <int N>
 Core<N>::Core(const Dimensions& dims, const Settings& settings)
-    : n_(dims.n), m_max_(dims.m_soft_max), mg_max_(dims.m_general_max), settings_(settings) {
+    : n_(dims.n),
+      m_max_(dims.m_soft_max),
+      mg_max_(dims.m_general_max),
+      me_max_(dims.m_elastic_max),
+      settings_(settings) {
   const auto n = static_cast<std::size_t>(ld());  // vectors and matrix columns padded to ld
   const auto mg = static_cast<std::size_t>(dims.m_general_max);
   max_iterations_ = effective_max_iterations(dims, settings);
@@ -51,6 +56,19 @@ Core<N>::Core(const Dimensions& dims, const Settings& settings)
   rstate_.assign(mg, Activity::inactive);
   skip_.assign(n + mg, 0);
   warm_ = WorkingSet(dims.n, dims.m_general_max);
+  const auto me = static_cast<std::size_t>(dims.m_elastic_max);
+  if (me > 0) {
+    H0_.assign(n * n, 0.0);
+    g0_.assign(n, 0.0);
+    xk_.assign(n, 0.0);
+    dir_.assign(n, 0.0);
+    hd_.assign(n, 0.0);
+    inner_ = WorkingSet(dims.n, dims.m_general_max);
+  }
+  e_norm_.assign(me, 0.0);
+  e_val_.assign(me, 0.0);
+  e_dir_.assign(me, 0.0);
+  estate_.assign(me, Activity::inactive);
 }
 
 template <int N>
@@ -58,6 +76,7 @@ void Core<N>::solve(const ProblemView& p, const WorkingSet* initial, Result& out
   const int nn = n();
   p_ = p;
   mg_ = p.ne + p.ni;
+  me_ = p.me;
   use_rows_ = true;
   iterations_ = 0;
   fault_ = Fault{};
@@ -79,11 +98,68 @@ void Core<N>::solve(const ProblemView& p, const WorkingSet* initial, Result& out
         has_equalities_ || p.lb[static_cast<std::size_t>(i)] == p.ub[static_cast<std::size_t>(i)];
   }
   form_normal_equations(p);
+  passes_ = 1;
+  if (me_ == 0) {
+    fill_result(solve_inner(initial), out);
+    return;
+  }
+  if (check_elastic_overflow()) {
+    fail_numerically(fault_);
+    fill_result(Status::numerical_failure, out);
+    return;
+  }
+  // Elastic rows: passes of the inner solve, each warm-started from the last (see elastic.hpp).
+  start_elastic(initial);
+  const WorkingSet* inner_initial = initial;
+  Status status = Status::optimal;
+  for (;; ++passes_) {
+    apply_elastic();
+    const int before = iterations_;
+    iterations_ = 0;
+    status = solve_inner(inner_initial);
+    iterations_ += before;
+    if (status != Status::optimal) break;
+    // This pass's solution is the optimum when the guess it was solved with still holds at it.
+    if (!update_elastic_state()) break;
+    if (passes_ >= settings_.elastic_passes) {
+      status = Status::iteration_limit;
+      break;
+    }
+    if (passes_ > 1) {
+      const double t = line_search();
+      if (t < 1.0) {
+        for (int i = 0; i < nn; ++i) {
+          const auto is = static_cast<std::size_t>(i);
+          x_[is] = xk_[is] + t * dir_[is];
+        }
+        elastic_state_along(t);
+      }
+    }
+    for (int i = 0; i < nn; ++i) {
+      const auto is = static_cast<std::size_t>(i);
+      xk_[is] = x_[is];
+      inner_.bounds[is] = bstate_[is];
+    }
+    for (int r = 0; r < mg_; ++r)
+      inner_.rows[static_cast<std::size_t>(r)] = rstate_[static_cast<std::size_t>(r)];
+    inner_initial = &inner_;
+  }
+  fill_result(status, out);
+}
+
+// One solve of the QP with the current H and g: the fast path, else the dual method (regularised
+// and refined when H is singular), the box-only answer when infeasible. Leaves x_ and the working
+// set; on numerical failure the safe answer (fail_numerically) and that status.
+template <int N>
+Status Core<N>::solve_inner(const WorkingSet* initial) noexcept {
+  const int nn = n();
+  const ProblemView& p = p_;
+  use_rows_ = true;
   shift_ = 0.0;
   factored_ = false;
   if (find_overflow()) {
-    fail_numerically(fault_, out);
-    return;
+    fail_numerically(fault_);
+    return Status::numerical_failure;
   }
   for (int i = 0; i < ld(); ++i)
     gcur_[static_cast<std::size_t>(i)] = g_[static_cast<std::size_t>(i)];
@@ -100,8 +176,8 @@ void Core<N>::solve(const ProblemView& p, const WorkingSet* initial, Result& out
       shift_ = settings_.regularization * max2(1.0, max_diag);
       for (int attempt = 1; !factorize(shift_); ++attempt) {
         if (attempt >= kMaxRegularizationSteps) {
-          fail_numerically(Fault{Field::none, Reason::not_factorizable, -1, -1}, out);
-          return;
+          fail_numerically(Fault{Field::none, Reason::not_factorizable, -1, -1});
+          return Status::numerical_failure;
         }
         shift_ *= 100.0;
       }
@@ -178,11 +254,10 @@ void Core<N>::solve(const ProblemView& p, const WorkingSet* initial, Result& out
     // Named after the soft row that dominates H and g, the likely cause (huge data in range).
     const int r = largest_soft_row();
     fail_numerically(r >= 0 ? Fault{Field::J, Reason::non_finite_iterate, r, -1}
-                            : Fault{Field::none, Reason::non_finite_iterate, -1, -1},
-                     out);
-    return;
+                            : Fault{Field::none, Reason::non_finite_iterate, -1, -1});
+    return Status::numerical_failure;
   }
-  fill_result(status, out);
+  return status;
 }
 
 // Overflow in the normal equations or a row norm (the data are finite and within kMaxMagnitude,
@@ -240,7 +315,7 @@ int Core<N>::largest_soft_row() const noexcept {
 
 // The safe answer of a numerical failure: the box point nearest to 0, nothing active.
 template <int N>
-void Core<N>::fail_numerically(Fault fault, Result& out) noexcept {
+void Core<N>::fail_numerically(Fault fault) noexcept {
   const int nn = n();
   for (int i = 0; i < ld(); ++i)
     x_[static_cast<std::size_t>(i)] = 0.0;
@@ -251,10 +326,11 @@ void Core<N>::fail_numerically(Fault fault, Result& out) noexcept {
   }
   for (int r = 0; r < mg_; ++r)
     rstate_[static_cast<std::size_t>(r)] = Activity::inactive;
+  for (int k = 0; k < me_; ++k)
+    estate_[static_cast<std::size_t>(k)] = Activity::inactive;
   use_rows_ = true;
   q_ = 0;
   fault_ = fault;
-  fill_result(Status::numerical_failure, out);
 }
 
 template class Core<0>;
@@ -280,8 +356,12 @@ class Solver::Impl {
     result.row_violation.assign(mg, 0.0);
     result.bound_multiplier.assign(n, 0.0);
     result.row_multiplier.assign(mg, 0.0);
-    result.working_set = WorkingSet(dims.n, dims.m_general_max);
-    last = WorkingSet(dims.n, dims.m_general_max);
+    const auto me = static_cast<std::size_t>(dims.m_elastic_max);
+    result.elastic_value.assign(me, 0.0);
+    result.elastic_slack.assign(me, 0.0);
+    result.elastic_multiplier.assign(me, 0.0);
+    result.working_set = WorkingSet(dims.n, dims.m_general_max, dims.m_elastic_max);
+    last = WorkingSet(dims.n, dims.m_general_max, dims.m_elastic_max);
   }
 
   const Result& solve(const ProblemView& p, const WorkingSet* initial) noexcept {
@@ -295,7 +375,11 @@ class Solver::Impl {
       std::fill(result.row_violation.begin(), result.row_violation.end(), 0.0);
       std::fill(result.bound_multiplier.begin(), result.bound_multiplier.end(), 0.0);
       std::fill(result.row_multiplier.begin(), result.row_multiplier.end(), 0.0);
+      std::fill(result.elastic_value.begin(), result.elastic_value.end(), 0.0);
+      std::fill(result.elastic_slack.begin(), result.elastic_slack.end(), 0.0);
+      std::fill(result.elastic_multiplier.begin(), result.elastic_multiplier.end(), 0.0);
       result.working_set.clear();
+      result.elastic_passes = 0;
       result.status = Status::invalid_input;
       result.fault = fault;
       result.iterations = 0;
@@ -310,6 +394,8 @@ class Solver::Impl {
       std::copy(result.working_set.bounds.begin(), result.working_set.bounds.end(),
                 last.bounds.begin());
       std::copy(result.working_set.rows.begin(), result.working_set.rows.end(), last.rows.begin());
+      std::copy(result.working_set.elastic.begin(), result.working_set.elastic.end(),
+                last.elastic.begin());
     } else {
       last.clear();
     }
@@ -325,20 +411,22 @@ class Solver::Impl {
 
 namespace {
 Dimensions checked(Dimensions dims) {
-  if (dims.n < 1 || dims.m_soft_max < 0 || dims.m_general_max < 0) {
+  if (dims.n < 1 || dims.m_soft_max < 0 || dims.m_general_max < 0 || dims.m_elastic_max < 0) {
     throw Error("qp::Solver: invalid dimensions n = " + std::to_string(dims.n) +
-                ", m_soft_max = " + std::to_string(dims.m_soft_max) + ", m_general_max = " +
-                std::to_string(dims.m_general_max) + " (need n ≥ 1, sizes ≥ 0)");
+                ", m_soft_max = " + std::to_string(dims.m_soft_max) +
+                ", m_general_max = " + std::to_string(dims.m_general_max) + ", m_elastic_max = " +
+                std::to_string(dims.m_elastic_max) + " (need n ≥ 1, sizes ≥ 0)");
   }
   return dims;
 }
 Settings checked(Settings s) {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   if (s.max_iterations < 0 || !positive(s.feasibility_tolerance) ||
-      !positive(s.dependency_tolerance) || !positive(s.regularization) || s.refinement_passes < 0) {
+      !positive(s.dependency_tolerance) || !positive(s.regularization) || s.refinement_passes < 0 ||
+      s.elastic_passes < 1) {
     throw Error(
         "qp::Solver: invalid settings (tolerances and regularization must be finite and "
-        "> 0, max_iterations and refinement_passes ≥ 0)");
+        "> 0, max_iterations and refinement_passes ≥ 0, elastic_passes ≥ 1)");
   }
   return s;
 }
@@ -366,12 +454,14 @@ const WorkingSet& Solver::working_set() const noexcept {
   return impl_->last;
 }
 WorkingSet Solver::make_working_set() const {
-  return WorkingSet(impl_->dims.n, impl_->dims.m_general_max);
+  return WorkingSet(impl_->dims.n, impl_->dims.m_general_max, impl_->dims.m_elastic_max);
 }
 int Solver::iteration_bound() const noexcept {
   const Dimensions& d = impl_->dims;
   const Settings& s = impl_->settings;
-  return 2 * detail::effective_max_iterations(d, s) + 3 * d.n * (s.refinement_passes + 2);
+  const int per_pass =
+      2 * detail::effective_max_iterations(d, s) + 3 * d.n * (s.refinement_passes + 2);
+  return d.m_elastic_max > 0 ? per_pass * s.elastic_passes : per_pass;
 }
 const Dimensions& Solver::dimensions() const noexcept {
   return impl_->dims;

@@ -48,6 +48,14 @@ std::string_view to_string(Field field) noexcept {
       return "lA";
     case Field::uA:
       return "uA";
+    case Field::E:
+      return "E";
+    case Field::lE:
+      return "lE";
+    case Field::uE:
+      return "uE";
+    case Field::wE:
+      return "wE";
   }
   return "unknown field";
 }

@@ -859,5 +859,43 @@ TEST(Solver, SolveDoesNotAllocate) {
   EXPECT_EQ(counter.count(), 0u);
 }
 
+// One unbounded value across layers: ±kUnbounded (±inf, task::kUnbounded) on a side means the
+// same as ±kInfinity (the files' 1e20); +inf as a lower side or −inf as an upper one is rejected.
+TEST(Solver, UnboundedSidesAreAccepted) {
+  std::mt19937 rng(99);
+  for (int trial = 0; trial < 200; ++trial) {
+    testing::Flavor f;
+    f.no_bounds = true;
+    Problem p = testing::random_problem(rng, 7, 6, 0, 3, f);
+    Problem q = p;
+    for (double& v : q.lb)
+      if (v <= -kInfinity) v = -kUnbounded;
+    for (double& v : q.ub)
+      if (v >= kInfinity) v = kUnbounded;
+    for (double& v : q.lA)
+      if (v <= -kInfinity) v = -kUnbounded;
+    for (double& v : q.uA)
+      if (v >= kInfinity) v = kUnbounded;
+    Solver a({7, 6, 3});
+    Solver b({7, 6, 3});
+    const Result& ra = a.solve(p.view());
+    const Result& rb = b.solve(q.view());
+    ASSERT_EQ(ra.status, Status::optimal);
+    ASSERT_EQ(rb.status, Status::optimal);
+    for (int i = 0; i < 7; ++i)
+      ASSERT_EQ(ra.x[static_cast<std::size_t>(i)], rb.x[static_cast<std::size_t>(i)]);
+  }
+  Problem p = two_var_problem();
+  Solver solver = make_solver(p);
+  p.lb[1] = kUnbounded;
+  p.ub[1] = kUnbounded;
+  EXPECT_EQ(solver.solve(p.view()).fault.field, Field::lb);
+  EXPECT_EQ(solver.result().fault.reason, Reason::not_finite);
+  p = two_var_problem();
+  p.ub[0] = -kUnbounded;
+  p.lb[0] = -kUnbounded;
+  EXPECT_EQ(solver.solve(p.view()).fault.field, Field::ub);
+}
+
 }  // namespace
 }  // namespace baton::qp

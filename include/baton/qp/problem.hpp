@@ -2,12 +2,17 @@
 // The QP of one control cycle: dimensions (the solver's capacity) and the problem data, as a
 // non-owning view (per cycle) or an owning container (setup, instance files).
 
+#include <limits>
 #include <span>
 #include <vector>
 
 namespace baton::qp {
 
-/// A value with magnitude ≥ kInfinity in lb, ub, lA or uA means "no bound on that side".
+/// "No bound on this side": the one unbounded value across layers (task::kUnbounded is the same
+/// +inf). −kUnbounded is accepted as a lower side, +kUnbounded as an upper side.
+inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+/// A side (lb, ub, lA, uA, lE, uE) with magnitude ≥ kInfinity is absent, kUnbounded included; the
+/// finite threshold is the instance files' convention (±1e20).
 inline constexpr double kInfinity = 1e20;
 /// Largest magnitude accepted in J, b, w, wq, μ and A (lb, ub, lA, uA: any finite value; beyond
 /// kInfinity a side is absent). Larger finite values are rejected as invalid_input / out_of_range:
@@ -23,11 +28,15 @@ struct Dimensions {
   int n = 0;              ///< number of variables (exact: every problem has this n)
   int m_soft_max = 0;     ///< maximum number of soft rows (rows of J)
   int m_general_max = 0;  ///< maximum number of general rows (rows of A, equalities included)
+  int m_elastic_max = 0;  ///< maximum number of elastic (soft inequality) rows (rows of E)
 };
 
 /// Non-owning view of one problem
-///   minimize ½‖J x − b‖²_W + ½ μ ‖x‖²_Wq  subject to lb ≤ x ≤ ub, lA ≤ A x ≤ uA,
-/// where W = diag(w), Wq = diag(wq) and the first ne rows of A are equalities (lA == uA).
+///   minimize ½‖J x − b‖²_W + ½ μ ‖x‖²_Wq + ½ Σ_k wE_k dist(E_k x, [lE_k, uE_k])²
+///   subject to lb ≤ x ≤ ub, lA ≤ A x ≤ uA,
+/// where W = diag(w), Wq = diag(wq) and the first ne rows of A are equalities (lA == uA). The
+/// elastic rows E are soft inequalities: the exact slack formulation lE ≤ E x − s ≤ uE with
+/// ½ Σ wE s² in the objective, solved without the slack variables (docs/qp.md, "Elastic rows").
 /// Matrices are row-major. The spans must stay valid during the solve call only.
 struct ProblemView {
   int n = 0;                   ///< variables
@@ -44,6 +53,11 @@ struct ProblemView {
   std::span<const double> A;   ///< general rows, (ne + ni) × n, row-major (may be empty)
   std::span<const double> lA;  ///< lower sides of the general rows, dim ne + ni
   std::span<const double> uA;  ///< upper sides of the general rows, dim ne + ni
+  int me = 0;                  ///< elastic (soft inequality) rows
+  std::span<const double> E;   ///< elastic rows, me × n, row-major (may be empty)
+  std::span<const double> lE;  ///< lower sides of the elastic rows, dim me (≤ −kInfinity: none)
+  std::span<const double> uE;  ///< upper sides of the elastic rows, dim me (≥ kInfinity: none)
+  std::span<const double> wE;  ///< weights of the elastic rows' slacks ≥ 0, dim me
 
   /// Number of general rows.
   [[nodiscard]] int m_general() const noexcept { return ne + ni; }
@@ -58,10 +72,12 @@ struct Problem {
   std::vector<double> J, b, w, wq;
   double mu = 0.0;
   std::vector<double> lb, ub, A, lA, uA;
+  int me = 0;
+  std::vector<double> E, lE, uE, wE;
 
   /// A view of this problem (valid while *this lives and is not resized).
   [[nodiscard]] ProblemView view() const noexcept {
-    return ProblemView{n, m, ne, ni, J, b, w, wq, mu, lb, ub, A, lA, uA};
+    return ProblemView{n, m, ne, ni, J, b, w, wq, mu, lb, ub, A, lA, uA, me, E, lE, uE, wE};
   }
 };
 

@@ -38,6 +38,10 @@ enum class Field : std::uint8_t {
   A,
   lA,  ///< a general row's lower side (or the pair lA > uA, or lA ≠ uA on an equality row)
   uA,
+  E,   ///< an elastic row (or its weight product overflows)
+  lE,  ///< an elastic row's lower side (or the pair lE > uE)
+  uE,
+  wE,
 };
 
 /// Name of a field ("J", "lb", ...).
@@ -77,20 +81,26 @@ enum class Activity : std::uint8_t {
   equal,  ///< equality (lb == ub, or lA == uA)
 };
 
-/// A working set: the activity of every bound and general row.
+/// A working set: the activity of every bound, general row and elastic row.
 struct WorkingSet {
   std::vector<Activity> bounds;  ///< dim n
   std::vector<Activity> rows;  ///< dim m_general (capacity); entries past the problem's rows unused
+  /// dim m_elastic (capacity): lower / upper when the elastic row's slack is nonzero at that side
+  /// (its penalty is in the objective), inactive when the row holds.
+  std::vector<Activity> elastic;
 
   WorkingSet() = default;
-  WorkingSet(int n, int m_general_max)
+  WorkingSet(int n, int m_general_max, int m_elastic_max = 0)
       : bounds(static_cast<std::size_t>(n), Activity::inactive),
-        rows(static_cast<std::size_t>(m_general_max), Activity::inactive) {}
+        rows(static_cast<std::size_t>(m_general_max), Activity::inactive),
+        elastic(static_cast<std::size_t>(m_elastic_max), Activity::inactive) {}
   /// Everything inactive (a cold start).
   void clear() noexcept {
     for (Activity& a : bounds)
       a = Activity::inactive;
     for (Activity& a : rows)
+      a = Activity::inactive;
+    for (Activity& a : elastic)
       a = Activity::inactive;
   }
 };
@@ -99,12 +109,16 @@ struct WorkingSet {
 /// sized at the solver's construction; only the first n / m / m_general entries are meaningful.
 struct Result {
   Status status = Status::invalid_input;
-  Fault fault;                 ///< set for infeasible and invalid_input
-  int iterations = 0;          ///< working-set changes (additions + removals)
-  bool regularized = false;    ///< H was only semidefinite: regularised and refined (see docs)
-  double objective = 0.0;      ///< ½‖J x − b‖²_W + ½ μ ‖x‖²_Wq at x
-  double max_violation = 0.0;  ///< largest bound or general-row violation at x (≥ 0)
-  std::vector<double> x;       ///< solution, dim n
+  Fault fault;         ///< set for infeasible and invalid_input
+  int iterations = 0;  ///< working-set changes (additions + removals), all passes
+  /// Passes over the elastic rows (1 when there are none or the first guess was right; at most
+  /// Settings::elastic_passes).
+  int elastic_passes = 0;
+  bool regularized = false;  ///< H was only semidefinite: regularised and refined (see docs)
+  /// ½‖J x − b‖²_W + ½ μ ‖x‖²_Wq + ½ Σ wE s² at x
+  double objective = 0.0;
+  double max_violation = 0.0;           ///< largest bound or general-row violation at x (≥ 0)
+  std::vector<double> x;                ///< solution, dim n
   std::vector<double> soft_residual;    ///< ε = J x − b (the slacks of eq. 4), dim m
   std::vector<double> row_value;        ///< A x, dim m_general
   std::vector<double> bound_violation;  ///< max(lb − x, x − ub, 0), dim n
@@ -113,7 +127,10 @@ struct Result {
   /// ≥ 0 at a lower side, ≤ 0 at an upper side, 0 when inactive, any sign for equalities.
   std::vector<double> bound_multiplier;  ///< dim n
   std::vector<double> row_multiplier;    ///< dim m_general
-  WorkingSet working_set;                ///< the final working set
+  /// Elastic rows: E x, the slack s = E x − clamp(E x, lE, uE) of the slack formulation, and its
+  /// row's multiplier −wE·s (same sign convention as row_multiplier), dim m_elastic each.
+  std::vector<double> elastic_value, elastic_slack, elastic_multiplier;
+  WorkingSet working_set;  ///< the final working set
 
   /// True when x is the solution (status optimal).
   [[nodiscard]] bool ok() const noexcept { return status == Status::optimal; }

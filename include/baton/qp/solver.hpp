@@ -30,6 +30,9 @@ struct Settings {
   /// Try primal–dual active-set iterations on the bounds first (problems without equality rows);
   /// the dual active-set method takes over when they do not converge. Off: dual method only.
   bool box_fast_path = true;
+  /// Passes over the elastic rows per solve (each one inner solve, warm-started from the last);
+  /// after the last without convergence the status is iteration_limit (docs/qp.md).
+  int elastic_passes = 12;
 };
 
 class Solver {
