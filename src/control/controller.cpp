@@ -29,20 +29,23 @@ std::string_view to_string(Status status) noexcept {
 
 namespace {
 
-constexpr double kInf = qp::kInfinity;
-
-double to_qp_bound(double value) {
-  if (value >= kInf) return kInf;
-  if (value <= -kInf) return -kInf;
-  return value;
-}
+constexpr double kInf = qp::kUnbounded;
+static_assert(task::kUnbounded == qp::kUnbounded, "one unbounded value across task and qp");
 
 }  // namespace
+
+/// Where a row goes in the QP.
+enum class Block : std::uint8_t {
+  soft,        ///< soft target / measurement: a row of J (eq. 4b with its slack)
+  equality,    ///< hard target / measurement: an equality row of A
+  inequality,  ///< hard bounds: an inequality row of A
+  elastic,     ///< soft bounds: an elastic row of E (a soft inequality, docs/qp.md)
+};
 
 /// A compiled row: where its Jacobian, value and measurement come from and where it goes.
 struct CompiledRow {
   task::RowForm form = task::RowForm::target;
-  bool hard = false;
+  Block block = Block::soft;
   int group = -1;
   double gain = 0.0;
   double weight = 0.0;
@@ -53,7 +56,6 @@ struct CompiledRow {
   int axis = 0;
   bool angular = false;
   expr::Output<double> measured;  // measurement rows
-  int slack_column = -1;          // soft bounds: the slack variable
 };
 
 struct CompiledMonitor {
@@ -67,23 +69,36 @@ class Controller::Impl {
  public:
   Impl(const task::TaskSpec& spec, const ControllerSettings& settings);
 
-  const task::TaskSpec* spec;
+  task::TaskSpec spec;  // the controller's own copy (it shares the robot model)
   ControllerSettings settings;
-  int nq = 0, nf = 0, ns = 0, nx = 0;
+  int nq = 0, nf = 0, nx = 0;
   int time_column = 0;
   std::vector<CompiledRow> rows;  // declared before plan: compile_plan fills them
   std::vector<CompiledMonitor> monitors;
   expr::Plan plan;
   std::vector<int> box_group;
   std::vector<std::uint8_t> group_active;
+  // Per-row switches (TaskSpec::rows() order) and the list of rows switched on (any order;
+  // on_pos[row] is the row's place in it, −1 when off): a cycle visits only these.
+  std::vector<std::uint8_t> row_switch;
+  std::vector<int> on_list, on_pos;
+  int num_on = 0;
+  // The rows that took part in the last cycle (their diagnostics are cleared by the next).
+  std::vector<int> cycle_rows;
+  int num_cycle_rows = 0;
   JointLimitShaper shaper;
   qp::Solver solver;
   bool cold_start = true;
-  int solves = 0;  // QP solves in this cycle
+  int solves = 0;                                         // QP solves in this cycle
+  int last_m = 0, last_ne = 0, last_ni = 0, last_me = 0;  // the last problem solved
 
   // QP buffers, sized for every row being active.
-  std::vector<double> J, b, w, wq, lb, ub, A, lA, uA;
-  std::vector<int> soft_source, general_source;  // QP row → TaskSpec row
+  std::vector<double> J, b, w, wq, lb, ub, A, lA, uA, E, lE, uE, wE;
+  std::vector<int> soft_source, general_source, elastic_source;  // QP row → TaskSpec row
+  // Warm start by identity: the working-set state of every TaskSpec row and every variable's
+  // bound as the last successful solve left them, mapped onto this cycle's QP rows.
+  std::vector<qp::Activity> row_state, bound_state;
+  qp::WorkingSet initial;
   // State and diagnostics.
   Eigen::VectorXd box_lo, box_hi, command, features, feature_velocity, x_braking;
   std::vector<double> error, slack;
@@ -101,16 +116,19 @@ class Controller::Impl {
   int fault_joint = -1;
 
   void mark_input(int type, int slot, bool valid) noexcept;
+  void set_row(int row, bool on) noexcept;
+  qp::ProblemView problem_view(int m, int ne, int ni, int me) const noexcept;
 
   Status update(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept;
   void reset_state() noexcept;
 
  private:
-  void assemble(int& m, int& ne, int& ni) noexcept;
-  const qp::Result& resolve_conflict(const qp::Result& first, int m, int& ne, int& ni,
+  void assemble(int& m, int& ne, int& ni, int& me) noexcept;
+  const qp::Result& solve(int m, int ne, int ni, int me) noexcept;
+  void remember(const qp::Result& result, int ne, int ni, int me) noexcept;
+  const qp::Result& resolve_conflict(const qp::Result& first, int m, int& ne, int& ni, int me,
                                      int& fault_row) noexcept;
   void remove_general_row(int k, int& ne, int& ni) noexcept;
-  qp::ProblemView problem_view(int m, int ne, int ni) const noexcept;
   void assemble_box() noexcept;
   void update_monitors() noexcept;
   Status finish(Status status, int fault_row, const qp::Result* result,
@@ -121,6 +139,11 @@ class Controller::Impl {
 
 namespace {
 
+Block block_of(const task::Row& row, bool hard) {
+  if (row.form == task::RowForm::bounds) return hard ? Block::inequality : Block::elastic;
+  return hard ? Block::equality : Block::soft;
+}
+
 expr::Plan compile_plan(const task::TaskSpec& spec, std::vector<CompiledRow>& rows,
                         std::vector<CompiledMonitor>& monitors) {
   std::vector<expr::ScalarExpr> columns = spec.joints();
@@ -128,13 +151,11 @@ expr::Plan compile_plan(const task::TaskSpec& spec, std::vector<CompiledRow>& ro
     columns.push_back(f.variable);
   columns.push_back(spec.time());
   expr::PlanBuilder builder(columns);
-  const int nx_base = spec.robot().num_joints() + static_cast<int>(spec.features().size());
-  int ns = 0;
   for (const task::Row& row : spec.rows()) {
     const task::Constraint& c = spec.constraints()[static_cast<std::size_t>(row.constraint)];
     CompiledRow r;
     r.form = row.form;
-    r.hard = c.options.hard;
+    r.block = block_of(row, c.options.hard);
     r.group = c.group;
     r.gain = c.options.gain;
     r.weight = c.options.weight;
@@ -150,7 +171,6 @@ expr::Plan compile_plan(const task::TaskSpec& spec, std::vector<CompiledRow>& ro
       r.rotation = builder.add(a.rotation);
     }
     if (row.form == task::RowForm::measurement) r.measured = builder.add(row.measured);
-    if (row.form == task::RowForm::bounds && !r.hard) r.slack_column = nx_base + ns++;
     rows.push_back(r);
   }
   for (const task::Monitor& m : spec.monitors()) {
@@ -165,30 +185,23 @@ JointLimitSet limit_set(const model::RobotModel& robot) {
 }
 
 qp::Dimensions dimensions(const task::TaskSpec& spec, int nx) {
-  int soft = 0, general = 0;
+  int soft = 0, general = 0, elastic = 0;
   for (const task::Row& row : spec.rows()) {
-    const bool hard = spec.constraints()[static_cast<std::size_t>(row.constraint)].options.hard;
-    if (row.form == task::RowForm::bounds) {
-      ++general;
-      if (!hard) ++soft;
-    } else if (hard) {
-      ++general;
-    } else {
-      ++soft;
+    switch (
+        block_of(row, spec.constraints()[static_cast<std::size_t>(row.constraint)].options.hard)) {
+      case Block::soft:
+        ++soft;
+        break;
+      case Block::equality:
+      case Block::inequality:
+        ++general;
+        break;
+      case Block::elastic:
+        ++elastic;
+        break;
     }
   }
-  return {nx, soft, general};
-}
-
-int count_slacks(const task::TaskSpec& spec) {
-  int ns = 0;
-  for (const task::Row& row : spec.rows()) {
-    if (row.form == task::RowForm::bounds &&
-        !spec.constraints()[static_cast<std::size_t>(row.constraint)].options.hard) {
-      ++ns;
-    }
-  }
-  return ns;
+  return {nx, soft, general, elastic};
 }
 
 JointLimitShaper make_shaper(const task::TaskSpec& spec, const ControllerSettings& settings) {
@@ -205,12 +218,11 @@ JointLimitShaper make_shaper(const task::TaskSpec& spec, const ControllerSetting
 }  // namespace
 
 Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
-    : spec(&s),
+    : spec(s),
       settings(st),
       nq(s.robot().num_joints()),
       nf(static_cast<int>(s.features().size())),
-      ns(count_slacks(s)),
-      nx(nq + nf + ns),
+      nx(nq + nf),
       time_column(nq + nf),
       plan(compile_plan(s, rows, monitors)),
       shaper(make_shaper(s, st)),
@@ -231,14 +243,22 @@ Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
   }
   const qp::Dimensions dims = solver.dimensions();
   const auto nxs = static_cast<std::size_t>(nx);
-  J.assign(static_cast<std::size_t>(dims.m_soft_max) * nxs, 0.0);
-  b.assign(static_cast<std::size_t>(dims.m_soft_max), 0.0);
-  w.assign(static_cast<std::size_t>(dims.m_soft_max), 0.0);
-  soft_source.assign(static_cast<std::size_t>(dims.m_soft_max), -1);
-  A.assign(static_cast<std::size_t>(dims.m_general_max) * nxs, 0.0);
-  lA.assign(static_cast<std::size_t>(dims.m_general_max), 0.0);
-  uA.assign(static_cast<std::size_t>(dims.m_general_max), 0.0);
-  general_source.assign(static_cast<std::size_t>(dims.m_general_max), -1);
+  const auto ms = static_cast<std::size_t>(dims.m_soft_max);
+  const auto mg = static_cast<std::size_t>(dims.m_general_max);
+  const auto me = static_cast<std::size_t>(dims.m_elastic_max);
+  J.assign(ms * nxs, 0.0);
+  b.assign(ms, 0.0);
+  w.assign(ms, 0.0);
+  soft_source.assign(ms, -1);
+  A.assign(mg * nxs, 0.0);
+  lA.assign(mg, 0.0);
+  uA.assign(mg, 0.0);
+  general_source.assign(mg, -1);
+  E.assign(me * nxs, 0.0);
+  lE.assign(me, 0.0);
+  uE.assign(me, 0.0);
+  wE.assign(me, 0.0);
+  elastic_source.assign(me, -1);
   wq.assign(nxs, 1.0);
   for (int i = 0; i < nq; ++i)
     wq[static_cast<std::size_t>(i)] = settings.joint_weights[i];
@@ -251,15 +271,25 @@ Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
   for (const auto& box : s.joint_boxes())
     box_group.push_back(box.group);
   group_active.resize(s.groups().size());
+  const std::size_t nr = rows.size();
+  row_switch.assign(nr, 0);
+  on_list.assign(nr, -1);
+  on_pos.assign(nr, -1);
+  for (std::size_t i = 0; i < nr; ++i)
+    set_row(static_cast<int>(i), true);  // every row starts switched on
+  cycle_rows.assign(nr, -1);
+  row_state.assign(nr, qp::Activity::inactive);
+  bound_state.assign(nxs, qp::Activity::inactive);
+  initial = solver.make_working_set();
   box_lo = Eigen::VectorXd::Zero(nq);
   box_hi = Eigen::VectorXd::Zero(nq);
   command = Eigen::VectorXd::Zero(nq);
   x_braking = Eigen::VectorXd::Zero(nq);
   features = Eigen::VectorXd::Zero(nf);
   feature_velocity = Eigen::VectorXd::Zero(nf);
-  error.assign(rows.size(), 0.0);
-  slack.assign(rows.size(), 0.0);
-  row_active.assign(rows.size(), 0);
+  error.assign(nr, 0.0);
+  slack.assign(nr, 0.0);
+  row_active.assign(nr, 0);
   at_limit.assign(static_cast<std::size_t>(nq), 0);
   monitor_previous.assign(monitors.size(), 0.0);
   events.reserve(monitors.size());
@@ -296,12 +326,33 @@ void Controller::Impl::mark_input(int type, int slot, bool valid) noexcept {
   flag = bad;
 }
 
+// O(1): appends to the list of rows switched on, or swaps the row out of it.
+void Controller::Impl::set_row(int row, bool on) noexcept {
+  if (row < 0 || static_cast<std::size_t>(row) >= rows.size()) return;
+  const auto r = static_cast<std::size_t>(row);
+  if ((row_switch[r] != 0) == on) return;
+  row_switch[r] = on ? 1 : 0;
+  auto& list_size = num_on;
+  if (on) {
+    on_pos[r] = list_size;
+    on_list[static_cast<std::size_t>(list_size++)] = row;
+  } else {
+    const int pos = on_pos[r];
+    const int last = on_list[static_cast<std::size_t>(--list_size)];
+    on_list[static_cast<std::size_t>(pos)] = last;
+    on_pos[static_cast<std::size_t>(last)] = pos;
+    on_pos[r] = -1;
+  }
+}
+
 void Controller::Impl::reset_state() noexcept {
   for (std::size_t g = 0; g < group_active.size(); ++g) {
-    group_active[g] = spec->groups()[g].initially_active ? 1 : 0;
+    group_active[g] = spec.groups()[g].initially_active ? 1 : 0;
   }
+  std::fill(row_state.begin(), row_state.end(), qp::Activity::inactive);
+  std::fill(bound_state.begin(), bound_state.end(), qp::Activity::inactive);
   for (int i = 0; i < nf; ++i)
-    features[i] = spec->features()[static_cast<std::size_t>(i)].initial;
+    features[i] = spec.features()[static_cast<std::size_t>(i)].initial;
   feature_velocity.setZero();
   command.setZero();
   std::fill(monitor_previous.begin(), monitor_previous.end(),
@@ -321,6 +372,11 @@ int Controller::Impl::source_of(const qp::Fault& fault) const noexcept {
     case qp::Field::lA:
     case qp::Field::uA:
       return r < general_source.size() ? general_source[r] : -1;
+    case qp::Field::E:
+    case qp::Field::lE:
+    case qp::Field::uE:
+    case qp::Field::wE:
+      return r < elastic_source.size() ? elastic_source[r] : -1;
     default:
       return -1;
   }
@@ -336,46 +392,50 @@ void Controller::Impl::brake() noexcept {
   cold_start = true;
 }
 
-// Evaluates the task functions and assembles eq. 4 into the QP buffers: soft target and
-// measurement rows into J, b, w; hard equalities first, then the inequalities (bounds rows), into
-// A, lA, uA. Non-finite values are left for the QP's input check, which names the row.
-void Controller::Impl::assemble(int& m, int& ne, int& ni) noexcept {
+// Evaluates the task functions of the rows taking part and assembles eq. 4 into the QP buffers:
+// soft target and measurement rows into J, b, w; hard equalities first, then the hard
+// inequalities (bounds rows), into A, lA, uA; soft bounds rows into the elastic rows E, lE, uE,
+// wE. Only the rows switched on (and in an active group, or none) are visited. Non-finite values
+// are left for the QP's input check, which names the row.
+void Controller::Impl::assemble(int& m, int& ne, int& ni, int& me) noexcept {
   const auto nxs = static_cast<std::size_t>(nx);
-  const int nqf = nq + nf;
-  // Writes the row's Jacobian w.r.t. joints and features into dst (slack columns zero); returns
-  // ∂e/∂t.
+  // Writes the row's Jacobian w.r.t. joints and features into dst; returns ∂e/∂t.
   const auto jacobian_row = [&](double* dst, const CompiledRow& r) {
-    std::fill(dst + nqf, dst + nxs, 0.0);
     if (r.angular) {
       const auto jac = plan.jacobian(r.rotation);
-      for (int c = 0; c < nqf; ++c)
+      for (int c = 0; c < nx; ++c)
         dst[c] = jac(r.axis, c);
       return jac(r.axis, time_column);
     }
     const auto jac = plan.jacobian(r.value);
-    for (int c = 0; c < nqf; ++c)
+    for (int c = 0; c < nx; ++c)
       dst[c] = jac(0, c);
     return jac(0, time_column);
   };
 
   m = 0;
+  me = 0;
   int general = 0;
+  num_cycle_rows = 0;
   for (int pass = 0; pass < 2; ++pass) {
-    for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (int k = 0; k < num_on; ++k) {
+      const int row = on_list[static_cast<std::size_t>(k)];
+      const auto i = static_cast<std::size_t>(row);
       const CompiledRow& r = rows[i];
-      const int row = static_cast<int>(i);
-      const bool active = r.group < 0 || group_active[static_cast<std::size_t>(r.group)] != 0;
+      if (r.group >= 0 && group_active[static_cast<std::size_t>(r.group)] == 0) continue;
       const bool bounds = r.form == task::RowForm::bounds;
-      if (pass == 0 && !bounds && active) {
+      if (bounds != (pass == 1)) continue;
+      row_active[i] = 1;
+      cycle_rows[static_cast<std::size_t>(num_cycle_rows++)] = row;
+      if (!bounds) {
         // e → target (eq. 3) or model/measurement (eq. 11–12).
         const bool measurement = r.form == task::RowForm::measurement;
         const double e = measurement ? plan.value(r.measured) : plan.value(r.value);
-        const bool equality = r.hard;
+        const bool equality = r.block == Block::equality;
         double* dst = equality ? &A[static_cast<std::size_t>(general) * nxs]
                                : &J[static_cast<std::size_t>(m) * nxs];
         const double dedt = jacobian_row(dst, r);
         const double rhs = measurement ? -r.gain * e - dedt : -r.gain * (e - r.target) - dedt;
-        row_active[i] = 1;
         error[i] = e;
         if (equality) {
           lA[static_cast<std::size_t>(general)] = rhs;
@@ -386,29 +446,26 @@ void Controller::Impl::assemble(int& m, int& ne, int& ni) noexcept {
           w[static_cast<std::size_t>(m)] = r.weight;
           soft_source[static_cast<std::size_t>(m++)] = row;
         }
-      } else if (pass == 1 && bounds) {
-        if (r.slack_column >= 0) {
-          // The slack's own soft row keeps it at 0 unless the bound needs it (also while the
-          // bound is inactive, so the slack stays determined).
-          double* srow = &J[static_cast<std::size_t>(m) * nxs];
-          std::fill(srow, srow + nxs, 0.0);
-          srow[r.slack_column] = 1.0;
-          b[static_cast<std::size_t>(m)] = 0.0;
-          w[static_cast<std::size_t>(m)] = r.weight;
-          soft_source[static_cast<std::size_t>(m++)] = row;
-        }
-        if (!active) continue;
-        // lower ≤ e ≤ upper: −k (e − lower) ≤ J q̇ + ∂e/∂t ≤ −k (e − upper).
-        const double e = plan.value(r.value);
-        double* dst = &A[static_cast<std::size_t>(general) * nxs];
-        const double dedt = jacobian_row(dst, r);
-        if (r.slack_column >= 0) dst[r.slack_column] = -1.0;
-        row_active[i] = 1;
-        error[i] = e;
-        lA[static_cast<std::size_t>(general)] =
-            std::isinf(r.lower) ? -kInf : -r.gain * (e - r.lower) - dedt;
-        uA[static_cast<std::size_t>(general)] =
-            std::isinf(r.upper) ? kInf : -r.gain * (e - r.upper) - dedt;
+        continue;
+      }
+      // lower ≤ e ≤ upper: −k (e − lower) ≤ J q̇ + ∂e/∂t ≤ −k (e − upper); hard as a general
+      // row, soft as an elastic row (its slack in the objective with the row's weight).
+      const double e = plan.value(r.value);
+      error[i] = e;
+      const bool elastic = r.block == Block::elastic;
+      const auto at = static_cast<std::size_t>(elastic ? me : general);
+      double* dst = elastic ? &E[at * nxs] : &A[at * nxs];
+      const double dedt = jacobian_row(dst, r);
+      const double lo = std::isinf(r.lower) ? -kInf : -r.gain * (e - r.lower) - dedt;
+      const double hi = std::isinf(r.upper) ? kInf : -r.gain * (e - r.upper) - dedt;
+      if (elastic) {
+        lE[at] = lo;
+        uE[at] = hi;
+        wE[at] = r.weight;
+        elastic_source[static_cast<std::size_t>(me++)] = row;
+      } else {
+        lA[at] = lo;
+        uA[at] = hi;
         general_source[static_cast<std::size_t>(general++)] = row;
       }
     }
@@ -418,15 +475,14 @@ void Controller::Impl::assemble(int& m, int& ne, int& ni) noexcept {
 }
 
 // The velocity box of the QP: the joint-limit box, narrowed by the active joint boxes (clipped
-// into it, so that position safety and the robot's checks always win); the features' own bounds;
-// free slacks.
+// into it, so that position safety and the robot's checks always win); the features' own bounds.
 void Controller::Impl::assemble_box() noexcept {
   for (int i = 0; i < nq; ++i) {
     double lo = box_lo[i], hi = box_hi[i];
     for (std::size_t k = 0; k < box_group.size(); ++k) {
       const int g = box_group[k];
       if (g >= 0 && group_active[static_cast<std::size_t>(g)] == 0) continue;
-      const auto& box = spec->joint_boxes()[k];
+      const auto& box = spec.joint_boxes()[k];
       lo = std::clamp(std::max(lo, box.lower[i]), box_lo[i], box_hi[i]);
       hi = std::clamp(std::min(hi, box.upper[i]), lo, box_hi[i]);
     }
@@ -434,13 +490,9 @@ void Controller::Impl::assemble_box() noexcept {
     ub[static_cast<std::size_t>(i)] = hi;
   }
   for (int i = 0; i < nf; ++i) {
-    const auto& f = spec->features()[static_cast<std::size_t>(i)];
-    lb[static_cast<std::size_t>(nq + i)] = to_qp_bound(f.velocity_lower);
-    ub[static_cast<std::size_t>(nq + i)] = to_qp_bound(f.velocity_upper);
-  }
-  for (int i = nq + nf; i < nx; ++i) {
-    lb[static_cast<std::size_t>(i)] = -kInf;
-    ub[static_cast<std::size_t>(i)] = kInf;
+    const auto& f = spec.features()[static_cast<std::size_t>(i)];
+    lb[static_cast<std::size_t>(nq + i)] = f.velocity_lower;
+    ub[static_cast<std::size_t>(nq + i)] = f.velocity_upper;
   }
 }
 
@@ -467,10 +519,11 @@ void Controller::Impl::update_monitors() noexcept {
   }
 }
 
-// The assembled QP with m soft rows, ne equalities and ni inequalities.
-qp::ProblemView Controller::Impl::problem_view(int m, int ne, int ni) const noexcept {
+// The assembled QP with m soft rows, ne equalities, ni inequalities and me elastic rows.
+qp::ProblemView Controller::Impl::problem_view(int m, int ne, int ni, int me) const noexcept {
   const auto nxs = static_cast<std::size_t>(nx);
   const auto ms = static_cast<std::size_t>(m), mg = static_cast<std::size_t>(ne + ni);
+  const auto mes = static_cast<std::size_t>(me);
   return {nx,
           m,
           ne,
@@ -484,7 +537,50 @@ qp::ProblemView Controller::Impl::problem_view(int m, int ne, int ni) const noex
           {ub.data(), nxs},
           {A.data(), mg * nxs},
           {lA.data(), mg},
-          {uA.data(), mg}};
+          {uA.data(), mg},
+          me,
+          {E.data(), mes * nxs},
+          {lE.data(), mes},
+          {uE.data(), mes},
+          {wE.data(), mes}};
+}
+
+// One solve of this cycle's QP: cold after a reset or a failure, else warm from the working set
+// of the rows taking part, by identity (a row switched off keeps its state for when it returns).
+const qp::Result& Controller::Impl::solve(int m, int ne, int ni, int me) noexcept {
+  const qp::ProblemView problem = problem_view(m, ne, ni, me);
+  ++solves;
+  last_m = m;
+  last_ne = ne;
+  last_ni = ni;
+  last_me = me;
+  if (cold_start || !settings.warm_start) return solver.solve(problem);
+  for (int i = 0; i < nx; ++i)
+    initial.bounds[static_cast<std::size_t>(i)] = bound_state[static_cast<std::size_t>(i)];
+  for (int k = 0; k < ne + ni; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    initial.rows[ks] = row_state[static_cast<std::size_t>(general_source[ks])];
+  }
+  for (int k = 0; k < me; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    initial.elastic[ks] = row_state[static_cast<std::size_t>(elastic_source[ks])];
+  }
+  return solver.solve(problem, initial);
+}
+
+// Keeps the working set of a successful solve by row identity.
+void Controller::Impl::remember(const qp::Result& result, int ne, int ni, int me) noexcept {
+  for (int i = 0; i < nx; ++i)
+    bound_state[static_cast<std::size_t>(i)] =
+        result.working_set.bounds[static_cast<std::size_t>(i)];
+  for (int k = 0; k < ne + ni; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    row_state[static_cast<std::size_t>(general_source[ks])] = result.working_set.rows[ks];
+  }
+  for (int k = 0; k < me; ++k) {
+    const auto ks = static_cast<std::size_t>(k);
+    row_state[static_cast<std::size_t>(elastic_source[ks])] = result.working_set.elastic[ks];
+  }
 }
 
 // Removes general row k from A, lA, uA, keeping the equalities first.
@@ -509,15 +605,18 @@ void Controller::Impl::remove_general_row(int k, int& ne, int& ni) noexcept {
 // re-solving after each step: (1) a row that no velocity inside the box can satisfy on its own
 // (an interval test, exact for one row) is moved to the nearest side of what the box allows, so
 // the robot still does its utmost for it (e.g. decelerates as hard as the limits allow towards a
-// bound it approaches too fast); (2) the row the QP names as conflicting is given up, while it
-// names a row; (3) if the QP then blames the box, all hard rows are given up (the QP's own answer).
-// The box itself — position, velocity, acceleration and jerk safety — is never relaxed.
+// bound it approaches too fast); (2) the row the QP names as conflicting is given up, at most
+// kMaxConflictDrops times; (3) if the QP then still finds a conflict (or blames the box), all hard
+// rows are given up (the QP's own answer). At most kMaxQpSolves solves in all. The box itself —
+// position, velocity, acceleration and jerk safety — is never relaxed. Soft rows (elastic ones
+// included) never conflict.
 const qp::Result& Controller::Impl::resolve_conflict(const qp::Result& first, int m, int& ne,
-                                                     int& ni, int& fault_row) noexcept {
+                                                     int& ni, int me, int& fault_row) noexcept {
   const auto nxs = static_cast<std::size_t>(nx);
   const auto blame = [&](int row) {
     if (fault_row < 0) fault_row = row;
   };
+  cold_start = true;  // the relaxed problems are solved cold
   for (int k = 0; k < ne + ni; ++k) {
     const auto kk = static_cast<std::size_t>(k);
     const double* a = &A[kk * nxs];
@@ -540,14 +639,12 @@ const qp::Result& Controller::Impl::resolve_conflict(const qp::Result& first, in
     }
   }
   const qp::Result* result = &first;
-  int named = source_of(first.fault);
-  for (int attempt = 0; attempt <= solver.dimensions().m_general_max; ++attempt) {
-    if (attempt > 0 || fault_row >= 0) {
-      result = &solver.solve(problem_view(m, ne, ni));
-      ++solves;
-      if (result->status != qp::Status::infeasible) return *result;
-      named = source_of(result->fault);
-    }
+  if (fault_row >= 0) {
+    result = &solve(m, ne, ni, me);
+    if (result->status != qp::Status::infeasible) return *result;
+  }
+  for (int drop = 0; drop < kMaxConflictDrops; ++drop) {
+    const int named = source_of(result->fault);
     if (named < 0) break;  // the QP blames the box: its answer drops all hard rows
     blame(named);
     for (int k = 0; k < ne + ni; ++k) {
@@ -556,16 +653,22 @@ const qp::Result& Controller::Impl::resolve_conflict(const qp::Result& first, in
         break;
       }
     }
+    result = &solve(m, ne, ni, me);
+    if (result->status != qp::Status::infeasible) return *result;
   }
-  cold_start = true;
+  blame(source_of(result->fault));
   return *result;
 }
 
 Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept {
   const auto start = std::chrono::steady_clock::now();
   events.clear();
-  std::fill(row_active.begin(), row_active.end(), 0);
-  std::fill(slack.begin(), slack.end(), 0.0);
+  for (int k = 0; k < num_cycle_rows; ++k) {
+    const auto i = static_cast<std::size_t>(cycle_rows[static_cast<std::size_t>(k)]);
+    row_active[i] = 0;
+    slack[i] = 0.0;
+  }
+  num_cycle_rows = 0;
   fault_input = {};
   fault_joint = -1;
   solves = 0;
@@ -605,13 +708,11 @@ Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   plan.set_variable(time_column, t);
   plan.evaluate();
 
-  int m = 0, ne = 0, ni = 0;
-  assemble(m, ne, ni);
+  int m = 0, ne = 0, ni = 0, me = 0;
+  assemble(m, ne, ni, me);
   assemble_box();
 
-  const qp::ProblemView problem = problem_view(m, ne, ni);
-  const qp::Result* result = &(cold_start ? solver.solve(problem) : solver.solve_warm(problem));
-  solves = 1;
+  const qp::Result* result = &solve(m, ne, ni, me);
   cold_start = false;
 
   Status status = Status::ok;
@@ -620,7 +721,9 @@ Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, doub
     // Hard constraints conflict: relax hard rows, never the joint-limit box, and name the first
     // row relaxed (docs/control.md, "Hard conflicts").
     status = Status::hard_conflict;
-    result = &resolve_conflict(*result, m, ne, ni, fault_row);
+    result = &resolve_conflict(*result, m, ne, ni, me, fault_row);
+  } else if (result->status == qp::Status::optimal) {
+    remember(*result, ne, ni, me);
   }
   switch (result->status) {
     case qp::Status::optimal:
@@ -628,6 +731,7 @@ Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, doub
       break;
     case qp::Status::iteration_limit:
       if (status == Status::ok) status = Status::iteration_limit;
+      cold_start = true;
       break;
     case qp::Status::invalid_input:
       brake();
@@ -639,18 +743,15 @@ Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   const auto ms = static_cast<std::size_t>(m), mg = static_cast<std::size_t>(ne + ni);
   // Slacks of the rows that took part (for bounds rows: how far the velocity bound is missed).
   for (std::size_t k = 0; k < ms; ++k) {
-    const int row = soft_source[k];
-    if (rows[static_cast<std::size_t>(row)].form != task::RowForm::bounds) {
-      slack[static_cast<std::size_t>(row)] = result->soft_residual[k];
-    }
+    slack[static_cast<std::size_t>(soft_source[k])] = result->soft_residual[k];
   }
   for (std::size_t k = 0; k < mg; ++k) {
-    const int row = general_source[k];
-    const CompiledRow& r = rows[static_cast<std::size_t>(row)];
     const double value = result->row_value[k];
-    slack[static_cast<std::size_t>(row)] =
-        r.slack_column >= 0 ? result->x[static_cast<std::size_t>(r.slack_column)]
-                            : std::max(lA[k] - value, 0.0) - std::max(value - uA[k], 0.0);
+    slack[static_cast<std::size_t>(general_source[k])] =
+        std::max(lA[k] - value, 0.0) - std::max(value - uA[k], 0.0);
+  }
+  for (std::size_t k = 0; k < static_cast<std::size_t>(me); ++k) {
+    slack[static_cast<std::size_t>(elastic_source[k])] = result->elastic_slack[k];
   }
 
   for (int i = 0; i < nq; ++i)
@@ -714,10 +815,10 @@ expr::Input<expr::Frame> Controller::input_frame(std::string_view name) const {
   return impl_->plan.input_frame(name);
 }
 int Controller::group(std::string_view name) const {
-  return impl_->spec->group_index(name);
+  return impl_->spec.group_index(name);
 }
 int Controller::monitor(std::string_view name) const {
-  return impl_->spec->monitor_index(name);
+  return impl_->spec.monitor_index(name);
 }
 int Controller::num_joints() const noexcept {
   return impl_->nq;
@@ -725,11 +826,24 @@ int Controller::num_joints() const noexcept {
 int Controller::qp_iteration_bound() const noexcept {
   return impl_->solver.iteration_bound();
 }
+int Controller::row(std::string_view name) const {
+  const auto& rows = impl_->spec.rows();
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].name == name) return static_cast<int>(i);
+  }
+  throw Error("no row '" + std::string(name) + "' in the specification");
+}
+int Controller::constraint(std::string_view name) const {
+  return impl_->spec.constraint_index(name);
+}
+int Controller::num_rows() const noexcept {
+  return static_cast<int>(impl_->rows.size());
+}
 int Controller::max_qp_solves() const noexcept {
-  return impl_->solver.dimensions().m_general_max + 2;
+  return kMaxQpSolves;
 }
 const task::TaskSpec& Controller::spec() const noexcept {
-  return *impl_->spec;
+  return impl_->spec;
 }
 
 void Controller::reset() noexcept {
@@ -784,6 +898,20 @@ bool Controller::group_active(int group) const noexcept {
   if (group < 0 || static_cast<std::size_t>(group) >= impl_->group_active.size()) return false;
   return impl_->group_active[static_cast<std::size_t>(group)] != 0;
 }
+void Controller::set_row_active(int row, bool active) noexcept {
+  impl_->set_row(row, active);
+}
+bool Controller::row_switched_on(int row) const noexcept {
+  if (row < 0 || static_cast<std::size_t>(row) >= impl_->row_switch.size()) return false;
+  return impl_->row_switch[static_cast<std::size_t>(row)] != 0;
+}
+void Controller::set_constraint_active(int constraint, bool active) noexcept {
+  const auto& constraints = impl_->spec.constraints();
+  if (constraint < 0 || static_cast<std::size_t>(constraint) >= constraints.size()) return;
+  const task::Constraint& c = constraints[static_cast<std::size_t>(constraint)];
+  for (int r = c.first_row; r < c.first_row + c.num_rows; ++r)
+    impl_->set_row(r, active);
+}
 
 Status Controller::update(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept {
   return impl_->update(q, t);
@@ -802,6 +930,13 @@ const Diagnostics& Controller::diagnostics() const noexcept {
 }
 const qp::Result& Controller::qp_result() const noexcept {
   return impl_->solver.result();
+}
+qp::ProblemView Controller::qp_problem() const noexcept {
+  const Impl& i = *impl_;
+  return i.problem_view(i.last_m, i.last_ne, i.last_ni, i.last_me);
+}
+const qp::Dimensions& Controller::qp_dimensions() const noexcept {
+  return impl_->solver.dimensions();
 }
 
 }  // namespace baton::control

@@ -40,8 +40,13 @@ void check_value(const std::string& owner, const char* what, double v, bool infi
 
 }  // namespace
 
+TaskSpec::TaskSpec(std::shared_ptr<const model::RobotModel> robot)
+    : robot_(std::move(robot)), time_(expr::variable("time", expr::VariableKind::time)) {
+  if (!robot_) throw Error("a task specification needs a robot model (got none)");
+}
+
 TaskSpec::TaskSpec(const model::RobotModel& robot)
-    : robot_(&robot), time_(expr::variable("time", expr::VariableKind::time)) {}
+    : TaskSpec(std::make_shared<const model::RobotModel>(robot)) {}
 
 void TaskSpec::check_new_name(const std::string& name) const {
   if (name.empty()) throw Error("a constraint, monitor or group needs a name");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <functional>
+#include <memory>
 
 #include "baton/error.hpp"
 #include "baton/task/task_spec.hpp"
@@ -162,6 +163,32 @@ TEST_F(TaskSpecTest, AFailedAddLeavesTheSpecUnchanged) {
   EXPECT_EQ(spec.constraints()[1].num_rows, 3);
   EXPECT_EQ(spec.rows()[3].constraint, 1);
   EXPECT_EQ(spec.rows()[3].name, "a.z");
+}
+
+// The spec shares its robot model: it outlives the caller's copy, copies of the spec share it, and
+// expressions of the caller's model fit the spec built from a copy of it.
+TEST(TaskSpecModel, SharesItsRobotModel) {
+  std::unique_ptr<TaskSpec> copy;
+  std::weak_ptr<const model::RobotModel> weak;
+  {
+    auto robot = std::make_shared<const model::RobotModel>(model::RobotModel::panda(kModels));
+    weak = robot;
+    TaskSpec spec(robot);
+    spec.add_target("height", expr::z(expr::origin(robot->pose("panda_grasp_centre"))), {}, 0.4);
+    copy = std::make_unique<TaskSpec>(spec);
+  }
+  ASSERT_FALSE(weak.expired());
+  EXPECT_EQ(copy->robot().num_joints(), 7);
+  EXPECT_EQ(copy->shared_robot().get(), weak.lock().get());
+  copy.reset();
+  EXPECT_TRUE(weak.expired());
+  EXPECT_THROW(TaskSpec(std::shared_ptr<const model::RobotModel>()), Error);
+
+  const model::RobotModel panda = model::RobotModel::panda(kModels);
+  TaskSpec from_reference(panda);  // a copy of the model, the same joint variables
+  EXPECT_NE(&from_reference.robot(), &panda);
+  EXPECT_NO_THROW(from_reference.add_target(
+      "x", expr::x(expr::origin(panda.pose("panda_grasp_centre"))), {}, 0.3));
 }
 
 }  // namespace

@@ -52,8 +52,18 @@ struct ControllerSettings {
   Eigen::VectorXd joint_weights;
   /// Distance kept from the URDF position limits [rad or m].
   double position_margin = 1e-3;
+  /// Start each cycle's QP from the last cycle's working set, matched by row identity (a row that
+  /// was switched off keeps its state for when it returns). Off: every cycle solves cold.
+  bool warm_start = true;
   qp::Settings qp;
 };
+
+/// Hard conflicts: at most this many rows the QP names are given up one by one before all hard
+/// rows are (docs/control.md, "Hard conflicts").
+inline constexpr int kMaxConflictDrops = 2;
+/// Worst case of Diagnostics::qp_solves: the first solve, one after moving the rows no velocity in
+/// the box can satisfy, and one per dropped row.
+inline constexpr int kMaxQpSolves = 2 + kMaxConflictDrops;
 
 /// Outcome of one control cycle.
 enum class Status : std::uint8_t {
@@ -71,7 +81,8 @@ enum class Status : std::uint8_t {
 std::string_view to_string(Status status) noexcept;
 
 /// What a cycle reports. The spans are views into the controller, overwritten by the next
-/// update() (copy what must outlive the cycle).
+/// update() (copy what must outlive the cycle); they stay valid while the controller lives and is
+/// not moved from.
 struct Diagnostics {
   Status status = Status::ok;
   qp::Status qp_status = qp::Status::optimal;
@@ -85,12 +96,13 @@ struct Diagnostics {
   /// channel's name; empty otherwise. Valid while the controller lives.
   std::string_view fault_input;
   int fault_joint = -1;  ///< the joint index when fault_input is "q", else −1
-  /// Task function value e_i of every row (target/bounds: e; measurement: the measured error).
+  /// Task function value e_i of every row (target/bounds: e; measurement: the measured error),
+  /// indexed like TaskSpec::rows(); a row that did not take part keeps its last value.
   std::span<const double> error;
   /// Slack ε_i = J_i q̇ − b_i of every active row (0 for inactive rows); for bounds rows the
   /// amount by which the velocity bound is missed.
   std::span<const double> slack;
-  /// Whether each row took part in this cycle (its group is active).
+  /// Whether each row took part in this cycle (switched on and its group, if any, active).
   std::span<const std::uint8_t> row_active;
   /// Per joint: the velocity box of this cycle [rad/s] and whether the command sits at it.
   std::span<const double> box_lower, box_upper;
@@ -103,8 +115,9 @@ struct Diagnostics {
 
 class Controller {
  public:
-  /// Compiles `spec` (which must outlive the controller, with its robot). Throws baton::Error
-  /// naming the constraint or setting at fault.
+  /// Compiles `spec`. The controller keeps its own copy of the spec (sharing the spec's robot
+  /// model), so `spec` may go out of scope or change afterwards. Throws baton::Error naming the
+  /// constraint or setting at fault.
   Controller(const task::TaskSpec& spec, const ControllerSettings& settings = {});
   ~Controller();
   Controller(Controller&&) noexcept;
@@ -117,18 +130,24 @@ class Controller {
   expr::Input<expr::Frame> input_frame(std::string_view name) const;
   int group(std::string_view name) const;
   int monitor(std::string_view name) const;
+  /// Index of a row (TaskSpec::rows(), e.g. "position.x") / of a constraint by name.
+  int row(std::string_view name) const;
+  int constraint(std::string_view name) const;
+  /// Number of rows (TaskSpec::rows().size()); a row's index is fixed from compile time.
+  int num_rows() const noexcept;
   int num_joints() const noexcept;
   /// Worst case of Diagnostics::qp_iterations (qp::Solver::iteration_bound()).
   int qp_iteration_bound() const noexcept;
-  /// Worst case of Diagnostics::qp_solves: 2 + the number of general QP rows (hard rows and
-  /// bounds rows).
+  /// Worst case of Diagnostics::qp_solves: kMaxQpSolves, whatever the spec.
   int max_qp_solves() const noexcept;
+  /// The controller's own copy of the spec it compiled.
   const task::TaskSpec& spec() const noexcept;
 
   // --- per cycle: noexcept, no allocation ---------------------------------------------------
   /// Starts from rest (or from the robot's current commanded velocity [rad/s] and acceleration
   /// [rad/s²], dim q each): clears the QP's warm start and the monitors' memory, sets the
-  /// features to their initial values and the groups to their initial activity.
+  /// features to their initial values and the groups to their initial activity. Row switches
+  /// (set_row_active) are the application's and stay as they are.
   void reset() noexcept;
   void reset(const Eigen::Ref<const Eigen::VectorXd>& velocity,
              const Eigen::Ref<const Eigen::VectorXd>& acceleration) noexcept;
@@ -141,10 +160,19 @@ class Controller {
   /// Switches a group on or off; takes effect at the next update(). Activated monitors re-arm.
   void set_group_active(int group, bool active) noexcept;
   bool group_active(int group) const noexcept;
+  /// Switches one row on or off (O(1); takes effect at the next update(); every row starts on). A
+  /// row takes part in a cycle when it is switched on and its group, if any, is active; a row that
+  /// does not costs no QP work. Unknown indices are ignored.
+  void set_row_active(int row, bool active) noexcept;
+  bool row_switched_on(int row) const noexcept;
+  /// Switches all rows of a constraint (TaskSpec::constraints() index).
+  void set_constraint_active(int constraint, bool active) noexcept;
 
   /// One control cycle at measured joint positions q [rad] (dim q) and time t [s].
   Status update(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept;
 
+  // Views into the controller, overwritten by the next update() (or reset()): copy what must
+  // outlive the cycle.
   /// The joint velocity command of the last update [rad/s]: within the velocity, acceleration,
   /// jerk and position limits whatever the status.
   const Eigen::VectorXd& command() const noexcept;
@@ -152,8 +180,13 @@ class Controller {
   const Eigen::VectorXd& feature_values() const noexcept;
   const Eigen::VectorXd& feature_velocities() const noexcept;
   const Diagnostics& diagnostics() const noexcept;
-  /// The QP result of the last update (working set, multipliers, residuals).
+  /// The QP result of the last solve (working set, multipliers, residuals), in the QP's row order
+  /// of that cycle (only the rows that took part, packed).
   const qp::Result& qp_result() const noexcept;
+  /// The QP of the last solve (spans into the controller's buffers), e.g. to check or record it.
+  qp::ProblemView qp_problem() const noexcept;
+  /// The QP solver's capacity (n = joints + features; every row of the spec).
+  const qp::Dimensions& qp_dimensions() const noexcept;
 
   class Impl;
 

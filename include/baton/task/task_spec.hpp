@@ -7,6 +7,7 @@
 #include <array>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -17,6 +18,8 @@
 
 namespace baton::task {
 
+/// The one value for "no bound on this side", across layers: +inf (qp::kUnbounded is the same
+/// value, and the QP accepts it on every side).
 inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
 /// Ranges the add_* functions accept (docs/control.md, "Ranges"); beyond them they throw
@@ -113,9 +116,15 @@ struct JointBox {
 class TaskSpec {
  public:
   /// A specification for `robot`: its joint variables are the first columns, then the features.
+  /// The spec shares the model (copies of the spec, and the controllers compiled from it, keep it
+  /// alive). Throws baton::Error if `robot` is null.
+  explicit TaskSpec(std::shared_ptr<const model::RobotModel> robot);
+  /// The same with a copy of `robot` (its joint variables are the same expressions as the
+  /// original's, so expressions built from either fit the spec).
   explicit TaskSpec(const model::RobotModel& robot);
 
   const model::RobotModel& robot() const { return *robot_; }
+  const std::shared_ptr<const model::RobotModel>& shared_robot() const { return robot_; }
   /// The time variable t [s] (∂e/∂t is the feed-forward of eq. 3).
   const expr::ScalarExpr& time() const { return time_; }
   const std::vector<expr::ScalarExpr>& joints() const { return robot_->joint_variables(); }
@@ -181,7 +190,7 @@ class TaskSpec {
                             const ConstraintOptions& options,
                             const std::function<ModelSource(int)>& model_row);
 
-  const model::RobotModel* robot_;
+  std::shared_ptr<const model::RobotModel> robot_;
   expr::ScalarExpr time_;
   std::vector<Constraint> constraints_;
   std::vector<Row> rows_;

@@ -1,0 +1,244 @@
+// Stable rows, per-row activation, soft inequalities as elastic rows and the warm start by row
+// identity, on the kinematic Panda.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "baton/control/controller.hpp"
+#include "baton/error.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace baton::control {
+namespace {
+
+using expr::Vector3;
+
+const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
+constexpr double kDt = 1e-3;
+
+class ControllerRowsTest : public ::testing::Test {
+ protected:
+  model::RobotModel panda = model::RobotModel::panda(kModels);
+  expr::FrameExpr tool = panda.pose("panda_grasp_centre");
+  expr::VectorExpr p = expr::origin(tool);
+
+  // A reach towards a goal below and in front of the start, plus `walls` planes the tool must stay
+  // above / in front of (soft or hard bounds rows), `near` of them close to the path.
+  void add_reach(task::TaskSpec& spec) const {
+    spec.add_target("reach", p - expr::constant(Vector3(0.55, -0.15, 0.25)), {.gain = 3.0});
+  }
+  void add_walls(task::TaskSpec& spec, int walls, int hard_every = 0) const {
+    for (int k = 0; k < walls; ++k) {
+      const double angle = 0.7 * k;
+      const Vector3 normal =
+          Vector3(0.3 * std::cos(angle), 0.3 * std::sin(angle), 1.0).normalized();
+      const double level = k % 3 == 0 ? 0.28 + 0.01 * (k % 7) : -0.5 - 0.01 * k;  // near or far
+      const bool hard = hard_every > 0 && k % hard_every == 0;
+      spec.add_bounds("wall" + std::to_string(k), expr::dot(expr::constant(normal), p), level,
+                      task::kUnbounded, {.gain = 8.0, .weight = 50.0, .hard = hard});
+    }
+  }
+};
+
+// A row switched off takes no part: the cycle is bit-identical to the spec without it (same
+// command, same QP iterations), and switching it back on restores it.
+TEST_F(ControllerRowsTest, SwitchedOffRowsAreAbsentFromTheQp) {
+  task::TaskSpec with(panda);
+  add_reach(with);
+  add_walls(with, 40);
+  task::TaskSpec without(panda);
+  add_reach(without);
+  Controller a(with);
+  Controller b(without);
+  for (int k = 0; k < 40; ++k)
+    a.set_row_active(a.row("wall" + std::to_string(k)), false);
+  EXPECT_FALSE(a.row_switched_on(a.row("wall3")));
+  EXPECT_TRUE(a.row_switched_on(a.row("reach.x")));
+  Eigen::VectorXd q = model::panda_ready_configuration();
+  a.reset();  // leaves the row switches as they are
+  b.reset();
+  for (int step = 0; step < 300; ++step) {
+    ASSERT_EQ(a.update(q, step * kDt), Status::ok);
+    ASSERT_EQ(b.update(q, step * kDt), Status::ok);
+    for (int i = 0; i < 7; ++i)
+      ASSERT_EQ(a.command()[i], b.command()[i]) << "step " << step;
+    ASSERT_EQ(a.diagnostics().qp_iterations, b.diagnostics().qp_iterations);
+    for (int k = 0; k < 40; ++k)
+      ASSERT_EQ(
+          a.diagnostics().row_active[static_cast<std::size_t>(a.row("wall" + std::to_string(k)))],
+          0);
+    q += a.command() * kDt;
+  }
+  // Switched back on, the near walls act: the tool is held above them.
+  for (int k = 0; k < 40; ++k)
+    a.set_row_active(a.row("wall" + std::to_string(k)), true);
+  ASSERT_EQ(a.update(q, 0.3), Status::ok);
+  int taking_part = 0;
+  for (std::uint8_t on : a.diagnostics().row_active)
+    taking_part += on;
+  EXPECT_EQ(taking_part, 43);
+}
+
+// set_constraint_active switches every row of a vector constraint; a group switch still applies on
+// top of the row switches.
+TEST_F(ControllerRowsTest, ConstraintAndGroupSwitchesCombine) {
+  task::TaskSpec spec(panda);
+  spec.add_group("g");
+  spec.add_target("reach", p - expr::constant(Vector3(0.5, 0.0, 0.3)), {.gain = 2.0});
+  spec.add_bounds("floor", expr::z(p), 0.2, task::kUnbounded, {.gain = 5.0, .group = "g"});
+  Controller c(spec);
+  const Eigen::VectorXd q = model::panda_ready_configuration();
+  c.reset();
+  c.set_constraint_active(c.constraint("reach"), false);
+  ASSERT_EQ(c.update(q, 0.0), Status::ok);
+  const auto active = [&](const char* row) {
+    return c.diagnostics().row_active[static_cast<std::size_t>(c.row(row))] != 0;
+  };
+  EXPECT_FALSE(active("reach.x"));
+  EXPECT_FALSE(active("reach.z"));
+  EXPECT_TRUE(active("floor"));
+  c.set_group_active(c.group("g"), false);
+  c.set_constraint_active(c.constraint("reach"), true);
+  ASSERT_EQ(c.update(q, kDt), Status::ok);
+  EXPECT_TRUE(active("reach.y"));
+  EXPECT_FALSE(active("floor"));
+  c.set_group_active(c.group("g"), true);
+  c.set_row_active(c.row("floor"), false);
+  ASSERT_EQ(c.update(q, 2 * kDt), Status::ok);
+  EXPECT_FALSE(active("floor"));
+  EXPECT_THROW((void)c.row("nope"), Error);
+  c.set_row_active(-1, false);  // ignored
+  c.set_row_active(1000, false);
+}
+
+// Toggling rows every cycle (a different subset each time, groups too): each cycle's warm-started
+// QP (working set by row identity) gives the answer of a cold solve of the same QP, with fewer
+// iterations in all, and the cycle allocates nothing. A controller with warm_start off solves
+// exactly as cold.
+TEST_F(ControllerRowsTest, TogglingRowsEveryCycleKeepsTheWarmStartCorrect) {
+  task::TaskSpec spec(panda);
+  spec.add_group("extra");
+  add_reach(spec);
+  add_walls(spec, 60, 10);
+  spec.add_bounds("ceiling", expr::z(p), -1.0, 0.6, {.gain = 4.0, .group = "extra"});
+  spec.add_bounds("side", expr::y(p), -0.12, 1.0, {.gain = 4.0, .weight = 20.0, .group = "extra"});
+  for (const bool warm_start : {true, false}) {
+    ControllerSettings settings;
+    settings.warm_start = warm_start;
+    Controller c(spec, settings);
+    qp::Solver reference(c.qp_dimensions());
+    std::mt19937 rng(42);
+    Eigen::VectorXd q = model::panda_ready_configuration();
+    c.reset();
+    long iterations = 0, cold_iterations = 0;
+    int violated_cycles = 0, compared = 0;
+    std::uint64_t allocations = 0;
+    for (int step = 0; step < 2000; ++step) {
+      for (int k = 0; k < 60; ++k)
+        c.set_row_active(c.row("wall" + std::to_string(k)), rng() % 3 != 0);
+      if (step % 7 == 0) c.set_group_active(0, rng() % 2 == 0);
+      const testing::AllocationCounter counter;
+      const Status s = c.update(q, step * kDt);
+      allocations += counter.count();
+      ASSERT_TRUE(s == Status::ok || s == Status::hard_conflict) << to_string(s);
+      const qp::Result& r = c.qp_result();
+      if (s == Status::ok && c.diagnostics().qp_solves == 1) {
+        const qp::Result& cold = reference.solve(c.qp_problem());
+        ASSERT_EQ(cold.status, qp::Status::optimal);
+        for (int i = 0; i < 7; ++i) {
+          ASSERT_NEAR(r.x[static_cast<std::size_t>(i)], cold.x[static_cast<std::size_t>(i)], 1e-9)
+              << "step " << step;
+        }
+        if (!warm_start) {
+          ASSERT_EQ(r.iterations, cold.iterations);
+        }
+        iterations += r.iterations + r.elastic_passes;
+        cold_iterations += cold.iterations + cold.elastic_passes;
+        ++compared;
+      }
+      for (double v : c.diagnostics().slack) {
+        if (v != 0.0) {
+          ++violated_cycles;
+          break;
+        }
+      }
+      q += c.command() * kDt;
+    }
+    EXPECT_EQ(allocations, 0u);
+    EXPECT_GT(compared, 1500);
+    EXPECT_GT(violated_cycles, 100);  // rows do act (the comparison is not trivial)
+    if (warm_start) {
+      EXPECT_LT(iterations, cold_iterations) << iterations << " vs " << cold_iterations;
+    }
+  }
+}
+
+// A soft bounds row is an elastic row of the QP: the problem keeps the 7 joint variables whatever
+// the number of soft inequalities, and the reported slack is the amount by which the velocity
+// bound is missed.
+TEST_F(ControllerRowsTest, SoftBoundsDoNotGrowTheProblem) {
+  task::TaskSpec spec(panda);
+  add_reach(spec);
+  add_walls(spec, 30);
+  Controller c(spec);
+  Eigen::VectorXd q = model::panda_ready_configuration();
+  c.reset();
+  bool violated = false;
+  for (int step = 0; step < 1500; ++step) {
+    ASSERT_EQ(c.update(q, step * kDt), Status::ok);
+    const qp::Result& r = c.qp_result();
+    ASSERT_EQ(r.x.size(), 7u);
+    for (int k = 0; k < 30; ++k) {
+      const auto row = static_cast<std::size_t>(c.row("wall" + std::to_string(k)));
+      violated = violated || c.diagnostics().slack[row] != 0.0;
+    }
+    q += c.command() * kDt;
+  }
+  EXPECT_TRUE(violated);
+}
+
+// The controller owns what it needs: its spec (and the spec's robot model) may go out of scope
+// while it runs, with the same commands as a controller whose spec is alive.
+TEST(ControllerOwnership, OutlivesItsSpecAndModel) {
+  const auto build = [](task::TaskSpec& spec, const model::RobotModel& robot) {
+    const expr::VectorExpr p = expr::origin(robot.pose("panda_grasp_centre"));
+    spec.add_target("reach", p - expr::input_vector("goal"), {.gain = 2.0});
+    spec.add_bounds("floor", expr::z(p), 0.3, task::kUnbounded, {.gain = 5.0, .weight = 10.0});
+  };
+  const model::RobotModel panda = model::RobotModel::panda(kModels);
+  task::TaskSpec alive_spec(panda);
+  build(alive_spec, panda);
+  Controller alive(alive_spec);
+  std::unique_ptr<Controller> orphan;
+  {
+    auto robot = std::make_shared<const model::RobotModel>(model::RobotModel::panda(kModels));
+    auto spec = std::make_unique<task::TaskSpec>(robot);
+    build(*spec, *robot);
+    orphan = std::make_unique<Controller>(*spec);
+    EXPECT_GE(robot.use_count(), 3);  // this scope, the spec, the controller's copy
+  }
+  EXPECT_EQ(orphan->spec().robot().num_joints(), 7);
+  EXPECT_EQ(orphan->spec().rows().size(), 4u);
+  orphan->set_input(orphan->input_vector("goal"), Vector3(0.5, 0.1, 0.2));
+  alive.set_input(alive.input_vector("goal"), Vector3(0.5, 0.1, 0.2));
+  Eigen::VectorXd q = model::panda_ready_configuration();
+  orphan->reset();
+  alive.reset();
+  for (int step = 0; step < 500; ++step) {
+    ASSERT_EQ(orphan->update(q, step * kDt), Status::ok);
+    ASSERT_EQ(alive.update(q, step * kDt), Status::ok);
+    for (int i = 0; i < 7; ++i)
+      ASSERT_EQ(orphan->command()[i], alive.command()[i]);
+    q += orphan->command() * kDt;
+  }
+  EXPECT_GT(orphan->command().norm(), 0.0);
+  // A moved-from controller's successor keeps working too.
+  Controller moved(std::move(*orphan));
+  orphan.reset();
+  EXPECT_EQ(moved.update(q, 0.5), Status::ok);
+}
+
+}  // namespace
+}  // namespace baton::control
