@@ -1,15 +1,21 @@
-// `baton bench control`: the full Controller::update() for the paper's reaching and passing specs.
+// `baton bench control`: the full Controller::update() for the paper's reaching and passing specs,
+// and its scaling with many registered soft inequality rows of which a few take part.
 
 #include <fmt/format.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <random>
+#include <string>
 #include <vector>
 
-#include "handover/phase_benchmark.hpp"
 #include "commands.hpp"
+#include "handover/phase_benchmark.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace baton::app {
@@ -26,14 +32,19 @@ double quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
-CycleStats measure(handover::PhaseBenchmark::Phase phase, long cycles) {
-  handover::PhaseBenchmark workload(models_dir(), phase);
-  for (int i = 0; i < 5000; ++i)
+// Switches rows between cycles (untimed, like the application's input writes).
+using Between = std::function<void(handover::PhaseBenchmark&, long cycle)>;
+
+CycleStats measure(handover::PhaseBenchmark& workload, long cycles, const Between& between = {}) {
+  for (long i = 0; i < 5000; ++i) {
+    if (between) between(workload, -1 - i);
     workload.step();  // warm caches and the QP's working set
+  }
   std::vector<double> times(static_cast<std::size_t>(cycles));
   CycleStats stats;
   std::uint64_t allocations = 0;
   for (long i = 0; i < cycles; ++i) {
+    if (between) between(workload, i);
     workload.prepare();
     const testing::AllocationCounter counter;
     const auto t0 = std::chrono::steady_clock::now();
@@ -51,11 +62,83 @@ CycleStats measure(handover::PhaseBenchmark::Phase phase, long cycles) {
   return stats;
 }
 
+CycleStats measure(handover::PhaseBenchmark::Phase phase, long cycles) {
+  handover::PhaseBenchmark workload(models_dir(), phase);
+  return measure(workload, cycles);
+}
+
+struct ScalingPoint {
+  int registered = 0, active = 0;
+  CycleStats stats;
+};
+
+// The reaching spec plus `registered` soft inequality rows — clearance planes n·p ≥ level on the
+// tool, the wrist (link 7) and the elbow (link 4) origins, their planes 2–8 cm from the points at
+// the ready pose (the reach moves towards many of them, so the rows that take part bind or come
+// close) — of which `active` are switched on each cycle: a different set every cycle (a window
+// moving by active/2 + 1 rows), the rest off, as a collision-avoidance layer would switch the
+// pairs that are near. Only update() is timed.
+ScalingPoint measure_scaling(int registered, int active, long cycles) {
+  const auto extend = [&](task::TaskSpec& spec, const expr::FrameExpr& tool) {
+    const model::RobotModel& robot = spec.robot();
+    const expr::VectorExpr points[3] = {expr::origin(tool), expr::origin(robot.pose("panda_link7")),
+                                        expr::origin(robot.pose("panda_link4"))};
+    const Eigen::VectorXd ready = model::panda_ready_configuration();
+    const expr::Vector3 at_ready[3] = {robot.link_pose("panda_grasp_centre", ready).p,
+                                       robot.link_pose("panda_link7", ready).p,
+                                       robot.link_pose("panda_link4", ready).p};
+    std::mt19937 rng(7);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    std::uniform_real_distribution<double> unif(0.02, 0.08);
+    for (int k = 0; k < registered; ++k) {
+      const expr::Vector3 n = expr::Vector3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+      const int which = k % 3;
+      const double level = n.dot(at_ready[which]) - unif(rng);
+      spec.add_bounds("clearance" + std::to_string(k), expr::dot(expr::constant(n), points[which]),
+                      level, task::kUnbounded, {.gain = 10.0, .weight = 100.0});
+    }
+  };
+  handover::PhaseBenchmark workload(models_dir(), handover::PhaseBenchmark::Phase::reaching,
+                                    extend);
+  control::Controller& controller = workload.controller();
+  std::vector<int> rows;
+  for (int k = 0; k < registered; ++k)
+    rows.push_back(controller.row("clearance" + std::to_string(k)));
+  std::vector<int> on;
+  const auto between = [&](handover::PhaseBenchmark& w, long cycle) {
+    control::Controller& c = w.controller();
+    for (int row : on)
+      c.set_row_active(row, false);
+    on.clear();
+    if (registered == 0) return;
+    const long shift = static_cast<long>(active / 2 + 1) * (cycle < 0 ? -cycle : cycle);
+    for (int j = 0; j < active; ++j) {
+      const int row = rows[static_cast<std::size_t>((shift + j) % registered)];
+      c.set_row_active(row, true);
+      on.push_back(row);
+    }
+  };
+  for (int row : rows)
+    controller.set_row_active(row, false);
+  ScalingPoint point;
+  point.registered = registered;
+  point.active = active;
+  point.stats = measure(workload, cycles, between);
+  return point;
+}
+
 }  // namespace
 
 int bench_control(long cycles, bool json) {
   const CycleStats reach = measure(handover::PhaseBenchmark::Phase::reaching, cycles);
   const CycleStats pass = measure(handover::PhaseBenchmark::Phase::passing, cycles);
+  std::vector<ScalingPoint> scaling;
+  for (const auto [n, a] : {std::pair{0, 0}, {50, 5}, {200, 10}, {500, 20}})
+    scaling.push_back(measure_scaling(n, a, cycles));
+  bool scaling_ok = true;
+  for (const ScalingPoint& s : scaling) {
+    scaling_ok = scaling_ok && s.stats.allocations_per_cycle == 0.0;
+  }
   if (json) {
     const auto object = [](const CycleStats& s) {
       return nlohmann::json{
@@ -63,7 +146,18 @@ int bench_control(long cycles, bool json) {
           {"max_us", s.max_us},       {"allocations_per_cycle", s.allocations_per_cycle},
           {"cycles", s.cycles},       {"non_ok_cycles", s.failed}};
     };
-    std::cout << nlohmann::json{{"reach", object(reach)}, {"pass", object(pass)}}.dump(2) << '\n';
+    nlohmann::json points = nlohmann::json::array();
+    for (const ScalingPoint& s : scaling) {
+      nlohmann::json o = object(s.stats);
+      o["registered"] = s.registered;
+      o["active"] = s.active;
+      points.push_back(o);
+    }
+    std::cout << nlohmann::json{{"reach", object(reach)},
+                                {"pass", object(pass)},
+                                {"scaling", points}}
+                     .dump(2)
+              << '\n';
   } else {
     fmt::print(
         "Controller::update() on the Panda at 1 kHz, {} cycles per spec (incl. 2 clock reads)\n",
@@ -74,12 +168,17 @@ int bench_control(long cycles, bool json) {
                reach.median_us, reach.p99_us, reach.max_us, reach.allocations_per_cycle);
     fmt::print("{:<28} {:>10.3f} {:>10.3f} {:>10.1f} {:>14.1f}\n", "pass (eq. 9-12 + limits)",
                pass.median_us, pass.p99_us, pass.max_us, pass.allocations_per_cycle);
+    for (const ScalingPoint& s : scaling) {
+      fmt::print("{:<28} {:>10.3f} {:>10.3f} {:>10.1f} {:>14.1f}\n",
+                 fmt::format("reach + {} rows, {} on", s.registered, s.active), s.stats.median_us,
+                 s.stats.p99_us, s.stats.max_us, s.stats.allocations_per_cycle);
+    }
     fmt::print(
         "max: the longest single cycle; on a shared, non-real-time machine it includes the times\n"
         "the thread was preempted, which is why it can be far above p99.\n");
   }
   return reach.failed + pass.failed == 0 && reach.allocations_per_cycle == 0.0 &&
-                 pass.allocations_per_cycle == 0.0
+                 pass.allocations_per_cycle == 0.0 && scaling_ok
              ? kExitOk
              : kExitFailed;
 }

@@ -20,7 +20,8 @@ struct PhaseBenchmark::Inputs {
   expr::Input<expr::Matrix3> R_target;
 };
 
-PhaseBenchmark::PhaseBenchmark(const std::filesystem::path& models_dir, Phase phase)
+PhaseBenchmark::PhaseBenchmark(const std::filesystem::path& models_dir, Phase phase,
+                               const Extend& extend)
     : phase_(phase), robot_(model::RobotModel::panda(models_dir)) {
   spec_ = std::make_unique<task::TaskSpec>(robot_);
   const expr::FrameExpr tool = robot_.pose(kTool);
@@ -30,6 +31,7 @@ PhaseBenchmark::PhaseBenchmark(const std::filesystem::path& models_dir, Phase ph
   } else {
     add_passing(*spec_, tool, PassingParameters{}, "phase");
   }
+  if (extend) extend(*spec_, tool);
   controller_ = std::make_unique<control::Controller>(*spec_);
   inputs_ = std::make_unique<Inputs>();
   if (phase == Phase::reaching) {

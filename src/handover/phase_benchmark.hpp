@@ -5,6 +5,7 @@
 // bench/bench_handover_phases.cpp and `baton bench control`.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 #include "baton/control/controller.hpp"
@@ -17,8 +18,10 @@ namespace baton::handover {
 class PhaseBenchmark {
  public:
   enum class Phase { reaching, passing };
+  /// Adds rows to the phase's spec before it is compiled (the scaling benchmark's extra rows).
+  using Extend = std::function<void(task::TaskSpec& spec, const expr::FrameExpr& tool)>;
 
-  PhaseBenchmark(const std::filesystem::path& models_dir, Phase phase);
+  PhaseBenchmark(const std::filesystem::path& models_dir, Phase phase, const Extend& extend = {});
   ~PhaseBenchmark();
 
   /// Restarts the motion at the ready pose.
@@ -35,6 +38,8 @@ class PhaseBenchmark {
   }
 
   const control::Controller& controller() const noexcept { return *controller_; }
+  /// For switching rows between cycles.
+  control::Controller& controller() noexcept { return *controller_; }
   const Eigen::VectorXd& q() const noexcept { return q_; }
 
  private:
