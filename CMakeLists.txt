@@ -45,6 +45,31 @@ foreach(layer IN LISTS BATON_LAYERS)
 endforeach()
 set_target_properties(baton PROPERTIES EXPORT_NAME baton)
 
+# The Python module `baton` (python/, docs/python.md). Debian's pybind11 is built for the system
+# interpreter, so /usr/bin/python3 is the default even when another python3 is first on PATH
+# (pass -DPython_EXECUTABLE=... for another). Off by default in the sanitizer and fuzz builds: an
+# instrumented module does not load into an uninstrumented interpreter.
+if(NOT BATON_SANITIZE AND NOT BATON_FUZZ)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter of the module")
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG QUIET)
+endif()
+if(pybind11_FOUND)
+  set(baton_python_default ON)
+else()
+  set(baton_python_default OFF)
+endif()
+option(BATON_PYTHON "Build the Python module baton (needs pybind11-dev, python3-dev)"
+  ${baton_python_default})
+if(BATON_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "BATON_PYTHON is on but pybind11 was not found (apt-get install pybind11-dev python3-dev)")
+  endif()
+  add_subdirectory(python)
+endif()
+
 if(BATON_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
@@ -60,6 +85,10 @@ if(BATON_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(BATON_BUILD_TESTS AND BATON_PYTHON)
+  add_subdirectory(tests/python)
 endif()
 
 if(BATON_FUZZ)
