@@ -21,8 +21,6 @@ foreach(file IN LISTS python_sources)
 endforeach()
 set(BATON_PYTHON_MODELS_DIR ${PROJECT_SOURCE_DIR}/models)
 configure_file(baton/_config.py.in ${package_dir}/_config.py @ONLY)
-set(BATON_PYTHON_MODELS_DIR ${CMAKE_INSTALL_FULL_DATADIR}/baton/models)
-configure_file(baton/_config.py.in ${CMAKE_CURRENT_BINARY_DIR}/install/_config.py @ONLY)
 
 # site-packages relative to the prefix: Debian's default scheme (posix_local) puts it under
 # <prefix>/local/...; with the prefix /usr/local that is <prefix>/lib/python3.X/dist-packages.
@@ -32,6 +30,12 @@ execute_process(
   OUTPUT_VARIABLE python_site OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
 set(BATON_PYTHON_INSTALL_DIR ${python_site} CACHE STRING
   "Where `cmake --install` puts the Python package, relative to the prefix")
+
+# The installed package finds the models relative to itself, so the prefix can move (cmake
+# --install --prefix DIR, a staged package).
+file(RELATIVE_PATH BATON_PYTHON_MODELS_DIR /prefix/${BATON_PYTHON_INSTALL_DIR}/baton
+  /prefix/${CMAKE_INSTALL_DATADIR}/baton/models)
+configure_file(baton/_config.py.in ${CMAKE_CURRENT_BINARY_DIR}/install/_config.py @ONLY)
 
 install(TARGETS baton_python LIBRARY DESTINATION ${BATON_PYTHON_INSTALL_DIR}/baton)
 list(TRANSFORM python_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/baton/)

@@ -67,7 +67,7 @@ void bind_sim(py::module_& m) {
   auto failure = py::enum_<sim::FailureKind>(m, "FailureKind");
   for (int k = 0;; ++k) {
     const auto kind = static_cast<sim::FailureKind>(k);
-    failure.value(sim::to_string(kind), kind);
+    failure.value(std::string(sim::to_string(kind)).c_str(), kind);
     if (kind == sim::FailureKind::incomplete) break;
   }
   failure.def("__str__", [](sim::FailureKind k) { return std::string(sim::to_string(k)); });
