@@ -116,8 +116,10 @@ TEST(Bounded, OverflowInTheNormalEquationsNamesTheRow) {
 }
 
 // Adversarial families (huge, tiny, degenerate, all bounds active, mixed scales): each solve
-// within iteration_bound(), a finite answer inside the box, and no single solve slower than a
-// generous 50 ms (a hang or runaway loop fails this; typical solves take about a microsecond).
+// within iteration_bound() (the deterministic guarantee), a finite answer inside the box, and no
+// single solve slower than 1 s: that catches a hang or a runaway loop, not slowness (typical solves
+// take about a microsecond; on a shared VM a thread's clock also counts the hypervisor's steal,
+// and spikes of 110 ms were seen). bench_control_adversarial measures the worst case.
 TEST(Bounded, AdversarialProblemsStayWithinTheIterationBound) {
   std::mt19937 rng(1616);
   std::uniform_real_distribution<double> unif(0.0, 1.0);
@@ -174,7 +176,7 @@ TEST(Bounded, AdversarialProblemsStayWithinTheIterationBound) {
       if (r.status == Status::optimal) ++solved;
     }
   }
-  EXPECT_LT(worst_ms, 50.0);
+  EXPECT_LT(worst_ms, 1000.0);
   EXPECT_GT(numerical, 0);  // the overflow cases are among them
   EXPECT_GT(solved, 3000);
 }
