@@ -133,7 +133,7 @@ int bench_control(long cycles, bool json) {
   const CycleStats reach = measure(handover::PhaseBenchmark::Phase::reaching, cycles);
   const CycleStats pass = measure(handover::PhaseBenchmark::Phase::passing, cycles);
   std::vector<ScalingPoint> scaling;
-  for (const auto [n, a] : {std::pair{0, 0}, {50, 5}, {200, 10}, {500, 20}})
+  for (const auto& [n, a] : {std::pair{0, 0}, {50, 5}, {200, 10}, {500, 20}})
     scaling.push_back(measure_scaling(n, a, cycles));
   bool scaling_ok = true;
   for (const ScalingPoint& s : scaling) {
