@@ -56,6 +56,9 @@ struct CompiledRow {
   int axis = 0;
   bool angular = false;
   expr::Output<double> measured;  // measurement rows
+  bool guarded = false;           // the constraint has a pre-check
+  expr::Output<double> guard;
+  double guard_threshold = 0.0;
 };
 
 struct CompiledMonitor {
@@ -76,11 +79,14 @@ class Controller::Impl {
   std::vector<CompiledRow> rows;  // declared before plan: compile_plan fills them
   std::vector<CompiledMonitor> monitors;
   expr::Plan plan;
+  // The outputs this cycle needs (rows taking part, active monitors) and the guards to check.
+  expr::OutputSet needed, guards;
   std::vector<int> box_group;
   std::vector<std::uint8_t> group_active;
   // Per-row switches (TaskSpec::rows() order) and the list of rows switched on (any order;
   // on_pos[row] is the row's place in it, −1 when off): a cycle visits only these.
   std::vector<std::uint8_t> row_switch;
+  std::vector<std::uint8_t> taking_part;  // this cycle (valid for the rows switched on)
   std::vector<int> on_list, on_pos;
   int num_on = 0;
   // The rows that took part in the last cycle (their diagnostics are cleared by the next).
@@ -123,6 +129,7 @@ class Controller::Impl {
   void reset_state() noexcept;
 
  private:
+  void evaluate() noexcept;
   void assemble(int& m, int& ne, int& ni, int& me) noexcept;
   const qp::Result& solve(int m, int ne, int ni, int me) noexcept;
   void remember(const qp::Result& result, int ne, int ni, int me) noexcept;
@@ -171,6 +178,11 @@ expr::Plan compile_plan(const task::TaskSpec& spec, std::vector<CompiledRow>& ro
       r.rotation = builder.add(a.rotation);
     }
     if (row.form == task::RowForm::measurement) r.measured = builder.add(row.measured);
+    if (c.options.guard) {
+      r.guarded = true;
+      r.guard = builder.add(*c.options.guard);
+      r.guard_threshold = c.options.guard_threshold;
+    }
     rows.push_back(r);
   }
   for (const task::Monitor& m : spec.monitors()) {
@@ -241,6 +253,8 @@ Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
       throw Error("controller: joint_weights[" + std::to_string(i) + "] must be in [0, 1e9]");
     }
   }
+  needed = plan.output_set();
+  guards = plan.output_set();
   const qp::Dimensions dims = solver.dimensions();
   const auto nxs = static_cast<std::size_t>(nx);
   const auto ms = static_cast<std::size_t>(dims.m_soft_max);
@@ -273,6 +287,7 @@ Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
   group_active.resize(s.groups().size());
   const std::size_t nr = rows.size();
   row_switch.assign(nr, 0);
+  taking_part.assign(nr, 0);
   on_list.assign(nr, -1);
   on_pos.assign(nr, -1);
   for (std::size_t i = 0; i < nr; ++i)
@@ -392,6 +407,46 @@ void Controller::Impl::brake() noexcept {
   cold_start = true;
 }
 
+// Evaluates what this cycle needs and nothing else: first the guards (values only) of the rows
+// switched on, then the values and Jacobians of the rows taking part — switched on, group active,
+// guard at or below its threshold — and of the active monitors (Plan::evaluate(OutputSet): only
+// the instructions they depend on). A row that is off, in an inactive group or guarded away costs
+// no expression work beyond its guard.
+void Controller::Impl::evaluate() noexcept {
+  guards.clear();
+  bool any_guard = false;
+  for (int k = 0; k < num_on; ++k) {
+    const CompiledRow& r = rows[static_cast<std::size_t>(on_list[static_cast<std::size_t>(k)])];
+    if (!r.guarded || (r.group >= 0 && group_active[static_cast<std::size_t>(r.group)] == 0)) {
+      continue;
+    }
+    guards.insert(r.guard);
+    any_guard = true;
+  }
+  if (any_guard) plan.evaluate_values(guards);
+  needed.clear();
+  for (int k = 0; k < num_on; ++k) {
+    const auto i = static_cast<std::size_t>(on_list[static_cast<std::size_t>(k)]);
+    const CompiledRow& r = rows[i];
+    const bool active = (r.group < 0 || group_active[static_cast<std::size_t>(r.group)] != 0) &&
+                        (!r.guarded || plan.value(r.guard) <= r.guard_threshold);
+    taking_part[i] = active ? 1 : 0;
+    if (!active) continue;
+    if (r.angular) {
+      needed.insert(r.rotation);
+    } else {
+      needed.insert(r.value);
+    }
+    if (r.form == task::RowForm::measurement) needed.insert(r.measured);
+  }
+  for (const CompiledMonitor& mon : monitors) {
+    if (mon.group < 0 || group_active[static_cast<std::size_t>(mon.group)] != 0) {
+      needed.insert(mon.value);
+    }
+  }
+  plan.evaluate(needed);
+}
+
 // Evaluates the task functions of the rows taking part and assembles eq. 4 into the QP buffers:
 // soft target and measurement rows into J, b, w; hard equalities first, then the hard
 // inequalities (bounds rows), into A, lA, uA; soft bounds rows into the elastic rows E, lE, uE,
@@ -422,7 +477,7 @@ void Controller::Impl::assemble(int& m, int& ne, int& ni, int& me) noexcept {
       const int row = on_list[static_cast<std::size_t>(k)];
       const auto i = static_cast<std::size_t>(row);
       const CompiledRow& r = rows[i];
-      if (r.group >= 0 && group_active[static_cast<std::size_t>(r.group)] == 0) continue;
+      if (taking_part[i] == 0) continue;
       const bool bounds = r.form == task::RowForm::bounds;
       if (bounds != (pass == 1)) continue;
       row_active[i] = 1;
@@ -706,7 +761,7 @@ Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   for (int i = 0; i < nf; ++i)
     plan.set_variable(nq + i, features[i]);
   plan.set_variable(time_column, t);
-  plan.evaluate();
+  evaluate();
 
   int m = 0, ne = 0, ni = 0, me = 0;
   assemble(m, ne, ni, me);
@@ -937,6 +992,9 @@ qp::ProblemView Controller::qp_problem() const noexcept {
 }
 const qp::Dimensions& Controller::qp_dimensions() const noexcept {
   return impl_->solver.dimensions();
+}
+std::uint64_t Controller::instructions_evaluated() const noexcept {
+  return impl_->plan.instructions_executed();
 }
 
 }  // namespace baton::control

@@ -27,6 +27,10 @@ void check_options(const std::string& name, const ConstraintOptions& options) {
     throw Error("constraint '" + name + "': weight must be in (0, " + number(kMaxWeight) +
                 "] (got " + number(options.weight) + ")");
   }
+  if (options.guard && !(std::abs(options.guard_threshold) <= kMaxValue)) {
+    throw Error("constraint '" + name + "': guard threshold must be finite with magnitude <= " +
+                number(kMaxValue) + " (got " + number(options.guard_threshold) + ")");
+  }
 }
 
 /// A value that must be finite with |v| ≤ kMaxValue (or, if `infinite_ok`, ±inf).
@@ -38,6 +42,10 @@ void check_value(const std::string& owner, const char* what, double v, bool infi
   }
 }
 
+}  // namespace
+
+namespace {
+void check_columns(const TaskSpec& spec, const Row& row);
 }  // namespace
 
 TaskSpec::TaskSpec(std::shared_ptr<const model::RobotModel> robot)
@@ -111,6 +119,12 @@ Constraint TaskSpec::make_constraint(std::string name, RowForm form,
                                      const ConstraintOptions& options) const {
   check_new_name(name);
   check_options(name, options);
+  if (options.guard) {
+    Row probe;
+    probe.name = name + " (guard)";
+    probe.expression = *options.guard;
+    check_columns(*this, probe);
+  }
   Constraint c;
   c.group = resolve_group(name, options.group);
   c.name = std::move(name);

@@ -175,6 +175,74 @@ TEST_F(ControllerRowsTest, TogglingRowsEveryCycleKeepsTheWarmStartCorrect) {
   }
 }
 
+// A row that takes no part is not evaluated: with every wall switched off a cycle runs exactly the
+// instructions of the spec without walls; a group switched off does the same; a row kept out by
+// its guard (here an input the application writes, e.g. a bounding distance it computed) costs
+// only its guard's value.
+TEST_F(ControllerRowsTest, RowsThatTakeNoPartAreNotEvaluated) {
+  task::TaskSpec with(panda);
+  with.add_group("walls", true);
+  add_reach(with);
+  for (int k = 0; k < 100; ++k) {
+    const Vector3 n = Vector3(0.1 * std::cos(k), 0.1 * std::sin(k), 1.0).normalized();
+    const expr::ScalarExpr e = expr::dot(expr::constant(n), p);
+    task::ConstraintOptions o{.gain = 8.0, .weight = 50.0, .group = "walls"};
+    if (k >= 50) {  // guarded: a row only while the hint is within 5 cm
+      o.guard = expr::input_scalar("hint");
+      o.guard_threshold = 0.05;
+    }
+    with.add_bounds("wall" + std::to_string(k), e, k % 2 == 0 ? 0.28 : -0.5, task::kUnbounded, o);
+  }
+  task::TaskSpec without(panda);
+  add_reach(without);
+  Controller a(with);
+  Controller b(without);
+  const auto hint = a.input_scalar("hint");
+  a.set_input(hint, 1.0);  // far: the guarded walls take no part
+  const Eigen::VectorXd q = model::panda_ready_configuration();
+  a.reset();
+  b.reset();
+  double t = 0.0;
+  const auto cycle = [&](Controller& c) {
+    const std::uint64_t before = c.instructions_evaluated();
+    EXPECT_EQ(c.update(q, t), Status::ok);
+    t += kDt;
+    return c.instructions_evaluated() - before;
+  };
+  const auto taking_part = [&] {
+    int n = 0;
+    for (std::uint8_t on : a.diagnostics().row_active)
+      n += on;
+    return n;
+  };
+  const std::uint64_t plain = cycle(b);
+  const std::uint64_t guarded_out = cycle(a);
+  EXPECT_EQ(taking_part(), 53);
+  a.set_input(hint, 0.0);
+  const std::uint64_t all_on = cycle(a);
+  EXPECT_EQ(taking_part(), 103);
+  EXPECT_GE(guarded_out, plain + 50);  // at least one instruction per wall
+  EXPECT_GE(all_on, guarded_out + 50);
+  a.set_input(hint, 1.0);
+  a.set_group_active(a.group("walls"), false);
+  EXPECT_EQ(cycle(a), plain);
+  EXPECT_EQ(taking_part(), 3);
+  a.set_group_active(a.group("walls"), true);
+  for (int k = 0; k < 100; ++k)
+    a.set_row_active(a.row("wall" + std::to_string(k)), false);
+  EXPECT_EQ(cycle(a), plain);
+  a.set_row_active(a.row("wall0"), true);
+  const std::uint64_t one = cycle(a);
+  EXPECT_GT(one, plain);
+  EXPECT_LT(one, all_on);
+  // A guarded row costs its guard only while the guard keeps it out.
+  a.set_row_active(a.row("wall0"), false);
+  a.set_row_active(a.row("wall51"), true);  // guarded, the hint far
+  const std::uint64_t guarded_far = cycle(a);
+  EXPECT_EQ(taking_part(), 3);
+  EXPECT_LT(guarded_far, one);
+}
+
 // A soft bounds row is an elastic row of the QP: the problem keeps the 7 joint variables whatever
 // the number of soft inequalities, and the reported slack is the amount by which the velocity
 // bound is missed.

@@ -191,5 +191,27 @@ TEST(TaskSpecModel, SharesItsRobotModel) {
       "x", expr::x(expr::origin(panda.pose("panda_grasp_centre"))), {}, 0.3));
 }
 
+// A guard is checked like a row: its threshold in range, its expression of the spec's columns.
+TEST_F(TaskSpecTest, GuardsAreChecked) {
+  const expr::ScalarExpr z = expr::z(expr::origin(tool));
+  ConstraintOptions bad_threshold;
+  bad_threshold.guard = z;
+  bad_threshold.guard_threshold = 1e12;
+  EXPECT_NE(error_of([&] {
+              spec.add_bounds("b", z, 0.1, kUnbounded, bad_threshold);
+            }).find("guard threshold"),
+            std::string::npos);
+  ConstraintOptions foreign;
+  foreign.guard = expr::variable("elsewhere", expr::VariableKind::joint);
+  EXPECT_NE(error_of([&] { spec.add_bounds("b", z, 0.1, kUnbounded, foreign); }).find("(guard)"),
+            std::string::npos);
+  EXPECT_TRUE(spec.constraints().empty());
+  ConstraintOptions ok;
+  ok.guard = z - 0.1;
+  ok.guard_threshold = 0.05;
+  spec.add_bounds("b", z, 0.1, kUnbounded, ok);
+  EXPECT_EQ(spec.rows().size(), 1u);
+}
+
 }  // namespace
 }  // namespace baton::task

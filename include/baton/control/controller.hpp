@@ -161,8 +161,10 @@ class Controller {
   void set_group_active(int group, bool active) noexcept;
   bool group_active(int group) const noexcept;
   /// Switches one row on or off (O(1); takes effect at the next update(); every row starts on). A
-  /// row takes part in a cycle when it is switched on and its group, if any, is active; a row that
-  /// does not costs no QP work. Unknown indices are ignored.
+  /// row takes part in a cycle when it is switched on, its group, if any, is active and its
+  /// constraint's guard, if any, is at or below its threshold (ConstraintOptions::guard); a row
+  /// that does not costs no QP work and its expression is not evaluated. Unknown indices are
+  /// ignored.
   void set_row_active(int row, bool active) noexcept;
   bool row_switched_on(int row) const noexcept;
   /// Switches all rows of a constraint (TaskSpec::constraints() index).
@@ -187,6 +189,9 @@ class Controller {
   qp::ProblemView qp_problem() const noexcept;
   /// The QP solver's capacity (n = joints + features; every row of the spec).
   const qp::Dimensions& qp_dimensions() const noexcept;
+  /// Expression instructions evaluated since construction (expr::Plan::instructions_executed():
+  /// a cycle evaluates only what its rows taking part, their guards and the active monitors need).
+  std::uint64_t instructions_evaluated() const noexcept;
 
   class Impl;
 

@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -36,6 +37,12 @@ struct ConstraintOptions {
   double weight = 1.0;  ///< slack weight w_i of eq. 4a (soft constraints), in (0, kMaxWeight]
   bool hard = false;    ///< hard: no slack (an equality or inequality row of the QP)
   std::string group;    ///< the group that switches it (see add_group); empty: always active
+  /// A cheap pre-check the rows declare, e.g. a bounding-sphere distance that is a lower bound of
+  /// a capsule distance e: while guard > guard_threshold the constraint's rows take no part in the
+  /// cycle and the controller evaluates only the guard's value, not the rows' expressions and
+  /// Jacobians. Empty: no pre-check.
+  std::optional<expr::ScalarExpr> guard;
+  double guard_threshold = 0.0;  ///< [the guard's unit]
 };
 
 /// How a row enters the QP of eq. 4.
