@@ -444,7 +444,13 @@ void Controller::Impl::evaluate() noexcept {
       needed.insert(mon.value);
     }
   }
-  plan.evaluate(needed);
+  // Everything needed (a spec with nothing switched off): the plain sweep, without the subset's
+  // selection (bitwise the same values and Jacobians).
+  if (needed.count() == plan.num_outputs()) {
+    plan.evaluate();
+  } else {
+    plan.evaluate(needed);
+  }
 }
 
 // Evaluates the task functions of the rows taking part and assembles eq. 4 into the QP buffers:

@@ -42,8 +42,9 @@ class ControllerRowsTest : public ::testing::Test {
   }
 };
 
-// A row switched off takes no part: the cycle is bit-identical to the spec without it (same
-// command, same QP iterations), and switching it back on restores it.
+// A row switched off takes no part: the cycle is the spec without it (same command to round-off —
+// the spec without walls is evaluated by the plain sweep, the other by the subset evaluation — and
+// the same QP iterations), and switching it back on restores it.
 TEST_F(ControllerRowsTest, SwitchedOffRowsAreAbsentFromTheQp) {
   task::TaskSpec with(panda);
   add_reach(with);
@@ -63,7 +64,7 @@ TEST_F(ControllerRowsTest, SwitchedOffRowsAreAbsentFromTheQp) {
     ASSERT_EQ(a.update(q, step * kDt), Status::ok);
     ASSERT_EQ(b.update(q, step * kDt), Status::ok);
     for (int i = 0; i < 7; ++i)
-      ASSERT_EQ(a.command()[i], b.command()[i]) << "step " << step;
+      ASSERT_NEAR(a.command()[i], b.command()[i], 1e-12) << "step " << step;
     ASSERT_EQ(a.diagnostics().qp_iterations, b.diagnostics().qp_iterations);
     for (int k = 0; k < 40; ++k)
       ASSERT_EQ(
