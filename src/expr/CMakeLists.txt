@@ -1,3 +1,3 @@
 baton_add_layer(expr
-  SOURCES expression.cpp plan.cpp
+  SOURCES expression.cpp geometry.cpp plan.cpp
   DEPENDS Eigen3::Eigen)

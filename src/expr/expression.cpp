@@ -24,27 +24,16 @@ std::shared_ptr<Node> make(Type type, Op op) {
   return n;
 }
 
-NodePtr make(Type type, Op op, const NodePtr& a) {
-  auto n = make(type, op);
-  n->nargs = 1;
-  n->args[0] = a;
-  return n;
-}
-
-NodePtr make(Type type, Op op, const NodePtr& a, const NodePtr& b) {
-  auto n = make(type, op);
-  n->nargs = 2;
-  n->args[0] = a;
-  n->args[1] = b;
-  return n;
-}
-
-NodePtr make(Type type, Op op, const NodePtr& a, const NodePtr& b, const NodePtr& c) {
-  auto n = make(type, op);
-  n->nargs = 3;
-  n->args[0] = a;
-  n->args[1] = b;
-  n->args[2] = c;
+// A node of a table op; its type comes from the op table, its operand count is checked against it.
+template <Op op, class... Args>
+std::shared_ptr<Node> make(const Args&... args) {
+  static_assert(!detail::is_leaf(op));
+  constexpr detail::OpInfo info = detail::op_info(op);
+  static_assert(info.arity == detail::kAnyArity || info.arity == sizeof...(Args),
+                "the operand count differs from the op table (src/expr/node.hpp)");
+  auto n = make(info.type, op);
+  n->args = {args...};
+  n->nargs = static_cast<int>(sizeof...(Args));
   return n;
 }
 
@@ -78,11 +67,13 @@ Vector3 unit_axis(const Vector3& axis, const char* what) {
   return axis / n;
 }
 
-ScalarExpr unary(Op op, const ScalarExpr& a) {
-  return ScalarExpr(make(Type::scalar, op, a.node()));
+template <Op op>
+ScalarExpr unary(const ScalarExpr& a) {
+  return ScalarExpr(make<op>(a.node()));
 }
-ScalarExpr binary(Op op, const ScalarExpr& a, const ScalarExpr& b) {
-  return ScalarExpr(make(Type::scalar, op, a.node(), b.node()));
+template <Op op>
+ScalarExpr binary(const ScalarExpr& a, const ScalarExpr& b) {
+  return ScalarExpr(make<op>(a.node(), b.node()));
 }
 
 bool is_constant_leaf(const NodePtr& n) {
@@ -164,66 +155,66 @@ FrameExpr input_frame(std::string name) {
 // --- scalar -------------------------------------------------------------------------------------
 
 ScalarExpr operator+(const ScalarExpr& a, const ScalarExpr& b) {
-  return binary(Op::add, a, b);
+  return binary<Op::add>(a, b);
 }
 ScalarExpr operator-(const ScalarExpr& a, const ScalarExpr& b) {
-  return binary(Op::sub, a, b);
+  return binary<Op::sub>(a, b);
 }
 ScalarExpr operator*(const ScalarExpr& a, const ScalarExpr& b) {
-  return binary(Op::mul, a, b);
+  return binary<Op::mul>(a, b);
 }
 ScalarExpr operator/(const ScalarExpr& a, const ScalarExpr& b) {
-  return binary(Op::div, a, b);
+  return binary<Op::div>(a, b);
 }
 ScalarExpr operator-(const ScalarExpr& a) {
-  return unary(Op::neg, a);
+  return unary<Op::neg>(a);
 }
 ScalarExpr sin(const ScalarExpr& a) {
-  return unary(Op::sin, a);
+  return unary<Op::sin>(a);
 }
 ScalarExpr cos(const ScalarExpr& a) {
-  return unary(Op::cos, a);
+  return unary<Op::cos>(a);
 }
 ScalarExpr tan(const ScalarExpr& a) {
-  return unary(Op::tan, a);
+  return unary<Op::tan>(a);
 }
 ScalarExpr asin(const ScalarExpr& a) {
-  return unary(Op::asin, a);
+  return unary<Op::asin>(a);
 }
 ScalarExpr acos(const ScalarExpr& a) {
-  return unary(Op::acos, a);
+  return unary<Op::acos>(a);
 }
 ScalarExpr atan2(const ScalarExpr& y, const ScalarExpr& x) {
-  return binary(Op::atan2, y, x);
+  return binary<Op::atan2>(y, x);
 }
 ScalarExpr exp(const ScalarExpr& a) {
-  return unary(Op::exp, a);
+  return unary<Op::exp>(a);
 }
 ScalarExpr log(const ScalarExpr& a) {
-  return unary(Op::log, a);
+  return unary<Op::log>(a);
 }
 ScalarExpr sqrt(const ScalarExpr& a) {
-  return unary(Op::sqrt, a);
+  return unary<Op::sqrt>(a);
 }
 ScalarExpr abs(const ScalarExpr& a) {
-  return unary(Op::abs, a);
+  return unary<Op::abs>(a);
 }
 ScalarExpr square(const ScalarExpr& a) {
-  return unary(Op::square, a);
+  return unary<Op::square>(a);
 }
 ScalarExpr min(const ScalarExpr& a, const ScalarExpr& b) {
-  return binary(Op::min, a, b);
+  return binary<Op::min>(a, b);
 }
 ScalarExpr max(const ScalarExpr& a, const ScalarExpr& b) {
-  return binary(Op::max, a, b);
+  return binary<Op::max>(a, b);
 }
 
 ScalarExpr clamp(const ScalarExpr& x, const ScalarExpr& lo, const ScalarExpr& hi) {
-  return ScalarExpr(make(Type::scalar, Op::clamp, x.node(), lo.node(), hi.node()));
+  return ScalarExpr(make<Op::clamp>(x.node(), lo.node(), hi.node()));
 }
 
 ScalarExpr conditional(const ScalarExpr& c, const ScalarExpr& a, const ScalarExpr& b) {
-  return ScalarExpr(make(Type::scalar, Op::conditional, c.node(), a.node(), b.node()));
+  return ScalarExpr(make<Op::conditional>(c.node(), a.node(), b.node()));
 }
 
 ScalarExpr smooth_conditional(const ScalarExpr& c, const ScalarExpr& a, const ScalarExpr& b,
@@ -231,54 +222,70 @@ ScalarExpr smooth_conditional(const ScalarExpr& c, const ScalarExpr& a, const Sc
   if (!(std::isfinite(width) && width > 0.0)) {
     throw Error("smooth_conditional: width " + format(width) + " must be positive and finite");
   }
-  auto n = make(Type::scalar, Op::smooth_conditional);
-  n->nargs = 3;
-  n->args = {c.node(), a.node(), b.node()};
+  auto n = make<Op::smooth_conditional>(c.node(), a.node(), b.node());
   n->s = width;
   return ScalarExpr(NodePtr(std::move(n)));
 }
 
 ScalarExpr min_jerk(const ScalarExpr& t, const ScalarExpr& t0, const ScalarExpr& duration) {
-  return ScalarExpr(make(Type::scalar, Op::min_jerk, t.node(), t0.node(), duration.node()));
+  return ScalarExpr(make<Op::min_jerk>(t.node(), t0.node(), duration.node()));
+}
+
+ScalarExpr sum(std::span<const ScalarExpr> terms) {
+  if (terms.empty()) return constant(0.0);
+  auto n = make(detail::op_info(Op::sum).type, Op::sum);
+  for (const ScalarExpr& t : terms)
+    n->args.push_back(t.node());
+  n->nargs = static_cast<int>(n->args.size());
+  return ScalarExpr(NodePtr(std::move(n)));
+}
+
+// --- distances ----------------------------------------------------------------------------------
+
+ScalarExpr point_segment_distance(const VectorExpr& p, const VectorExpr& a, const VectorExpr& b) {
+  return ScalarExpr(make<Op::point_segment_distance>(p.node(), a.node(), b.node()));
+}
+
+ScalarExpr segment_distance(const VectorExpr& p0, const VectorExpr& p1, const VectorExpr& q0,
+                            const VectorExpr& q1) {
+  return ScalarExpr(make<Op::segment_distance>(p0.node(), p1.node(), q0.node(), q1.node()));
 }
 
 // --- vector -------------------------------------------------------------------------------------
 
 VectorExpr operator+(const VectorExpr& a, const VectorExpr& b) {
-  return VectorExpr(make(Type::vector, Op::vadd, a.node(), b.node()));
+  return VectorExpr(make<Op::vadd>(a.node(), b.node()));
 }
 VectorExpr operator-(const VectorExpr& a, const VectorExpr& b) {
-  return VectorExpr(make(Type::vector, Op::vsub, a.node(), b.node()));
+  return VectorExpr(make<Op::vsub>(a.node(), b.node()));
 }
 VectorExpr operator-(const VectorExpr& a) {
-  return VectorExpr(make(Type::vector, Op::vneg, a.node()));
+  return VectorExpr(make<Op::vneg>(a.node()));
 }
 VectorExpr operator*(const ScalarExpr& s, const VectorExpr& v) {
-  return VectorExpr(make(Type::vector, Op::smulv, s.node(), v.node()));
+  return VectorExpr(make<Op::smulv>(s.node(), v.node()));
 }
 VectorExpr operator*(const VectorExpr& v, const ScalarExpr& s) {
   return s * v;
 }
 VectorExpr operator/(const VectorExpr& v, const ScalarExpr& s) {
-  return VectorExpr(make(Type::vector, Op::vdivs, v.node(), s.node()));
+  return VectorExpr(make<Op::vdivs>(v.node(), s.node()));
 }
 ScalarExpr dot(const VectorExpr& a, const VectorExpr& b) {
-  return ScalarExpr(make(Type::scalar, Op::dot, a.node(), b.node()));
+  return ScalarExpr(make<Op::dot>(a.node(), b.node()));
 }
 VectorExpr cross(const VectorExpr& a, const VectorExpr& b) {
-  return VectorExpr(make(Type::vector, Op::cross, a.node(), b.node()));
+  return VectorExpr(make<Op::cross>(a.node(), b.node()));
 }
 ScalarExpr norm(const VectorExpr& v) {
-  return ScalarExpr(make(Type::scalar, Op::norm, v.node()));
+  return ScalarExpr(make<Op::norm>(v.node()));
 }
 VectorExpr normalized(const VectorExpr& v) {
-  return VectorExpr(make(Type::vector, Op::normalized, v.node()));
+  return VectorExpr(make<Op::normalized>(v.node()));
 }
 ScalarExpr coord(const VectorExpr& v, int i) {
   if (i < 0 || i > 2) throw Error("coord: index " + std::to_string(i) + " is not 0, 1 or 2");
-  auto n = make(Type::scalar, Op::coord);
-  n->nargs = 1;
-  n->args[0] = v.node();
+  auto n = make<Op::coord>(v.node());
   n->index = i;
   return ScalarExpr(NodePtr(std::move(n)));
 }
@@ -292,36 +299,32 @@ ScalarExpr z(const VectorExpr& v) {
   return coord(v, 2);
 }
 VectorExpr vector(const ScalarExpr& sx, const ScalarExpr& sy, const ScalarExpr& sz) {
-  return VectorExpr(make(Type::vector, Op::make_vector, sx.node(), sy.node(), sz.node()));
+  return VectorExpr(make<Op::make_vector>(sx.node(), sy.node(), sz.node()));
 }
 VectorExpr lerp(const VectorExpr& a, const VectorExpr& b, const ScalarExpr& s) {
-  return VectorExpr(make(Type::vector, Op::lerp, a.node(), b.node(), s.node()));
+  return VectorExpr(make<Op::lerp>(a.node(), b.node(), s.node()));
 }
 
 // --- rotation -----------------------------------------------------------------------------------
 
 RotationExpr operator*(const RotationExpr& a, const RotationExpr& b) {
-  return RotationExpr(make(Type::rotation, Op::rot_mul, a.node(), b.node()));
+  return RotationExpr(make<Op::rot_mul>(a.node(), b.node()));
 }
 RotationExpr inverse(const RotationExpr& R) {
-  return RotationExpr(make(Type::rotation, Op::rot_inv, R.node()));
+  return RotationExpr(make<Op::rot_inv>(R.node()));
 }
 VectorExpr operator*(const RotationExpr& R, const VectorExpr& v) {
-  return VectorExpr(make(Type::vector, Op::rot_mul_vec, R.node(), v.node()));
+  return VectorExpr(make<Op::rot_mul_vec>(R.node(), v.node()));
 }
 
 namespace {
 VectorExpr column(const RotationExpr& R, int i) {
-  auto n = make(Type::vector, Op::rot_col);
-  n->nargs = 1;
-  n->args[0] = R.node();
+  auto n = make<Op::rot_col>(R.node());
   n->index = i;
   return VectorExpr(NodePtr(std::move(n)));
 }
 RotationExpr rot_unit_axis(const Vector3& unit, const ScalarExpr& angle) {
-  auto n = make(Type::rotation, Op::rot_axis_const);
-  n->nargs = 1;
-  n->args[0] = angle.node();
+  auto n = make<Op::rot_axis_const>(angle.node());
   n->v = unit;
   return RotationExpr(NodePtr(std::move(n)));
 }
@@ -356,10 +359,10 @@ RotationExpr rot_axis(const VectorExpr& axis, const ScalarExpr& angle) {
 }
 
 VectorExpr log(const RotationExpr& R) {
-  return VectorExpr(make(Type::vector, Op::rot_log, R.node()));
+  return VectorExpr(make<Op::rot_log>(R.node()));
 }
 RotationExpr exp(const VectorExpr& phi) {
-  return RotationExpr(make(Type::rotation, Op::rot_exp, phi.node()));
+  return RotationExpr(make<Op::rot_exp>(phi.node()));
 }
 RotationExpr slerp(const RotationExpr& R0, const RotationExpr& R1, const ScalarExpr& s) {
   return R0 * exp(s * log(inverse(R0) * R1));
@@ -368,28 +371,28 @@ RotationExpr slerp(const RotationExpr& R0, const RotationExpr& R1, const ScalarE
 // --- frame --------------------------------------------------------------------------------------
 
 FrameExpr operator*(const FrameExpr& a, const FrameExpr& b) {
-  return FrameExpr(make(Type::frame, Op::frame_mul, a.node(), b.node()));
+  return FrameExpr(make<Op::frame_mul>(a.node(), b.node()));
 }
 FrameExpr inverse(const FrameExpr& F) {
-  return FrameExpr(make(Type::frame, Op::frame_inv, F.node()));
+  return FrameExpr(make<Op::frame_inv>(F.node()));
 }
 VectorExpr operator*(const FrameExpr& F, const VectorExpr& point) {
-  return VectorExpr(make(Type::vector, Op::frame_mul_point, F.node(), point.node()));
+  return VectorExpr(make<Op::frame_mul_point>(F.node(), point.node()));
 }
 VectorExpr origin(const FrameExpr& F) {
-  return VectorExpr(make(Type::vector, Op::origin, F.node()));
+  return VectorExpr(make<Op::origin>(F.node()));
 }
 RotationExpr rotation(const FrameExpr& F) {
-  return RotationExpr(make(Type::rotation, Op::rotation_of, F.node()));
+  return RotationExpr(make<Op::rotation_of>(F.node()));
 }
 FrameExpr frame(const RotationExpr& R, const VectorExpr& p) {
-  return FrameExpr(make(Type::frame, Op::frame_rp, R.node(), p.node()));
+  return FrameExpr(make<Op::frame_rp>(R.node(), p.node()));
 }
 FrameExpr frame(const RotationExpr& R) {
-  return FrameExpr(make(Type::frame, Op::frame_r, R.node()));
+  return FrameExpr(make<Op::frame_r>(R.node()));
 }
 FrameExpr frame(const VectorExpr& p) {
-  return FrameExpr(make(Type::frame, Op::frame_p, p.node()));
+  return FrameExpr(make<Op::frame_p>(p.node()));
 }
 FrameExpr translate(const Vector3& axis, const ScalarExpr& d) {
   return frame(d * constant(Vector3(unit_axis(axis, "translate"))));

@@ -11,34 +11,22 @@
 #include <utility>
 
 #include "baton/error.hpp"
+#include "expr/kernels.hpp"
 #include "expr/node.hpp"
-#include "expr/so3.hpp"
 
 namespace baton::expr {
 
+using detail::Code;
+using detail::code;
+using detail::execute;
 using detail::Instruction;
 using detail::Node;
 using detail::NodePtr;
 using detail::Op;
+using detail::Pools;
 using detail::Type;
 
 namespace {
-
-// Instruction opcodes: the node operations, plus fused forms chosen by pattern at compile.
-enum Code : std::uint16_t {
-  kFrameMulConstR = 200,   // F * C                        args (F)       aux0 = C (frame pool)
-  kFrameMulConstL,         // C * F                        args (F)       aux0 = C
-  kFrameMulRotJoint,       // F * frame(rot_axis(a, q))    args (F, q)    aux0 = a (vector pool)
-  kFrameMulConstRotJoint,  // (F * C) * frame(rot_axis(a, q))  args (F, q)  aux0 = C, aux1 = a
-  kFrameMulTransJoint,     // F * frame(d * a)             args (F, d)    aux0 = a (vector pool)
-  kFrameMulInvL,           // inverse(F1) * F2             args (F1, F2)
-  kRotMulInvL,             // inverse(R1) * R2             args (R1, R2)
-  kRotInvMulVec,           // inverse(R) * v               args (R, v)
-};
-
-constexpr std::uint16_t code(Op op) {
-  return static_cast<std::uint16_t>(op);
-}
 
 const char* type_name(int type) {
   switch (type) {
@@ -64,30 +52,12 @@ const char* kind_name(VariableKind kind) {
   }
 }
 
-using CMap = Eigen::Map<const Vector3>;
-using MMap = Eigen::Map<Vector3>;
-
 // 0, 1, 2 if a is exactly the unit x, y, z axis; −1 otherwise.
 int unit_axis_index(const Vector3& a) {
   for (int i = 0; i < 3; ++i) {
     if (a == Vector3::Unit(i)) return i;
   }
   return -1;
-}
-
-// 3×3 · 3-vector, written out so that it is always inlined.
-template <class V>
-inline Vector3 mul(const Matrix3& A, const V& x) noexcept {
-  return A.col(0) * x[0] + A.col(1) * x[1] + A.col(2) * x[2];
-}
-
-// B ← B · Rot(e_i, angle): only two columns change.
-inline void rotate_columns(Matrix3& B, int i, double angle) noexcept {
-  const double c = std::cos(angle), s = std::sin(angle);
-  const int j = (i + 1) % 3, k = (i + 2) % 3;  // Rot(e_i) maps e_j → c e_j + s e_k
-  const Vector3 bj = B.col(j), bk = B.col(k);
-  B.col(j) = c * bj + s * bk;
-  B.col(k) = c * bk - s * bj;
 }
 
 }  // namespace
@@ -258,100 +228,103 @@ struct Compiler {
   const Info& lower(const Node* n) {
     Info& i = at(n);
     if (i.lowered) return i;
-    if (n->op == Op::constant || n->op == Op::variable || n->op == Op::input) {
+    if (detail::is_leaf(n->op)) {
       lower_leaf(n, i);
       i.lowered = true;
       return i;
     }
 
     Instruction in;
-    std::array<const Node*, 3> value_args{};  // operands whose value index goes to arg[]
-    int nvalue = 0;
-    std::array<const Node*, 3> dargs{};  // operands whose derivative blocks go to the column map
-    int nd = 0;
+    // The operands: their values are read (arg[] or the operand pool), their derivative blocks go
+    // to the column map.
+    std::vector<const Node*> ops;
 
     auto generic = [&] {
       in.op = code(n->op);
-      for (int k = 0; k < n->nargs; ++k) {
-        value_args[static_cast<std::size_t>(k)] = n->args[static_cast<std::size_t>(k)].get();
-        dargs[static_cast<std::size_t>(k)] = value_args[static_cast<std::size_t>(k)];
-      }
-      nvalue = nd = n->nargs;
+      for (const auto& arg : n->args)
+        ops.push_back(arg.get());
     };
 
     if (n->op == Op::frame_mul && !i.constant) {
       const Node* a = n->args[0].get();
       const Node* b = n->args[1].get();
       if (at(b).constant) {
-        in.op = kFrameMulConstR;
+        in.op = code(Code::frame_mul_const_r);
         in.aux[0] = lower(b).value;
-        value_args[0] = dargs[0] = a;
-        nvalue = nd = 1;
+        ops = {a};
       } else if (is_joint_rot(b, *this)) {
         const Node* rot = b->args[0].get();
         const Node* q = rot->args[0].get();
         const bool fuse =
             a->op == Op::frame_mul && at(a).uses == 1 && !at(a).constant && at(a->args[1]).constant;
         if (fuse) {
-          in.op = kFrameMulConstRotJoint;
+          in.op = code(Code::frame_mul_const_rot_joint);
           in.aux[0] = lower(a->args[1].get()).value;
-          value_args[0] = dargs[0] = a->args[0].get();
+          ops = {a->args[0].get()};
         } else {
-          in.op = kFrameMulRotJoint;
-          value_args[0] = dargs[0] = a;
+          in.op = code(Code::frame_mul_rot_joint);
+          ops = {a};
         }
         in.aux[fuse ? 1 : 0] = new_vector_constant(rot->v);
         in.axis = unit_axis_index(rot->v);
-        value_args[1] = dargs[1] = q;
-        nvalue = nd = 2;
+        ops.push_back(q);
       } else if (is_joint_trans(b, *this)) {
         const Node* m = b->args[0].get();
-        in.op = kFrameMulTransJoint;
+        in.op = code(Code::frame_mul_trans_joint);
         in.aux[0] = lower(m->args[1].get()).value;
-        value_args[0] = dargs[0] = a;
-        value_args[1] = dargs[1] = m->args[0].get();
-        nvalue = nd = 2;
+        ops = {a, m->args[0].get()};
       } else if (a->op == Op::frame_inv && at(a).uses == 1) {
-        in.op = kFrameMulInvL;
-        value_args[0] = dargs[0] = a->args[0].get();
-        value_args[1] = dargs[1] = b;
-        nvalue = nd = 2;
+        in.op = code(Code::frame_mul_inv_l);
+        ops = {a->args[0].get(), b};
       } else if (at(a).constant) {
-        in.op = kFrameMulConstL;
+        in.op = code(Code::frame_mul_const_l);
         in.aux[0] = lower(a).value;
-        value_args[0] = dargs[0] = b;
-        nvalue = nd = 1;
+        ops = {b};
       } else {
         generic();
       }
     } else if ((n->op == Op::rot_mul || n->op == Op::rot_mul_vec) && !i.constant &&
                n->args[0]->op == Op::rot_inv && at(n->args[0]).uses == 1) {
-      in.op = n->op == Op::rot_mul ? kRotMulInvL : kRotInvMulVec;
-      value_args[0] = dargs[0] = n->args[0]->args[0].get();
-      value_args[1] = dargs[1] = n->args[1].get();
-      nvalue = nd = 2;
+      in.op = n->op == Op::rot_mul ? code(Code::rot_mul_inv_l) : code(Code::rot_inv_mul_vec);
+      ops = {n->args[0]->args[0].get(), n->args[1].get()};
     } else {
       generic();
     }
 
-    // Payloads of generic nodes.
-    if (in.op == code(Op::coord) || in.op == code(Op::rot_col)) in.aux[0] = n->index;
-    if (in.op == code(Op::rot_axis_const)) in.aux[0] = new_vector_constant(n->v);
-    if (in.op == code(Op::smooth_conditional)) {
-      plan.s_.push_back(n->s);
-      in.aux[0] = static_cast<int>(plan.s_.size()) - 1;
+    if (in.op == code(n->op)) {  // a generic node: the op's payload (op table)
+      switch (detail::op_info(n->op).payload) {
+        case detail::Payload::none:
+          break;
+        case detail::Payload::index:
+          in.aux[0] = n->index;
+          break;
+        case detail::Payload::vector:
+          in.aux[0] = new_vector_constant(n->v);
+          break;
+        case detail::Payload::scalar:
+          plan.s_.push_back(n->s);
+          in.aux[0] = static_cast<int>(plan.s_.size()) - 1;
+          break;
+      }
     }
 
-    std::array<const Info*, 3> dinfo{};
-    for (int k = 0; k < nvalue; ++k) {
-      const Info& a = lower(value_args[static_cast<std::size_t>(k)]);
-      in.arg[k] = a.value;
+    const int nd = static_cast<int>(ops.size());
+    std::vector<const Info*> dinfo;
+    std::vector<int> values;
+    for (const Node* op : ops)
+      values.push_back(lower(op).value);
+    if (in.op == code(n->op) && detail::op_info(n->op).arity == detail::kAnyArity) {
+      in.arg[0] = static_cast<int>(plan.operands_.size());
+      in.arg[1] = nd;
+      plan.operands_.insert(plan.operands_.end(), values.begin(), values.end());
+    } else {
+      std::copy(values.begin(), values.end(), std::begin(in.arg));
     }
     std::vector<int> cols;
-    for (int k = 0; k < nd; ++k) {
-      dinfo[static_cast<std::size_t>(k)] = &at(dargs[static_cast<std::size_t>(k)]);
+    for (const Node* op : ops) {
+      dinfo.push_back(&at(op));
       std::vector<int> merged;
-      const auto& c = dinfo[static_cast<std::size_t>(k)]->cols;
+      const auto& c = dinfo.back()->cols;
       std::set_union(cols.begin(), cols.end(), c.begin(), c.end(), std::back_inserter(merged));
       cols = std::move(merged);
     }
@@ -369,7 +342,7 @@ struct Compiler {
     for (int col : cols) {
       for (int k = 0; k < nd; ++k) {
         const Info& a = *dinfo[static_cast<std::size_t>(k)];
-        const int arows = detail::rows_of(dargs[static_cast<std::size_t>(k)]->type);
+        const int arows = detail::rows_of(ops[static_cast<std::size_t>(k)]->type);
         const auto pos = std::lower_bound(a.cols.begin(), a.cols.end(), col);
         const int off = (pos != a.cols.end() && *pos == col)
                             ? a.dout + arows * static_cast<int>(pos - a.cols.begin())
@@ -381,8 +354,8 @@ struct Compiler {
       setup.push_back(in);
     } else {
       std::vector<int> reads;
-      for (int k = 0; k < nvalue; ++k) {
-        const int j = at(value_args[static_cast<std::size_t>(k)]).instr;
+      for (const Node* op : ops) {
+        const int j = at(op).instr;
         if (j >= 0) reads.push_back(j);
       }
       self.instr = static_cast<int>(plan.cycle_.size());
@@ -444,6 +417,8 @@ Plan PlanBuilder::compile() const {
   }
   plan.words_ = static_cast<int>(words);
   plan.need_.assign(words, 0);
+  plan.all_.assign(words, ~std::uint64_t{0});
+  if (ni % 64 != 0) plan.all_.back() = (std::uint64_t{1} << (ni % 64)) - 1;
   plan.out_mask_.assign(outputs_.size() * words, 0);
   for (std::size_t o = 0; o < outputs_.size(); ++o) {
     const int i = c.at(outputs_[o]).instr;
@@ -452,7 +427,7 @@ Plan PlanBuilder::compile() const {
                 plan.out_mask_.data() + o * words);
   }
   plan.num_constant_instructions_ = static_cast<int>(c.setup.size());
-  plan.run(c.setup);  // constant folding: evaluated once, here
+  plan.fold(c.setup);  // constant folding: evaluated once, here
   return plan;
 }
 
@@ -518,7 +493,7 @@ void Plan::copy_jacobian(const detail::OutputSlot& o) noexcept {
 }
 
 void Plan::evaluate() noexcept {
-  run(cycle_);
+  run(all_.data(), true);
   executed_ += cycle_.size();
   for (const auto& o : outs_)
     copy_jacobian(o);
@@ -545,7 +520,7 @@ int Plan::select(const OutputSet& set) noexcept {
 
 void Plan::evaluate(const OutputSet& set) noexcept {
   executed_ += static_cast<std::uint64_t>(select(set));
-  run_selected<true>();
+  run(need_.data(), true);
   for (std::size_t w = 0; w < set.bits_.size(); ++w) {
     std::uint64_t bits = set.bits_[w];
     while (bits != 0) {
@@ -558,7 +533,7 @@ void Plan::evaluate(const OutputSet& set) noexcept {
 
 void Plan::evaluate_values(const OutputSet& set) noexcept {
   executed_ += static_cast<std::uint64_t>(select(set));
-  run_selected<false>();
+  run(need_.data(), false);
 }
 
 OutputSet Plan::output_set() const {
@@ -600,570 +575,25 @@ int OutputSet::count() const noexcept {
   return n;
 }
 
-namespace {
-
-// The plan's storage, as seen by one instruction.
-struct Pools {
-  double* s;
-  Vector3* v;
-  Matrix3* r;
-  Frame* f;
-  double* d;
-  const std::int32_t* cmap;
-};
-
-// One instruction: its value and, if kDerivatives, its derivative block.
-template <bool kDerivatives>
-[[gnu::always_inline]] inline void execute(const Instruction& in, const Pools& p) noexcept {
-  double* const s = p.s;
-  Vector3* const v = p.v;
-  Matrix3* const r = p.r;
-  Frame* const f = p.f;
-  double* const d = p.d;
-  {
-    const int nc = kDerivatives ? in.ncols : 0;
-    const std::int32_t* c = p.cmap + in.cmap;
-    double* o = d + in.dout;
-    const int* a = in.arg;
-    switch (in.op) {
-      // ---------------------------------------------------------------- scalar
-      case code(Op::add): {
-        s[in.out] = s[a[0]] + s[a[1]];
-        for (int k = 0; k < nc; ++k)
-          o[k] = d[c[2 * k]] + d[c[2 * k + 1]];
-        break;
-      }
-      case code(Op::sub): {
-        s[in.out] = s[a[0]] - s[a[1]];
-        for (int k = 0; k < nc; ++k)
-          o[k] = d[c[2 * k]] - d[c[2 * k + 1]];
-        break;
-      }
-      case code(Op::mul): {
-        const double x = s[a[0]], y = s[a[1]];
-        s[in.out] = x * y;
-        for (int k = 0; k < nc; ++k)
-          o[k] = d[c[2 * k]] * y + x * d[c[2 * k + 1]];
-        break;
-      }
-      case code(Op::div): {
-        const double x = s[a[0]], y = s[a[1]];
-        const double q = x / y;
-        s[in.out] = q;
-        for (int k = 0; k < nc; ++k)
-          o[k] = (d[c[2 * k]] - q * d[c[2 * k + 1]]) / y;
-        break;
-      }
-      case code(Op::atan2): {
-        const double y = s[a[0]], x = s[a[1]];
-        s[in.out] = std::atan2(y, x);
-        const double r2 = x * x + y * y;
-        const double gy = r2 > 0.0 ? x / r2 : 0.0, gx = r2 > 0.0 ? -y / r2 : 0.0;
-        for (int k = 0; k < nc; ++k)
-          o[k] = gy * d[c[2 * k]] + gx * d[c[2 * k + 1]];
-        break;
-      }
-      case code(Op::min):
-      case code(Op::max): {
-        const double x = s[a[0]], y = s[a[1]];
-        const bool first = in.op == code(Op::min) ? !(y < x) : !(y > x);
-        s[in.out] = first ? x : y;
-        const int j = first ? 0 : 1;
-        for (int k = 0; k < nc; ++k)
-          o[k] = d[c[2 * k + j]];
-        break;
-      }
-      case code(Op::neg):
-      case code(Op::sin):
-      case code(Op::cos):
-      case code(Op::tan):
-      case code(Op::asin):
-      case code(Op::acos):
-      case code(Op::exp):
-      case code(Op::log):
-      case code(Op::sqrt):
-      case code(Op::abs):
-      case code(Op::square): {
-        const double x = s[a[0]];
-        double val, g;
-        switch (static_cast<Op>(in.op)) {
-          case Op::neg:
-            val = -x, g = -1.0;
-            break;
-          case Op::sin:
-            val = std::sin(x), g = std::cos(x);
-            break;
-          case Op::cos:
-            val = std::cos(x), g = -std::sin(x);
-            break;
-          case Op::tan:
-            val = std::tan(x), g = 1.0 + val * val;
-            break;
-          case Op::asin:
-          case Op::acos: {
-            const double xc = std::clamp(x, -1.0, 1.0);
-            const double e = 1.0 - x * x;
-            g = e > 0.0 ? 1.0 / std::sqrt(e) : 0.0;
-            if (in.op == code(Op::asin)) {
-              val = std::asin(xc);
-            } else {
-              val = std::acos(xc), g = -g;
-            }
-            break;
-          }
-          case Op::exp:
-            val = std::exp(x), g = val;
-            break;
-          case Op::log:
-            val = std::log(std::max(x, DBL_MIN));
-            g = x >= DBL_MIN ? 1.0 / x : 0.0;
-            break;
-          case Op::sqrt:
-            val = x > 0.0 ? std::sqrt(x) : 0.0;
-            g = x > 0.0 ? 0.5 / val : 0.0;
-            break;
-          case Op::abs:
-            val = std::abs(x), g = x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
-            break;
-          default:
-            val = x * x, g = 2.0 * x;
-            break;  // square
-        }
-        s[in.out] = val;
-        for (int k = 0; k < nc; ++k)
-          o[k] = g * d[c[k]];
-        break;
-      }
-      case code(Op::clamp): {
-        const double x = s[a[0]], lo = s[a[1]], hi = s[a[2]];
-        const int j = x < lo ? 1 : (x > hi ? 2 : 0);
-        s[in.out] = s[a[j]];
-        for (int k = 0; k < nc; ++k)
-          o[k] = d[c[3 * k + j]];
-        break;
-      }
-      case code(Op::conditional): {
-        const int j = s[a[0]] >= 0.0 ? 1 : 2;
-        s[in.out] = s[a[j]];
-        for (int k = 0; k < nc; ++k)
-          o[k] = d[c[3 * k + j]];
-        break;
-      }
-      case code(Op::smooth_conditional): {
-        const double w = s[in.aux[0]];
-        const double x = s[a[0]], ya = s[a[1]], yb = s[a[2]];
-        const double tau = std::clamp(x / w + 0.5, 0.0, 1.0);
-        const double wt = tau * tau * (3.0 - 2.0 * tau);
-        const double dw = (tau > 0.0 && tau < 1.0) ? 6.0 * tau * (1.0 - tau) / w : 0.0;
-        s[in.out] = wt * ya + (1.0 - wt) * yb;
-        const double gc = dw * (ya - yb);
-        for (int k = 0; k < nc; ++k) {
-          o[k] = gc * d[c[3 * k]] + wt * d[c[3 * k + 1]] + (1.0 - wt) * d[c[3 * k + 2]];
-        }
-        break;
-      }
-      case code(Op::min_jerk): {
-        const double t = s[a[0]], t0 = s[a[1]], dur = s[a[2]];
-        double val = 0.0, gt = 0.0, gd = 0.0;
-        if (!(dur > 0.0)) {
-          val = t >= t0 ? 1.0 : 0.0;
-        } else {
-          const double tau = (t - t0) / dur;
-          if (tau >= 1.0) {
-            val = 1.0;
-          } else if (tau > 0.0) {
-            const double t2 = tau * tau;
-            val = t2 * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
-            const double ds = 30.0 * t2 * (1.0 - tau) * (1.0 - tau);
-            gt = ds / dur;         // ∂s/∂t = −∂s/∂t0
-            gd = -ds * tau / dur;  // ∂s/∂duration
-          }
-        }
-        s[in.out] = val;
-        for (int k = 0; k < nc; ++k) {
-          o[k] = gt * (d[c[3 * k]] - d[c[3 * k + 1]]) + gd * d[c[3 * k + 2]];
-        }
-        break;
-      }
-      case code(Op::dot): {
-        const Vector3& x = v[a[0]];
-        const Vector3& y = v[a[1]];
-        s[in.out] = x.dot(y);
-        for (int k = 0; k < nc; ++k)
-          o[k] = CMap(d + c[2 * k]).dot(y) + x.dot(CMap(d + c[2 * k + 1]));
-        break;
-      }
-      case code(Op::norm): {
-        const Vector3& x = v[a[0]];
-        const double nn = x.norm();
-        s[in.out] = nn;
-        const Vector3 g = nn > 0.0 ? Vector3(x / nn) : Vector3(Vector3::Zero());
-        for (int k = 0; k < nc; ++k)
-          o[k] = g.dot(CMap(d + c[k]));
-        break;
-      }
-      case code(Op::coord): {
-        const int i = in.aux[0];
-        s[in.out] = v[a[0]][i];
-        for (int k = 0; k < nc; ++k)
-          o[k] = d[c[k] + i];
-        break;
-      }
-      // ---------------------------------------------------------------- vector
-      case code(Op::vadd): {
-        v[in.out] = v[a[0]] + v[a[1]];
-        for (int k = 0; k < nc; ++k)
-          MMap(o + 3 * k) = CMap(d + c[2 * k]) + CMap(d + c[2 * k + 1]);
-        break;
-      }
-      case code(Op::vsub): {
-        v[in.out] = v[a[0]] - v[a[1]];
-        for (int k = 0; k < nc; ++k)
-          MMap(o + 3 * k) = CMap(d + c[2 * k]) - CMap(d + c[2 * k + 1]);
-        break;
-      }
-      case code(Op::vneg): {
-        v[in.out] = -v[a[0]];
-        for (int k = 0; k < nc; ++k)
-          MMap(o + 3 * k) = -CMap(d + c[k]);
-        break;
-      }
-      case code(Op::smulv): {
-        const double x = s[a[0]];
-        const Vector3 y = v[a[1]];
-        v[in.out] = x * y;
-        for (int k = 0; k < nc; ++k) {
-          MMap(o + 3 * k) = d[c[2 * k]] * y + x * CMap(d + c[2 * k + 1]);
-        }
-        break;
-      }
-      case code(Op::vdivs): {
-        const double y = s[a[1]];
-        const Vector3 u = v[a[0]] / y;
-        v[in.out] = u;
-        for (int k = 0; k < nc; ++k) {
-          MMap(o + 3 * k) = (CMap(d + c[2 * k]) - d[c[2 * k + 1]] * u) / y;
-        }
-        break;
-      }
-      case code(Op::cross): {
-        const Vector3 x = v[a[0]], y = v[a[1]];
-        v[in.out] = x.cross(y);
-        for (int k = 0; k < nc; ++k) {
-          MMap(o + 3 * k) = CMap(d + c[2 * k]).cross(y) + x.cross(CMap(d + c[2 * k + 1]));
-        }
-        break;
-      }
-      case code(Op::normalized): {
-        const Vector3 x = v[a[0]];
-        const double nn = x.norm();
-        if (nn > 0.0) {
-          const Vector3 u = x / nn;
-          v[in.out] = u;
-          for (int k = 0; k < nc; ++k) {
-            const CMap dx(d + c[k]);
-            MMap(o + 3 * k) = (dx - u * u.dot(dx)) / nn;
-          }
-        } else {
-          v[in.out].setZero();
-          for (int k = 0; k < 3 * nc; ++k)
-            o[k] = 0.0;
-        }
-        break;
-      }
-      case code(Op::make_vector): {
-        v[in.out] = Vector3(s[a[0]], s[a[1]], s[a[2]]);
-        for (int k = 0; k < nc; ++k) {
-          o[3 * k] = d[c[3 * k]];
-          o[3 * k + 1] = d[c[3 * k + 1]];
-          o[3 * k + 2] = d[c[3 * k + 2]];
-        }
-        break;
-      }
-      case code(Op::lerp): {
-        const Vector3 x = v[a[0]], y = v[a[1]];
-        const double t = s[a[2]];
-        const Vector3 diff = y - x;
-        v[in.out] = x + t * diff;
-        for (int k = 0; k < nc; ++k) {
-          const CMap dx(d + c[3 * k]), dy(d + c[3 * k + 1]);
-          MMap(o + 3 * k) = (1.0 - t) * dx + t * dy + d[c[3 * k + 2]] * diff;
-        }
-        break;
-      }
-      case code(Op::rot_mul_vec): {
-        const Matrix3 R = r[a[0]];
-        const Vector3 w = mul(R, v[a[1]]);
-        v[in.out] = w;
-        for (int k = 0; k < nc; ++k) {
-          MMap(o + 3 * k) = CMap(d + c[2 * k]).cross(w) + mul(R, CMap(d + c[2 * k + 1]));
-        }
-        break;
-      }
-      case code(Op::rot_col): {
-        const Vector3 col = r[a[0]].col(in.aux[0]);
-        v[in.out] = col;
-        for (int k = 0; k < nc; ++k)
-          MMap(o + 3 * k) = CMap(d + c[k]).cross(col);
-        break;
-      }
-      case code(Op::rot_log): {
-        const Vector3 phi = detail::so3_log(r[a[0]]);
-        v[in.out] = phi;
-        if (nc > 0) {
-          const Matrix3 J = detail::so3_left_jacobian_inverse(phi);
-          for (int k = 0; k < nc; ++k)
-            MMap(o + 3 * k) = mul(J, CMap(d + c[k]));
-        }
-        break;
-      }
-      case code(Op::origin): {
-        v[in.out] = f[a[0]].p;
-        for (int k = 0; k < nc; ++k)
-          MMap(o + 3 * k) = CMap(d + c[k]);
-        break;
-      }
-      case code(Op::frame_mul_point): {
-        const Frame& F = f[a[0]];
-        const Vector3 w = mul(F.R, v[a[1]]);
-        v[in.out] = w + F.p;
-        for (int k = 0; k < nc; ++k) {
-          const double* df = d + c[2 * k];
-          MMap(o + 3 * k) = CMap(df) + CMap(df + 3).cross(w) + mul(F.R, CMap(d + c[2 * k + 1]));
-        }
-        break;
-      }
-      // ---------------------------------------------------------------- rotation
-      case code(Op::rot_mul): {
-        const Matrix3 A = r[a[0]];
-        r[in.out].noalias() = A.lazyProduct(r[a[1]]);
-        for (int k = 0; k < nc; ++k) {
-          MMap(o + 3 * k) = CMap(d + c[2 * k]) + mul(A, CMap(d + c[2 * k + 1]));
-        }
-        break;
-      }
-      case code(Op::rot_inv): {
-        const Matrix3 Rt = r[a[0]].transpose();
-        r[in.out] = Rt;
-        for (int k = 0; k < nc; ++k)
-          MMap(o + 3 * k) = -mul(Rt, CMap(d + c[k]));
-        break;
-      }
-      case code(Op::rot_axis_const): {
-        const Vector3 axis = v[in.aux[0]];
-        r[in.out] = detail::axis_angle(axis, s[a[0]]);
-        for (int k = 0; k < nc; ++k)
-          MMap(o + 3 * k) = d[c[k]] * axis;
-        break;
-      }
-      case code(Op::rot_exp): {
-        const Vector3 phi = v[a[0]];
-        r[in.out] = detail::so3_exp(phi);
-        if (nc > 0) {
-          const Matrix3 J = detail::so3_left_jacobian(phi);
-          for (int k = 0; k < nc; ++k)
-            MMap(o + 3 * k) = mul(J, CMap(d + c[k]));
-        }
-        break;
-      }
-      case code(Op::rotation_of): {
-        r[in.out] = f[a[0]].R;
-        for (int k = 0; k < nc; ++k)
-          MMap(o + 3 * k) = CMap(d + c[k] + 3);
-        break;
-      }
-      // ---------------------------------------------------------------- frame
-      case code(Op::frame_mul): {
-        const Frame A = f[a[0]];
-        const Frame& B = f[a[1]];
-        const Vector3 w = mul(A.R, B.p);
-        Frame& out = f[in.out];
-        out.R.noalias() = A.R.lazyProduct(B.R);
-        out.p = w + A.p;
-        for (int k = 0; k < nc; ++k) {
-          const double* da = d + c[2 * k];
-          const double* db = d + c[2 * k + 1];
-          MMap(o + 6 * k) = CMap(da) + CMap(da + 3).cross(w) + mul(A.R, CMap(db));
-          MMap(o + 6 * k + 3) = CMap(da + 3) + mul(A.R, CMap(db + 3));
-        }
-        break;
-      }
-      case code(Op::frame_inv): {
-        const Frame A = f[a[0]];
-        const Matrix3 Rt = A.R.transpose();
-        f[in.out].R = Rt;
-        f[in.out].p = -mul(Rt, A.p);
-        for (int k = 0; k < nc; ++k) {
-          const double* da = d + c[k];
-          const CMap w(da + 3);
-          MMap(o + 6 * k) = mul(Rt, Vector3(w.cross(A.p) - CMap(da)));
-          MMap(o + 6 * k + 3) = -mul(Rt, w);
-        }
-        break;
-      }
-      case code(Op::frame_rp): {
-        f[in.out].R = r[a[0]];
-        f[in.out].p = v[a[1]];
-        for (int k = 0; k < nc; ++k) {
-          MMap(o + 6 * k) = CMap(d + c[2 * k + 1]);
-          MMap(o + 6 * k + 3) = CMap(d + c[2 * k]);
-        }
-        break;
-      }
-      case code(Op::frame_r): {
-        f[in.out].R = r[a[0]];
-        f[in.out].p.setZero();
-        for (int k = 0; k < nc; ++k) {
-          MMap(o + 6 * k).setZero();
-          MMap(o + 6 * k + 3) = CMap(d + c[k]);
-        }
-        break;
-      }
-      case code(Op::frame_p): {
-        f[in.out].R.setIdentity();
-        f[in.out].p = v[a[0]];
-        for (int k = 0; k < nc; ++k) {
-          MMap(o + 6 * k) = CMap(d + c[k]);
-          MMap(o + 6 * k + 3).setZero();
-        }
-        break;
-      }
-      // ---------------------------------------------------------------- fused frame forms
-      case kFrameMulConstR: {
-        const Frame& A = f[a[0]];
-        const Frame& C = f[in.aux[0]];
-        const Vector3 w = mul(A.R, C.p);
-        Frame& out = f[in.out];
-        out.p = w + A.p;
-        out.R.noalias() = A.R.lazyProduct(C.R);
-        for (int k = 0; k < nc; ++k) {
-          const double* da = d + c[k];
-          MMap(o + 6 * k) = CMap(da) + CMap(da + 3).cross(w);
-          MMap(o + 6 * k + 3) = CMap(da + 3);
-        }
-        break;
-      }
-      case kFrameMulConstL: {
-        const Frame& C = f[in.aux[0]];
-        const Frame& B = f[a[0]];
-        Frame& out = f[in.out];
-        out.p = mul(C.R, B.p) + C.p;
-        out.R.noalias() = C.R.lazyProduct(B.R);
-        for (int k = 0; k < nc; ++k) {
-          const double* db = d + c[k];
-          MMap(o + 6 * k) = mul(C.R, CMap(db));
-          MMap(o + 6 * k + 3) = mul(C.R, CMap(db + 3));
-        }
-        break;
-      }
-      case kFrameMulRotJoint:
-      case kFrameMulConstRotJoint: {
-        const Frame& A = f[a[0]];
-        const bool fused = in.op == kFrameMulConstRotJoint;
-        const Vector3& axis = v[in.aux[fused ? 1 : 0]];
-        Frame& out = f[in.out];
-        Vector3 w = Vector3::Zero();
-        if (fused) {
-          const Frame& C = f[in.aux[0]];
-          w = mul(A.R, C.p);
-          out.p = w + A.p;
-          out.R.noalias() = A.R.lazyProduct(C.R);
-        } else {
-          out.p = A.p;
-          out.R = A.R;
-        }
-        Vector3 z;  // the joint axis in the reference frame
-        if (in.axis >= 0) {
-          rotate_columns(out.R, in.axis, s[a[1]]);
-          z = out.R.col(in.axis);
-        } else {
-          const Matrix3 B = out.R;
-          out.R.noalias() = B.lazyProduct(detail::axis_angle(axis, s[a[1]]));
-          z = mul(out.R, axis);
-        }
-        for (int k = 0; k < nc; ++k) {
-          const double* da = d + c[2 * k];
-          const CMap wa(da + 3);
-          MMap(o + 6 * k) = CMap(da) + wa.cross(w);
-          MMap(o + 6 * k + 3) = wa + d[c[2 * k + 1]] * z;
-        }
-        break;
-      }
-      case kFrameMulTransJoint: {
-        const Frame& A = f[a[0]];
-        const double dq = s[a[1]];
-        const Vector3 u = mul(A.R, v[in.aux[0]]);
-        const Vector3 w = dq * u;
-        Frame& out = f[in.out];
-        out.R = A.R;
-        out.p = A.p + w;
-        for (int k = 0; k < nc; ++k) {
-          const double* da = d + c[2 * k];
-          const CMap wa(da + 3);
-          MMap(o + 6 * k) = CMap(da) + wa.cross(w) + d[c[2 * k + 1]] * u;
-          MMap(o + 6 * k + 3) = wa;
-        }
-        break;
-      }
-      case kFrameMulInvL: {
-        const Frame& A = f[a[0]];
-        const Frame& B = f[a[1]];
-        const Matrix3 At = A.R.transpose();
-        const Vector3 dp = B.p - A.p;
-        Frame& out = f[in.out];
-        out.R.noalias() = At.lazyProduct(B.R);
-        out.p = mul(At, dp);
-        for (int k = 0; k < nc; ++k) {
-          const double* da = d + c[2 * k];
-          const double* db = d + c[2 * k + 1];
-          const CMap wa(da + 3);
-          MMap(o + 6 * k) = mul(At, Vector3(CMap(db) - CMap(da) - wa.cross(dp)));
-          MMap(o + 6 * k + 3) = mul(At, Vector3(CMap(db + 3) - wa));
-        }
-        break;
-      }
-      case kRotMulInvL: {
-        const Matrix3 At = r[a[0]].transpose();
-        r[in.out].noalias() = At.lazyProduct(r[a[1]]);
-        for (int k = 0; k < nc; ++k) {
-          MMap(o + 3 * k) = mul(At, Vector3(CMap(d + c[2 * k + 1]) - CMap(d + c[2 * k])));
-        }
-        break;
-      }
-      case kRotInvMulVec: {
-        const Matrix3 At = r[a[0]].transpose();
-        const Vector3 x = v[a[1]];
-        v[in.out] = mul(At, x);
-        for (int k = 0; k < nc; ++k) {
-          const CMap wa(d + c[2 * k]);
-          MMap(o + 3 * k) = mul(At, Vector3(CMap(d + c[2 * k + 1]) - wa.cross(x)));
-        }
-        break;
-      }
-      default:
-        break;
-    }
-  }
-}
-
-}  // namespace
-
-void Plan::run(const std::vector<Instruction>& list) noexcept {
-  const Pools p{s_.data(), v_.data(), r_.data(), f_.data(), d_.data(), cmap_.data()};
+void Plan::fold(const std::vector<Instruction>& list) noexcept {
+  const Pools p{s_.data(), v_.data(),    r_.data(),       f_.data(),
+                d_.data(), cmap_.data(), operands_.data()};
   for (const Instruction& in : list)
-    execute<true>(in, p);
+    execute(in, p, in.ncols);
 }
 
-template <bool kDerivatives>
-void Plan::run_selected() noexcept {
-  const Pools p{s_.data(), v_.data(), r_.data(), f_.data(), d_.data(), cmap_.data()};
+// The one per-cycle loop (all evaluations run this same code, so a subset's results are bitwise
+// those of the full evaluation): the instructions of `mask`, in order.
+void Plan::run(const std::uint64_t* mask, bool derivatives) noexcept {
+  const Pools p{s_.data(), v_.data(),    r_.data(),       f_.data(),
+                d_.data(), cmap_.data(), operands_.data()};
   const Instruction* const list = cycle_.data();
   for (int w = 0; w < words_; ++w) {
-    std::uint64_t bits = need_[static_cast<std::size_t>(w)];
+    std::uint64_t bits = mask[w];
     while (bits != 0) {
-      const int i = 64 * w + std::countr_zero(bits);
+      const Instruction& in = list[64 * w + std::countr_zero(bits)];
       bits &= bits - 1;
-      execute<kDerivatives>(list[i], p);
+      execute(in, p, derivatives ? in.ncols : 0);
     }
   }
 }

@@ -13,6 +13,7 @@
 // Units: for a revolute joint [m/rad] and [rad/rad]; for time [m/s], [rad/s].
 
 #include <memory>
+#include <span>
 #include <string>
 
 #include "baton/expr/types.hpp"
@@ -128,6 +129,8 @@ ScalarExpr conditional(const ScalarExpr& c, const ScalarExpr& a, const ScalarExp
 /// Throws baton::Error unless width > 0 and finite.
 ScalarExpr smooth_conditional(const ScalarExpr& c, const ScalarExpr& a, const ScalarExpr& b,
                               double width);
+/// The sum of any number of terms (one n-ary node); the empty sum is the constant 0.
+ScalarExpr sum(std::span<const ScalarExpr> terms);
 /// Minimum-jerk profile s = 10τ³ − 15τ⁴ + 6τ⁵, τ = clamp((t − t0)/duration, 0, 1), in [0, 1].
 /// Exact derivatives w.r.t. t, t0 and duration; duration ≤ 0 gives the step (t ≥ t0 ? 1 : 0).
 ScalarExpr min_jerk(const ScalarExpr& t, const ScalarExpr& t0, const ScalarExpr& duration);
@@ -154,6 +157,18 @@ ScalarExpr z(const VectorExpr& v);
 VectorExpr vector(const ScalarExpr& sx, const ScalarExpr& sy, const ScalarExpr& sz);
 /// a + s (b − a).
 VectorExpr lerp(const VectorExpr& a, const VectorExpr& b, const ScalarExpr& s);
+
+// ---------------------------------------------------------------------------------------------
+// Distances (baton/expr/geometry.hpp), [m], with exact derivatives where they exist (docs/expr.md)
+
+/// Distance from point p to segment a–b (a point if a = b). Derivative n · (dp − (1 − t) da − t db)
+/// at the closest point a + t (b − a), n the unit direction from it to p; 0 at distance 0.
+ScalarExpr point_segment_distance(const VectorExpr& p, const VectorExpr& a, const VectorExpr& b);
+/// Distance between segments p0–p1 and q0–q1 (closest_segments). Derivative
+/// n · ((1 − s) dp0 + s dp1 − (1 − t) dq0 − t dq1) at the closest pair (s, t); 0 at distance 0.
+/// Between two capsules: segment_distance(...) − r1 − r2.
+ScalarExpr segment_distance(const VectorExpr& p0, const VectorExpr& p1, const VectorExpr& q0,
+                            const VectorExpr& q1);
 
 // ---------------------------------------------------------------------------------------------
 // Rotation operations

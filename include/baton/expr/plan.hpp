@@ -103,7 +103,8 @@ struct Instruction {
   std::uint16_t nops = 0;    // operands with derivatives (columns of cmap)
   std::int32_t ncols = 0;    // derivative columns of the result
   std::int32_t out = 0;      // result index in its value pool
-  std::int32_t arg[3] = {};  // operand indices in their value pools
+  std::int32_t arg[4] = {};  // operand indices in their value pools (n-ary ops: arg[0] is the
+                             // offset of their indices in the operand pool, arg[1] their count)
   std::int32_t aux[2] = {};  // extra constants (pool indices) or small integers
   std::int32_t axis = -1;    // joint fast paths: 0, 1, 2 for the unit axes x, y, z; -1 other
   std::int32_t dout = 0;     // offset of the result's derivative block in the arena
@@ -209,11 +210,10 @@ class Plan {
  private:
   friend class PlanBuilder;
   friend struct Compiler;
-  void run(const std::vector<detail::Instruction>& list) noexcept;
+  void fold(const std::vector<detail::Instruction>& list) noexcept;
+  void run(const std::uint64_t* mask, bool derivatives) noexcept;
   // Collects the instructions of `set` into need_; returns their number.
   int select(const OutputSet& set) noexcept;
-  template <bool kDerivatives>
-  void run_selected() noexcept;
   void copy_jacobian(const detail::OutputSlot& o) noexcept;
   int find_input(std::string_view name, int type, const char* what) const;
 
@@ -226,6 +226,7 @@ class Plan {
   std::vector<detail::Instruction> cycle_;
   int num_constant_instructions_ = 0;
   std::vector<std::int32_t> cmap_;
+  std::vector<std::int32_t> operands_;  // operand value indices of n-ary instructions
   std::vector<std::int32_t> columns_;
   // value pools; the derivative arena (also holds the dense output Jacobians)
   std::vector<double> s_;
@@ -237,6 +238,7 @@ class Plan {
   int words_ = 0;
   std::vector<std::uint64_t> out_mask_;
   std::vector<std::uint64_t> need_;
+  std::vector<std::uint64_t> all_;  // every instruction
   std::uint64_t executed_ = 0;
 };
 

@@ -1,9 +1,11 @@
 #pragma once
-// Closest points between segments and capsule distances, the geometric core of the collision
-// checks. Allocation-free, noexcept.
+// Geometry of the simulated world: the segment and capsule functions of the expression layer
+// (baton/expr/geometry.hpp, named here in baton::sim), frame helpers and rotation constructors.
+// Allocation-free, noexcept.
 
 #include <Eigen/Geometry>
 
+#include "baton/expr/geometry.hpp"
 #include "baton/expr/types.hpp"
 
 namespace baton::sim {
@@ -12,28 +14,12 @@ using expr::Frame;
 using expr::Matrix3;
 using expr::Vector3;
 
-/// Closest points of segments p0–p1 and q0–q1: parameters s, t in [0, 1] with the closest points
-/// p0 + s (p1 − p0) and q0 + t (q1 − q0). Degenerate segments (points) are handled.
-struct SegmentClosest {
-  double s = 0.0;
-  double t = 0.0;
-  double distance = 0.0;  ///< distance between the closest points [m]
-};
-SegmentClosest closest_segments(const Vector3& p0, const Vector3& p1, const Vector3& q0,
-                                const Vector3& q1) noexcept;
-
-/// Closest point parameter s in [0, 1] on segment a–b to point p.
-double closest_on_segment(const Vector3& a, const Vector3& b, const Vector3& p) noexcept;
-
+using expr::capsule_distance;
+using expr::closest_on_segment;
+using expr::closest_segments;
+using expr::SegmentClosest;
 /// A capsule in {w}: points within `radius` of segment a–b.
-struct WorldCapsule {
-  Vector3 a = Vector3::Zero();
-  Vector3 b = Vector3::Zero();
-  double radius = 0.0;
-};
-
-/// Signed distance between two capsules' surfaces [m] (negative: penetration depth).
-double capsule_distance(const WorldCapsule& c1, const WorldCapsule& c2) noexcept;
+using WorldCapsule = expr::Capsule;
 
 /// Frame composition and inverse helpers.
 inline Frame compose(const Frame& a, const Frame& b) noexcept {
