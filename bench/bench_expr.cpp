@@ -2,6 +2,9 @@
 //  - the 7-joint Panda-like chain tool frame (pose + 6×7 geometric Jacobian),
 //  - the reaching task functions of the paper, eq. 5–8, w.r.t. 7 joints and time,
 //  - every link pose of the chain (7 outputs),
+//  - 40 capsule distances: 8 robot capsules (7 links and the hand) × 5 capsules given as inputs
+//    (the rod, the person's hand, forearm, upper arm and torso), each a segment_distance node,
+//    all evaluated and, as a row pre-check would select them, 10 of them (evaluate(OutputSet)),
 // plus the setup cost of compiling the reaching plan. median_ns / p99_ns are per call.
 
 #include <benchmark/benchmark.h>
@@ -9,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "baton/expr/expr.hpp"
@@ -164,6 +168,80 @@ void BM_ReachingEq5To8(benchmark::State& state) {
   state.counters["instructions"] = plan.num_instructions();
 }
 BENCHMARK(BM_ReachingEq5To8);
+
+struct DistancePlan {
+  Plan plan;
+  std::vector<Output<double>> distances;
+};
+
+DistancePlan distance_plan() {
+  const auto q = joints();
+  PlanBuilder pb(q);
+  std::vector<FrameExpr> links;
+  const FrameExpr tool = panda_tool(q, &links);
+  // Robot capsules: a segment along each link's z [m] and radius [m]; the hand along the tool's y.
+  std::vector<std::pair<VectorExpr, VectorExpr>> robot;
+  for (const auto& l : links)
+    robot.emplace_back(l * constant(Vector3(0, 0, -0.08)), l * constant(Vector3(0, 0, 0.08)));
+  robot.emplace_back(tool * constant(Vector3(0, -0.1, 0)), tool * constant(Vector3(0, 0.1, 0)));
+  DistancePlan r;
+  for (int o = 0; o < 5; ++o) {
+    const std::string name = "object" + std::to_string(o);
+    const VectorExpr a = input_vector(name + ".a"), b = input_vector(name + ".b");
+    for (const auto& [ra, rb] : robot)
+      r.distances.push_back(pb.add(segment_distance(ra, rb, a, b) - 0.06 - 0.04));
+  }
+  r.plan = pb.compile();
+  return r;
+}
+
+void set_objects(Plan& plan) {
+  for (int o = 0; o < 5; ++o) {
+    const std::string name = "object" + std::to_string(o);
+    const Vector3 a(0.5 + 0.05 * o, -0.3 + 0.15 * o, 0.2 + 0.1 * o);
+    plan.set_input(plan.input_vector(name + ".a"), a);
+    plan.set_input(plan.input_vector(name + ".b"), Vector3(a + Vector3(0.0, 0.1, 0.25)));
+  }
+}
+
+void BM_Distances40(benchmark::State& state) {
+  DistancePlan r = distance_plan();
+  Plan& plan = r.plan;
+  set_objects(plan);
+  Eigen::VectorXd x = ready(7);
+  double k = 0.0;
+  baton::bench::time_each_call(state, [&] {
+    x[0] = 1e-3 * k;
+    k = k > 1000.0 ? 0.0 : k + 1.0;
+    plan.set_variables(x);
+    plan.evaluate();
+    benchmark::DoNotOptimize(plan.jacobian(r.distances.back()).data());
+  });
+  state.counters["instructions"] = plan.num_instructions();
+  state.counters["distances"] = static_cast<double>(r.distances.size());
+}
+BENCHMARK(BM_Distances40);
+
+void BM_Distances40Subset10(benchmark::State& state) {
+  DistancePlan r = distance_plan();
+  Plan& plan = r.plan;
+  set_objects(plan);
+  OutputSet active = plan.output_set();
+  for (std::size_t i = 0; i < r.distances.size(); i += 4)
+    active.insert(r.distances[i]);
+  Eigen::VectorXd x = ready(7);
+  double k = 0.0;
+  baton::bench::time_each_call(state, [&] {
+    x[0] = 1e-3 * k;
+    k = k > 1000.0 ? 0.0 : k + 1.0;
+    plan.set_variables(x);
+    plan.evaluate(active);
+    benchmark::DoNotOptimize(plan.jacobian(r.distances.front()).data());
+  });
+  state.counters["instructions"] = plan.num_instructions(active);
+  state.counters["distances"] = active.count();
+}
+BENCHMARK(BM_Distances40Subset10);
 
 void BM_CompileReaching(benchmark::State& state) {
   baton::bench::time_each_call(state, [&] {
