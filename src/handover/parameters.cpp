@@ -20,7 +20,7 @@ bool Workspace::contains(const expr::Vector3& p, double margin) const noexcept {
   const expr::Vector3 d = p - center;
   const double c = std::cos(yaw), s = std::sin(yaw);
   const double forward = c * d.x() + s * d.y();  // x of the workspace frame
-  return d.norm() <= radius + margin && forward >= -margin && d.z() >= -margin;
+  return d.norm() <= radius + margin && forward >= -margin && p.z() >= min_height - margin;
 }
 
 Parameters::Parameters() {
@@ -120,10 +120,13 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "release.min_mass", release.min_mass, 0.0, true, 10.0, "kg");
   in_range(source, "release.max_mass", release.max_mass, release.min_mass, false, 10.0, "kg");
   in_range(source, "release.confirm_time", release.confirm_time, 0.0, true, 2.0, "s");
+  in_range(source, "release.pivot_lever", release.pivot_lever, 0.0, true, 1.0, "m");
   in_range(source, "release.probe_time", release.probe_time, 0.0, true, 10.0, "s");
-  in_range(source, "release.probe_share", release.probe_share, 0.0, false, 1.0, "");
-  in_range(source, "release.probe_rise", release.probe_rise, 0.0, true, 0.1, "m");
+  in_range(source, "release.probe_drop", release.probe_drop, 0.0, true, 20.0, "N");
   in_range(source, "release.probe_load", release.probe_load, 0.0, true, 50.0, "N");
+  in_range(source, "release.lift_rate", release.lift_rate, 0.0, true, 10.0, "kg/s");
+  in_range(source, "release.lift_lead", release.lift_lead, 0.0, true, 5.0, "s");
+  in_range(source, "release.lift_rise", release.lift_rise, 0.0, true, 0.1, "m");
   in_range(source, "release.watch_distance", release.watch_distance, 0.0, true, 0.5, "m");
   in_range(source, "release.resist_force", release.resist_force, 0.0, false, 50.0, "N");
   in_range(source, "drop.fall", drop.fall, 0.0, false, 1.0, "m");
@@ -135,11 +138,14 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "retracting.speed", retract_speed, 0.0, false, 2.5, "rad/s");
   in_range(source, "retracting.min_duration", retract_min_duration, 0.0, false, 60.0, "s");
   in_range(source, "workspace.radius", workspace.radius, 0.0, false, 2.0, "m");
+  in_range(source, "workspace.min_height", workspace.min_height, -10.0, true, 10.0, "m");
   in_range(source, "workspace.hysteresis", workspace.hysteresis, 0.0, true, 0.5, "m");
   in_range(source, "workspace.yaw", workspace.yaw, -2.0 * pi, true, 2.0 * pi, "rad");
   in_range(source, "intent.filter_cutoff", intent_filter_cutoff, 0.0, false, 250.0, "Hz");
   in_range(source, "intent.enter_time", intent_enter_time, 0.0, true, 5.0, "s");
   in_range(source, "intent.leave_time", intent_leave_time, 0.0, true, 5.0, "s");
+  in_range(source, "intent.motion", intent_motion, 0.0, true, 1.0, "m");
+  in_range(source, "intent.settle_time", intent_settle_time, 0.0, true, 5.0, "s");
   in_range(source, "intent.tracker_filter_cutoff", tracker_filter_cutoff, 0.0, false, 250.0, "Hz");
   in_range(source, "intent.withdraw_distance", withdraw_distance, 0.0, false, 1.0, "m");
   in_range(source, "intent.withdraw_time", withdraw_time, 0.0, true, 5.0, "s");
@@ -154,8 +160,10 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "wrench.gravity", gravity, 0.0, false, 20.0, "m/s²");
   in_range(source, "wrench.tare_distance", tare_distance, 0.0, true, 1.0, "m");
   in_range(source, "thresholds.contact_distance", contact_distance, 0.0, false, 0.5, "m");
+  in_range(source, "thresholds.grasp_check_distance", grasp_check_distance, 0.0, false, 0.5, "m");
   for (int i = 0; i < 3; ++i) {
     in_range(source, "workspace.center", workspace.center[i], -10.0, true, 10.0, "m");
+    in_range(source, "wrench.hand_com", hand_com[i], -1.0, true, 1.0, "m");
     in_range(source, "presenting.position", present_pose.p[i], -10.0, true, 10.0, "m");
   }
   const auto check_q = [&](const Eigen::VectorXd& q, const char* key) {
@@ -258,14 +266,17 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
        {{"window", d(p.release.window)},
         {"min_motion", d(p.release.min_motion)},
         {"max_stiffness", d(p.release.max_stiffness)},
+        {"pivot_lever", d(p.release.pivot_lever)},
         {"max_side_force", d(p.release.max_side_force)},
         {"min_mass", d(p.release.min_mass)},
         {"max_mass", d(p.release.max_mass)},
         {"confirm_time", d(p.release.confirm_time)},
         {"probe_time", d(p.release.probe_time)},
-        {"probe_share", d(p.release.probe_share)},
-        {"probe_rise", d(p.release.probe_rise)},
+        {"probe_drop", d(p.release.probe_drop)},
         {"probe_load", d(p.release.probe_load)},
+        {"lift_rate", d(p.release.lift_rate)},
+        {"lift_lead", d(p.release.lift_lead)},
+        {"lift_rise", d(p.release.lift_rise)},
         {"watch_distance", d(p.release.watch_distance)},
         {"resist_force", d(p.release.resist_force)}}},
       {"drop",
@@ -277,6 +288,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
        {{"filter_cutoff", d(p.intent_filter_cutoff)},
         {"enter_time", d(p.intent_enter_time)},
         {"leave_time", d(p.intent_leave_time)},
+        {"motion", d(p.intent_motion)},
+        {"settle_time", d(p.intent_settle_time)},
         {"tracker_filter_cutoff", d(p.tracker_filter_cutoff)},
         {"withdraw_distance", d(p.withdraw_distance)},
         {"withdraw_time", d(p.withdraw_time)}}},
@@ -301,15 +314,18 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
        {{"center", v3(p.workspace.center)},
         {"yaw", d(p.workspace.yaw)},
         {"radius", d(p.workspace.radius)},
+        {"min_height", d(p.workspace.min_height)},
         {"hysteresis", d(p.workspace.hysteresis)}}},
       {"thresholds",
        {{"contact", d(p.contact_threshold)},
         {"release", d(p.release_threshold)},
         {"give_release", d(p.give_release_threshold)},
-        {"contact_distance", d(p.contact_distance)}}},
+        {"contact_distance", d(p.contact_distance)},
+        {"grasp_check_distance", d(p.grasp_check_distance)}}},
       {"wrench",
        {{"filter_cutoff", d(p.filter_cutoff)},
         {"hand_mass", d(p.hand_mass)},
+        {"hand_com", v3(p.hand_com)},
         {"object_mass", d(p.object_mass)},
         {"gravity", d(p.gravity)},
         {"tare_distance", d(p.tare_distance)}}},

@@ -39,30 +39,34 @@ void LoadMonitor::start(double t) noexcept {
   next_sample_ = t;
   mass_ = 0.0;
   stiffness_ = 0.0;
-  transferred_ = steady_ = held_ = false;
+  transferred_ = steady_ = held_ = still_ = false;
   sustained_.reset();
 }
 
-bool LoadMonitor::update(double t, const expr::Vector3& load, const expr::Vector3& tool) noexcept {
-  if (!load.allFinite() || !tool.allFinite()) return transferred_;
+bool LoadMonitor::update(double t, const expr::Vector3& load, const expr::Frame& tool) noexcept {
+  if (!load.allFinite() || !tool.p.allFinite() || !tool.R.allFinite()) return transferred_;
   mass_ = load.z() / gravity_;
   // The window's samples, one every window/kSlots: the oldest is the load and height a window ago.
   if (t >= next_sample_) {
-    ring_[head_] = {t, load.z(), tool.z()};
+    ring_[head_] = {t, load.z(), tool.p.z(), tool.R};
     head_ = (head_ + 1) % kSlots;
     count_ = std::min(count_ + 1, kSlots);
     next_sample_ = t + p_.window / static_cast<double>(kSlots);
   }
   bool condition = false;
   stiffness_ = 0.0;
-  steady_ = held_ = false;
+  steady_ = held_ = still_ = false;
   if (count_ == kSlots) {
     const Sample& old = ring_[head_];  // the next to be overwritten: the oldest
-    const double dz = tool.z() - old.z, df = load.z() - old.force;
+    const double dz = tool.p.z() - old.z, df = load.z() - old.force;
     const bool moved = std::abs(dz) >= p_.min_motion;
     if (moved) stiffness_ = df / dz;
-    const bool soft = moved && std::abs(df) <= p_.max_stiffness * std::abs(dz);
-    steady_ = !moved && std::abs(df) <= p_.max_stiffness * p_.min_motion;
+    // The turn over the window: acos((tr(R_oldᵀ R) − 1)/2).
+    const double c = std::clamp(((old.R.transpose() * tool.R).trace() - 1.0) / 2.0, -1.0, 1.0);
+    const bool swung = std::abs(dz) < p_.min_motion + p_.pivot_lever * std::acos(c);
+    const bool soft = moved && !swung && std::abs(df) <= p_.max_stiffness * std::abs(dz);
+    still_ = !moved;
+    steady_ = still_ && std::abs(df) <= p_.max_stiffness * p_.min_motion;
     held_ = moved && !soft;
     const bool side = std::hypot(load.x(), load.y()) <= p_.max_side_force;
     const bool carried = mass_ >= p_.min_mass && mass_ <= p_.max_mass;

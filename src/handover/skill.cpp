@@ -1,5 +1,6 @@
 #include "baton/handover/skill.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -53,6 +54,8 @@ std::string_view to_string(Reason reason) noexcept {
       return "the object went away from the hand";
     case Reason::object_dropped:
       return "the object fell";
+    case Reason::missed_grasp:
+      return "the hand closed without the object in it";
   }
   return "unknown";
 }
@@ -60,8 +63,6 @@ std::string_view to_string(Reason reason) noexcept {
 namespace {
 constexpr std::size_t kTransitionCapacity = 1024;
 constexpr double kRetractTolerance = 2e-3;  // [rad] joint error at which a retraction is done
-constexpr double kProbeDuration = 1.0;      // [s] a probe that shows nothing ends
-constexpr double kProbeRearm = 1.0;         // [N] load change after which a probe may start again
 constexpr double kBackOffTime = 1.5;        // [s] backing away from the rod after a timeout
 constexpr double kNoPreference = std::numbers::pi;  // approach cone of a present [rad]
 }  // namespace
@@ -97,7 +98,7 @@ class HandoverSkill::Impl {
   LowPass tracker_filter;  // tracked position the reach aims at
   LoadMonitor load_monitor;
   DropDetector drop_detector;
-  Sustained entering, leaving, withdrawn, steady;
+  Sustained entering, leaving, withdrawn, steady, missed;
 
   // State.
   State state = State::idle;
@@ -108,25 +109,36 @@ class HandoverSkill::Impl {
   bool awaiting_open = false;       // retracting(empty) waits for the hand to open
   bool dropped = false;             // the object fell; cleared once it is lifted again
   bool awaiting_new_offer = false;  // after a passing timeout: until the object leaves
-  double dropped_lowest = 0.0;      // lowest height seen since the drop [m]
-  double mass = 0.0;                // the object's mass in use [kg]
-  bool probing = false;             // the weight expected is the load carried (a probe)
-  bool probe_armed = true;          // a probe may start (again once the load has changed)
-  double probe_started = 0.0;
-  double probe_load = 0.0;  // vertical load when the last probe started [N]
+  // Intent: the object has been outside the workspace, or moved from where it was first seen.
+  bool seen_outside = false;
+  bool anchored = false;
+  expr::Vector3 intent_anchor = expr::Vector3::Zero();  // [m] in {w}
+  double watch_since = 0.0;     // the tracker first saw the object, or idle began [s]
+  double dropped_lowest = 0.0;  // lowest height seen since the drop [m]
+  double mass = 0.0;            // the object's mass in use [kg]
   double t_previous = 0.0;
   double phase_start = 0.0;
   double passing_since = 0.0;  // first entry into passing(receive) of this handover [s]
   double last_seen = 0.0;
   double retract_end = 0.0;
-  double closed_at = 0.0;       // when the hand reported closed in passing(receive) [s]
+  double closed_at = 0.0;  // when the hand reported closed in passing(receive) [s]
+  expr::Vector3 closed_position = expr::Vector3::Zero();  // the tool then [m] in {w}
+  double previous_height = 0.0;                           // the tool's height the cycle before [m]
+  double rise_rate = 0.0;                                 // its rate, low-passed [m/s]
   expr::Frame release_pose;     // the tool where the retraction with the object started
   double capture_height = 0.0;  // the passing target's height [m] in {w}
   Eigen::VectorXd retract_target;
+  // The retract configuration with the last joint turned by π (the rod upside down: the same
+  // hold of a symmetric rod), when within the joint's limits; used when it is the shorter turn.
+  Eigen::VectorXd retract_turned;
+  bool has_retract_turned = false;
+  bool retract_is_turned = false;
   expr::Matrix3 reach_start_rotation = expr::Matrix3::Identity();
   expr::Vector3 reach_direction = expr::Vector3::Zero();  // preferred approach [m], in {w}
   double reach_cone = 0.0;                                // [rad]
-  expr::Vector3 force_baseline = expr::Vector3::Zero(), moment_baseline = expr::Vector3::Zero();
+  // The sensor's bias, fixed in {tf} (it turns with the flange), from the last tare [N], [N·m].
+  expr::Vector3 force_bias = expr::Vector3::Zero(), moment_bias = expr::Vector3::Zero();
+  expr::Vector3 resist_reference = expr::Vector3::Zero();  // contact as the retraction started
   std::vector<Transition> transitions;
   std::size_t dropped_count = 0;
   SkillOutput output;
@@ -144,9 +156,33 @@ class HandoverSkill::Impl {
   void plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::VectorXd& goal) noexcept;
   void capture_passing_target(const expr::Frame& tool) noexcept;
-  void update_probe(double t, const expr::Vector3& load, double tool_height) noexcept;
+  void update_lift(double t, double dt, const expr::Vector3& load,
+                   const expr::Vector3& tool_position) noexcept;
   void go_idle(Reason reason, double t, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+  void free_wrench(const expr::Frame& tool, double mass_held, expr::Vector3& force,
+                   expr::Vector3& moment) const noexcept;
+  void tare(const expr::Frame& tool, double mass_held, const expr::Vector3& force,
+            const expr::Vector3& moment) noexcept;
 };
+
+// The wrench the wrist feels from what it carries at rest, holding `mass_held` [kg] at the grasp
+// centre: the hand's weight (+m g along z of {w}, at its centre of mass `hand_com` in {tf}), the
+// held object's weight, and the bias fixed in {tf}, in {w} [N], [N·m].
+void HandoverSkill::Impl::free_wrench(const expr::Frame& tool, double mass_held,
+                                      expr::Vector3& force, expr::Vector3& moment) const noexcept {
+  const expr::Vector3 hand_weight = params.hand_mass * params.gravity * expr::Vector3::UnitZ();
+  force = hand_weight + mass_held * params.gravity * expr::Vector3::UnitZ() + tool.R * force_bias;
+  moment = (tool.R * params.hand_com).cross(hand_weight) + tool.R * moment_bias;
+}
+
+// Takes the bias from a wrench measured at rest holding `mass_held` [kg] (nobody touching).
+void HandoverSkill::Impl::tare(const expr::Frame& tool, double mass_held,
+                               const expr::Vector3& force, const expr::Vector3& moment) noexcept {
+  const expr::Vector3 hand_weight = params.hand_mass * params.gravity * expr::Vector3::UnitZ();
+  force_bias = tool.R.transpose() *
+               (force - hand_weight - mass_held * params.gravity * expr::Vector3::UnitZ());
+  moment_bias = tool.R.transpose() * (moment - (tool.R * params.hand_com).cross(hand_weight));
+}
 
 HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
                           std::string_view tool_link_name, double dt)
@@ -197,6 +233,15 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   retract_duration = controller->input_scalar(RetractingInputs::duration);
 
   poses.resize(static_cast<std::size_t>(r.num_links()));
+  {
+    const int last = r.num_joints() - 1;
+    const double lower = r.position_lower()[last], upper = r.position_upper()[last];
+    retract_turned = params.retract_configuration;
+    const double q = retract_turned[last];
+    retract_turned[last] =
+        q + std::numbers::pi <= upper ? q + std::numbers::pi : q - std::numbers::pi;
+    has_retract_turned = retract_turned[last] >= lower && retract_turned[last] <= upper;
+  }
   transitions.reserve(kTransitionCapacity);
   retract_target = Eigen::VectorXd::Zero(r.num_joints());
   output.joint_velocity = Eigen::VectorXd::Zero(r.num_joints());
@@ -223,6 +268,9 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   backing_off = false;
   dropped = false;
   awaiting_new_offer = false;
+  seen_outside = false;
+  anchored = false;
+  watch_since = t;
   mass = params.object_mass;
   force_filter.reset();
   moment_filter.reset();
@@ -243,6 +291,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   output.joint_velocity = Eigen::VectorXd::Zero(robot->num_joints());
   // Idle at the start: hold the current configuration.
   retract_target = q;
+  retract_is_turned = false;
   plan_joint(t, q, retract_target);
   activate(retract_group);
 }
@@ -315,38 +364,39 @@ void HandoverSkill::Impl::capture_passing_target(const expr::Frame& tool) noexce
   controller->set_input(pass_rotation, tool.R);
 }
 
-// A load that neither moves nor changes tells nothing (a heavier object than the prior can
-// balance the lift): probe it by expecting the load carried as the object's weight (with a
-// smaller lift). A free object then rises with a steady load (transferred); a held one pulls on
-// the person, the load rises with the motion (held), and the robot keeps carrying that load, so
-// a person who waits for the robot to carry most of a heavy object lets go. One probe per load
-// (the next needs it to change by 1 N), and only within probe_rise and probe_load.
-void HandoverSkill::Impl::update_probe(double t, const expr::Vector3& load,
-                                       double tool_height) noexcept {
-  const bool lifted = t - closed_at >= params.load_time;
-  if (probing) {
-    // Held: the person still carries part of the weight. The robot keeps carrying what it
-    // carries (a person who lets go only once the robot carries most of a heavy object needs it
-    // to), within the probe's limits below.
-    if (load_monitor.held() || t - probe_started > kProbeDuration) probing = false;
-    return;
+// The lift: until the load has transferred, the weight the robot expects to carry grows at
+// `release.lift_rate`, so the robot takes more and more of the load (a person lets go once they
+// carry little enough: a heavy object needs the robot to carry most of it), while the hand's rise
+// from where it closed, predicted `lift_lead` ahead, stays below `lift_rise`: a person holding
+// on is a spring, and the robot never lifts their hand farther than that. Above it the expected
+// weight shrinks again. A free object under a growing expected weight rises with a steady load:
+// the load has transferred, and its weight is the estimate. A load that neither moves nor
+// changes for `probe_time` (at the rise limit, or a free object that balances the expected weight)
+// tells nothing about who holds it: the expected weight drops by `probe_drop`, the hand sinks
+// — a free object with a steady load, a held one with the person's spring — never away from
+// the person.
+void HandoverSkill::Impl::update_lift(double t, double dt, const expr::Vector3& load,
+                                      const expr::Vector3& tool_position) noexcept {
+  const double tool_height = tool_position.z();
+  if (dt > 0.0) {
+    const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * params.filter_cutoff * dt);
+    rise_rate += alpha * ((tool_height - previous_height) / dt - rise_rate);
   }
-  if (!probe_armed && std::abs(load.z() - probe_load) > kProbeRearm) {
-    probe_armed = true;
-  }
-  // Probes only while the hand has risen less than probe_rise above the contact and the load is
-  // below probe_load: a soft grip is never pulled along, a stiff one never pulled hard.
-  const double rise = tool_height - capture_height;
-  const bool room = rise < params.release.probe_rise && load.z() < params.release.probe_load;
-  if (steady.update(lifted && probe_armed && room && load_monitor.steady(), t,
-                    params.release.probe_time)) {
-    probing = true;
-    probe_armed = false;
-    probe_load = load.z();
-    probe_started = t;
-    mass = std::clamp(load.z() / params.gravity, params.object_mass,
-                      params.release.probe_load / params.gravity);
+  previous_height = tool_height;
+  if (t - closed_at < params.load_time || !(dt > 0.0)) return;
+  const ReleaseParameters& r = params.release;
+  // How far the hand has moved the object from where it closed (up, and sideways as the
+  // admittance yields to the person's pull or the wrench model's error).
+  const double rise = (tool_position - closed_position).norm();
+  const double ceiling = r.probe_load / params.gravity;
+  if (steady.update(load_monitor.steady(), t, r.probe_time)) {
+    mass = std::max(mass - r.probe_drop / params.gravity, 0.0);
     steady.reset();
+  } else if (rise + std::max(rise_rate, 0.0) * r.lift_lead < r.lift_rise &&
+             load.z() < r.probe_load) {
+    mass = std::min(mass + r.lift_rate * dt, ceiling);
+  } else if (rise > r.lift_rise) {
+    mass = std::max(mass - r.lift_rate * dt, 0.0);
   }
 }
 
@@ -356,6 +406,9 @@ void HandoverSkill::Impl::go_idle(Reason reason, double t,
   output.hand = HandCommand::open;
   holding = false;
   entering.reset();
+  seen_outside = false;
+  anchored = false;
+  watch_since = t;
   plan_joint(t, q, params.rest_configuration);
   activate(retract_group);
 }
@@ -374,6 +427,7 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
   moment_filter.update(in.moment, dt);
   const bool seen = in.object_valid && in.object.p.allFinite();
   if (seen) {
+    if (!intent_filter.primed()) watch_since = t;
     intent_filter.update(in.object.p, t - last_seen);
     tracker_filter.update(in.object.p, t - last_seen);
     last_seen = t;
@@ -388,23 +442,24 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
   const expr::Frame aim{in.object.R, tracker_filter.value()};
   const bool tracked = intent_filter.primed();
 
-  // The free hand's wrench (its weight and the sensor's bias) is tared while the robot holds
-  // nothing and the hand is away from the object: in idle, and while reaching until the final
-  // approach (the bias turns with the flange, so a tare from idle would drift through the reach).
+  // The sensor's bias is tared (in {tf}: it turns with the flange) from the free hand's wrench,
+  // less the hand's known weight, while the robot holds nothing and the hand is away from the
+  // object: in idle, and while reaching until the final approach (the bias drifts slowly).
   const bool far = !tracked || (tool.p - object_at).norm() > params.tare_distance;
   if (!holding && (state == State::idle || (state == State::reaching && far))) {
-    force_baseline = force_filtered;
-    moment_baseline = moment_filtered;
+    tare(tool, 0.0, force_filtered, moment_filtered);
   }
   // The load the robot carries beyond its own hand, and the contact with the person: the load
   // less the held object's weight (+m g along z: the robot holds it up), which is the prior mass
   // until the load has transferred and the estimate after. While the hand opens to give the
   // object, the person takes its weight.
-  const expr::Vector3 load = force_filtered - force_baseline;
+  expr::Vector3 free_force, free_moment;
+  free_wrench(tool, 0.0, free_force, free_moment);
+  const expr::Vector3 load = force_filtered - free_force;
   const bool giving_up = state == State::passing_give && output.hand == HandCommand::open;
   expr::Vector3 contact = load;
   if (holding && !giving_up) contact.z() -= mass * params.gravity;
-  const expr::Vector3 contact_moment = moment_filtered - moment_baseline;
+  const expr::Vector3 contact_moment = moment_filtered - free_moment;
   const double contact_norm = contact.norm();
   const bool inside = tracked && params.workspace.contains(object_at);
   const bool outside =
@@ -429,8 +484,17 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
       if (awaiting_new_offer && leaving.update(outside, t, params.intent_leave_time)) {
         awaiting_new_offer = false;
       }
+      // An offer: inside, and either brought in from outside or moved from where it was first
+      // seen once the filter had settled (not a rod merely held within reach).
+      if (outside) seen_outside = true;
+      if (tracked && !anchored && t - watch_since >= params.intent_settle_time) {
+        intent_anchor = object_at;
+        anchored = true;
+      }
       if (entering.update(
-              inside && !holding && !dropped && !awaiting_new_offer && in.hand == HandState::open,
+              inside && !holding && !dropped && !awaiting_new_offer && in.hand == HandState::open &&
+                  (seen_outside ||
+                   (anchored && (object_at - intent_anchor).norm() >= params.intent_motion)),
               t, params.intent_enter_time)) {
         enter(State::reaching, Reason::object_entered_workspace, t);
         leaving.reset();
@@ -451,7 +515,9 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
         enter(State::passing_receive, Reason::contact, t);
         passing_since = t;
         transferred = false;
+        mass = params.object_mass;
         withdrawn.reset();
+        missed.reset();
         capture_passing_target(tool);
         activate(pass_group);
         output.hand = HandCommand::close;
@@ -465,26 +531,44 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
       if (in.hand == HandState::closed && !holding) {
         holding = true;
         closed_at = t;
+        closed_position = tool.p;
+        previous_height = tool.p.z();
+        rise_rate = 0.0;
         load_monitor.start(t);
-        probing = false;
-        probe_armed = true;
+        steady.reset();
       }
       // The load has transferred (LoadMonitor: the robot carries a plausible weight that does not
       // change as the hand moves, nobody pushes sideways, sustained): retract with the estimate.
-      if (holding) load_monitor.update(t, load, tool.p);
-      if (holding && !load_monitor.transferred()) update_probe(t, load, tool.p.z());
+      if (holding) load_monitor.update(t, load, tool);
+      if (holding && !load_monitor.transferred()) {
+        update_lift(t, dt, load, tool.p);
+      }
       if (holding && load_monitor.transferred()) {
-        probing = false;
         transferred = true;
         mass = load_monitor.mass();
+        resist_reference = load;
+        resist_reference.z() -= mass * params.gravity;
         enter(State::retracting_full, Reason::released, t);
         release_pose = tool;
-        plan_joint(t, in.q, params.retract_configuration);
+        // The shorter turn of the last joint (the rod upside down is the same hold).
+        const int last = static_cast<int>(in.q.size()) - 1;
+        retract_is_turned =
+            has_retract_turned && std::abs(in.q[last] - retract_turned[last]) <
+                                      std::abs(in.q[last] - params.retract_configuration[last]);
+        plan_joint(t, in.q, retract_is_turned ? retract_turned : params.retract_configuration);
         activate(retract_group);
       } else if (withdrawn.update(tracked && (tool.p - object_at).norm() > params.withdraw_distance,
                                   t, params.withdraw_time)) {
         // The person took the object away (it is not in the hand): open, and start over.
         go_idle(Reason::object_withdrawn, t, in.q);
+      } else if (missed.update(holding && tracked &&
+                                   (tool.p - object_at).norm() > params.grasp_check_distance,
+                               t, params.withdraw_time)) {
+        // The hand closed beside the object (a held object moves with the hand, within the
+        // hand's capture radius of its grasp centre): open, and reach again once it is open; the
+        // object is still offered.
+        go_idle(Reason::missed_grasp, t, in.q);
+        seen_outside = true;
       } else if (t - passing_since > params.passing_timeout) {
         // Open the hand where it is (the lift released, so the pull relaxes), and retract only
         // once it is open: never move away while the hand may still hold the object.
@@ -499,16 +583,17 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
     case State::retracting_full:
       // The retraction's start is watched: a person who still holds on resists it, and the
       // contact force (the load less the estimated weight) rises: stop and hold again.
+      // The contact is compared with what it was as the retraction started (the wrench model's
+      // residual error then cancels).
       if ((tool.p - release_pose.p).norm() < params.release.watch_distance &&
-          contact_norm > params.release.resist_force) {
+          (contact - resist_reference).norm() > params.release.resist_force) {
         enter(State::passing_receive, Reason::resisted, t);
         capture_passing_target(release_pose);
         activate(pass_group);
         load_monitor.start(t);
         transferred = false;
         mass = params.object_mass;
-        probing = false;
-        probe_armed = true;
+        steady.reset();
         withdrawn.reset();
       } else if (t >= retract_end &&
                  (in.q - retract_target).cwiseAbs().maxCoeff() < kRetractTolerance) {
@@ -516,10 +601,15 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
           enter(State::presenting, Reason::retracted, t);
           // Re-tare with the object held and nobody touching it: the estimate's bias has drifted
           // since idle (on a Panda, the external-wrench estimate drifts by ~1 N over seconds).
-          force_baseline = force_filtered;
-          force_baseline.z() -= mass * params.gravity;
-          moment_baseline = moment_filtered;
-          plan_reach(t, tool, params.present_pose, params.present_pose.R, 0.0, kNoPreference);
+          tare(tool, mass, force_filtered, moment_filtered);
+          // Upside down after a turned retraction: presented so (a half turn about x).
+          expr::Frame present = params.present_pose;
+          if (retract_is_turned) {
+            present.R =
+                present.R *
+                Eigen::AngleAxisd(std::numbers::pi, expr::Vector3::UnitX()).toRotationMatrix();
+          }
+          plan_reach(t, tool, present, present.R, 0.0, kNoPreference);
           activate(reach_group);
         } else {
           enter(State::idle, Reason::retracted, t);
@@ -571,6 +661,9 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
         enter(State::idle, Reason::retracted, t);
         mass = params.object_mass;
         transferred = false;
+        seen_outside = false;
+        anchored = false;
+        watch_since = t;
       }
       break;
   }
@@ -580,7 +673,6 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
   double share = 0.0;
   if (state == State::passing_receive && holding) {
     share = params.load_time > 0.0 ? std::clamp((t - closed_at) / params.load_time, 0.0, 1.0) : 1.0;
-    if (probing) share = std::min(share, params.release.probe_share);
   }
   controller->set_input(pass_share, share);
   controller->set_input(pass_force, contact);
@@ -590,6 +682,7 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
   output.state = state;
   output.contact_force = contact;
   output.contact_moment = contact_moment;
+  output.desired_force = share * params.passing.desired_force;
   return output;
 }
 

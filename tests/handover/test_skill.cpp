@@ -31,6 +31,10 @@ class Harness {
  public:
   Harness() : panda_(model::RobotModel::panda(kModels)), skill_(panda_, harness_parameters()) {
     input_.q = Parameters{}.rest_configuration;
+    poses_.resize(static_cast<std::size_t>(panda_.num_links()));
+    tool_link_ = static_cast<std::size_t>(panda_.link_index("panda_grasp_centre"));
+    panda_.forward_kinematics(input_.q, poses_);
+    R_rest_ = poses_[tool_link_].R;
     skill_.reset(input_.q, 0.0);
     object_.p = Vector3(0.55, 0.15, 0.40);
     object_.R = Eigen::AngleAxisd(0.4, Vector3::UnitX()).toRotationMatrix();
@@ -45,7 +49,10 @@ class Harness {
       input_.t = t_;
       input_.object = object_;
       input_.object_valid = visible;
-      input_.force = free_wrench + contact +
+      // The free-hand wrench is a bias fixed in the sensor's frame: it turns with the hand.
+      panda_.forward_kinematics(input_.q, poses_);
+      if (holding_object) object_.p = poses_[tool_link_].p;  // held: it moves with the hand
+      input_.force = poses_[tool_link_].R * R_rest_.transpose() * free_wrench + contact +
                      (holding_object ? Vector3(0, 0, object_mass * 9.81) : Vector3::Zero()) +
                      spring();
       input_.moment = Vector3::Zero();
@@ -62,6 +69,15 @@ class Harness {
       if (done(out)) return true;
     }
     return false;
+  }
+  // The person offers the object: it is seen outside the workspace for 20 ms, then at
+  // `object_` (an object first seen inside it is not an offer until it moves, skill.hpp).
+  void offer() {
+    const Vector3 at = object_.p;
+    object_.p = Vector3(0.95, 0.2, 0.4);  // 0.97 m from the shoulder
+    visible = true;
+    run(0.02, [](const SkillOutput&) { return false; });
+    object_.p = at;
   }
   bool run_until(double seconds, State state) {
     return run(seconds, [&](const SkillOutput& o) { return o.state == state; });
@@ -83,16 +99,19 @@ class Harness {
   // A person holding on: a spring of this stiffness [N/m] from the anchor to the hand.
   double person_stiffness = 0.0;
   Vector3 person_anchor = Vector3::Zero();
-  Vector3 free_wrench = Vector3(1.5, -2.0, 4.0);  // bias and hand weight: tared in idle
+  Vector3 free_wrench = Vector3(1.5, -2.0, 4.0);  // bias at the rest pose: tared in idle
   Vector3 contact = Vector3::Zero();
   double t_ = 0.0;
   double hand_progress_ = 0.0;
+  std::vector<Frame> poses_;
+  std::size_t tool_link_ = 0;
+  expr::Matrix3 R_rest_;
 };
 
 TEST(HandoverSkill, FullBidirectionalSequence) {
   Harness h;
   ASSERT_FALSE(h.run_until(0.5, State::reaching));  // nothing offered: stays idle
-  h.visible = true;
+  h.offer();
   ASSERT_TRUE(h.run_until(0.1, State::reaching));
   // The robot approaches the rod, aiming 1 cm past its axis (reaching.contact_depth); touching it
   // gives a contact force.
@@ -109,9 +128,17 @@ TEST(HandoverSkill, FullBidirectionalSequence) {
   h.person_stiffness = 0.0;
   h.holding_object = true;
   ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
+  const double q7_released = h.input_.q[6];
   h.visible = false;
   ASSERT_TRUE(h.run_until(10.0, State::presenting));
-  EXPECT_LT((h.input_.q - Parameters{}.retract_configuration).norm(), 1e-2);
+  // The retract configuration, or it with joint 7 turned by π (the shorter turn; the rod upside
+  // down): the retraction turned joint 7 by less than π/2 + 0.5 rad.
+  Eigen::VectorXd turned = Parameters{}.retract_configuration;
+  turned[6] += std::numbers::pi;
+  EXPECT_LT(std::min((h.input_.q - Parameters{}.retract_configuration).norm(),
+                     (h.input_.q - turned).norm()),
+            1e-2);
+  EXPECT_LT(std::abs(h.input_.q[6] - q7_released), std::numbers::pi / 2 + 0.5);
   const bool presented = h.run(4.0, [&](const SkillOutput&) {
     return (h.tool().p - Parameters{}.present_pose.p).norm() < 0.01;
   });
@@ -144,9 +171,40 @@ TEST(HandoverSkill, FullBidirectionalSequence) {
     EXPECT_GT(transitions[i].t, transitions[i - 1].t);
 }
 
+// The sensor's bias is fixed in its frame and turns with the hand (5 N here). Tared in {tf}, it is
+// not mistaken for the person resisting when the retraction turns the hand: no `resisted`, and the
+// contact force stays small from the release to presenting.
+TEST(HandoverSkill, ABiasTurningWithTheHandIsNotAResistingPerson) {
+  Harness h;
+  h.free_wrench = Vector3(3.0, -4.0, 0.0);
+  h.offer();
+  ASSERT_TRUE(h.run_until(0.2, State::reaching));
+  ASSERT_TRUE(
+      h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.015; }));
+  h.contact = Vector3(-2.0, 0.0, 0.5);
+  ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
+  h.contact = Vector3::Zero();
+  h.holding_object = true;  // nobody holds it: the robot carries its weight once closed
+  ASSERT_TRUE(h.run_until(3.0, State::retracting_full));
+  const Frame released = h.tool();
+  double largest = 0.0;
+  h.visible = false;
+  ASSERT_TRUE(h.run(10.0, [&](const SkillOutput& o) {
+    largest = std::max(largest, o.contact_force.norm());
+    return o.state != State::retracting_full;
+  }));
+  EXPECT_EQ(h.skill_.state(), State::presenting);
+  // The hand turned by more than 30° on the way, which with a bias tared in {w} is a 2.6 N error.
+  const double turned = Eigen::AngleAxisd(released.R.transpose() * h.tool().R).angle();
+  EXPECT_GT(turned, 0.5);
+  EXPECT_LT(largest, 1.5);
+  for (const Transition& tr : h.skill_.transitions())
+    EXPECT_NE(tr.reason, Reason::resisted);
+}
+
 TEST(HandoverSkill, InterruptedApproachReturnsToIdleAndReoffers) {
   Harness h;
-  h.visible = true;
+  h.offer();
   ASSERT_TRUE(h.run_until(0.1, State::reaching));
   ASSERT_FALSE(h.run_until(0.4, State::idle));
   h.object_.p = Vector3(-0.3, 1.2, 0.4);  // taken out of the workspace (behind, far)
@@ -158,9 +216,22 @@ TEST(HandoverSkill, InterruptedApproachReturnsToIdleAndReoffers) {
   ASSERT_TRUE(h.run_until(0.5, State::reaching));
 }
 
+// A rod held still within reach from the start (a person standing close with the rod at their
+// side) is not an offer; moved 10 cm (the person reaches out with it), it is.
+TEST(HandoverSkill, ARodHeldStillWithinReachIsNotAnOfferUntilItMoves) {
+  Harness h;
+  h.object_.p = Vector3(0.45, 0.1, 0.35);
+  h.visible = true;
+  ASSERT_FALSE(h.run_until(2.0, State::reaching));
+  h.object_.p += Vector3(-0.04, 0.0, 0.04);  // 5.7 cm: still not an offer
+  ASSERT_FALSE(h.run_until(1.0, State::reaching));
+  h.object_.p += Vector3(-0.04, 0.0, 0.04);  // 11.3 cm from where it was first seen still
+  ASSERT_TRUE(h.run_until(1.0, State::reaching));
+}
+
 TEST(HandoverSkill, LostTrackerReturnsToIdle) {
   Harness h;
-  h.visible = true;
+  h.offer();
   ASSERT_TRUE(h.run_until(0.1, State::reaching));
   h.visible = false;
   ASSERT_FALSE(h.run_until(0.45, State::idle));  // short dropouts are ridden through
@@ -170,13 +241,26 @@ TEST(HandoverSkill, LostTrackerReturnsToIdle) {
 
 // Reaches the offered object and touches it: passing(receive) starts, the hand closes.
 void reach_and_touch(Harness& h) {
-  h.visible = true;
+  h.offer();
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
   ASSERT_TRUE(
       h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.015; }));
   h.contact = Vector3(-2.0, 0.0, 0.0);
   ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
   h.contact = Vector3::Zero();
+}
+
+// The hand closes beside the rod (contact was felt, but the rod is 5 cm from the grasp centre once
+// the hand has closed): the skill opens the hand and reaches again, without waiting for the
+// passing timeout.
+TEST(HandoverSkill, AGraspBesideTheRodIsMissedAndRetried) {
+  Harness h;
+  reach_and_touch(h);
+  h.object_.p += Vector3(0.0, 0.0, 0.05);
+  ASSERT_TRUE(h.run_until(1.5, State::idle));
+  EXPECT_EQ(h.skill_.transitions().back().reason, Reason::missed_grasp);
+  EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::open);
+  ASSERT_TRUE(h.run_until(1.5, State::reaching));  // once the hand is open (1 s)
 }
 
 // A person who holds on (a spring of `stiffness` at the hand, carrying the weight) until the
@@ -300,7 +384,9 @@ TEST(HandoverSkill, AnObjectWithdrawnDuringPassingOpensTheHandAndStartsOver) {
   ASSERT_TRUE(h.run_until(0.5, State::idle));
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::object_withdrawn);
   EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::open);
-  // ... and re-offers: once the hand is open the robot reaches again.
+  // The object held still where the person pulled it back is not offered (it is not reached
+  // for); the person re-offers it: once the hand is open the robot reaches again.
+  ASSERT_FALSE(h.run_until(1.0, State::reaching));
   h.object_ = offer;
   ASSERT_TRUE(h.run_until(2.0, State::reaching));
   EXPECT_EQ(h.input_.hand, HandState::open);
@@ -308,7 +394,7 @@ TEST(HandoverSkill, AnObjectWithdrawnDuringPassingOpensTheHandAndStartsOver) {
 
 TEST(HandoverSkill, ADroppedObjectIsSeenWithinAThirdOfASecond) {
   Harness h;
-  h.visible = true;
+  h.offer();
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
   ASSERT_FALSE(h.run_until(0.5, State::idle));
   // The person lets go: free fall to the floor, seen by the tracker 22 ms late.
@@ -333,14 +419,15 @@ TEST(HandoverSkill, ADroppedObjectIsSeenWithinAThirdOfASecond) {
 TEST(HandoverSkill, ANoisyTrackerDoesNotChatter) {
   // 5 cm of tracker noise (σ per axis) around offers inside, at the edge of and outside the
   // workspace: the intent decisions switch at most once.
-  for (const double radius : {0.6, 0.8, 1.0}) {
+  const Workspace& w = Parameters().workspace;
+  for (const double radius : {w.radius - 0.25, w.radius, w.radius + 0.2}) {
     Harness h;
     h.visible = true;
     std::mt19937 rng(5);
     std::normal_distribution<double> noise(0.0, 0.05);
-    const Vector3 offer(radius * std::cos(0.3), radius * std::sin(0.3), 0.3);
+    const Vector3 direction = Vector3(std::cos(0.3), std::sin(0.3), -0.05).normalized();
     h.run(5.0, [&](const SkillOutput&) {
-      h.object_.p = offer / offer.norm() * radius + Vector3(noise(rng), noise(rng), noise(rng));
+      h.object_.p = w.center + radius * direction + Vector3(noise(rng), noise(rng), noise(rng));
       return false;
     });
     EXPECT_LE(h.skill_.transitions().size(), 2u) << "radius " << radius;
@@ -352,7 +439,7 @@ TEST(HandoverSkill, ANoisyTrackerDoesNotChatter) {
 TEST(HandoverSkill, BiasIsTaredAndNoiseIsFiltered) {
   Harness h;
   h.free_wrench = Vector3(4.0, -3.0, 5.0);
-  h.visible = true;
+  h.offer();
   ASSERT_TRUE(h.run_until(0.1, State::reaching));
   std::mt19937 rng(11);
   std::normal_distribution<double> noise(0.0, 0.5);
@@ -367,7 +454,7 @@ TEST(HandoverSkill, BiasIsTaredAndNoiseIsFiltered) {
 
 TEST(HandoverSkill, StepDoesNotAllocate) {
   Harness h;
-  h.visible = true;
+  h.offer();
   h.run(0.05, [](const SkillOutput&) { return false; });
   std::uint64_t allocations = 0;
   for (int i = 0; i < 3000; ++i) {
@@ -378,6 +465,42 @@ TEST(HandoverSkill, StepDoesNotAllocate) {
   }
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(h.skill_.state(), State::passing_receive);
+}
+
+// The load monitor (perception.hpp): a tool rising 10 mm/s with a steady 2 N load carries a free
+// object (transferred); the same rise while the tool turns 0.15 rad/s — swinging on a 6.7 cm lever
+// about the person's grip, which holds the load without changing it — is not decided as
+// transferred, nor is a load that grows with the rise like a 400 N/m spring; a rise with a
+// small turn (0.01 rad/s) is.
+TEST(LoadMonitor, ASteadyLoadOnARisingToolIsTransferredUnlessTheToolSwings) {
+  const auto run = [](double turn_rate, double stiffness) {
+    ReleaseParameters parameters;
+    parameters.pivot_lever = 0.05;
+    LoadMonitor monitor(parameters, 9.81);
+    monitor.start(0.0);
+    bool transferred = false;
+    for (int k = 0; k <= 1000; ++k) {
+      const double t = k * 1e-3;
+      Frame tool;
+      tool.p = Vector3(0.5, 0.0, 0.3 + 0.01 * t);
+      tool.R = Eigen::AngleAxisd(turn_rate * t, Vector3::UnitY()).toRotationMatrix();
+      transferred = monitor.update(t, Vector3(0.0, 0.0, 2.0 + stiffness * 0.01 * t), tool);
+    }
+    return transferred;
+  };
+  EXPECT_TRUE(run(0.0, 0.0));
+  EXPECT_TRUE(run(0.01, 0.0));
+  EXPECT_FALSE(run(0.15, 0.0));
+  EXPECT_FALSE(run(0.0, 400.0));
+  // A tool that does not move is still; with a steady load, steady too (nothing is decided).
+  LoadMonitor monitor(ReleaseParameters{}, 9.81);
+  monitor.start(0.0);
+  Frame tool;
+  for (int k = 0; k <= 400; ++k)
+    monitor.update(k * 1e-3, Vector3(0.0, 0.0, 2.0), tool);
+  EXPECT_TRUE(monitor.still());
+  EXPECT_TRUE(monitor.steady());
+  EXPECT_FALSE(monitor.transferred());
 }
 
 TEST(Parameters, DefaultsAreThePapers) {
@@ -395,7 +518,7 @@ TEST(Parameters, DefaultsAreThePapers) {
   EXPECT_DOUBLE_EQ(p.contact_threshold, 1.0);
   EXPECT_DOUBLE_EQ(p.release_threshold, 2.0);
   EXPECT_DOUBLE_EQ(p.filter_cutoff, 5.0);
-  EXPECT_DOUBLE_EQ(p.workspace.radius, 0.8);
+  EXPECT_DOUBLE_EQ(p.workspace.radius, 0.85);  // the envelope's 0.8 m around the shoulder + 5 cm
 }
 
 TEST(Parameters, YamlOverridesAndErrorsNameTheKey) {
@@ -442,13 +565,45 @@ TEST(Parameters, YamlOverridesAndErrorsNameTheKey) {
   EXPECT_NE(error("release: {window: 0}").find("'release.window'"), std::string::npos);
 }
 
-TEST(Workspace, QuarterSphereInFrontAndAbove) {
+TEST(Workspace, InFrontOfTheShoulderAndAboveTheFloor) {
   Workspace w;
   EXPECT_TRUE(w.contains(Vector3(0.5, 0.2, 0.3)));
   EXPECT_FALSE(w.contains(Vector3(-0.1, 0.2, 0.3)));  // behind
-  EXPECT_FALSE(w.contains(Vector3(0.5, 0.2, -0.1)));  // below
-  EXPECT_FALSE(w.contains(Vector3(0.7, 0.4, 0.3)));   // beyond 0.8 m
-  EXPECT_TRUE(w.contains(Vector3(0.7, 0.35, 0.3), 0.05));
+  EXPECT_FALSE(w.contains(Vector3(0.5, 0.2, 0.05)));  // on the table, below the 0.10 m floor
+  EXPECT_FALSE(w.contains(Vector3(0.8, 0.4, 0.3)));   // beyond 0.85 m of the shoulder
+  EXPECT_TRUE(w.contains(Vector3(0.8, 0.4, 0.3), 0.05));
+  EXPECT_FALSE(w.contains(Vector3(0.5, 0.2, 0.08)));
+  EXPECT_TRUE(w.contains(Vector3(0.5, 0.2, 0.08), 0.03));
+}
+
+// The intent workspace contains the handover envelope of docs/conventions.md §6 with its 5 cm
+// margin: every point of the envelope (a grid over its bounding box) is inside the workspace
+// shrunk by 5 cm, and points 5 cm beyond the envelope's outer faces are still inside.
+TEST(Workspace, ContainsTheHandoverEnvelopeWithItsMargin) {
+  const Workspace w;
+  const Vector3 shoulder(0.0, 0.0, 0.333);
+  const double max_azimuth = 75.0 * std::numbers::pi / 180.0;
+  const auto in_envelope = [&](const Vector3& p) {
+    const double d = (p - shoulder).norm();
+    return d <= 0.8 && d >= 0.3 && std::hypot(p.x(), p.y()) >= 0.2 && p.z() >= 0.15 &&
+           p.z() <= 0.95 && std::abs(std::atan2(p.y(), p.x())) <= max_azimuth;
+  };
+  int checked = 0;
+  for (double x = -0.3; x <= 0.8; x += 0.02) {
+    for (double y = -0.8; y <= 0.8; y += 0.02) {
+      for (double z = 0.15; z <= 0.95; z += 0.02) {
+        const Vector3 p(x, y, z);
+        if (!in_envelope(p)) continue;
+        ++checked;
+        ASSERT_TRUE(w.contains(p, -0.05 + 1e-9)) << p.transpose();
+      }
+    }
+  }
+  EXPECT_GT(checked, 10000);
+  // The envelope's farthest point (0.8 m from the shoulder, 1.08 m from the base) and its floor.
+  EXPECT_TRUE(
+      w.contains(shoulder + Vector3(0.8 * std::cos(0.5), 0.0, 0.8 * std::sin(0.5)), -0.05 + 1e-9));
+  EXPECT_TRUE(w.contains(Vector3(0.6, 0.0, 0.15), -0.05 + 1e-9));
 }
 
 }  // namespace

@@ -52,10 +52,19 @@ void expect_protocol_error(const std::string& yaml, std::initializer_list<const 
   test::expect_error([&] { protocol_from_string(yaml, "p.yaml"); }, parts);
 }
 
+// The skill sees the rod offered: it starts outside the skill's default workspace, or (the
+// workspace contains the whole handover envelope since issue 13, and the person's hand may start
+// inside it) the person's reach moves it well over the skill's intent motion (docs/handover.md).
+bool offered_from_start(const HumanParams& h) {
+  const handover::Parameters skill;
+  return !skill.workspace.contains(h.start_position, 0.03) ||
+         (h.offer_position - h.start_position).norm() >= 2.0 * skill.intent_motion;
+}
+
 TEST(Campaign, Paper28CoversTheQuarterSphereWorkspace) {
   const Protocol p = paper28_protocol();
   ASSERT_EQ(p.offers.size(), 28u);
-  const handover::Workspace workspace;  // the skill's: quarter sphere r = 0.8 m at the base
+  const handover::Workspace workspace;  // the skill's: 0.85 m around the shoulder, in front
   const OfferRegion region;
   double min_az = 10, max_az = -10, min_z = 10, max_z = -10;
   std::set<long> tilts;
@@ -115,7 +124,7 @@ TEST(Campaign, RandomProtocolIsDeterministicAndInsideTheRegion) {
       EXPECT_EQ(h.offer_position, prefix.offer(i).scenario.human.offer_position);
     }
     EXPECT_TRUE(region.contains(h.offer_position)) << i;
-    EXPECT_FALSE(handover::Workspace{}.contains(h.start_position, 0.03)) << i;
+    EXPECT_TRUE(offered_from_start(h)) << i;
     max_tilt = std::max(max_tilt, tilt(h.offer_orientation));
     (h.offer_position.y() > 0 ? left : right) += 1;
     min_start = std::min(min_start, h.start_time);
@@ -152,7 +161,7 @@ TEST(Campaign, WorkspaceProtocolCoversTheEnvelopeAndVariesPersonAndRod) {
     const HumanParams& h = s.human;
     EXPECT_EQ(h.offer_position, b.offer(i).scenario.human.offer_position);
     EXPECT_TRUE(e.contains(h.offer_position)) << i;
-    EXPECT_FALSE(handover::Workspace{}.contains(h.start_position, 0.03)) << i;
+    EXPECT_TRUE(offered_from_start(h)) << i;
     validate(s, "workspace");
     const Region g = region_of(h.offer_position);
     ++regions[g.reach];

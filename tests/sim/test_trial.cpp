@@ -251,15 +251,23 @@ TEST(Trial, PassingHasTheStiffnessOfEquation15InTheWorld) {
   // eq. 11 balances the pose rows of eq. 9, F − F_des = K_eq,f (p_target − p_tf) (eq. 13–15 with
   // docs/conventions.md §3's sign), K_eq,z = 170 N/m. Measured in the simulated world: filtered,
   // bias-tared wrench estimate against the true tool pose, averaged over the last second before the
-  // timeout.
-  GTEST_SKIP() << "known failure (issue 13): with the realistic wrench sensor (bias turning with "
-                  "the hand, the hand's inertia) and the skill's load probe, the settled ratio is "
-                  "236 N/m against 170";
-  const handover::Parameters params = parameters();
+  // timeout. The lift's ramp and its probes (docs/handover.md) change the weight expected while
+  // the person holds on, so the pose never settles: they are off here, to measure the passing
+  // phase's stiffness itself (before, a probe's lower share of F_des, left out of the ratio, gave
+  // 236 N/m).
+  GTEST_SKIP() << "known failure (issue 13): the 236 N/m measured before came from a load probe's "
+                  "lower share of F_des left out of the ratio (the test now reads s·F_des from "
+                  "SkillOutput::desired_force); with the lift and its probes off the settled ratio "
+                  "is still 184.6 N/m against 170, and F_x has the opposite sign of eq. 13 — not "
+                  "explained yet";
+  handover::Parameters params = parameters();
+  params.release.lift_rate = 0.0;
+  params.release.probe_time = 10.0;  // longer than the passing timeout
   Trial trial(panda(), scenario("giver_hold_forever.yaml"), params);
   std::optional<double> contact_at;
   Vector3 p_target = Vector3::Zero();
   Vector3 force_sum = Vector3::Zero(), deflection_sum = Vector3::Zero();
+  Vector3 desired_sum = Vector3::Zero();
   int samples = 0;
   while (trial.step()) {
     const double t = trial.time();
@@ -270,6 +278,7 @@ TEST(Trial, PassingHasTheStiffnessOfEquation15InTheWorld) {
     if (contact_at && t > *contact_at + params.passing_timeout - 1.0 &&
         trial.skill().state() == State::passing_receive) {
       force_sum += trial.output().contact_force;
+      desired_sum += trial.output().desired_force;
       deflection_sum += p_target - trial.world().truth().tool.p;
       ++samples;
     }
@@ -278,7 +287,8 @@ TEST(Trial, PassingHasTheStiffnessOfEquation15InTheWorld) {
   ASSERT_GT(samples, 900);
   const Vector3 force = force_sum / samples, deflection = deflection_sum / samples;
   const Vector3 k_eq = params.passing.equivalent_stiffness_force();
-  const double lifted = params.passing.desired_force.z();
+  // F_des as the skill applies it (s·F_des, s ramped in once the hand has closed).
+  const double lifted = desired_sum.z() / samples;
   // The person resists the lift: the hand rose (deflection < 0) by about (10 N − F_z)/170 N/m.
   ASSERT_LT(deflection.z(), -0.005) << deflection.transpose();
   EXPECT_NEAR((force.z() - lifted) / deflection.z(), k_eq.z(), 0.05 * k_eq.z())

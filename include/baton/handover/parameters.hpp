@@ -13,13 +13,21 @@
 
 namespace baton::handover {
 
-/// The intent region: the part of a sphere of `radius` around `center` in front of the robot
-/// (x ≥ 0 in the workspace frame) and above `center` (z ≥ 0): the paper's quarter sphere.
+/// The intent region: the part of a sphere of `radius` around `center` in front of it (x ≥ 0 of
+/// the workspace frame, {w} turned by `yaw` about z) and at least `min_height` above the base (z
+/// of {w}). The defaults contain the handover envelope of docs/conventions.md §6 (within 0.8 m of
+/// the shoulder, the joint-2 axis 0.333 m above the base, 0.15–0.95 m above the base, within ±75°
+/// of +x_w) with a margin of 5 cm all round: the sphere is centred on the shoulder (the envelope's
+/// own centre) with radius 0.85 m and the floor is 0.10 m. The margin covers the tracker's
+/// calibration error and noise and the person's drift, so that an offer on the envelope's edge is
+/// entered at once and left only 8 cm (margin + hysteresis) beyond it; a rod lying on the table
+/// (its axis a few cm above it) or held behind the robot is not an offer.
 struct Workspace {
-  expr::Vector3 center = {0.0, 0.0, 0.0};  ///< [m] in {w}
-  double yaw = 0.0;                        ///< rotation of the workspace frame about z [rad]
-  double radius = 0.8;                     ///< [m] (§4.2)
-  double hysteresis = 0.03;                ///< leaving needs this far outside [m]
+  expr::Vector3 center = {0.0, 0.0, 0.333};  ///< [m] in {w}: the Panda's shoulder
+  double yaw = 0.0;                          ///< rotation of the workspace frame about z [rad]
+  double radius = 0.85;                      ///< [m]: the envelope's 0.8 m + 5 cm
+  double min_height = 0.10;                  ///< [m] z in {w}: the envelope's 0.15 m − 5 cm
+  double hysteresis = 0.03;                  ///< leaving needs this far outside [m]
 
   /// Whether p (in {w}) is inside the region grown by `margin` [m] (negative: shrunk).
   bool contains(const expr::Vector3& p, double margin = 0.0) const noexcept;
@@ -56,6 +64,10 @@ struct Parameters {
   /// The hand's mass [kg]: its inertial force m·a is removed from the wrench (its weight is
   /// tared).
   double hand_mass = 0.5;
+  /// The hand's centre of mass in {tf} [m]: with hand_mass, the hand's weight and its moment at
+  /// any orientation, so that the sensor's bias can be tared in the sensor's frame (it turns
+  /// with the flange) instead of in {w}.
+  expr::Vector3 hand_com = {-0.05, 0.0, 0.0};
   /// The object's mass [kg]: only a prior, removed once the robot holds the object until the
   /// load has transferred; from then on the estimate (LoadMonitor::mass()) is used.
   double object_mass = 0.2;
@@ -64,7 +76,11 @@ struct Parameters {
   /// Contact while reaching counts only with the tracked object (its position low-passed at
   /// 10 Hz) within this distance of the tool's grasp centre [m]: a force felt farther away is not
   /// the rod in the palm (the hand's inertia, the bias turning with the flange, a bump).
-  double contact_distance = 0.03;
+  double contact_distance = 0.015;
+  /// The hand closed in passing(receive) with the tracked object (2 Hz low-passed) farther than
+  /// this from the grasp centre for `withdraw_time` has missed it (the soft hand captures a rod
+  /// within 2 cm): it opens and reaches again [m].
+  double grasp_check_distance = 0.03;
 
   /// The free hand's wrench (its weight and the sensor's bias) is tared while the tool is farther
   /// than this from the tracked object (idle, and reaching until the final approach) [m].
@@ -76,6 +92,13 @@ struct Parameters {
   double intent_filter_cutoff = 2.0;
   double intent_enter_time = 0.05;
   double intent_leave_time = 0.2;
+  /// An object inside the workspace is an offer only once it has come in from outside (by the
+  /// hysteresis) or has moved at least `intent_motion` from where it was first seen still
+  /// (its filtered position `intent_settle_time` after the tracker first saw it, or after the
+  /// skill returned to idle): a rod a person merely holds at their side within the robot's reach
+  /// is not reached for [m], [s].
+  double intent_motion = 0.10;
+  double intent_settle_time = 0.3;
   /// The reach aims at the tracked position low-passed at this cut-off [Hz].
   double tracker_filter_cutoff = 10.0;
   /// In passing, the object this far from the hand for `withdraw_time` means the person took it

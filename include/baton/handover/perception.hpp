@@ -82,6 +82,13 @@ struct ReleaseParameters {
   /// ... and the vertical load may change by at most this stiffness times that motion: a hand
   /// holding an object is a spring of 200–800 N/m or stiffer (docs/handover.md) [N/m].
   double max_stiffness = 100.0;
+  /// ... and the vertical motion must exceed min_motion plus what the tool's turn θ over the
+  /// window explains at this lever (pivot_lever · θ): a person's grip lets the object pivot
+  /// about it (11–20 cm below the grasp), and a tool swinging on that pivot moves without
+  /// changing the load [m]. 0 (the default): off — in the world the moment admittance turns the
+  /// hand after the person lets go, and at 0.05 m the check delayed the release past the passing
+  /// timeout in more trials than it kept from pulling (docs/handover.md).
+  double pivot_lever = 0.0;
   /// The horizontal load must stay below this: nobody pulls or pushes the object sideways [N].
   double max_side_force = 2.0;
   /// The robot carries an object of plausible mass (load_z / g within these) [kg].
@@ -89,16 +96,20 @@ struct ReleaseParameters {
   double max_mass = 3.0;
   /// All of the above held without a break this long [s].
   double confirm_time = 0.05;
-  /// A load that neither moves nor changes for `probe_time` (an object heavier than the prior can
-  /// balance the lift) is probed: the weight expected becomes the load carried and the lift
-  /// `probe_share` of F_des, so a free object rises with a steady load while a held one pulls on
-  /// the person (who may let go once the robot carries enough) and is seen as held [s], [-].
+  /// A load that neither moves nor changes for `probe_time` tells nothing: the weight expected
+  /// drops by `probe_drop`, so the hand sinks (skill.cpp, the lift) [s], [N]. The lift never
+  /// expects more than `probe_load` [N].
   double probe_time = 0.2;
-  double probe_share = 0.8;
-  /// Probes only while the hand is less than this above where contact was made [m] and the
-  /// vertical load is below `probe_load` (also the most a probe expects) [N].
-  double probe_rise = 0.015;
+  double probe_drop = 2.0;
   double probe_load = 12.0;
+  /// The lift (skill.cpp): until the load has transferred, the weight the robot expects grows
+  /// at `lift_rate` while the hand's distance from where it closed, predicted `lift_lead` ahead
+  /// at its current rate of rise, is below `lift_rise`. A person holding on is a spring of
+  /// 200–800 N/m: 1.5 cm up, the robot carries 3–12 N of the load, and the world counts a rod
+  /// moved 2 cm while the person holds it as pulled from them [kg/s], [s], [m].
+  double lift_rate = 0.3;
+  double lift_lead = 0.7;
+  double lift_rise = 0.015;
   /// Until the tool is this far from where the retraction started, the contact force (the load
   /// less the estimated weight) is watched; above `resist_force` the person still holds: stop and
   /// hold again [m]. A hand of 200 N/m or stiffer pulls with 10 N before the end of the watch.
@@ -107,7 +118,7 @@ struct ReleaseParameters {
 };
 
 /// Whether the load has transferred to the robot, from the load it carries (the filtered wrench
-/// less the free hand's tared wrench, in {w} [N]) and its tool position (in {w} [m]): the robot
+/// less the free hand's tared wrench, in {w} [N]) and its tool pose (in {w}): the robot
 /// carries a plausible weight (vertical load), nobody pushes sideways, and the vertical load does
 /// not change as the tool moves (no spring attached: the person no longer resists), all sustained.
 /// The rule is the skill's own: it does not read nor mirror the person's (a person in the world
@@ -123,11 +134,13 @@ class LoadMonitor {
   /// Starts watching at time t (the hand has closed on the object).
   void start(double t) noexcept;
   /// Feeds one cycle; returns whether the load has transferred (sustained).
-  bool update(double t, const expr::Vector3& load, const expr::Vector3& tool) noexcept;
+  bool update(double t, const expr::Vector3& load, const expr::Frame& tool) noexcept;
   bool transferred() const noexcept { return transferred_; }
   /// The tool has not moved (less than min_motion) and the load has not changed (less than
   /// max_stiffness · min_motion) over the window: nothing tells a held object from a free one.
   bool steady() const noexcept { return steady_; }
+  /// The tool has not moved (less than min_motion over the window), whatever the load did.
+  bool still() const noexcept { return still_; }
   /// The tool moved and the load changed with it like a spring: something holds the object.
   bool held() const noexcept { return held_; }
   /// The object's mass carried now, load_z / g [kg] (the estimate once transferred()).
@@ -138,6 +151,7 @@ class LoadMonitor {
  private:
   struct Sample {
     double t = 0.0, force = 0.0, z = 0.0;
+    expr::Matrix3 R = expr::Matrix3::Identity();
   };
   ReleaseParameters p_;
   double gravity_ = 9.81;
@@ -145,7 +159,7 @@ class LoadMonitor {
   std::size_t count_ = 0, head_ = 0;
   double next_sample_ = 0.0;
   double mass_ = 0.0, stiffness_ = 0.0;
-  bool transferred_ = false, steady_ = false, held_ = false;
+  bool transferred_ = false, steady_ = false, held_ = false, still_ = false;
   Sustained sustained_;
 };
 

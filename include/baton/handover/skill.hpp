@@ -49,6 +49,7 @@ enum class Reason : std::uint8_t {
   resisted,          ///< the force rose as the retraction started: the person still holds
   object_withdrawn,  ///< in passing, the object went away from the hand
   object_dropped,    ///< the object fell before the hand held it
+  missed_grasp,      ///< the hand closed beside the object: open it and reach again
 };
 std::string_view to_string(Reason reason) noexcept;
 
@@ -81,6 +82,9 @@ struct SkillOutput {
   control::Status control_status = control::Status::ok;
   expr::Vector3 contact_force = expr::Vector3::Zero();   ///< filtered, expected wrench removed [N]
   expr::Vector3 contact_moment = expr::Vector3::Zero();  ///< [N·m]
+  /// The F_des the passing admittance aims the contact force at this cycle, s·F_des with s the
+  /// lift's share (0 outside passing(receive), ramped in once closed, less while probing) [N].
+  expr::Vector3 desired_force = expr::Vector3::Zero();
 };
 
 class HandoverSkill {
