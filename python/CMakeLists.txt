@@ -13,16 +13,11 @@ set_target_properties(baton_python PROPERTIES OUTPUT_NAME _baton
   LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 baton_set_compile_options(baton_python)
 
-# The pure-Python files, copied beside the extension at build time; _config.py says where the
-# models are (the source tree here, the installed share folder after `cmake --install`).
+# The pure-Python files, copied beside the extension at build time.
 set(python_sources __init__.py campaign.py recording.py)
 foreach(file IN LISTS python_sources)
   configure_file(baton/${file} ${package_dir}/${file} COPYONLY)
 endforeach()
-set(BATON_PYTHON_MODELS_DIR ${PROJECT_SOURCE_DIR}/models)
-configure_file(baton/_config.py.in ${package_dir}/_config.py @ONLY)
-set(BATON_PYTHON_MODELS_DIR ${CMAKE_INSTALL_FULL_DATADIR}/baton/models)
-configure_file(baton/_config.py.in ${CMAKE_CURRENT_BINARY_DIR}/install/_config.py @ONLY)
 
 # site-packages relative to the prefix: Debian's default scheme (posix_local) puts it under
 # <prefix>/local/...; with the prefix /usr/local that is <prefix>/lib/python3.X/dist-packages.
@@ -32,6 +27,16 @@ execute_process(
   OUTPUT_VARIABLE python_site OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
 set(BATON_PYTHON_INSTALL_DIR ${python_site} CACHE STRING
   "Where `cmake --install` puts the Python package, relative to the prefix")
+
+# The models: the source tree's for the build tree's package; for the installed one, the
+# installed share folder, found from the package's own place (so `--prefix` at install works).
+set(BATON_PYTHON_MODELS_EXPR "'${PROJECT_SOURCE_DIR}/models'")
+configure_file(baton/_config.py.in ${package_dir}/_config.py @ONLY)
+file(RELATIVE_PATH models_from_package /prefix/${BATON_PYTHON_INSTALL_DIR}/baton
+  /prefix/${CMAKE_INSTALL_DATADIR}/baton/models)
+set(BATON_PYTHON_MODELS_EXPR
+  "os.path.normpath(os.path.join(os.path.dirname(__file__), '${models_from_package}'))")
+configure_file(baton/_config.py.in ${CMAKE_CURRENT_BINARY_DIR}/install/_config.py @ONLY)
 
 install(TARGETS baton_python LIBRARY DESTINATION ${BATON_PYTHON_INSTALL_DIR}/baton)
 list(TRANSFORM python_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/baton/)

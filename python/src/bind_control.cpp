@@ -113,8 +113,7 @@ void bind_control(py::module_& m) {
       .value("hard_conflict", control::Status::hard_conflict)
       .value("iteration_limit", control::Status::iteration_limit)
       .value("invalid_input", control::Status::invalid_input)
-      .value("numerical_failure", control::Status::numerical_failure)
-      .def("__str__", [](control::Status s) { return std::string(control::to_string(s)); });
+      .value("numerical_failure", control::Status::numerical_failure);
   m.def("to_string", [](control::Status s) { return std::string(control::to_string(s)); });
 
   py::class_<control::ControllerSettings>(m, "ControllerSettings")

@@ -192,8 +192,7 @@ void bind_handover(py::module_& m) {
       .value("retracting_full", handover::State::retracting_full)
       .value("presenting", handover::State::presenting)
       .value("passing_give", handover::State::passing_give)
-      .value("retracting_empty", handover::State::retracting_empty)
-      .def("__str__", [](handover::State s) { return std::string(handover::to_string(s)); });
+      .value("retracting_empty", handover::State::retracting_empty);
   py::enum_<handover::Reason>(m, "Reason")
       .value("object_entered_workspace", handover::Reason::object_entered_workspace)
       .value("object_left_workspace", handover::Reason::object_left_workspace)
@@ -205,8 +204,9 @@ void bind_handover(py::module_& m) {
       .value("timeout", handover::Reason::timeout)
       .value("resisted", handover::Reason::resisted)
       .value("object_withdrawn", handover::Reason::object_withdrawn)
-      .value("object_dropped", handover::Reason::object_dropped)
-      .def("__str__", [](handover::Reason r) { return std::string(handover::to_string(r)); });
+      .value("object_dropped", handover::Reason::object_dropped);
+  m.def("to_string", [](handover::State s) { return std::string(handover::to_string(s)); });
+  m.def("to_string", [](handover::Reason r) { return std::string(handover::to_string(r)); });
   py::enum_<handover::HandState>(m, "HandState")
       .value("open", handover::HandState::open)
       .value("closing", handover::HandState::closing)

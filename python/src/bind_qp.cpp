@@ -72,8 +72,7 @@ void bind_qp(py::module_& m) {
       .value("iteration_limit", qp::Status::iteration_limit)
       .value("infeasible", qp::Status::infeasible)
       .value("invalid_input", qp::Status::invalid_input)
-      .value("numerical_failure", qp::Status::numerical_failure)
-      .def("__str__", [](qp::Status s) { return std::string(qp::to_string(s)); });
+      .value("numerical_failure", qp::Status::numerical_failure);
   py::enum_<qp::Field>(m, "Field")
       .value("none", qp::Field::none)
       .value("dimensions", qp::Field::dimensions)
@@ -98,8 +97,10 @@ void bind_qp(py::module_& m) {
       .value("out_of_range", qp::Reason::out_of_range)
       .value("overflow", qp::Reason::overflow)
       .value("not_factorizable", qp::Reason::not_factorizable)
-      .value("non_finite_iterate", qp::Reason::non_finite_iterate)
-      .def("__str__", [](qp::Reason r) { return std::string(qp::to_string(r)); });
+      .value("non_finite_iterate", qp::Reason::non_finite_iterate);
+  m.def("to_string", [](qp::Status s) { return std::string(qp::to_string(s)); });
+  m.def("to_string", [](qp::Reason r) { return std::string(qp::to_string(r)); });
+  m.def("to_string", [](qp::Field f) { return std::string(qp::to_string(f)); });
   py::enum_<qp::Activity>(m, "Activity")
       .value("inactive", qp::Activity::inactive)
       .value("lower", qp::Activity::lower)

@@ -67,10 +67,10 @@ void bind_sim(py::module_& m) {
   auto failure = py::enum_<sim::FailureKind>(m, "FailureKind");
   for (int k = 0;; ++k) {
     const auto kind = static_cast<sim::FailureKind>(k);
-    failure.value(sim::to_string(kind), kind);
+    failure.value(std::string(sim::to_string(kind)).c_str(), kind);
     if (kind == sim::FailureKind::incomplete) break;
   }
-  failure.def("__str__", [](sim::FailureKind k) { return std::string(sim::to_string(k)); });
+  m.def("to_string", [](sim::FailureKind k) { return std::string(sim::to_string(k)); });
   m.def("category", &sim::category, py::arg("kind"));
 
   py::class_<sim::Violations>(m, "Violations")
@@ -125,11 +125,13 @@ void bind_sim(py::module_& m) {
       .def_readonly("peak_speed_near_hand_mps", &TrialSummary::peak_speed_near_hand_mps)
       .def_readonly("both_hold_time_s", &TrialSummary::both_hold_time_s)
       .def_readonly("failed_grasps", &TrialSummary::failed_grasps)
-      .def("to_json", &sim::summary_json, "summary.json's text, as `baton simulate` writes it.")
+      .def("to_json", &sim::summary_json, "summary.json's text (without its final newline).")
       .def(
           "to_dict", [](const TrialSummary& s) { return json_loads(sim::summary_json(s)); },
           "summary.json as a dict.");
   m.def("summary_json", &sim::summary_json, py::arg("summary"));
+  m.def("write_summary", &sim::write_summary, py::arg("summary"), py::arg("file"),
+        "Writes summary.json as `baton simulate` does.");
   m.def("csv_columns", &sim::csv_columns, "The recorded trial's columns (docs/sim.md).");
 
   py::class_<Trial>(m, "Trial", "One simulated handover: the skill driving the simulated world.")
