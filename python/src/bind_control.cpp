@@ -160,9 +160,9 @@ void bind_control(py::module_& m) {
       .def_readonly("time_ns", &Diagnostics::time_ns);
 
   py::class_<Controller>(m, "Controller", "Compiles a TaskSpec once; update() every cycle.")
-      // The controller points into the spec (and through it the robot): keep the spec alive.
+      // The controller keeps its own copy of the spec, which shares the robot model.
       .def(py::init<const task::TaskSpec&, const control::ControllerSettings&>(), py::arg("spec"),
-           py::arg("settings") = control::ControllerSettings{}, py::keep_alive<1, 2>())
+           py::arg("settings") = control::ControllerSettings{})
       .def("input_scalar", &Controller::input_scalar, py::arg("name"))
       .def("input_vector", &Controller::input_vector, py::arg("name"))
       .def("input_rotation", &Controller::input_rotation, py::arg("name"))

@@ -265,7 +265,7 @@ void bind_expr(py::module_& m) {
              return std::vector<std::string>(p.variable_names().begin(), p.variable_names().end());
            })
       .def("column", &expr::Plan::column, py::arg("variable"))
-      .def("num_instructions", &expr::Plan::num_instructions)
+      .def("num_instructions", py::overload_cast<>(&expr::Plan::num_instructions, py::const_))
       .def("has_input", &expr::Plan::has_input, py::arg("name"))
       .def(
           "set_variables",
@@ -284,7 +284,7 @@ void bind_expr(py::module_& m) {
           py::arg("column"), py::arg("value"))
       .def("set_input", &set_plan_input, py::arg("name"), py::arg("value"),
            "Writes the input channel `name` (a number, 3-vector, rotation matrix or Frame).")
-      .def("evaluate", &expr::Plan::evaluate)
+      .def("evaluate", py::overload_cast<>(&expr::Plan::evaluate))
       .def("value", [](const expr::Plan& p, expr::Output<double> o) { return p.value(o); })
       .def("value", [](const expr::Plan& p,
                        expr::Output<expr::Vector3> o) { return expr::Vector3(p.value(o)); })

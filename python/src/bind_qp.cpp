@@ -36,7 +36,9 @@ std::vector<double> filled(const py::object& value, const char* name, Eigen::Ind
 /// mu, lb/ub (n, default none), A ((ne + ni) × n) with lA/uA, the first ne rows equalities.
 Problem make_problem(const py::object& J, const py::object& b, const py::object& w,
                      const py::object& wq, double mu, const py::object& lb, const py::object& ub,
-                     const py::object& A, const py::object& lA, const py::object& uA, int ne) {
+                     const py::object& A, const py::object& lA, const py::object& uA, int ne,
+                     const py::object& E, const py::object& lE, const py::object& uE,
+                     const py::object& wE) {
   Problem p;
   Eigen::Index m = 0, n = 0;
   p.J = to_matrix(J, "J", -1, -1, &m, &n);
@@ -58,6 +60,12 @@ Problem make_problem(const py::object& J, const py::object& b, const py::object&
   p.ni = static_cast<int>(rows) - ne;
   p.lA = filled(lA, "lA", rows, -qp::kInfinity);
   p.uA = filled(uA, "uA", rows, qp::kInfinity);
+  Eigen::Index me = 0;
+  if (!E.is_none()) p.E = to_matrix(E, "E", -1, n, &me, &cols);
+  p.me = static_cast<int>(me);
+  p.lE = filled(lE, "lE", me, -qp::kInfinity);
+  p.uE = filled(uE, "uE", me, qp::kInfinity);
+  p.wE = filled(wE, "wE", me, 1.0);
   return p;
 }
 
@@ -114,13 +122,15 @@ void bind_qp(py::module_& m) {
       .def_readonly("column", &qp::Fault::column);
 
   py::class_<qp::Dimensions>(m, "Dimensions")
-      .def(py::init([](int n, int m_soft_max, int m_general_max) {
-             return qp::Dimensions{n, m_soft_max, m_general_max};
+      .def(py::init([](int n, int m_soft_max, int m_general_max, int m_elastic_max) {
+             return qp::Dimensions{n, m_soft_max, m_general_max, m_elastic_max};
            }),
-           py::arg("n"), py::arg("m_soft_max") = 0, py::arg("m_general_max") = 0)
+           py::arg("n"), py::arg("m_soft_max") = 0, py::arg("m_general_max") = 0,
+           py::arg("m_elastic_max") = 0)
       .def_readwrite("n", &qp::Dimensions::n)
       .def_readwrite("m_soft_max", &qp::Dimensions::m_soft_max)
-      .def_readwrite("m_general_max", &qp::Dimensions::m_general_max);
+      .def_readwrite("m_general_max", &qp::Dimensions::m_general_max)
+      .def_readwrite("m_elastic_max", &qp::Dimensions::m_elastic_max);
 
   py::class_<qp::Settings>(m, "Settings")
       .def(py::init<>())
@@ -131,13 +141,16 @@ void bind_qp(py::module_& m) {
       .def_readwrite("refinement_passes", &qp::Settings::refinement_passes)
       .def_readwrite("box_fast_path", &qp::Settings::box_fast_path);
 
-  py::class_<Problem>(m, "Problem",
-                      "min ½‖J x − b‖²_W + ½ μ ‖x‖²_Wq  s.t. lb ≤ x ≤ ub, lA ≤ A x ≤ uA "
-                      "(the first ne rows of A equalities).")
+  py::class_<Problem>(
+      m, "Problem",
+      "min ½‖J x − b‖²_W + ½ μ ‖x‖²_Wq  s.t. lb ≤ x ≤ ub, lA ≤ A x ≤ uA "
+      "+ ½ Σ wE dist(E x, [lE, uE])² (elastic rows) (the first ne rows of A equalities).")
       .def(py::init(&make_problem), py::arg("J"), py::arg("b") = py::none(), py::kw_only(),
            py::arg("w") = py::none(), py::arg("wq") = py::none(), py::arg("mu") = 0.0,
            py::arg("lb") = py::none(), py::arg("ub") = py::none(), py::arg("A") = py::none(),
-           py::arg("lA") = py::none(), py::arg("uA") = py::none(), py::arg("ne") = 0)
+           py::arg("lA") = py::none(), py::arg("uA") = py::none(), py::arg("ne") = 0,
+           py::arg("E") = py::none(), py::arg("lE") = py::none(), py::arg("uE") = py::none(),
+           py::arg("wE") = py::none())
       .def_readonly("n", &Problem::n)
       .def_readonly("m", &Problem::m)
       .def_readonly("ne", &Problem::ne)
@@ -204,7 +217,7 @@ void bind_qp(py::module_& m) {
   m.def(
       "solve",
       [](const Problem& p, const qp::Settings& settings) {
-        qp::Solver s({p.n, p.m, p.ne + p.ni}, settings);
+        qp::Solver s({p.n, p.m, p.ne + p.ni, p.me}, settings);
         return cut(s.solve(p.view()), p);
       },
       py::arg("problem"), py::arg("settings") = qp::Settings{},

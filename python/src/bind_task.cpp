@@ -103,8 +103,11 @@ void bind_task(py::module_& m) {
   const ConstraintOptions defaults{};
   py::class_<TaskSpec, std::shared_ptr<TaskSpec>>(
       m, "TaskSpec", "Named constraints on expressions of the joints, features and time.")
-      // The spec points into the robot: the robot lives at least as long as the spec.
-      .def(py::init<const model::RobotModel&>(), py::arg("robot"), py::keep_alive<1, 2>())
+      // The spec shares the robot model with the Python object (and with its controllers).
+      .def(py::init([](std::shared_ptr<model::RobotModel> robot) {
+             return std::make_shared<TaskSpec>(std::shared_ptr<const model::RobotModel>(robot));
+           }),
+           py::arg("robot"))
       .def("robot", &TaskSpec::robot, py::return_value_policy::reference_internal)
       .def("time", &TaskSpec::time, "The time variable t [s].")
       .def("joints", &TaskSpec::joints, py::return_value_policy::copy)
