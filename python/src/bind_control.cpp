@@ -113,8 +113,7 @@ void bind_control(py::module_& m) {
       .value("hard_conflict", control::Status::hard_conflict)
       .value("iteration_limit", control::Status::iteration_limit)
       .value("invalid_input", control::Status::invalid_input)
-      .value("numerical_failure", control::Status::numerical_failure)
-      .def("__str__", [](control::Status s) { return std::string(control::to_string(s)); });
+      .value("numerical_failure", control::Status::numerical_failure);
   m.def("to_string", [](control::Status s) { return std::string(control::to_string(s)); });
 
   py::class_<control::ControllerSettings>(m, "ControllerSettings")
@@ -161,9 +160,9 @@ void bind_control(py::module_& m) {
       .def_readonly("time_ns", &Diagnostics::time_ns);
 
   py::class_<Controller>(m, "Controller", "Compiles a TaskSpec once; update() every cycle.")
-      // The controller points into the spec (and through it the robot): keep the spec alive.
+      // The controller keeps its own copy of the spec, which shares the robot model.
       .def(py::init<const task::TaskSpec&, const control::ControllerSettings&>(), py::arg("spec"),
-           py::arg("settings") = control::ControllerSettings{}, py::keep_alive<1, 2>())
+           py::arg("settings") = control::ControllerSettings{})
       .def("input_scalar", &Controller::input_scalar, py::arg("name"))
       .def("input_vector", &Controller::input_vector, py::arg("name"))
       .def("input_rotation", &Controller::input_rotation, py::arg("name"))
