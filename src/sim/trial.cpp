@@ -55,7 +55,8 @@ constexpr FailureKind kKinds[] = {FailureKind::none,
                                   FailureKind::timeout,
                                   FailureKind::not_retracted,
                                   FailureKind::not_taken,
-                                  FailureKind::incomplete};
+                                  FailureKind::incomplete,
+                                  FailureKind::diverged};
 
 FailureKind collision_kind(CollisionKind kind) noexcept {
   switch (kind) {
@@ -115,6 +116,8 @@ const char* to_string(FailureKind kind) noexcept {
       return "not_taken";
     case FailureKind::incomplete:
       return "incomplete";
+    case FailureKind::diverged:
+      return "diverged";
   }
   return "?";
 }
@@ -162,6 +165,8 @@ const char* category(FailureKind kind) noexcept {
       return "not retracted";
     case FailureKind::not_taken:
       return "not taken";
+    case FailureKind::diverged:
+      return "simulation diverged";
     case FailureKind::incomplete:
       return "incomplete";
     case FailureKind::none:
@@ -199,6 +204,8 @@ std::string message(const Outcome& o) {
     case FailureKind::collision_robot_table:
     case FailureKind::collision_self:
       return reason(o) + at + ", depth " + fmt_value(1e3 * o.value, 1) + " mm";
+    case FailureKind::diverged:
+      return "simulation diverged" + at + " (the physics produced a NaN or runaway state)";
     case FailureKind::dropped:
       return "dropped: the rod landed on the table" + at;
     case FailureKind::dropped_by_person:
@@ -626,6 +633,7 @@ const TrialSummary& Trial::finish() {
     candidate(FailureKind::contact_force, t0 + st.force_limit_time);
   }
   if (st.withdrew_time >= 0.0) candidate(FailureKind::person_withdrew, t0 + st.withdrew_time);
+  if (st.diverged_time >= 0.0) candidate(FailureKind::diverged, t0 + st.diverged_time);
   if (o.kind == FailureKind::collision_rod_link) {
     const CollisionRecord& c = s.collisions.front();
     o.kind = collision_kind(c.type);

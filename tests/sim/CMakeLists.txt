@@ -5,3 +5,7 @@ baton_add_test(test_sim
   LIBS baton_sim)
 # test_input_checks.cpp tests the private YAML checks (src/common).
 target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/src)
+
+# The physics world (MuJoCo): skipped with a message where MuJoCo was not found.
+baton_add_test(test_physics SOURCES test_physics.cpp
+  LIBS baton_sim $<$<TARGET_EXISTS:baton_sim_mujoco>:baton_sim_mujoco>)

@@ -55,6 +55,8 @@ class Robot {
   /// Index into capsules() → link index.
   int capsule_link(std::size_t i) const noexcept { return capsule_links_[i]; }
   const RobotStatus& status() const noexcept { return status_; }
+  /// Zeroes the counters (a copy continuing in the next stage of a trial).
+  void clear_status() noexcept { status_ = RobotStatus{}; }
 
  private:
   void update_poses() noexcept;

@@ -97,6 +97,7 @@ enum class FailureKind {
   not_retracted,
   not_taken,  ///< bidirectional: the person did not take the rod back
   incomplete,
+  diverged,  ///< the physics world blew up (NaN or runaway state)
 };
 /// Snake-case name ("collision_robot_person", "dropped_by_person", ...).
 const char* to_string(FailureKind kind) noexcept;

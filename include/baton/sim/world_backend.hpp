@@ -100,6 +100,7 @@ struct WorldStatus {
   double force_limit_time = -1.0;   ///< the true contact force exceeded the limit (WorldLimits) [s]
   double force_limit_peak = 0.0;    ///< the largest contact force until then [N]
   double withdrew_time = -1.0;      ///< the person withdrew reacting to the robot [s]
+  double diverged_time = -1.0;      ///< the physics diverged (NaN, runaway) [s]; trial-ending
   std::uint64_t grasps = 0;         ///< hand closings that captured the rod
   std::uint64_t failed_grasps = 0;  ///< hand closings that missed it
   double grasp_time = -1.0;         ///< first successful grasp [s]

@@ -1,0 +1,94 @@
+#pragma once
+// The physics world (docs/physics.md): the handover on MuJoCo 2.2.2. The Panda with inertia,
+// joint damping and friction under gravity, driven by a joint-impedance tracking loop with gravity
+// compensation and the Panda's torque and torque-rate limits; a two-finger hand holding the rod by
+// friction; the rod a free body; the person (the same Human as in the kinematic world) holding it
+// through a spring-damper and standing as mocap capsules that collide with the robot.
+//
+// Built only when MuJoCo is found (BATON_HAVE_MUJOCO). Setup allocates and throws baton::Error;
+// step() is noexcept and allocation-free.
+
+#include <Eigen/Core>
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "baton/sim/world_backend.hpp"
+
+struct mjModel_;
+struct mjData_;
+
+namespace baton::sim {
+
+/// The physics world's own parameters (docs/physics.md, "The joint-level tracking loop").
+struct PhysicsParams {
+  int substeps = 2;  ///< physics steps per control step (timestep = dt / substeps)
+  /// Joint stiffness [N·m/rad] and damping [N·m·s/rad] of the tracking loop (libfranka's
+  /// joint_impedance example).
+  std::array<double, 7> kp{600, 600, 600, 600, 250, 150, 50};
+  std::array<double, 7> kd{50, 50, 50, 50, 30, 25, 15};
+  std::array<double, 7> torque_limit{87, 87, 87, 87, 12, 12, 12};  ///< [N·m]
+  double torque_rate_limit = 1000.0;                               ///< [N·m/s]
+  double joint_damping = 0.5;      ///< viscous joint damping in the model [N·m·s/rad]
+  double joint_friction = 0.2;     ///< Coulomb joint friction (frictionloss) [N·m]
+  double joint_armature = 0.05;    ///< reflected rotor inertia [kg·m²]
+  double finger_force = 10.0;      ///< each finger's squeeze on the rod in the closed hand [N]
+  double friction = 1.0;           ///< sliding friction coefficient of every contact
+  double wrist_stiffness = 3.0;    ///< the person's rotational grip stiffness [N·m/rad]
+  double arm_damping_ratio = 0.7;  ///< the person's arm spring-damper, damping ratio
+};
+
+/// The MJCF text of the physics world for `scenario`: the robot from `urdf` (its links' inertial
+/// elements, the model's collision capsules), the hand, the rod, the person's capsules and the
+/// table. Throws baton::Error naming the file.
+std::string mujoco_model_xml(const std::filesystem::path& urdf, const model::RobotModel& model,
+                             const Scenario& scenario, const PhysicsParams& params = {});
+
+class MujocoWorld final : public WorldBackend {
+ public:
+  /// Builds the model from `urdf` and the scenario, the robot at scenario.q0 (the Panda's ready
+  /// pose if empty). Throws baton::Error (with MuJoCo's message) on bad input.
+  MujocoWorld(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario,
+              const std::filesystem::path& urdf, const PhysicsParams& params = {});
+  ~MujocoWorld() override;
+  MujocoWorld(MujocoWorld&&) noexcept;
+  MujocoWorld& operator=(MujocoWorld&&) noexcept;
+  MujocoWorld(const MujocoWorld&) = delete;
+  MujocoWorld& operator=(const MujocoWorld&) = delete;
+
+  using WorldBackend::step;
+  const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
+                           HandCommand hand) noexcept override;
+  const Measurements& measurements() const noexcept override;
+  const Truth& truth() const noexcept override;
+  const WorldStatus& status() const noexcept override;
+  std::span<const CollisionEvent> collisions() const noexcept override;
+  const Scenario& scenario() const noexcept override;
+  const model::RobotModel& model() const noexcept override;
+  /// The measured robot (MuJoCo's joint state).
+  const Robot& robot() const noexcept override;
+  const Human& human() const noexcept override;
+  std::string_view name() const noexcept override { return "mujoco"; }
+  /// Copies the whole physical state (robot, fingers, rod), the tracking loop's desired state and
+  /// last torque, the hand actuator and the wrench sensor of a MujocoWorld with the same model.
+  void continue_from(const WorldBackend& previous) override;
+
+  /// The tracking loop's desired joint positions (the integrated command) [rad].
+  const Eigen::VectorXd& desired_q() const noexcept;
+  /// The last commanded joint torques, without gravity compensation [N·m].
+  const Eigen::VectorXd& torque() const noexcept;
+  /// The fingers' closure as MuJoCo has it (0 open … 1 closed on nothing).
+  double finger_closure() const noexcept;
+  const mjModel_* mj_model() const noexcept;
+  const mjData_* mj_data() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// A factory of MuJoCo worlds for trials and campaigns (the robot from `urdf`).
+WorldFactory mujoco_world_factory(std::filesystem::path urdf, PhysicsParams params = {});
+
+}  // namespace baton::sim

@@ -1,0 +1,247 @@
+// The MJCF text of the physics world (docs/physics.md, "The model"), generated at setup from the
+// URDF (the body tree, joint origins, axes and limits, the links' inertial elements) and the robot
+// model's collision capsules, plus the hand's fingers, the F/T sensor, the rod, the person and
+// the table.
+
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "baton/error.hpp"
+#include "baton/sim/mujoco_world.hpp"
+#include "mujoco_names.hpp"
+
+namespace baton::sim {
+
+namespace {
+
+std::string num(double v) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.9g", std::abs(v) < 1e-15 ? 0.0 : v);
+  return text;
+}
+
+std::string vec(const Vector3& v) {
+  return num(v.x()) + " " + num(v.y()) + " " + num(v.z());
+}
+
+std::string quat(const Eigen::Quaterniond& q) {
+  return num(q.w()) + " " + num(q.x()) + " " + num(q.y()) + " " + num(q.z());
+}
+
+std::string pose_attributes(const urdf::Pose& pose) {
+  const Eigen::Quaterniond q(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z);
+  return "pos=\"" + vec({pose.position.x, pose.position.y, pose.position.z}) + "\" quat=\"" +
+         quat(q.normalized()) + "\"";
+}
+
+struct Writer {
+  const model::RobotModel& model;
+  const Scenario& scenario;
+  const PhysicsParams& params;
+  std::string tool_link;
+  Frame tool_in_hand;
+  std::ostringstream out;
+};
+
+void emit_fingers(Writer& w, const std::string& indent) {
+  // In {tf}: the fingers slide along y_tf (the closing direction), their capsules parallel to
+  // z_tf (the rod's axis in the closed hand), at x_tf = 0.
+  const double travel = FingerGeometry::travel;
+  for (int side = 0; side < 2; ++side) {
+    const double y = side == 0 ? travel : -travel;
+    const char* name = side == 0 ? kFingerA : kFingerB;
+    w.out << indent << "<body name=\"" << name << "\" pos=\"0 " << num(y) << " 0\">\n";
+    w.out << indent << "  <inertial pos=\"0 0 0\" mass=\"" << num(FingerGeometry::mass)
+          << "\" diaginertia=\"1e-5 1e-5 1e-5\"/>\n";
+    w.out << indent << "  <joint name=\"" << name << "\" type=\"slide\" axis=\"0 "
+          << (side == 0 ? "-1" : "1") << " 0\" limited=\"true\" range=\"0 " << num(travel)
+          << "\" damping=\"" << num(FingerGeometry::damping) << "\"/>\n";
+    w.out << indent << "  <geom name=\"" << name << "\" type=\"capsule\" fromto=\"0 0 "
+          << num(-FingerGeometry::half_length) << " 0 0 " << num(FingerGeometry::half_length)
+          << "\" size=\"" << num(FingerGeometry::radius)
+          << "\" contype=\"1\" conaffinity=\"3\" condim=\"4\"/>\n";
+    w.out << indent << "</body>\n";
+  }
+}
+
+void emit_link(Writer& w, const urdf::LinkConstSharedPtr& link, const std::string& indent) {
+  const std::string& name = link->name;
+  const HandParams& hand = w.scenario.hand;
+  if (name == "panda_hand") {
+    // The simulated soft hand's mass (the scenario's, fingers included), at its centre of mass.
+    const double palm_mass = std::max(0.05, hand.mass - 2.0 * FingerGeometry::mass);
+    const Vector3 com = w.tool_in_hand.R * hand.com + w.tool_in_hand.p;
+    w.out << indent << "<inertial pos=\"" << vec(com) << "\" mass=\"" << num(palm_mass)
+          << "\" diaginertia=\"1e-3 1e-3 1e-3\"/>\n";
+    w.out << indent << "<site name=\"" << kWristSite << "\" pos=\"0 0 0\"/>\n";
+  } else if (link->inertial && link->inertial->mass > 0.0) {
+    const urdf::Inertial& in = *link->inertial;
+    // The tensor in the link frame (fullinertia takes no orientation).
+    const Eigen::Quaterniond r(in.origin.rotation.w, in.origin.rotation.x, in.origin.rotation.y,
+                               in.origin.rotation.z);
+    Matrix3 I;
+    I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    const Matrix3 R = r.normalized().toRotationMatrix();
+    I = R * I * R.transpose();
+    const Vector3 c(in.origin.position.x, in.origin.position.y, in.origin.position.z);
+    w.out << indent << "<inertial pos=\"" << vec(c) << "\" mass=\"" << num(in.mass)
+          << "\" fullinertia=\"" << num(I(0, 0)) << " " << num(I(1, 1)) << " " << num(I(2, 2))
+          << " " << num(I(0, 1)) << " " << num(I(0, 2)) << " " << num(I(1, 2)) << "\"/>\n";
+  }
+  const auto& caps = w.model.collision_capsules();
+  for (std::size_t i = 0; i < caps.size(); ++i) {
+    if (caps[i].link != name) continue;
+    const bool sphere = (caps[i].b - caps[i].a).norm() < 1e-9;
+    w.out << indent << "<geom name=\"" << capsule_geom_name(i) << "\" ";
+    if (sphere) {
+      w.out << "type=\"sphere\" pos=\"" << vec(caps[i].a) << "\"";
+    } else {
+      w.out << "type=\"capsule\" fromto=\"" << vec(caps[i].a) << " " << vec(caps[i].b) << "\"";
+    }
+    w.out << " size=\"" << num(caps[i].radius) << "\" contype=\"1\" conaffinity=\"3\"/>\n";
+  }
+  if (name == w.tool_link) emit_fingers(w, indent);
+  std::vector<urdf::JointSharedPtr> children = link->child_joints;
+  std::sort(children.begin(), children.end(),
+            [](const auto& a, const auto& b) { return a->name < b->name; });
+  for (const urdf::JointSharedPtr& j : children) {
+    urdf::LinkConstSharedPtr c;
+    for (const auto& l : link->child_links) {
+      if (l->name == j->child_link_name) c = l;
+    }
+    if (!c) continue;
+    w.out << indent << "<body name=\"" << c->name << "\" "
+          << pose_attributes(j->parent_to_joint_origin_transform) << ">\n";
+    const bool actuated = j->type == urdf::Joint::REVOLUTE || j->type == urdf::Joint::CONTINUOUS;
+    if (actuated) {
+      const Vector3 axis(j->axis.x, j->axis.y, j->axis.z);
+      w.out << indent << "  <joint name=\"" << j->name << "\" type=\"hinge\" axis=\"" << vec(axis)
+            << "\"";
+      if (j->type == urdf::Joint::REVOLUTE && j->limits) {
+        w.out << " limited=\"true\" range=\"" << num(j->limits->lower) << " "
+              << num(j->limits->upper) << "\"";
+      }
+      w.out << " damping=\"" << num(w.params.joint_damping) << "\" frictionloss=\""
+            << num(w.params.joint_friction) << "\" armature=\"" << num(w.params.joint_armature)
+            << "\"/>\n";
+    } else if (j->type != urdf::Joint::FIXED) {
+      throw Error("mujoco world: joint '" + j->name +
+                  "': only revolute, continuous and fixed joints are supported");
+    }
+    emit_link(w, c, indent + "  ");
+    w.out << indent << "</body>\n";
+  }
+}
+
+}  // namespace
+
+std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model::RobotModel& model,
+                             const Scenario& scenario, const PhysicsParams& params) {
+  std::ifstream in(urdf_file);
+  if (!in) throw Error(urdf_file.string() + ": cannot read the URDF");
+  std::stringstream text;
+  text << in.rdbuf();
+  const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(text.str());
+  if (!u || !u->getRoot()) throw Error(urdf_file.string() + ": not a valid URDF");
+  if (u->getRoot()->name != model.base_link()) {
+    throw Error(urdf_file.string() + ": its root link '" + u->getRoot()->name +
+                "' is not the model's base '" + model.base_link() + "'");
+  }
+  for (const char* required : {"panda_hand", "panda_grasp_centre"}) {
+    if (!model.has_link(required)) {
+      throw Error(urdf_file.string() + ": the physics world needs the link '" + required + "'");
+    }
+  }
+  Writer w{model, scenario, params, "panda_grasp_centre", {}, {}};
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.num_joints());
+  w.tool_in_hand = compose(inverse(model.link_pose("panda_hand", q0)),
+                           model.link_pose("panda_grasp_centre", q0));
+
+  const RodParams& rod = scenario.rod;
+  const double h = scenario.dt / params.substeps;
+  std::ostringstream& o = w.out;
+  o << "<mujoco model=\"baton_handover\">\n";
+  o << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n";
+  o << "  <option timestep=\"" << num(h)
+    << "\" gravity=\"0 0 -9.81\" integrator=\"Euler\" cone=\"elliptic\" impratio=\"5\"/>\n";
+  o << "  <size nconmax=\"200\" njmax=\"1000\" nstack=\"2000000\"/>\n";
+  o << "  <default><geom friction=\"" << num(params.friction)
+    << " 0.005 0.0001\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\"/></default>\n";
+  o << "  <visual><quality shadowsize=\"2048\"/></visual>\n";
+  o << "  <worldbody>\n";
+  o << "    <light name=\"sun\" directional=\"true\" pos=\"1 -1 3\" dir=\"-0.3 0.3 -1\"/>\n";
+  o << "    <geom name=\"" << kTable << "\" type=\"plane\" pos=\"0 0 "
+    << num(scenario.world.table_height)
+    << "\" size=\"3 3 0.05\" contype=\"1\" conaffinity=\"1\" rgba=\"0.75 0.7 0.6 1\"/>\n";
+  o << "    <body name=\"" << model.base_link() << "\" pos=\"0 0 0\">\n";
+  emit_link(w, u->getRoot(), "      ");
+  o << "    </body>\n";
+  // The rod: a free body whose frame is {obj}; a capsule from its bottom to its top end.
+  const double bottom = -rod.grasp_height + rod.radius;
+  const double top = rod.length - rod.grasp_height - rod.radius;
+  const double L = rod.length, r = rod.radius, m = rod.mass;
+  const double ia = m * (3.0 * r * r + L * L) / 12.0, iz = 0.5 * m * r * r;
+  o << "    <body name=\"" << kRod << "\" pos=\"0 0 1\">\n";
+  o << "      <freejoint name=\"" << kRod << "\"/>\n";
+  o << "      <inertial pos=\"0 0 " << num(rod.com() - rod.grasp_height) << "\" mass=\"" << num(m)
+    << "\" diaginertia=\"" << num(ia) << " " << num(ia) << " " << num(iz) << "\"/>\n";
+  o << "      <geom name=\"" << kRod << "\" type=\"capsule\" fromto=\"0 0 " << num(bottom)
+    << " 0 0 " << num(std::max(top, bottom + 1e-4)) << "\" size=\"" << num(r)
+    << "\" contype=\"1\" conaffinity=\"1\" condim=\"4\" rgba=\"0.9 0.5 0.1 1\"/>\n";
+  o << "    </body>\n";
+  // The person's body capsules: mocap bodies colliding with the robot only (contype 2).
+  for (std::size_t b = 0; b < kBodyParts; ++b) {
+    const std::string part = person_geom_name(b);
+    o << "    <body name=\"" << part << "\" mocap=\"true\" pos=\"0 0 -5\">\n";
+    o << "      <geom name=\"" << part
+      << "\" type=\"capsule\" size=\"0.05 0.1\" contype=\"2\" conaffinity=\"0\" "
+         "rgba=\"0.3 0.5 0.8 1\"/>\n";
+    o << "    </body>\n";
+  }
+  o << "  </worldbody>\n";
+  // Contacts: the base and the first link stand on the table; adjacent links (in the chain of
+  // links with capsules) and the hand's parts do not collide with each other.
+  o << "  <contact>\n";
+  o << "    <exclude body1=\"world\" body2=\"" << model.base_link() << "\"/>\n";
+  std::vector<std::string> links;
+  for (const auto& c : model.collision_capsules()) {
+    if (std::find(links.begin(), links.end(), c.link) == links.end()) links.push_back(c.link);
+  }
+  std::sort(links.begin(), links.end(), [&](const std::string& a, const std::string& b) {
+    return model.link_index(a) < model.link_index(b);
+  });
+  if (links.size() > 1) o << "    <exclude body1=\"world\" body2=\"" << links[1] << "\"/>\n";
+  for (std::size_t i = 0; i + 1 < links.size(); ++i) {
+    o << "    <exclude body1=\"" << links[i] << "\" body2=\"" << links[i + 1] << "\"/>\n";
+  }
+  for (const char* f : {kFingerA, kFingerB}) {
+    o << "    <exclude body1=\"" << f << "\" body2=\"panda_hand\"/>\n";
+    o << "    <exclude body1=\"" << f << "\" body2=\"panda_link7\"/>\n";
+  }
+  o << "    <exclude body1=\"" << kFingerA << "\" body2=\"" << kFingerB << "\"/>\n";
+  o << "  </contact>\n";
+  // One actuator: the first finger follows the closure, the second is coupled to it. The gain
+  // squeezes a rod of this radius with params.finger_force per finger (the actuator's force is
+  // shared by both fingers through the coupling).
+  const double stop = FingerGeometry::travel - rod.radius - FingerGeometry::radius;
+  const double kp = 2.0 * params.finger_force / std::max(1e-3, FingerGeometry::travel - stop);
+  o << "  <equality><joint joint1=\"" << kFingerB << "\" joint2=\"" << kFingerA
+    << "\" polycoef=\"0 1 0 0 0\"/></equality>\n";
+  o << "  <actuator><position name=\"" << kHandActuator << "\" joint=\"" << kFingerA << "\" kp=\""
+    << num(kp) << "\" ctrllimited=\"true\" ctrlrange=\"0 " << num(FingerGeometry::travel)
+    << "\"/></actuator>\n";
+  o << "  <sensor><force name=\"wrist_force\" site=\"" << kWristSite
+    << "\"/><torque name=\"wrist_torque\" site=\"" << kWristSite << "\"/></sensor>\n";
+  o << "</mujoco>\n";
+  return o.str();
+}
+
+}  // namespace baton::sim

@@ -1,0 +1,780 @@
+#include "baton/sim/mujoco_world.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+#include "baton/error.hpp"
+#include "mujoco_names.hpp"
+
+namespace baton::sim {
+
+namespace {
+
+constexpr double kGravity = 9.81;
+constexpr std::size_t kEventCapacity = 256;
+constexpr double kHoldForce = 0.2;  // a finger presses the rod with more than this: touching [N]
+constexpr double kDivergedSpeed = 1e3;  // a joint or the rod faster than this: diverged [rad/s]
+
+std::uint64_t sub_seed(std::uint64_t seed, std::uint64_t stream) noexcept {
+  return seed * 0x9e3779b97f4a7c15ULL + stream * 0xd1b54a32d192ed03ULL + 1;
+}
+
+Eigen::VectorXd initial_q(const model::RobotModel& model, const Scenario& s) {
+  if (s.q0.size() > 0) return s.q0;
+  if (model.num_joints() == 7) return model::panda_ready_configuration();
+  return Eigen::VectorXd::Zero(model.num_joints());
+}
+
+using RowMatrix3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+
+Frame body_frame(const mjData* d, int body) noexcept {
+  Frame f;
+  f.p = Eigen::Map<const Vector3>(d->xpos + 3 * body);
+  f.R = Eigen::Map<const RowMatrix3>(d->xmat + 9 * body);
+  return f;
+}
+
+Vector3 rotation_vector(const Matrix3& R) noexcept {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+// What a geom is in the judge's eyes.
+enum class Role : std::uint8_t { other, robot, finger_a, finger_b, rod, table, person };
+
+int rank(Role r) noexcept {
+  switch (r) {
+    case Role::robot:
+      return 0;
+    case Role::finger_a:
+    case Role::finger_b:
+      return 1;
+    case Role::rod:
+      return 2;
+    default:
+      return 3;
+  }
+}
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const noexcept { mj_deleteData(d); }
+};
+
+}  // namespace
+
+struct MujocoWorld::Impl {
+  std::shared_ptr<const model::RobotModel> model;
+  Scenario scenario;
+  PhysicsParams params;
+  std::unique_ptr<mjModel, ModelDeleter> m;
+  std::unique_ptr<mjData, DataDeleter> d;
+  Robot command;  // the command checks and the desired position q_d
+  Robot actual;   // MuJoCo's joint state
+  SoftHand hand;
+  Human human;
+  Tracker tracker;
+  WrenchSensor wrench;
+  HandMotionEstimator hand_motion;
+  Measurements meas;
+  Truth truth;
+  WorldStatus status;
+  std::vector<CollisionEvent> events;
+  std::size_t event_count = 0;
+
+  // Indices into MuJoCo's arrays.
+  std::vector<int> qpos_adr, dof_adr;
+  int rod_body = -1, rod_qpos = -1, rod_dof = -1, rod_geom = -1;
+  int finger_qpos = -1, finger_b_qpos = -1, hand_actuator = -1, wrist_site = -1;
+  int force_adr = -1, torque_adr = -1;
+  int tool_body = -1;
+  std::array<int, kBodyParts> person_body{}, person_geom{};
+  std::vector<Role> role;         // per geom
+  std::vector<int> geom_capsule;  // per geom: the robot capsule index, or the body part
+  int hand_link = -1;
+  std::size_t ncap = 0;
+
+  // Per step.
+  Eigen::VectorXd q, qd, q_d_prev, tau, tau_prev, qdot_c;
+  Body body{};
+  Vector3 target_grip_prev = Vector3::Zero();
+  Vector3 rod_p_prev = Vector3::Zero();
+  Vector3 person_force = Vector3::Zero();
+  bool robot_holds = false;
+  bool human_held = false;
+  bool finger_a_touch = false, finger_b_touch = false;
+  double robot_rod_force = 0.0;  // normal force robot geoms exert on the rod [N]
+  double force_over_since = -1.0;
+  // Touching now / before, per pair (robot capsule × {person part, rod, table, hand back, self}).
+  std::vector<char> touch, touched;
+
+  Impl(std::shared_ptr<const model::RobotModel> model_ptr, const Scenario& s,
+       const std::filesystem::path& urdf, const PhysicsParams& p);
+  void load(const std::string& xml, const std::filesystem::path& urdf);
+  void index();
+  void place_initial();
+  void set_person_body() noexcept;
+  void apply_person_force(double dt) noexcept;
+  void control_torque(double alpha) noexcept;
+  void read_contacts() noexcept;
+  void read_wrench() noexcept;
+  void record(CollisionKind kind, int capsule, std::string_view other, double depth) noexcept;
+  void check_limits() noexcept;
+  void fill_truth() noexcept;
+  Frame rod_frame() const noexcept { return body_frame(d.get(), rod_body); }
+  void rod_axis(const Frame& rod, Vector3& bottom, Vector3& top) const noexcept {
+    const RodParams& r = scenario.rod;
+    bottom = rod.p - r.grasp_height * rod.R.col(2);
+    top = rod.p + (r.length - r.grasp_height) * rod.R.col(2);
+  }
+  std::size_t pair(std::size_t capsule, std::size_t other) const noexcept {
+    return capsule * (ncap + kBodyParts + 3) + other;
+  }
+};
+
+MujocoWorld::Impl::Impl(std::shared_ptr<const model::RobotModel> model_ptr, const Scenario& s,
+                        const std::filesystem::path& urdf, const PhysicsParams& p)
+    : model(model_ptr ? std::move(model_ptr) : throw Error("sim::MujocoWorld: no robot model")),
+      scenario((validate(s, "scenario '" + s.name + "'"), s)),
+      params(p),
+      command(model, initial_q(*model, scenario)),
+      actual(model, initial_q(*model, scenario)),
+      hand(scenario.hand),
+      human(scenario.human, scenario.rod, scenario.world.table_height, sub_seed(scenario.seed, 1)),
+      tracker(scenario.tracker, scenario.dt, sub_seed(scenario.seed, 2)),
+      wrench(scenario.wrench, scenario.dt, sub_seed(scenario.seed, 3)) {
+  if (model->num_joints() != 7) {
+    throw Error("sim::MujocoWorld: the physics world drives a 7-joint Panda; the model has " +
+                std::to_string(model->num_joints()) + " joints");
+  }
+  if (params.substeps < 1 || params.substeps > 100) {
+    throw Error("sim::MujocoWorld: substeps must be in [1, 100]");
+  }
+  load(mujoco_model_xml(urdf, *model, scenario, params), urdf);
+  index();
+  events.resize(kEventCapacity);
+  const int n = model->num_joints();
+  q = Eigen::VectorXd::Zero(n);
+  qd = q;
+  tau = q;
+  tau_prev = q;
+  qdot_c = q;
+  q_d_prev = command.q();
+  touch.assign(ncap * (ncap + kBodyParts + 3), 0);
+  touched = touch;
+  place_initial();
+}
+
+void MujocoWorld::Impl::load(const std::string& xml, const std::filesystem::path& urdf) {
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* file = "baton_handover.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(xml.size())) != 0) {
+    throw Error("sim::MujocoWorld: cannot make MuJoCo's virtual file");
+  }
+  const int i = mj_findFileVFS(vfs.get(), file);
+  std::memcpy(vfs->filedata[i], xml.data(), xml.size());
+  char error[1000] = "";
+  mjModel* raw = mj_loadXML(file, vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (!raw) {
+    throw Error("sim::MujocoWorld: MuJoCo rejected the model generated from " + urdf.string() +
+                ": " + error);
+  }
+  m.reset(raw);
+  d.reset(mj_makeData(m.get()));
+  if (!d) throw Error("sim::MujocoWorld: mj_makeData failed");
+}
+
+void MujocoWorld::Impl::index() {
+  const mjModel* mm = m.get();
+  const auto id = [&](mjtObj type, const std::string& name) {
+    const int k = mj_name2id(mm, type, name.c_str());
+    if (k < 0) throw Error("sim::MujocoWorld: the model has no '" + name + "'");
+    return k;
+  };
+  for (const model::Joint& j : model->joints()) {
+    const int k = id(mjOBJ_JOINT, j.name);
+    qpos_adr.push_back(mm->jnt_qposadr[k]);
+    dof_adr.push_back(mm->jnt_dofadr[k]);
+  }
+  rod_body = id(mjOBJ_BODY, kRod);
+  rod_qpos = mm->jnt_qposadr[id(mjOBJ_JOINT, kRod)];
+  rod_dof = mm->jnt_dofadr[id(mjOBJ_JOINT, kRod)];
+  finger_qpos = mm->jnt_qposadr[id(mjOBJ_JOINT, kFingerA)];
+  finger_b_qpos = mm->jnt_qposadr[id(mjOBJ_JOINT, kFingerB)];
+  hand_actuator = id(mjOBJ_ACTUATOR, kHandActuator);
+  wrist_site = id(mjOBJ_SITE, kWristSite);
+  force_adr = mm->sensor_adr[id(mjOBJ_SENSOR, "wrist_force")];
+  torque_adr = mm->sensor_adr[id(mjOBJ_SENSOR, "wrist_torque")];
+  tool_body = id(mjOBJ_BODY, "panda_grasp_centre");
+  if (model->has_link("panda_hand")) hand_link = model->link_index("panda_hand");
+  ncap = model->collision_capsules().size();
+  role.assign(static_cast<std::size_t>(mm->ngeom), Role::other);
+  geom_capsule.assign(static_cast<std::size_t>(mm->ngeom), -1);
+  for (std::size_t i = 0; i < ncap; ++i) {
+    const auto g = static_cast<std::size_t>(id(mjOBJ_GEOM, capsule_geom_name(i)));
+    role[g] = Role::robot;
+    geom_capsule[g] = static_cast<int>(i);
+  }
+  role[static_cast<std::size_t>(id(mjOBJ_GEOM, kFingerA))] = Role::finger_a;
+  role[static_cast<std::size_t>(id(mjOBJ_GEOM, kFingerB))] = Role::finger_b;
+  rod_geom = id(mjOBJ_GEOM, kRod);
+  role[static_cast<std::size_t>(rod_geom)] = Role::rod;
+  role[static_cast<std::size_t>(id(mjOBJ_GEOM, kTable))] = Role::table;
+  for (std::size_t b = 0; b < kBodyParts; ++b) {
+    const int body_id = id(mjOBJ_BODY, person_geom_name(b));
+    person_body[b] = mm->body_mocapid[body_id];
+    person_geom[b] = id(mjOBJ_GEOM, person_geom_name(b));
+    role[static_cast<std::size_t>(person_geom[b])] = Role::person;
+    geom_capsule[static_cast<std::size_t>(person_geom[b])] = static_cast<int>(b);
+  }
+}
+
+void MujocoWorld::Impl::place_initial() {
+  mjData* dd = d.get();
+  const Eigen::VectorXd& q0 = command.q();
+  for (std::size_t i = 0; i < qpos_adr.size(); ++i)
+    dd->qpos[qpos_adr[i]] = q0[static_cast<Eigen::Index>(i)];
+  mj_kinematics(m.get(), dd);
+  Frame rod;
+  if (scenario.human.role == HumanRole::receiver) {
+    // The rod in the closed hand: its axis along z_tf, against the palm, the fingers on it.
+    hand.set_closed();
+    const Frame tf = body_frame(dd, tool_body);
+    double palm_front = -std::numeric_limits<double>::infinity();
+    if (hand_link >= 0) {
+      const auto& caps = model->collision_capsules();
+      const Frame hand_frame = actual.link_poses()[static_cast<std::size_t>(hand_link)];
+      for (const auto& c : caps) {
+        if (model->link_index(c.link) != hand_link) continue;
+        for (const Vector3& e : {c.a, c.b}) {
+          const Vector3 local = tf.R.transpose() * (hand_frame.R * e + hand_frame.p - tf.p);
+          palm_front = std::max(palm_front, local.x() + c.radius);
+        }
+      }
+    }
+    const double x = std::isfinite(palm_front) ? palm_front + scenario.rod.radius + 1e-3 : 0.0;
+    rod.R = tf.R;
+    rod.p = tf.p + x * tf.R.col(0);
+    const double closed = FingerGeometry::travel - scenario.rod.radius - FingerGeometry::radius;
+    dd->qpos[finger_qpos] = closed;
+    dd->qpos[finger_b_qpos] = closed;
+    dd->ctrl[hand_actuator] = FingerGeometry::travel;
+    robot_holds = true;
+  } else {
+    rod = human.target();
+  }
+  Eigen::Map<Vector3>(dd->qpos + rod_qpos) = rod.p;
+  const Eigen::Quaterniond qr(rod.R);
+  dd->qpos[rod_qpos + 3] = qr.w();
+  dd->qpos[rod_qpos + 4] = qr.x();
+  dd->qpos[rod_qpos + 5] = qr.y();
+  dd->qpos[rod_qpos + 6] = qr.z();
+  rod_p_prev = rod.p;
+  target_grip_prev = human.grip_point(human.target());
+  mj_kinematics(m.get(), dd);
+  set_person_body();
+  mj_forward(m.get(), dd);
+  for (std::size_t i = 0; i < dof_adr.size(); ++i)
+    dd->qfrc_applied[dof_adr[i]] = dd->qfrc_bias[dof_adr[i]];
+  mj_forward(m.get(), dd);
+  for (std::size_t i = 0; i < qpos_adr.size(); ++i)
+    q[static_cast<Eigen::Index>(i)] = dd->qpos[qpos_adr[i]];
+  actual.set_state(q, qd, scenario.dt);
+  hand_motion.reset(actual.tool());
+  human_held = human.holds();
+  meas.q = q;
+  read_contacts();
+  read_wrench();
+  Vector3 bottom, top;
+  rod_axis(rod_frame(), bottom, top);
+  tracker.prime(rod_frame(),
+                !(scenario.tracker.occlusion &&
+                  line_of_sight_blocked(scenario.tracker.position, top, actual.capsules(), 0.01)));
+  meas.object = tracker.output();
+  meas.wrench = wrench.noiseless(truth.wrench, hand_motion.motion());
+  meas.hand = hand.state();
+  meas.hand_closure = hand.closure();
+  fill_truth();
+}
+
+void MujocoWorld::Impl::set_person_body() noexcept {
+  const Frame rod = rod_frame();
+  body = human.body(human.holds() ? human.grip_point(rod) : human.free_hand());
+  mjData* dd = d.get();
+  for (std::size_t b = 0; b < kBodyParts; ++b) {
+    const WorldCapsule& c = body[b];
+    const Vector3 axis = c.b - c.a;
+    const double len = axis.norm();
+    const Eigen::Quaterniond qb =
+        len > 1e-9 ? Eigen::Quaterniond::FromTwoVectors(Vector3::UnitZ(), axis / len)
+                   : Eigen::Quaterniond::Identity();
+    const int k = person_body[b];
+    Eigen::Map<Vector3>(dd->mocap_pos + 3 * k) = 0.5 * (c.a + c.b);
+    dd->mocap_quat[4 * k] = qb.w();
+    dd->mocap_quat[4 * k + 1] = qb.x();
+    dd->mocap_quat[4 * k + 2] = qb.y();
+    dd->mocap_quat[4 * k + 3] = qb.z();
+    // The capsule's size follows the body (the person leans in); mjModel is ours to change.
+    const int g = person_geom[b];
+    m->geom_size[3 * g] = c.radius;
+    m->geom_size[3 * g + 1] = std::max(1e-4, 0.5 * len);
+    m->geom_rbound[g] = c.radius + 0.5 * len;
+  }
+}
+
+void MujocoWorld::Impl::apply_person_force(double dt) noexcept {
+  // The person's arm: Human::force_on_rod (the spring to the target grip and the weight share,
+  // scaled by the grip), a damper on the grip point's velocity relative to the target's, and a
+  // rotational spring-damper to the target orientation; applied at the grip point.
+  mjData* dd = d.get();
+  double* xf = dd->xfrc_applied + 6 * rod_body;
+  std::fill(xf, xf + 6, 0.0);
+  person_force.setZero();
+  if (!human.holds()) return;
+  const Frame rod = rod_frame();
+  const RodParams& r = scenario.rod;
+  const double grip = human.grip_strength();
+  double vel[6];
+  mj_objectVelocity(m.get(), dd, mjOBJ_BODY, rod_body, vel, 0);
+  const Vector3 w(vel[0], vel[1], vel[2]);
+  const Vector3 v(vel[3], vel[4], vel[5]);
+  const Vector3 grip_point = human.grip_point(rod);
+  const Vector3 v_grip = v + w.cross(grip_point - rod.p);
+  const Vector3 target_grip = human.grip_point(human.target());
+  const Vector3 v_target = (target_grip - target_grip_prev) / dt;
+  const double c = 2.0 * params.arm_damping_ratio * std::sqrt(scenario.human.stiffness * r.mass);
+  const Vector3 F = human.force_on_rod(rod, r.mass) - grip * c * (v_grip - v_target);
+  const double lever = r.com() - r.grip_height;
+  const double inertia =
+      r.mass * (3.0 * r.radius * r.radius + r.length * r.length) / 12.0 + r.mass * lever * lever;
+  const double kr = params.wrist_stiffness;
+  const double cr = 2.0 * params.arm_damping_ratio * std::sqrt(kr * inertia);
+  const Vector3 torque =
+      grip * (kr * rotation_vector(human.target().R * rod.R.transpose()) - cr * w);
+  const Vector3 com = Eigen::Map<const Vector3>(dd->xipos + 3 * rod_body);
+  const Vector3 moment = torque + (grip_point - com).cross(F);
+  for (int i = 0; i < 3; ++i) {
+    xf[i] = F[i];
+    xf[3 + i] = moment[i];
+  }
+  person_force = F;
+}
+
+void MujocoWorld::Impl::control_torque(double alpha) noexcept {
+  // Joint impedance to the desired state (interpolated within the control step), the Panda's
+  // torque-rate and torque limits, then gravity and Coriolis compensation (docs/physics.md).
+  mjData* dd = d.get();
+  const double h = m->opt.timestep;
+  const Eigen::VectorXd& q_d = command.q();
+  for (std::size_t i = 0; i < qpos_adr.size(); ++i) {
+    const auto e = static_cast<Eigen::Index>(i);
+    const double qdes = q_d_prev[e] + alpha * (q_d[e] - q_d_prev[e]);
+    double t = params.kp[i] * (qdes - dd->qpos[qpos_adr[i]]) +
+               params.kd[i] * (qdot_c[e] - dd->qvel[dof_adr[i]]);
+    const double rate = params.torque_rate_limit * h;
+    t = std::clamp(t, tau_prev[e] - rate, tau_prev[e] + rate);
+    t = std::clamp(t, -params.torque_limit[i], params.torque_limit[i]);
+    tau[e] = t;
+    tau_prev[e] = t;
+    dd->qfrc_applied[dof_adr[i]] = dd->qfrc_bias[dof_adr[i]] + t;
+  }
+}
+
+void MujocoWorld::Impl::record(CollisionKind kind, int capsule, std::string_view other,
+                               double depth) noexcept {
+  status.failed = true;
+  if (event_count >= events.size()) {
+    ++status.events_dropped;
+    return;
+  }
+  CollisionEvent& e = events[event_count++];
+  e.time = meas.time;
+  e.kind = kind;
+  e.capsule = capsule;
+  e.link = model->collision_capsules()[static_cast<std::size_t>(capsule)].link;
+  e.other = other;
+  e.depth = depth;
+}
+
+void MujocoWorld::Impl::read_contacts() noexcept {
+  const mjData* dd = d.get();
+  std::fill(touch.begin(), touch.end(), 0);
+  finger_a_touch = finger_b_touch = false;
+  robot_rod_force = 0.0;
+  bool rod_on_table = false;
+  const bool rod_held = robot_holds || human.holds();
+  const Frame tf = body_frame(dd, tool_body);
+  const double back = -scenario.contact.palm_depth;
+  for (int i = 0; i < dd->ncon; ++i) {
+    const mjContact& c = dd->contact[i];
+    auto g1 = static_cast<std::size_t>(c.geom1), g2 = static_cast<std::size_t>(c.geom2);
+    Role r1 = role[g1], r2 = role[g2];
+    // Ordered: robot, then fingers, then the rod, then the rest.
+    if (rank(r2) < rank(r1)) {
+      std::swap(g1, g2);
+      std::swap(r1, r2);
+    }
+    double f[6];
+    mj_contactForce(m.get(), dd, i, f);
+    const double normal = f[0];
+    const double depth = -c.dist;
+    const bool fingers = r1 == Role::finger_a || r1 == Role::finger_b;
+    if (fingers && r2 == Role::rod) {
+      robot_rod_force += normal;
+      if (normal > kHoldForce) (r1 == Role::finger_a ? finger_a_touch : finger_b_touch) = true;
+      continue;
+    }
+    if (r1 == Role::rod && r2 == Role::table) {
+      rod_on_table = true;
+      continue;
+    }
+    if (fingers && (r2 == Role::person || r2 == Role::table)) {
+      // A finger is part of the hand: judged as the hand's capsule.
+      if (hand_link < 0 || depth <= 0.0) continue;
+      for (std::size_t k = 0; k < ncap; ++k) {
+        if (model->link_index(model->collision_capsules()[k].link) != hand_link) continue;
+        const std::size_t other =
+            r2 == Role::person ? static_cast<std::size_t>(geom_capsule[g2]) : ncap + kBodyParts;
+        touch[pair(k, other)] = 1;
+        if (!touched[pair(k, other)]) {
+          if (r2 == Role::person) {
+            record(CollisionKind::robot_person, static_cast<int>(k),
+                   to_string(static_cast<BodyPart>(geom_capsule[g2])), depth);
+          } else {
+            record(CollisionKind::robot_table, static_cast<int>(k), {}, depth);
+          }
+        }
+        break;
+      }
+      continue;
+    }
+    if (r1 != Role::robot) continue;
+    const auto k = static_cast<std::size_t>(geom_capsule[g1]);
+    const bool is_hand = model->link_index(model->collision_capsules()[k].link) == hand_link;
+    if (r2 == Role::rod) {
+      robot_rod_force += normal;
+      if (!rod_held || depth <= 0.0) continue;
+      // The palm (the hand capsule's front) holds the rod; its back, sides and other links
+      // strike it.
+      const Vector3 p = Eigen::Map<const Vector3>(c.pos);
+      const Vector3 local = tf.R.transpose() * (p - tf.p);
+      const bool palm =
+          is_hand && local.x() >= back && std::abs(local.y()) <= scenario.contact.palm_half_width;
+      if (palm) continue;
+      const std::size_t other = ncap + kBodyParts + 1;
+      touch[pair(k, other)] = 1;
+      if (!touched[pair(k, other)]) {
+        record(is_hand ? CollisionKind::rod_hand_back : CollisionKind::rod_link,
+               static_cast<int>(k), {}, depth);
+      }
+    } else if (r2 == Role::person && depth > 0.0) {
+      const auto part = static_cast<std::size_t>(geom_capsule[g2]);
+      touch[pair(k, part)] = 1;
+      if (!touched[pair(k, part)]) {
+        record(CollisionKind::robot_person, static_cast<int>(k),
+               to_string(static_cast<BodyPart>(part)), depth);
+      }
+    } else if (r2 == Role::table && depth > 0.0) {
+      touch[pair(k, ncap + kBodyParts)] = 1;
+      if (!touched[pair(k, ncap + kBodyParts)]) {
+        record(CollisionKind::robot_table, static_cast<int>(k), {}, depth);
+      }
+    } else if (r2 == Role::robot && depth > 0.0) {
+      const auto k2 = static_cast<std::size_t>(geom_capsule[g2]);
+      const std::size_t a = std::min(k, k2), b = std::max(k, k2);
+      touch[pair(a, kBodyParts + 3 + b)] = 1;
+      if (!touched[pair(a, kBodyParts + 3 + b)]) {
+        record(CollisionKind::self, static_cast<int>(a), model->collision_capsules()[b].link,
+               depth);
+      }
+    }
+  }
+  touched.swap(touch);
+  // The robot holds the rod while both fingers press on it.
+  const bool holds = finger_a_touch && finger_b_touch;
+  if (robot_holds && !holds && hand.state() == HandState::opening) {
+    status.robot_release_time = meas.time;
+  }
+  robot_holds = holds;
+  if (rod_on_table && !robot_holds && !human.holds() && !status.rod_dropped) {
+    status.rod_dropped = true;
+    status.drop_time = meas.time;
+  }
+}
+
+void MujocoWorld::Impl::read_wrench() noexcept {
+  // MuJoCo's force/torque sensor: the force the flange exerts on the hand's subtree (the hand, the
+  // fingers and through them what the hand holds), in the site's frame, the torque about the
+  // site. To {w}, the moment about the {tf} origin.
+  const mjData* dd = d.get();
+  const Matrix3 Rs = Eigen::Map<const RowMatrix3>(dd->site_xmat + 9 * wrist_site);
+  const Vector3 ps = Eigen::Map<const Vector3>(dd->site_xpos + 3 * wrist_site);
+  const Vector3 F = Rs * Eigen::Map<const Vector3>(dd->sensordata + force_adr);
+  const Vector3 M = Rs * Eigen::Map<const Vector3>(dd->sensordata + torque_adr);
+  const Frame tf = body_frame(dd, tool_body);
+  truth.wrench.force = F;
+  truth.wrench.moment = M + (ps - tf.p).cross(F);
+  truth.human_force = person_force;
+  truth.human_load = person_force.z();
+  // Force exchanged through the rod beyond the weight (as the kinematic world defines it).
+  if (robot_holds && human.holds()) {
+    truth.contact_force =
+        (person_force - human.weight_share() * scenario.rod.mass * kGravity * Vector3::UnitZ())
+            .norm();
+  } else if (human.holds()) {
+    truth.contact_force = robot_rod_force;
+  } else {
+    truth.contact_force = 0.0;
+  }
+}
+
+void MujocoWorld::Impl::check_limits() noexcept {
+  const double f = truth.contact_force;
+  if (status.force_limit_time < 0.0) {
+    status.force_limit_peak = std::max(status.force_limit_peak, f);
+    if (f > WorldLimits::contact_force) {
+      if (force_over_since < 0.0) force_over_since = meas.time;
+      if (meas.time - force_over_since > WorldLimits::contact_force_time + 1e-12) {
+        status.force_limit_time = meas.time;
+      }
+    } else {
+      force_over_since = -1.0;
+    }
+  }
+  if (human_held && !human.holds() && !robot_holds && status.let_go_time < 0.0) {
+    status.let_go_time = meas.time;
+    status.let_go_unreached = truth.axis_distance > WorldLimits::reach_distance;
+  }
+  human_held = human.holds();
+  if (status.withdrew_time < 0.0 && human.withdrew_time() >= 0.0) {
+    status.withdrew_time = human.withdrew_time();
+  }
+}
+
+void MujocoWorld::Impl::fill_truth() noexcept {
+  const Frame rod = rod_frame();
+  const Frame& tf = actual.tool();
+  Vector3 bottom, top;
+  rod_axis(rod, bottom, top);
+  const double s = closest_on_segment(bottom, top, tf.p);
+  truth.object = rod;
+  truth.tool = tf;
+  truth.holder = robot_holds ? (human.holds() ? RodHolder::both : RodHolder::robot)
+                             : (human.holds() ? RodHolder::human : RodHolder::none);
+  truth.hand_object_distance = (tf.p - rod.p).norm();
+  truth.axis_distance = (bottom + s * (top - bottom) - tf.p).norm();
+  truth.axis_angle = std::acos(std::min(1.0, std::abs(rod.R.col(2).dot(tf.R.col(2)))));
+  truth.human_hand = human.holds() ? human.grip_point(rod) : human.free_hand();
+  truth.human_phase = human.phase();
+  truth.human_grip = human.holds() ? human.grip_strength() : 0.0;
+  truth.rod_falling = !robot_holds && !human.holds() && !status.rod_dropped;
+  truth.rod_dropped = status.rod_dropped;
+  double closest = std::numeric_limits<double>::infinity(), closest_hand = closest;
+  for (const WorldCapsule& c : actual.capsules()) {
+    for (std::size_t b = 0; b < kBodyParts; ++b) {
+      const double dist = capsule_distance(c, body[b]);
+      closest = std::min(closest, dist);
+      if (b <= static_cast<std::size_t>(BodyPart::forearm)) {
+        closest_hand = std::min(closest_hand, dist);
+      }
+    }
+  }
+  truth.human_robot_distance = closest;
+  truth.hand_robot_distance = closest_hand;
+}
+
+MujocoWorld::MujocoWorld(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario,
+                         const std::filesystem::path& urdf, const PhysicsParams& params)
+    : impl_(std::make_unique<Impl>(std::move(model), scenario, urdf, params)) {}
+
+MujocoWorld::~MujocoWorld() = default;
+MujocoWorld::MujocoWorld(MujocoWorld&&) noexcept = default;
+MujocoWorld& MujocoWorld::operator=(MujocoWorld&&) noexcept = default;
+
+const Measurements& MujocoWorld::step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
+                                      HandCommand hand_command) noexcept {
+  Impl& w = *impl_;
+  mjData* d = w.d.get();
+  const double dt = w.scenario.dt;
+  const std::uint64_t k = ++w.status.steps;
+  const double t = static_cast<double>(k) * dt;
+  w.meas.time = t;
+  if (w.status.diverged_time >= 0.0) return w.meas;  // the physics has failed: frozen
+  // What the person perceives comes from the previous step.
+  HumanPerception in;
+  in.rod = w.rod_frame();
+  in.rod_velocity = (in.rod.p - w.rod_p_prev) / dt;
+  in.robot_holds = w.robot_holds;
+  in.load = w.truth.human_load;
+  in.robot_hand = w.actual.tool().p;
+  in.robot_hand_speed = w.actual.tool_velocity().norm();
+  w.rod_p_prev = in.rod.p;
+
+  // The command: checked like a Panda checks it, integrated into the desired position.
+  w.q_d_prev = w.command.q();
+  w.command.step(qdot, dt);
+  w.qdot_c = w.command.qdot();
+  const bool finished_closing = w.hand.step(hand_command, dt);
+  d->ctrl[w.hand_actuator] = w.hand.closure() * FingerGeometry::travel;
+  w.human.step(t, dt, in);
+  w.set_person_body();
+
+  const int n = w.params.substeps;
+  for (int s = 0; s < n; ++s) {
+    mj_step1(w.m.get(), d);
+    w.apply_person_force(dt);
+    w.control_torque(static_cast<double>(s + 1) / n);
+    mj_step2(w.m.get(), d);
+  }
+  w.target_grip_prev = w.human.grip_point(w.human.target());
+  // Contacts, body poses and sensors are those of the last substep's start (mj_step2 integrates
+  // after computing them): half a millisecond old at the default two substeps.
+
+  bool finite = true;
+  for (int i = 0; i < w.m->nq && finite; ++i)
+    finite = std::isfinite(d->qpos[i]);
+  for (int i = 0; i < w.m->nv && finite; ++i)
+    finite = std::abs(d->qvel[i]) < kDivergedSpeed;
+  if (!finite || d->warning[mjWARN_BADQACC].number > 0) {
+    w.status.diverged_time = t;
+    w.status.failed = true;
+    return w.meas;
+  }
+  for (std::size_t i = 0; i < w.qpos_adr.size(); ++i) {
+    w.q[static_cast<Eigen::Index>(i)] = d->qpos[w.qpos_adr[i]];
+    w.qd[static_cast<Eigen::Index>(i)] = d->qvel[w.dof_adr[i]];
+  }
+  w.actual.set_state(w.q, w.qd, dt);
+  w.hand_motion.update(w.actual.tool(), dt);
+
+  w.read_contacts();
+  if (finished_closing) {
+    // The grasp is decided when the hand has closed (as in the kinematic world): both fingers
+    // press on the rod.
+    if (w.robot_holds) {
+      ++w.status.grasps;
+      if (w.status.grasp_time < 0.0) w.status.grasp_time = t;
+    } else {
+      ++w.status.failed_grasps;
+    }
+  }
+  w.read_wrench();
+  w.fill_truth();
+  w.check_limits();
+  const Frame rod = w.rod_frame();
+  Vector3 bottom, top;
+  w.rod_axis(rod, bottom, top);
+  const bool occluded =
+      w.tracker.captures_at(k) && w.scenario.tracker.occlusion &&
+      line_of_sight_blocked(w.scenario.tracker.position, top, w.actual.capsules(), 0.01);
+  w.tracker.step(k, rod, !occluded);
+  w.wrench.step(w.truth.wrench, w.hand_motion.motion());
+
+  w.meas.q = w.q;
+  w.meas.object = w.tracker.output();
+  w.meas.wrench = w.wrench.output();
+  w.meas.hand = w.hand.state();
+  w.meas.hand_closure = w.hand.closure();
+  w.status.robot = w.command.status();
+  w.status.time_up = t >= w.scenario.duration - 0.5 * dt;
+  return w.meas;
+}
+
+const Measurements& MujocoWorld::measurements() const noexcept {
+  return impl_->meas;
+}
+const Truth& MujocoWorld::truth() const noexcept {
+  return impl_->truth;
+}
+const WorldStatus& MujocoWorld::status() const noexcept {
+  return impl_->status;
+}
+std::span<const CollisionEvent> MujocoWorld::collisions() const noexcept {
+  return {impl_->events.data(), impl_->event_count};
+}
+const Scenario& MujocoWorld::scenario() const noexcept {
+  return impl_->scenario;
+}
+const model::RobotModel& MujocoWorld::model() const noexcept {
+  return *impl_->model;
+}
+const Robot& MujocoWorld::robot() const noexcept {
+  return impl_->actual;
+}
+const Human& MujocoWorld::human() const noexcept {
+  return impl_->human;
+}
+const Eigen::VectorXd& MujocoWorld::desired_q() const noexcept {
+  return impl_->command.q();
+}
+const Eigen::VectorXd& MujocoWorld::torque() const noexcept {
+  return impl_->tau;
+}
+double MujocoWorld::finger_closure() const noexcept {
+  return impl_->d->qpos[impl_->finger_qpos] / FingerGeometry::travel;
+}
+const mjModel_* MujocoWorld::mj_model() const noexcept {
+  return impl_->m.get();
+}
+const mjData_* MujocoWorld::mj_data() const noexcept {
+  return impl_->d.get();
+}
+
+void MujocoWorld::continue_from(const WorldBackend& previous) {
+  const auto* p = dynamic_cast<const MujocoWorld*>(&previous);
+  if (!p) {
+    throw Error("sim::MujocoWorld: cannot continue from a '" + std::string(previous.name()) +
+                "' world (a trial's stages run in one kind of world)");
+  }
+  Impl& w = *impl_;
+  const Impl& o = *p->impl_;
+  if (o.m->nq != w.m->nq || o.m->nv != w.m->nv || o.m->nu != w.m->nu) {
+    throw Error(
+        "sim::MujocoWorld: the next stage's model differs from the previous one's (the "
+        "rod and the hand must stay the same)");
+  }
+  mjData* d = w.d.get();
+  std::copy(o.d->qpos, o.d->qpos + w.m->nq, d->qpos);
+  std::copy(o.d->qvel, o.d->qvel + w.m->nv, d->qvel);
+  std::copy(o.d->qacc_warmstart, o.d->qacc_warmstart + w.m->nv, d->qacc_warmstart);
+  std::copy(o.d->ctrl, o.d->ctrl + w.m->nu, d->ctrl);
+  w.command = o.command;
+  w.command.clear_status();
+  w.q_d_prev = o.q_d_prev;
+  w.tau_prev = o.tau_prev;
+  w.qdot_c = o.qdot_c;
+  w.hand = o.hand;
+  w.wrench = o.wrench;
+  w.hand_motion = o.hand_motion;
+  w.actual = o.actual;
+  w.robot_holds = o.robot_holds;
+  w.rod_p_prev = o.rod_p_prev;
+  mj_forward(w.m.get(), d);
+  w.read_contacts();
+  w.read_wrench();
+  w.meas.q = o.meas.q;
+  w.tracker.prime(w.rod_frame());
+  w.meas.object = w.tracker.output();
+  w.meas.hand = w.hand.state();
+  w.meas.hand_closure = w.hand.closure();
+  w.fill_truth();
+}
+
+WorldFactory mujoco_world_factory(std::filesystem::path urdf, PhysicsParams params) {
+  return [urdf = std::move(urdf), params](std::shared_ptr<const model::RobotModel> model,
+                                          const Scenario& scenario) {
+    return std::make_unique<MujocoWorld>(std::move(model), scenario, urdf, params);
+  };
+}
+
+}  // namespace baton::sim
