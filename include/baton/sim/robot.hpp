@@ -24,9 +24,9 @@ struct RobotStatus {
 
 class Robot {
  public:
-  /// `tool_link`: the link whose frame is {tf} (panda_grasp_centre). Allocates.
+  /// `tool_link`: the link whose frame is {tf} (the Panda's: model::kPandaToolLink). Allocates.
   Robot(std::shared_ptr<const model::RobotModel> model, const Eigen::VectorXd& q0,
-        std::string_view tool_link = "panda_grasp_centre");
+        std::string_view tool_link = model::kPandaToolLink);
 
   /// Integrates q̇ over dt and updates all poses. noexcept, allocation-free.
   void step(const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept;
@@ -46,6 +46,8 @@ class Robot {
   void set_state(const Eigen::Ref<const Eigen::VectorXd>& q,
                  const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept;
   /// {tf} in {w}.
+  /// Index of the tool link in the model.
+  int tool_link() const noexcept { return tool_index_; }
   const Frame& tool() const noexcept { return poses_[static_cast<std::size_t>(tool_index_)]; }
   /// Tool velocity in {w} [m/s] (finite difference of the last step).
   const Vector3& tool_velocity() const noexcept { return tool_velocity_; }

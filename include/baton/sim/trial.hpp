@@ -100,7 +100,7 @@ enum class FailureKind {
   diverged,  ///< the physics world blew up (NaN or runaway state)
 };
 /// Snake-case name ("collision_robot_person", "dropped_by_person", ...).
-const char* to_string(FailureKind kind) noexcept;
+std::string_view to_string(FailureKind kind) noexcept;
 /// The kind of a name from to_string; nullopt if none.
 std::optional<FailureKind> failure_kind_from_string(std::string_view name) noexcept;
 /// Whether no robot could have won the trial (left out of success rates; reported apart).
@@ -228,9 +228,5 @@ class Trial {
 TrialSummary run_trial(const model::RobotModel& model, const TrialSpec& spec,
                        const handover::Parameters& parameters, Recorder* recorder = nullptr,
                        WorldFactory world = {});
-
-/// Mapping between the sim's and the skill's hand types.
-handover::HandState to_skill(HandState state) noexcept;
-HandCommand to_sim(handover::HandCommand command) noexcept;
 
 }  // namespace baton::sim
