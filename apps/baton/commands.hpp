@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "baton/handover/parameters.hpp"
+#include "baton/sim/world_backend.hpp"
 
 namespace baton::sim {
 struct TrialSummary;
@@ -36,7 +37,12 @@ struct CommonOptions {
   std::optional<std::uint64_t> seed;  ///< --seed: replaces the input's seed (scenario or campaign)
   bool json = false;                  ///< --json: print JSON instead of tables
   bool figures = true;                ///< false with --no-figures
+  std::string world = "kinematic";    ///< --world: kinematic or mujoco (docs/physics.md)
 };
+
+/// The trial's world for --world: the kinematic world, or the MuJoCo world on the shipped Panda.
+/// Throws baton::Error if this build has no MuJoCo.
+sim::WorldFactory world_factory(const CommonOptions& common);
 
 /// The parameter policy of every subcommand that runs the skill: the parameter file (--params) or
 /// the paper's defaults; `robot_to_human` is the file's if the file sets it, else the command's

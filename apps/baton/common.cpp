@@ -6,8 +6,12 @@
 
 #include <cstdlib>
 
+#include "baton/error.hpp"
 #include "baton/sim/output_file.hpp"
 #include "commands.hpp"
+#ifdef BATON_HAVE_MUJOCO
+#include "baton/sim/mujoco_world.hpp"
+#endif
 
 namespace baton::app {
 
@@ -24,6 +28,20 @@ bool sets_robot_to_human(const std::filesystem::path& file) {
 }
 
 }  // namespace
+
+sim::WorldFactory world_factory(const CommonOptions& common) {
+  if (common.world == "kinematic") return sim::kinematic_world_factory();
+  if (common.world == "mujoco") {
+#ifdef BATON_HAVE_MUJOCO
+    return sim::mujoco_world_factory(models_dir() / "panda" / "panda.urdf");
+#else
+    throw Error(
+        "--world mujoco: this baton was built without MuJoCo (install libmujoco-dev with "
+        "scripts/install-deps, then rebuild)");
+#endif
+  }
+  throw Error("--world: '" + common.world + "' is not a world (kinematic or mujoco)");
+}
 
 handover::Parameters skill_parameters(const CommonOptions& common, bool default_robot_to_human) {
   handover::Parameters p;

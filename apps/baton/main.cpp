@@ -80,7 +80,14 @@ void require_finite(const char* option, const std::vector<double>& values) {
 }
 
 // The shared options, declared once each.
-enum Common : unsigned { kOut = 1, kParams = 2, kSeed = 4, kJson = 8, kNoFigures = 16 };
+enum Common : unsigned {
+  kOut = 1,
+  kParams = 2,
+  kSeed = 4,
+  kJson = 8,
+  kNoFigures = 16,
+  kWorld = 32
+};
 
 struct CommonText {
   std::string seed;  // parsed after CLI11 (its unsigned parsing wraps "-1")
@@ -104,6 +111,11 @@ void add_common(CLI::App* cmd, CommonOptions& o, CommonText& text, unsigned whic
                     "campaign's default 1); an integer ≥ 0");
   }
   if (which & kJson) cmd->add_flag("--json", o.json, "Print JSON");
+  if (which & kWorld) {
+    cmd->add_option("--world", o.world,
+                    "The simulated world: kinematic (default) or mujoco (physics, docs/physics.md)")
+        ->check(CLI::IsMember({"kinematic", "mujoco"}));
+  }
   if (which & kNoFigures) {
     cmd->add_flag_callback(
         "--no-figures", [&o] { o.figures = false; }, "Skip the gnuplot figures");
@@ -163,7 +175,7 @@ int main(int argc, char** argv) {
   CommonText demo_text;
   auto* demo_cmd = app.add_subcommand(
       "demo", "A simulated bidirectional handover (the paper's Fig. 7 sequence), with figures");
-  add_common(demo_cmd, demo_common, demo_text, kOut | kSeed | kNoFigures, "out/demo");
+  add_common(demo_cmd, demo_common, demo_text, kOut | kSeed | kNoFigures | kWorld, "out/demo");
 
   CommonOptions sim_common;
   CommonText sim_text;
@@ -175,7 +187,8 @@ int main(int argc, char** argv) {
                    "Scenario or trial file, YAML (models/scenarios/: giver_*.yaml, demo_fig7.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  add_common(sim_cmd, sim_common, sim_text, kOut | kParams | kSeed | kNoFigures, "out/simulate");
+  add_common(sim_cmd, sim_common, sim_text, kOut | kParams | kSeed | kNoFigures | kWorld,
+             "out/simulate");
 
   CampaignCommandOptions campaign_options;
   CommonText campaign_text;

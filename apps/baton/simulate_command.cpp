@@ -141,13 +141,14 @@ bool plot(const sim::TrialSummary& s, const std::filesystem::path& dir) {
 }
 
 int run(const sim::TrialSpec& spec, const handover::Parameters& params,
-        const std::filesystem::path& out_dir, bool with_plot) {
+        const std::filesystem::path& out_dir, const CommonOptions& common) {
   const model::RobotModel robot = model::RobotModel::panda(models_dir());
-  sim::Trial trial(robot, spec, params);
+  sim::Trial trial(robot, spec, params, world_factory(common));
+  if (common.world != "kinematic") fmt::print("world: {}\n\n", trial.world().name());
   sim::Recorder recorder(out_dir / "trial.csv");
   const sim::TrialSummary& s = trial.run(&recorder);
   recorder.close();
-  return report_trial(s, recorder, out_dir, with_plot);
+  return report_trial(s, recorder, out_dir, common.figures);
 }
 
 }  // namespace
@@ -173,14 +174,14 @@ int demo(const CommonOptions& common) {
       file.string());
   sim::TrialSpec spec = sim::load_trial(file);
   if (common.seed) sim::set_seed(spec, *common.seed);
-  return run(spec, skill_parameters(common, true), out, common.figures);
+  return run(spec, skill_parameters(common, true), out, common);
 }
 
 int simulate(const std::filesystem::path& scenario, const CommonOptions& common) {
   sim::TrialSpec spec = sim::load_trial(scenario);
   if (common.seed) sim::set_seed(spec, *common.seed);
   const handover::Parameters parameters = skill_parameters(common, true);
-  return run(spec, parameters, output_folder(common, "out/simulate"), common.figures);
+  return run(spec, parameters, output_folder(common, "out/simulate"), common);
 }
 
 }  // namespace baton::app

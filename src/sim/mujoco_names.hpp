@@ -29,7 +29,7 @@ inline std::string capsule_geom_name(std::size_t i) {
 }
 
 inline std::string person_geom_name(std::size_t part) {
-  return std::string("person_") + to_string(static_cast<BodyPart>(part));
+  return std::string("person_").append(to_string(static_cast<BodyPart>(part)));
 }
 
 }  // namespace baton::sim
