@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -48,17 +49,21 @@ struct Writer {
   const PhysicsParams& params;
   std::string tool_link;
   Frame tool_in_hand;
+  double finger_x = 0.0;  // the fingers' line in {tf} [m]
   std::ostringstream out;
 };
 
 void emit_fingers(Writer& w, const std::string& indent) {
   // In {tf}: the fingers slide along y_tf (the closing direction), their capsules parallel to
-  // z_tf (the rod's axis in the closed hand), at x_tf = 0.
+  // z_tf (the rod's axis in the closed hand), just in front of the axis of a rod lying against
+  // the palm, so that their squeeze presses the rod into the palm (a wrap, not a pinch that
+  // pushes it out).
   const double travel = FingerGeometry::travel;
   for (int side = 0; side < 2; ++side) {
     const double y = side == 0 ? travel : -travel;
     const char* name = side == 0 ? kFingerA : kFingerB;
-    w.out << indent << "<body name=\"" << name << "\" pos=\"0 " << num(y) << " 0\">\n";
+    w.out << indent << "<body name=\"" << name << "\" pos=\"" << num(w.finger_x) << " " << num(y)
+          << " 0\">\n";
     w.out << indent << "  <inertial pos=\"0 0 0\" mass=\"" << num(FingerGeometry::mass)
           << "\" diaginertia=\"1e-5 1e-5 1e-5\"/>\n";
     w.out << indent << "  <joint name=\"" << name << "\" type=\"slide\" axis=\"0 "
@@ -143,6 +148,21 @@ void emit_link(Writer& w, const urdf::LinkConstSharedPtr& link, const std::strin
 
 }  // namespace
 
+double palm_front(const model::RobotModel& model) {
+  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.num_joints());
+  const Frame hand = model.link_pose("panda_hand", q0);
+  const Frame tf = model.link_pose("panda_grasp_centre", q0);
+  double front = -std::numeric_limits<double>::infinity();
+  for (const auto& c : model.collision_capsules()) {
+    if (c.link != "panda_hand") continue;
+    for (const Vector3& e : {c.a, c.b}) {
+      const Vector3 local = tf.R.transpose() * (hand.R * e + hand.p - tf.p);
+      front = std::max(front, local.x() + c.radius);
+    }
+  }
+  return std::isfinite(front) ? front : 0.0;
+}
+
 std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model::RobotModel& model,
                              const Scenario& scenario, const PhysicsParams& params) {
   std::ifstream in(urdf_file);
@@ -164,6 +184,7 @@ std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model
   const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.num_joints());
   w.tool_in_hand = compose(inverse(model.link_pose("panda_hand", q0)),
                            model.link_pose("panda_grasp_centre", q0));
+  w.finger_x = palm_front(model) + scenario.rod.radius + FingerGeometry::wrap;
 
   const RodParams& rod = scenario.rod;
   const double h = scenario.dt / params.substeps;

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <string>
 
+#include "baton/model/robot_model.hpp"
 #include "baton/sim/human.hpp"
 
 namespace baton::sim {
@@ -22,7 +23,12 @@ struct FingerGeometry {
   static constexpr double half_length = 0.03;  ///< along z_tf [m]
   static constexpr double mass = 0.03;         ///< [kg]
   static constexpr double damping = 20.0;      ///< slide joint damping [N·s/m]
+  /// The fingers' line lies this far in front of the axis of a rod against the palm [m].
+  static constexpr double wrap = 0.005;
 };
+
+/// The front of the hand's capsule (the palm) along x_tf, in {tf} [m] (0 without one).
+double palm_front(const model::RobotModel& model);
 
 inline std::string capsule_geom_name(std::size_t i) {
   return "capsule" + std::to_string(i);

@@ -250,19 +250,7 @@ void MujocoWorld::Impl::place_initial() {
     // The rod in the closed hand: its axis along z_tf, against the palm, the fingers on it.
     hand.set_closed();
     const Frame tf = body_frame(dd, tool_body);
-    double palm_front = -std::numeric_limits<double>::infinity();
-    if (hand_link >= 0) {
-      const auto& caps = model->collision_capsules();
-      const Frame hand_frame = actual.link_poses()[static_cast<std::size_t>(hand_link)];
-      for (const auto& c : caps) {
-        if (model->link_index(c.link) != hand_link) continue;
-        for (const Vector3& e : {c.a, c.b}) {
-          const Vector3 local = tf.R.transpose() * (hand_frame.R * e + hand_frame.p - tf.p);
-          palm_front = std::max(palm_front, local.x() + c.radius);
-        }
-      }
-    }
-    const double x = std::isfinite(palm_front) ? palm_front + scenario.rod.radius + 1e-3 : 0.0;
+    const double x = palm_front(*model) + scenario.rod.radius + 1e-3;
     rod.R = tf.R;
     rod.p = tf.p + x * tf.R.col(0);
     const double closed = FingerGeometry::travel - scenario.rod.radius - FingerGeometry::radius;

@@ -156,6 +156,37 @@ TEST(Physics, AModelMuJoCoCannotBuildIsAClearError) {
   }
 }
 
+// How far the rod held in the closed hand slides in 2 s, the robot at rest then moving its
+// last joint back and forth (a receiver who never comes) [m].
+double hold_slip(double mass) {
+  Scenario s = quiet();
+  s.human = HumanParams{};
+  s.human.role = HumanRole::receiver;
+  s.human.start_time = 100.0;
+  s.human.tremor_amplitude = s.human.drift_amplitude = 0.0;
+  s.rod.mass = mass;
+  MujocoWorld world(panda(), s, kUrdf);
+  const Frame start = compose(inverse(world.truth().tool), world.truth().object);
+  Eigen::VectorXd qdot = Eigen::VectorXd::Zero(7);
+  double slip = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    qdot[1] = k > 500 ? -0.3 * std::sin(2.0 * M_PI * (k - 500) / 1500.0) : 0.0;
+    world.step(qdot, HandCommand::close);
+    const Frame now = compose(inverse(world.truth().tool), world.truth().object);
+    slip = std::max(slip, (now.p - start.p).norm());
+  }
+  return slip;
+}
+
+TEST(Physics, TheClosedHandHoldsA1KgRodByFrictionNotA3KgOne) {
+  // Friction only: 2 fingers × 10 N squeeze × μ = 1 hold 20 N: 1 kg (9.8 N) stays, 3 kg (29.4 N)
+  // slides out. Measured: 0.2 and 1 kg settle by ≈ 5.5 mm into the palm, 3 kg falls out.
+  const double light = hold_slip(1.0), heavy = hold_slip(3.0);
+  std::printf("[ physics  ] slide in the closed hand: 1 kg %.4f m, 3 kg %.4f m\n", light, heavy);
+  EXPECT_LT(light, 0.01);
+  EXPECT_GT(heavy, 0.1);
+}
+
 TEST(Physics, TheDemoHandoverRunsToAnOutcome) {
   // The skill in physics, not tuned for it: the outcome is reported, whatever it is; the test
   // fails only if the trial does not end or ends in a simulation failure.
