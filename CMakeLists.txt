@@ -43,6 +43,9 @@ foreach(layer IN LISTS BATON_LAYERS)
     target_link_libraries(baton INTERFACE baton_${layer})
   endif()
 endforeach()
+if(TARGET baton_sim_mujoco)
+  target_link_libraries(baton INTERFACE baton_sim_mujoco)
+endif()
 set_target_properties(baton PROPERTIES EXPORT_NAME baton)
 
 # The Python module `baton` (python/, docs/python.md). Debian's pybind11 is built for the system
