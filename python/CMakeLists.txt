@@ -4,7 +4,9 @@
 # ${Python_EXECUTABLE} (BATON_PYTHON_INSTALL_DIR, relative to the prefix).
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/baton)
 
-pybind11_add_module(baton_python MODULE
+# NO_EXTRAS: no LTO (the library it links is not LTO-built; its serial LTRANS link took a minute
+# and warned) and no stripping.
+pybind11_add_module(baton_python MODULE NO_EXTRAS
   src/module.cpp src/bind_expr.cpp src/bind_model.cpp src/bind_task.cpp src/bind_control.cpp
   src/bind_qp.cpp src/bind_handover.cpp src/bind_sim.cpp)
 target_link_libraries(baton_python PRIVATE baton::baton)

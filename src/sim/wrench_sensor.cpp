@@ -44,7 +44,6 @@ Wrench carried_load_wrench(double mass, const Vector3& com, const HandMotion& m)
 
 WrenchSensor::WrenchSensor(const WrenchParams& params, double dt, std::uint64_t seed) noexcept
     : params_(params),
-      dt_(dt),
       rng_(seed),
       a_(std::exp(-kDriftSteps * dt / params.drift_time_constant)),
       b_(std::sqrt(1.0 - a_ * a_)) {

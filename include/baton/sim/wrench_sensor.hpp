@@ -75,7 +75,6 @@ class WrenchSensor {
   static constexpr int kDriftSteps = 10;
 
   WrenchParams params_;
-  double dt_;
   Random rng_;
   double a_, b_;  // drift update: b ← b0 + a (b − b0) + b σ n
   std::uint64_t steps_ = 0;
