@@ -9,9 +9,12 @@
 #include "baton/control/controller.hpp"
 #include "baton/error.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/panda_checker.hpp"
 
 namespace baton::control {
 namespace {
+
+using baton::testing::PandaChecker;
 
 using expr::Frame;
 using expr::Matrix3;
@@ -19,40 +22,6 @@ using expr::Vector3;
 
 const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
 constexpr double kDt = 1e-3;
-
-// Checks every cycle what a Panda checks on the command stream (docs/panda.md), with the robot's
-// own backward differences, plus the position limits.
-class PandaChecker {
- public:
-  explicit PandaChecker(const model::RobotModel& robot)
-      : lo_(robot.position_lower()),
-        hi_(robot.position_upper()),
-        v_(robot.velocity_limits()),
-        a_(robot.acceleration_limits()),
-        j_(robot.jerk_limits()),
-        v_prev_(Eigen::VectorXd::Zero(7)),
-        a_prev_(Eigen::VectorXd::Zero(7)) {}
-
-  // Returns an empty string or what was violated.
-  std::string check(const Eigen::VectorXd& q_next, const Eigen::VectorXd& v) {
-    std::string what;
-    const Eigen::VectorXd a = (v - v_prev_) / kDt;
-    const Eigen::VectorXd j = (a - a_prev_) / kDt;
-    for (int i = 0; i < 7; ++i) {
-      if (!std::isfinite(v[i])) what += " nan";
-      if (std::abs(v[i]) > v_[i]) what += " velocity" + std::to_string(i);
-      if (std::abs(a[i]) > a_[i]) what += " acceleration" + std::to_string(i);
-      if (std::abs(j[i]) > j_[i]) what += " jerk" + std::to_string(i);
-      if (q_next[i] < lo_[i] || q_next[i] > hi_[i]) what += " position" + std::to_string(i);
-    }
-    v_prev_ = v;
-    a_prev_ = a;
-    return what;
-  }
-
- private:
-  Eigen::VectorXd lo_, hi_, v_, a_, j_, v_prev_, a_prev_;
-};
 
 class ControllerTest : public ::testing::Test {
  protected:
@@ -263,7 +232,7 @@ TEST_F(ControllerTest, RandomisedTargetsNeverViolateTheLimits) {
     const Eigen::VectorXd lo = panda.position_lower(), hi = panda.position_upper();
     for (int i = 0; i < 7; ++i)
       q[i] = lo[i] + (hi[i] - lo[i]) * (0.5 + 0.5 * u(rng));
-    PandaChecker checker(panda);
+    PandaChecker checker(panda, kDt);
     controller.reset();
     for (int g = 0; g < 3; ++g)
       controller.set_group_active(g, g < 2);
@@ -315,7 +284,7 @@ TEST_F(ControllerTest, InfeasibleSpecNamesTheConstraint) {
   spec.add_bounds("ceiling", z, -1.0, 0.5, {.gain = 100.0, .hard = true});
   Controller controller(spec);
   Eigen::VectorXd q = model::panda_ready_configuration();
-  PandaChecker checker(panda);
+  PandaChecker checker(panda, kDt);
   controller.reset();
   bool named = false;
   for (int step = 0; step < 300; ++step) {
@@ -342,7 +311,7 @@ TEST_F(ControllerTest, NanInputBrakesAndNamesTheInput) {
   const auto goal = controller.input_vector("goal");
   controller.set_input(goal, Vector3(0.5, 0.3, 0.3));
   Eigen::VectorXd q = model::panda_ready_configuration();
-  PandaChecker checker(panda);
+  PandaChecker checker(panda, kDt);
   controller.reset();
   for (int step = 0; step < 400; ++step) {
     if (step == 200) controller.set_input(goal, Vector3(std::nan(""), 0, 0));
@@ -370,7 +339,7 @@ TEST_F(ControllerTest, NanTaskFunctionBrakesAndNamesTheRow) {
   const auto input = controller.input_scalar("s");
   controller.set_input(input, 1.0);
   Eigen::VectorXd q = model::panda_ready_configuration();
-  PandaChecker checker(panda);
+  PandaChecker checker(panda, kDt);
   controller.reset();
   for (int step = 0; step < 400; ++step) {
     if (step == 200) controller.set_input(input, 0.0);  // 0/0

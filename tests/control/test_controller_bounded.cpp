@@ -13,49 +13,16 @@
 #include "baton/error.hpp"
 #include "control_adversarial.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/panda_checker.hpp"
 
 namespace baton::control {
 namespace {
 
+using baton::testing::PandaChecker;
+
 using expr::Vector3;
 
 const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
-
-// What a Panda checks on the command stream at period dt (backward differences), plus the
-// position limits of the next state.
-class PandaChecker {
- public:
-  PandaChecker(const model::RobotModel& robot, double dt)
-      : dt_(dt),
-        lo_(robot.position_lower()),
-        hi_(robot.position_upper()),
-        v_(robot.velocity_limits()),
-        a_(robot.acceleration_limits()),
-        j_(robot.jerk_limits()),
-        v_prev_(Eigen::VectorXd::Zero(7)),
-        a_prev_(Eigen::VectorXd::Zero(7)) {}
-
-  /// Empty, or what was violated.
-  std::string check(const Eigen::VectorXd& q_next, const Eigen::VectorXd& v) {
-    std::string what;
-    const Eigen::VectorXd a = (v - v_prev_) / dt_;
-    const Eigen::VectorXd j = (a - a_prev_) / dt_;
-    for (int i = 0; i < 7; ++i) {
-      if (!std::isfinite(v[i])) what += " nan" + std::to_string(i);
-      if (std::abs(v[i]) > v_[i]) what += " velocity" + std::to_string(i);
-      if (std::abs(a[i]) > a_[i]) what += " acceleration" + std::to_string(i);
-      if (std::abs(j[i]) > j_[i]) what += " jerk" + std::to_string(i);
-      if (q_next[i] < lo_[i] || q_next[i] > hi_[i]) what += " position" + std::to_string(i);
-    }
-    v_prev_ = v;
-    a_prev_ = a;
-    return what;
-  }
-
- private:
-  double dt_;
-  Eigen::VectorXd lo_, hi_, v_, a_, j_, v_prev_, a_prev_;
-};
 
 // CPU time of this thread [ms] (unlike wall time, not inflated when the machine preempts us).
 double thread_cpu_ms() {
