@@ -15,36 +15,43 @@
 
 namespace baton::model {
 
-enum class JointType { revolute, continuous, prismatic, fixed };
+/// The URDF joint types baton models (planar and floating joints are rejected at load).
+enum class JointType {
+  revolute,    ///< rotation about the axis within [lower, upper] [rad]
+  continuous,  ///< rotation about the axis without position limits [rad]
+  prismatic,   ///< translation along the axis within [lower, upper] [m]
+  fixed        ///< no motion: the child link is rigidly attached
+};
 
 /// Limits of one actuated joint: [rad], [rad/s], [rad/s²], [rad/s³] for rotational joints,
 /// [m], [m/s], [m/s²], [m/s³] for prismatic ones. Position bounds are ±inf for continuous joints.
 struct JointLimits {
-  double lower = -std::numeric_limits<double>::infinity();
-  double upper = std::numeric_limits<double>::infinity();
-  double velocity = 0.0;
-  double acceleration = 0.0;
-  double jerk = 0.0;
+  double lower = -std::numeric_limits<double>::infinity();  ///< lowest position [rad] or [m]
+  double upper = std::numeric_limits<double>::infinity();   ///< highest position [rad] or [m]
+  double velocity = 0.0;      ///< largest |velocity| [rad/s] or [m/s] (URDF `velocity`)
+  double acceleration = 0.0;  ///< largest |acceleration| [rad/s²] or [m/s²] (limits file)
+  double jerk = 0.0;          ///< largest |jerk| [rad/s³] or [m/s³] (limits file)
 };
 
 /// An actuated joint (revolute, continuous or prismatic).
 struct Joint {
-  std::string name;
-  JointType type = JointType::revolute;
-  std::string parent_link;
-  std::string child_link;
+  std::string name;                             ///< the URDF joint name
+  JointType type = JointType::revolute;         ///< revolute, continuous or prismatic
+  std::string parent_link;                      ///< the URDF parent link
+  std::string child_link;                       ///< the URDF child link, moved by this joint
   expr::Frame origin;                           ///< joint frame in the parent link frame
   expr::Vector3 axis = expr::Vector3::UnitZ();  ///< unit axis, in the joint frame
   int index = -1;                               ///< column among the actuated joints
-  JointLimits limits;
+  JointLimits limits;                           ///< position, velocity, acceleration, jerk
 };
 
 /// A capsule: the points within `radius` [m] of the segment a–b, given in the frame of `link`.
 struct Capsule {
-  std::string link;
-  expr::Vector3 a = expr::Vector3::Zero();
-  expr::Vector3 b = expr::Vector3::Zero();
-  double radius = 0.0;
+  std::string link;                         ///< the link it is fixed to
+  expr::Vector3 a = expr::Vector3::Zero();  ///< one end of the core segment [m], in the link frame
+  expr::Vector3 b =
+      expr::Vector3::Zero();  ///< the other end [m], in the link frame (= a: a sphere)
+  double radius = 0.0;        ///< [m]
 };
 
 /// Which part of the URDF becomes the model.
@@ -76,7 +83,9 @@ class RobotModel {
   /// The Panda shipped in models/panda (URDF and limits file).
   static RobotModel panda(const std::filesystem::path& models_dir);
 
+  /// The URDF robot name.
   const std::string& name() const { return name_; }
+  /// The base link: the frame {base} every pose is expressed in (LoadOptions::base).
   const std::string& base_link() const { return links_.front().name; }
 
   /// Number of actuated joints (dim q).
@@ -88,9 +97,11 @@ class RobotModel {
 
   /// Links below the base, parents before children; index 0 is the base.
   int num_links() const { return static_cast<int>(links_.size()); }
+  /// The name of link `index` (0 ≤ index < num_links()).
   const std::string& link_name(int index) const {
     return links_.at(static_cast<std::size_t>(index)).name;
   }
+  /// Whether the model has a link of that name.
   bool has_link(std::string_view name) const;
   /// Index of a link's parent link, -1 for the base.
   int link_parent(int index) const { return links_.at(static_cast<std::size_t>(index)).parent; }
@@ -100,15 +111,19 @@ class RobotModel {
   /// Index of a link; throws baton::Error if the model has no such link.
   int link_index(std::string_view name) const;
 
-  /// Collision capsules of all links: each URDF <cylinder> collision is the core segment of a
-  /// capsule, each <sphere> a capsule of zero length; boxes and meshes are not used.
+  /// Collision capsules of all links: each URDF `<cylinder>` collision is the core segment of a
+  /// capsule, each `<sphere>` a capsule of zero length; boxes and meshes are not used.
   const std::vector<Capsule>& collision_capsules() const { return capsules_; }
 
-  /// Limits as vectors of dim q, in column order.
+  /// Lower position limits, dim q in column order [rad] or [m] (−inf: continuous).
   Eigen::VectorXd position_lower() const;
+  /// Upper position limits, dim q in column order [rad] or [m] (+inf: continuous).
   Eigen::VectorXd position_upper() const;
+  /// Velocity limits, dim q in column order [rad/s] or [m/s].
   Eigen::VectorXd velocity_limits() const;
+  /// Acceleration limits, dim q in column order [rad/s²] or [m/s²].
   Eigen::VectorXd acceleration_limits() const;
+  /// Jerk limits, dim q in column order [rad/s³] or [m/s³].
   Eigen::VectorXd jerk_limits() const;
 
   /// Poses of all links in {base} at configuration q (dim q); `poses` has num_links() entries,
