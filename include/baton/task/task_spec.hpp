@@ -59,67 +59,79 @@ enum class RowForm {
 /// The Jacobian source of a measurement row: a scalar model expression, or one component of the
 /// angular velocity of a rotation-valued model (the left side of eq. 12).
 struct AngularComponent {
-  expr::RotationExpr rotation;
-  int axis = 0;  ///< 0, 1, 2: x, y, z in the rotation's reference frame
+  expr::RotationExpr rotation;  ///< the rotation-valued model, e.g. R_tf(q) in {w}
+  int axis = 0;                 ///< 0, 1, 2: x, y, z in the rotation's reference frame
 };
+/// What a row's Jacobian is taken of: a scalar expression, or an angular velocity component.
 using ModelSource = std::variant<expr::ScalarExpr, AngularComponent>;
 
 /// One scalar row of a constraint; what the controller compiles.
 struct Row {
-  std::string name;     ///< "<constraint>" or "<constraint>.<x|y|z>"
-  int constraint = -1;  ///< index in TaskSpec::constraints()
-  RowForm form = RowForm::target;
-  ModelSource expression;     ///< target/bounds: e; measurement: the model (Jacobian source)
-  expr::ScalarExpr measured;  ///< measurement: the measured error (its derivative is not used)
-  double target = 0.0;        ///< target form
-  double lower = -kUnbounded, upper = kUnbounded;  ///< bounds form
+  std::string name;                ///< "<constraint>" or "<constraint>.<x|y|z>"
+  int constraint = -1;             ///< index in TaskSpec::constraints()
+  RowForm form = RowForm::target;  ///< how the row enters the QP
+  ModelSource expression;          ///< target/bounds: e; measurement: the model (Jacobian source)
+  expr::ScalarExpr measured;       ///< measurement: the measured error (its derivative is not used)
+  double target = 0.0;             ///< target form
+  double lower = -kUnbounded;      ///< bounds form: the lower bound (−inf: none) [e's unit]
+  double upper = kUnbounded;       ///< bounds form: the upper bound (+inf: none) [e's unit]
 };
 
 /// A named constraint (one or more rows).
 struct Constraint {
-  std::string name;
-  RowForm form = RowForm::target;
-  ConstraintOptions options;
-  int group = -1;     ///< index in groups(), −1: always active
-  int first_row = 0;  ///< its rows are rows()[first_row, first_row + num_rows)
-  int num_rows = 0;
+  std::string name;                ///< unique among constraints, monitors, boxes; in diagnostics
+  RowForm form = RowForm::target;  ///< the form of all its rows
+  ConstraintOptions options;       ///< gain, weight, hard, group, guard
+  int group = -1;                  ///< index in groups(), −1: always active
+  int first_row = 0;               ///< its rows are rows()[first_row, first_row + num_rows)
+  int num_rows = 0;                ///< 1 (scalar) to 3 (vector, rotation)
 };
 
 /// A feature variable: an extra free coordinate solved for with the joints (e.g. the rotation
 /// about a rod's axis, as an alternative to leaving a row out of eq. 7–8).
 struct Feature {
-  std::string name;
-  expr::ScalarExpr variable;
-  double weight = 1.0;  ///< regularisation weight (relative to the joints' Wq = 1)
-  double velocity_lower = -kUnbounded, velocity_upper = kUnbounded;  ///< [unit/s]
-  double initial = 0.0;                                              ///< value at the start [unit]
+  std::string name;           ///< unique among the spec's features
+  expr::ScalarExpr variable;  ///< the feature's expression variable (VariableKind::feature)
+  double weight = 1.0;        ///< regularisation weight (relative to the joints' Wq = 1)
+  double velocity_lower = -kUnbounded;  ///< lowest feature velocity [unit/s]
+  double velocity_upper = kUnbounded;   ///< highest feature velocity [unit/s]
+  double initial = 0.0;                 ///< value at the start [unit]
 };
 
 /// Which crossing of a monitor's threshold raises its event.
-enum class Crossing { rising, falling, either };
+enum class Crossing {
+  rising,   ///< from below the threshold to at or above it
+  falling,  ///< from at or above the threshold to below it
+  either    ///< both
+};
 
 /// A monitor: an event raised once each time `expression` crosses `threshold` (edge-triggered).
 struct Monitor {
-  std::string name;
-  expr::ScalarExpr expression;
-  double threshold = 0.0;
-  Crossing crossing = Crossing::rising;
-  int group = -1;  ///< −1: always active
+  std::string name;                      ///< the event's name (Diagnostics::event_names)
+  expr::ScalarExpr expression;           ///< the watched value
+  double threshold = 0.0;                ///< [the expression's unit]
+  Crossing crossing = Crossing::rising;  ///< which crossing raises the event
+  int group = -1;                        ///< index in TaskSpec::groups(); −1: always active
 };
 
 /// A named group of constraints and monitors, switched on and off at run time.
 struct Group {
-  std::string name;
-  bool initially_active = true;
+  std::string name;              ///< unique among the spec's groups
+  bool initially_active = true;  ///< active after Controller::reset()
 };
 
 /// Extra velocity bounds on the joints, beyond the robot's own limits (joint-space box).
 struct JointBox {
-  std::string name;
-  Eigen::VectorXd lower, upper;  ///< [rad/s] or [m/s], dim q
-  int group = -1;
+  std::string name;       ///< unique among the spec's constraints, monitors and boxes
+  Eigen::VectorXd lower;  ///< lowest joint velocities, dim q [rad/s] or [m/s]
+  Eigen::VectorXd upper;  ///< highest joint velocities, dim q [rad/s] or [m/s]
+  int group = -1;         ///< index in TaskSpec::groups(); −1: always active
 };
 
+/// A task specification (§3.1): constraints on expressions of the robot's joint variables, the
+/// spec's feature variables and time, with monitors and groups. Setup-time data: each add_*
+/// checks its arguments and throws baton::Error naming the constraint; control::Controller
+/// compiles it once into the per-cycle QP of eq. 4.
 class TaskSpec {
  public:
   /// A specification for `robot`: its joint variables are the first columns, then the features.
@@ -130,10 +142,13 @@ class TaskSpec {
   /// original's, so expressions built from either fit the spec).
   explicit TaskSpec(const model::RobotModel& robot);
 
+  /// The robot whose joint variables the expressions use.
   const model::RobotModel& robot() const { return *robot_; }
+  /// The same, shared (a controller compiled from the spec keeps it alive).
   const std::shared_ptr<const model::RobotModel>& shared_robot() const { return robot_; }
   /// The time variable t [s] (∂e/∂t is the feed-forward of eq. 3).
   const expr::ScalarExpr& time() const { return time_; }
+  /// The joint variables q, dim q (the robot's, column order).
   const std::vector<expr::ScalarExpr>& joints() const { return robot_->joint_variables(); }
 
   /// Declares a group (before the constraints that use it).
@@ -174,17 +189,24 @@ class TaskSpec {
   void add_monitor(std::string name, const expr::ScalarExpr& expression, double threshold,
                    Crossing crossing = Crossing::rising, std::string group = "");
 
+  /// The constraints, in the order added.
   const std::vector<Constraint>& constraints() const { return constraints_; }
+  /// The scalar rows of all constraints, constraint by constraint.
   const std::vector<Row>& rows() const { return rows_; }
+  /// The feature variables, in the order added (QP columns after the joints).
   const std::vector<Feature>& features() const { return features_; }
+  /// The monitors, in the order added.
   const std::vector<Monitor>& monitors() const { return monitors_; }
+  /// The groups, in the order declared.
   const std::vector<Group>& groups() const { return groups_; }
+  /// The extra joint velocity boxes, in the order added.
   const std::vector<JointBox>& joint_boxes() const { return joint_boxes_; }
 
   /// Index of a group; throws baton::Error if there is none of that name.
   int group_index(std::string_view name) const;
-  /// Index of a constraint / monitor by name; throws baton::Error if there is none.
+  /// Index of a constraint by name; throws baton::Error if there is none.
   int constraint_index(std::string_view name) const;
+  /// Index of a monitor by name; throws baton::Error if there is none.
   int monitor_index(std::string_view name) const;
 
  private:
