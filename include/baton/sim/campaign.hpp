@@ -58,8 +58,8 @@ Vector3 cylindrical_point(double reach, double azimuth, double height) noexcept;
 
 /// One offer: the giver's scenario of a trial (its seed is set per trial) and a label.
 struct Offer {
-  std::string label;
-  Scenario scenario;
+  std::string label;  ///< its name in trials.csv and for `--rerun` (e.g. "workspace-0042")
+  Scenario scenario;  ///< the giver's scenario (the offer pose is its object's rest pose)
 };
 
 /// The handover envelope (docs/conventions.md §6): where a person may offer a rod that a Panda can
@@ -77,6 +77,7 @@ struct Envelope {
   double max_azimuth = 1.3089969389957472;  ///< 75° [rad]
   double max_tilt = 0.7853981633974483;     ///< 45° [rad]
 
+  /// Whether p ({w}) is in the envelope (within `tolerance` [m, rad]).
   bool contains(const Vector3& p, double tolerance = 1e-9) const noexcept;
 };
 
@@ -92,6 +93,7 @@ struct Region {
   const char* height;                                         ///< "low", "middle" or "high"
   const char* side;                                           ///< "right", "centre" or "left"
 };
+/// The region of an offer position ({w}).
 Region region_of(const Vector3& offer) noexcept;
 
 /// A campaign's offers: a fixed list (paper28, files) or generated one by one from the campaign
@@ -104,6 +106,7 @@ struct Protocol {
   /// Applied to every offer, in order (time limit, replay).
   std::vector<std::function<void(Offer&)>> modifiers;
 
+  /// The number of offers (trials of the campaign).
   std::size_t size() const noexcept { return generate ? generated : offers.size(); }
   /// Offer i (generated or from the list, with the modifiers applied).
   Offer offer(std::size_t i) const;
@@ -146,6 +149,7 @@ void vary_person_and_rod(Offer& offer, Random& rng);
 /// list of {position, axis | rpy, label, and per-offer person keys}. Throws baton::Error naming
 /// the file, the line and the key.
 Protocol load_protocol(const std::filesystem::path& file);
+/// The same from a YAML text; `source` names it in errors.
 Protocol protocol_from_string(std::string_view yaml, std::string_view source = "<string>");
 /// `paper28`, `random` or `workspace` (n offers from `seed`, n ≥ 1) or a protocol file.
 Protocol make_protocol(std::string_view name_or_file, std::size_t n, std::uint64_t seed);
@@ -159,9 +163,11 @@ TrialSpec trial_spec(const Offer& offer, std::uint64_t campaign_seed, std::size_
 
 /// The slice `index`/`count` (1-based) of a campaign: trial i belongs to shard (i mod count) + 1.
 struct Shard {
-  std::size_t index = 1;
-  std::size_t count = 1;
+  std::size_t index = 1;  ///< K of `--shard K/N`, 1 ≤ K ≤ count
+  std::size_t count = 1;  ///< N of `--shard K/N`, ≥ 1
+  /// Whether trial `trial` (0-based index) belongs to this shard.
   bool contains(std::size_t trial) const noexcept { return trial % count == index - 1; }
+  /// Whether this is the whole campaign (1/1).
   bool whole() const noexcept { return count == 1; }
 };
 /// Parses "K/N" (1 ≤ K ≤ N). Throws baton::Error.
@@ -170,46 +176,57 @@ Shard parse_shard(std::string_view text);
 /// What a trial varied (random/workspace draw them; fixed protocols have their values): one
 /// trials.csv column each, so any trial can be reproduced and looked at.
 struct TrialVariation {
-  double stand_x = 0.0, stand_y = 0.0;  ///< the person's standing point {w} [m]
-  bool left_handed = false;
+  double stand_x = 0.0;      ///< the person's standing point, x in {w} [m]
+  double stand_y = 0.0;      ///< the person's standing point, y in {w} [m]
+  bool left_handed = false;  ///< the person offers with the left hand
+  /// The person releases once carrying less than this share of the rod's weight m g.
   double release_load_fraction = 0.0;
-  double release_confirm_time = 0.0;                          ///< [s]
-  double reaction_delay = 0.0;                                ///< [s]
-  double release_duration = 0.0;                              ///< [s]
-  double let_go_time = -1.0;                                  ///< [s]
-  double hold_time = 0.0;                                     ///< [s]
-  double hesitation_time = -1.0;                              ///< [s]
-  double hesitation_duration = 0.0;                           ///< [s]
-  double withdraw_if_closer_than = 0.0;                       ///< [m]
-  double withdraw_if_faster_than = 0.0;                       ///< [m/s]
-  double stiffness = 0.0;                                     ///< [N/m]
-  double rod_length = 0.0, rod_radius = 0.0, rod_mass = 0.0;  ///< [m], [m], [kg]
-  double rod_com_height = 0.0;                                ///< [m] above the bottom
-  double rod_grasp_height = 0.0, rod_grip_height = 0.0;       ///< [m]
-  double wrench_bias_force = 0.0;                             ///< [N]
-  double tracker_latency = 0.0;                               ///< [s]
-  double wrench_bias_moment = 0.0;                            ///< [N·m]
-  double wrench_model_error_mass = 0.0;                       ///< [kg]
-  double wrench_model_error_damping = 0.0;                    ///< [N·s/m]
-  double tracker_calibration_position = 0.0;                  ///< |calibration shift| [m]
-  double tracker_calibration_angle = 0.0;                     ///< |calibration rotation| [rad]
+  double release_confirm_time = 0.0;  ///< [s]
+  double reaction_delay = 0.0;        ///< [s]
+  double release_duration = 0.0;      ///< [s]
+  double let_go_time =
+      -1.0;  ///< the person lets go at this time whatever the robot does [s]; < 0: never
+  double hold_time = 0.0;            ///< holds at least this long after the load first dropped [s]
+  double hesitation_time = -1.0;     ///< the person's reach pauses at this time [s]; < 0: never
+  double hesitation_duration = 0.0;  ///< [s]
+  /// The person withdraws when the robot's hand comes closer than this ... [m] (0: never)
+  double withdraw_if_closer_than = 0.0;
+  double withdraw_if_faster_than = 0.0;       ///< ... and faster than this [m/s]
+  double stiffness = 0.0;                     ///< the person's arm stiffness holding the rod [N/m]
+  double rod_length = 0.0;                    ///< [m]
+  double rod_radius = 0.0;                    ///< [m]
+  double rod_mass = 0.0;                      ///< [kg]
+  double rod_com_height = 0.0;                ///< centre of mass above the bottom end [m]
+  double rod_grasp_height = 0.0;              ///< {obj} origin above the bottom end [m]
+  double rod_grip_height = 0.0;               ///< the person's hand centre above the bottom end [m]
+  double wrench_bias_force = 0.0;             ///< [N]
+  double tracker_latency = 0.0;               ///< [s]
+  double wrench_bias_moment = 0.0;            ///< [N·m]
+  double wrench_model_error_mass = 0.0;       ///< [kg]
+  double wrench_model_error_damping = 0.0;    ///< [N·s/m]
+  double tracker_calibration_position = 0.0;  ///< |calibration shift| [m]
+  double tracker_calibration_angle = 0.0;     ///< |calibration rotation| [rad]
+  /// Field by field.
   bool operator==(const TrialVariation&) const = default;
 };
+/// What the scenario of an offer varies (its person, rod and sensor settings).
 TrialVariation variation_of(const Scenario& scenario);
 
 /// One trial's result: a row of trials.csv.
 struct TrialRow {
-  std::size_t index = 0;
-  std::string label;
-  Vector3 offer_position = Vector3::Zero();  ///< {obj} at the offer, {w} [m]
-  Vector3 offer_axis = Vector3::UnitZ();     ///< rod axis at the offer, {w}
-  std::uint64_t seed = 0;
-  bool success = false;
-  FailureKind failure_kind = FailureKind::none;
-  std::string failure_reason;            ///< reason(outcome); empty on success
-  std::string failure;                   ///< TrialSummary::failure; empty on success
-  std::optional<double> failure_time_s;  ///< Outcome::time, when there is one [s]
-  bool grasped = false, retracted = false, taken = false;
+  std::size_t index = 0;                         ///< the trial's index in the protocol (0-based)
+  std::string label;                             ///< the offer's label
+  Vector3 offer_position = Vector3::Zero();      ///< {obj} at the offer, {w} [m]
+  Vector3 offer_axis = Vector3::UnitZ();         ///< rod axis at the offer, {w}
+  std::uint64_t seed = 0;                        ///< trial_seed(campaign seed, index)
+  bool success = false;                          ///< TrialSummary::success
+  FailureKind failure_kind = FailureKind::none;  ///< the outcome's kind; none on success
+  std::string failure_reason;                    ///< reason(outcome); empty on success
+  std::string failure;                           ///< TrialSummary::failure; empty on success
+  std::optional<double> failure_time_s;          ///< Outcome::time, when there is one [s]
+  bool grasped = false;                          ///< the robot closed its hand on the rod
+  bool retracted = false;                        ///< the robot retracted holding it
+  bool taken = false;                            ///< bidirectional: the person took the rod back
   std::optional<double> handover_time_s;  ///< the paper's (TrialSummary::handover_time_s) [s]
   double duration_s = 0.0;                ///< [s]
   double max_contact_force_n = 0.0;       ///< [N]
@@ -217,24 +234,26 @@ struct TrialRow {
   double peak_approach_speed_mps = 0.0;   ///< [m/s]
   double peak_speed_near_hand_mps = 0.0;  ///< [m/s]
   double both_hold_time_s = 0.0;          ///< [s]
-  Violations violations;
-  std::uint64_t failed_grasps = 0;
-  std::size_t collisions = 0;
-  TrialVariation variation;
+  Violations violations;                  ///< joint limit violations (TrialSummary::violations)
+  std::uint64_t failed_grasps = 0;        ///< grasps missed and retried
+  std::size_t collisions = 0;             ///< collision events recorded
+  TrialVariation variation;               ///< what the trial varied
 };
 /// Field by field, doubles exactly.
 bool operator==(const TrialRow& a, const TrialRow& b) noexcept;
 
+/// The row of trial `index` of `offer` from its summary.
 TrialRow make_row(std::size_t index, const Offer& offer, const TrialSummary& summary);
 
 /// Runs every trial of `protocol` in `shard` with `jobs` worker threads, each building its own
 /// Trial (the model is shared read-only: its expression nodes are immutable). `progress` (if set)
 /// is called from the calling thread about 5 times a second and at the end with (done, total).
 struct CampaignOptions {
-  handover::Parameters parameters;
-  std::uint64_t seed = 1;
-  std::size_t jobs = 1;
-  Shard shard;
+  handover::Parameters parameters;  ///< the skill's, the same for every trial
+  std::uint64_t seed = 1;           ///< the campaign seed (trial_seed)
+  std::size_t jobs = 1;             ///< worker threads, ≥ 1
+  Shard shard;                      ///< the trials to run (default: all)
+  /// Called with (done, total) trials; may be empty.
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
 /// The rows of the shard's trials, in index order.
@@ -247,8 +266,13 @@ TrialSummary rerun_trial(const model::RobotModel& model, const Protocol& protoco
 /// Mean, sample standard deviation (n − 1; 0 for n < 2), median (mean of the middle two for even
 /// n), min and max; all 0 for no values.
 struct Statistics {
-  std::size_t count = 0;
-  double mean = 0.0, std = 0.0, median = 0.0, min = 0.0, max = 0.0;
+  std::size_t count = 0;  ///< number of values
+  double mean = 0.0;      ///< [the values' unit]
+  double std = 0.0;       ///< sample standard deviation [the values' unit]
+  double median = 0.0;    ///< [the values' unit]
+  double min = 0.0;       ///< [the values' unit]
+  double max = 0.0;       ///< [the values' unit]
+  /// Field by field, doubles exactly.
   bool operator==(const Statistics&) const = default;
 };
 /// Sums in the given order (the campaign passes values in index order).
@@ -256,47 +280,52 @@ Statistics statistics(std::vector<double> values);
 
 /// What identifies a campaign (the same in all its shards).
 struct CampaignInfo {
-  std::string protocol;
-  std::uint64_t seed = 1;
+  std::string protocol;                   ///< Protocol::name
+  std::uint64_t seed = 1;                 ///< the campaign seed
   std::size_t offers = 0;                 ///< trials of the whole campaign
   std::string reaching = "minimum_jerk";  ///< the skill's reaching profile
   bool bidirectional = false;             ///< robot_to_human (a receiver stage)
   std::string params;                     ///< parameter file, or empty
   std::string replay;                     ///< motion recording, or empty
+  /// Field by field (merge accepts only shards of equal info).
   bool operator==(const CampaignInfo&) const = default;
 };
 
 /// Trials, successes and failures of one region of the envelope.
 struct RegionSummary {
-  std::size_t trials = 0, successes = 0;
+  std::size_t trials = 0;                       ///< trials with the offer in the region
+  std::size_t successes = 0;                    ///< of those, successful
   std::size_t excluded = 0;                     ///< dropped by the person (no robot could win them)
   std::map<std::string, std::size_t> failures;  ///< by category()
+  /// Field by field.
   bool operator==(const RegionSummary&) const = default;
 };
 
+/// A campaign's (or a merge's) results: summary.json (docs/campaign.md).
 struct CampaignSummary {
-  CampaignInfo info;
-  std::size_t trials = 0, successes = 0;
+  CampaignInfo info;          ///< what campaign it is
+  std::size_t trials = 0;     ///< trials run (rows)
+  std::size_t successes = 0;  ///< successful trials
   /// Trials no robot could win (dropped by the person before the robot's hand reached the rod):
   /// counted apart and left out of success_rate.
   std::size_t excluded = 0;
-  double success_rate = 0.0;      ///< successes / (trials − excluded)
-  double success_rate_all = 0.0;  ///< successes / trials
-  std::map<std::string, std::size_t> failures_by_reason;
-  std::map<std::string, std::size_t> failures_by_kind;  ///< by category()
+  double success_rate = 0.0;                              ///< successes / (trials − excluded)
+  double success_rate_all = 0.0;                          ///< successes / trials
+  std::map<std::string, std::size_t> failures_by_reason;  ///< by reason() (failed trials)
+  std::map<std::string, std::size_t> failures_by_kind;    ///< by category()
   /// By region of the envelope: "near"/"far", "low"/"middle"/"high", "right"/"centre"/"left",
   /// and the cells "near/low/right" etc.
   std::map<std::string, RegionSummary> by_region;
-  Statistics handover_time_s;           ///< over the successful trials
-  Statistics max_contact_force_n;       ///< per-trial maxima, successful trials
-  Statistics mean_contact_force_n;      ///< successful trials
-  Statistics peak_approach_speed_mps;   ///< successful trials
-  Statistics peak_speed_near_hand_mps;  ///< successful trials
-  Statistics both_hold_time_s;          ///< successful trials
-  Violations violations;                ///< summed over trials
-  std::size_t trials_with_violations = 0;
-  std::size_t collisions = 0;
-  std::vector<std::size_t> missing;  ///< indices < info.offers without a row (partial merge)
+  Statistics handover_time_s;              ///< over the successful trials
+  Statistics max_contact_force_n;          ///< per-trial maxima, successful trials
+  Statistics mean_contact_force_n;         ///< successful trials
+  Statistics peak_approach_speed_mps;      ///< successful trials
+  Statistics peak_speed_near_hand_mps;     ///< successful trials
+  Statistics both_hold_time_s;             ///< successful trials
+  Violations violations;                   ///< summed over trials
+  std::size_t trials_with_violations = 0;  ///< trials with at least one limit violation
+  std::size_t collisions = 0;              ///< collision events, summed over trials
+  std::vector<std::size_t> missing;        ///< indices < info.offers without a row (partial merge)
 };
 /// The summary of `rows` (sorted by index first).
 CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows);
