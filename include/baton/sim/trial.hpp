@@ -36,8 +36,8 @@ class Recorder;
 
 /// A trial's stages: one scenario, or a `stages:` list of scenarios (bidirectional handovers).
 struct TrialSpec {
-  std::string name = "default";
-  std::uint64_t seed = 1;
+  std::string name = "default";  ///< the trial's name (summary.json `scenario`)
+  std::uint64_t seed = 1;        ///< the trial's seed (each stage's, see set_seed)
   double duration = 20.0;        ///< time limit of the whole trial [s]
   std::vector<Scenario> stages;  ///< ≥ 1; stage k > 0 starts when the skill starts presenting
 };
@@ -45,32 +45,37 @@ struct TrialSpec {
 /// Loads a trial file: a scenario file (one stage), or top-level `name`, `seed`, `duration` and
 /// `stages: [scenario, ...]`. Throws baton::Error naming the file and the key.
 TrialSpec load_trial(const std::filesystem::path& file);
+/// The same from a YAML text; `source` names it in errors.
 TrialSpec trial_from_string(std::string_view yaml, std::string_view source = "<string>");
 /// The same trial with every stage's seed set to `seed`.
 void set_seed(TrialSpec& spec, std::uint64_t seed) noexcept;
 
+/// One transition of the skill's state machine during a trial.
 struct TransitionRecord {
-  double t = 0.0;  ///< [s]
-  handover::State from = handover::State::idle;
-  handover::State to = handover::State::idle;
-  handover::Reason reason = handover::Reason::contact;
+  double t = 0.0;                                       ///< trial time [s]
+  handover::State from = handover::State::idle;         ///< the state left
+  handover::State to = handover::State::idle;           ///< the state entered
+  handover::Reason reason = handover::Reason::contact;  ///< why
 };
 
+/// One collision event of a trial (the world's CollisionEvent, kept with owned names).
 struct CollisionRecord {
-  double t = 0.0;  ///< [s], trial time
-  std::string kind;
-  std::string link;
+  double t = 0.0;      ///< [s], trial time
+  std::string kind;    ///< to_string(type): "robot_person", "rod_link", ...
+  std::string link;    ///< the robot link
   std::string other;   ///< the person's body part, or the second link of a self-collision
-  double depth = 0.0;  ///< [m]
-  CollisionKind type = CollisionKind::rod_link;
+  double depth = 0.0;  ///< penetration depth when detected [m]
+  CollisionKind type = CollisionKind::rod_link;  ///< what touched what
 };
 
+/// Joint limit violations of a trial, counted in cycles × joints.
 struct Violations {
-  std::uint64_t position = 0;
-  std::uint64_t velocity = 0;
-  std::uint64_t acceleration = 0;
-  std::uint64_t jerk = 0;
-  std::uint64_t rejected = 0;  ///< commands the robot would reject (NaN/Inf, wrong size)
+  std::uint64_t position = 0;      ///< q clamped at a position limit
+  std::uint64_t velocity = 0;      ///< |q̇| above the velocity limit
+  std::uint64_t acceleration = 0;  ///< |q̈| above the acceleration limit
+  std::uint64_t jerk = 0;          ///< |jerk| above the jerk limit
+  std::uint64_t rejected = 0;      ///< commands the robot would reject (NaN/Inf, wrong size)
+  /// The sum of all counts.
   std::uint64_t total() const noexcept {
     return position + velocity + acceleration + jerk + rejected;
   }
@@ -94,10 +99,10 @@ enum class FailureKind {
   passing_timeout,          ///< passing ran out (state)
   not_released,             ///< the retraction ended with the person holding
   timeout,                  ///< the time limit, the skill still in `state`
-  not_retracted,
-  not_taken,  ///< bidirectional: the person did not take the rod back
-  incomplete,
-  diverged,  ///< the physics world blew up (NaN or runaway state)
+  not_retracted,            ///< grasped, but the robot never retracted with the rod
+  not_taken,                ///< bidirectional: the person did not take the rod back
+  incomplete,               ///< everything done, but the skill's sequence did not end
+  diverged,                 ///< the physics world blew up (NaN or runaway state)
 };
 /// Snake-case name ("collision_robot_person", "dropped_by_person", ...).
 std::string_view to_string(FailureKind kind) noexcept;
@@ -111,9 +116,9 @@ inline bool excluded(FailureKind kind) noexcept {
 /// A trial's outcome: the kind and its detail; the failure message and the campaign's reason
 /// are written from it.
 struct Outcome {
-  FailureKind kind = FailureKind::none;
-  double time = -1.0;       ///< when it happened, trial time [s] (< 0: not one moment)
-  std::string link;         ///< robot link (collisions)
+  FailureKind kind = FailureKind::none;  ///< none on success
+  double time = -1.0;                    ///< when it happened, trial time [s] (< 0: not one moment)
+  std::string link;                      ///< robot link (collisions)
   std::string other;        ///< body part or second link (collisions), skill state (timeouts)
   double value = 0.0;       ///< force [N] (pulled, contact force), depth [m] (collisions)
   std::uint64_t count = 0;  ///< failed grasps
@@ -130,36 +135,40 @@ std::string reason(const Outcome& outcome);
 /// The full message: the reason with the time and detail.
 std::string message(const Outcome& outcome);
 
+/// A trial's outcome and metrics: summary.json of `baton simulate` (docs/sim.md).
 struct TrialSummary {
-  std::string scenario;
-  std::uint64_t seed = 0;
+  std::string scenario;        ///< TrialSpec::name
+  std::uint64_t seed = 0;      ///< TrialSpec::seed
   bool bidirectional = false;  ///< robot_to_human on (a receiver stage runs after presenting)
-  bool success = false;
-  Outcome outcome;                     ///< the failure kind and its detail (none on success)
+  bool success = false;        ///< the handover (and, bidirectional, the give) succeeded
+  Outcome outcome;             ///< the failure kind and its detail (none on success)
   std::optional<std::string> failure;  ///< message(outcome) on failure
   double duration_s = 0.0;             ///< simulated time until the trial ended [s]
-  std::uint64_t cycles = 0;
-  bool grasped = false;    ///< the robot's hand captured the rod
-  bool retracted = false;  ///< ... and retracted with it
-  bool taken = false;      ///< the person took it back (bidirectional)
+  std::uint64_t cycles = 0;            ///< control cycles run
+  bool grasped = false;                ///< the robot's hand captured the rod
+  bool retracted = false;              ///< ... and retracted with it
+  bool taken = false;                  ///< the person took it back (bidirectional)
   /// Paper: from the start of the last approach (the last transition into reaching before the
   /// grasp) to the start of the retraction with the object [s]; nullopt without one.
   std::optional<double> handover_time_s;
   /// Robot-to-human: from the start of presenting to the start of the empty retraction [s].
   std::optional<double> give_time_s;
-  std::vector<TransitionRecord> transitions;
+  std::vector<TransitionRecord> transitions;  ///< the skill's transitions, in time order
+  /// Transitions beyond the skill's fixed log capacity (not in `transitions`).
   std::size_t dropped_transitions = 0;
-  double max_contact_force_n = 0.0;   ///< max of Truth::contact_force [N]
-  double mean_contact_force_n = 0.0;  ///< mean of Truth::contact_force while > 0.1 N [N]
-  Violations violations;
-  std::vector<CollisionRecord> collisions;
-  double peak_approach_speed_mps = 0.0;  ///< max tool speed while reaching [m/s]
+  double max_contact_force_n = 0.0;         ///< max of Truth::contact_force [N]
+  double mean_contact_force_n = 0.0;        ///< mean of Truth::contact_force while > 0.1 N [N]
+  Violations violations;                    ///< joint limit violations
+  std::vector<CollisionRecord> collisions;  ///< the collision events, in time order
+  double peak_approach_speed_mps = 0.0;     ///< max tool speed while reaching [m/s]
   /// ... while the robot is within 10 cm of the person's hand/forearm capsule [m/s]
   double peak_speed_near_hand_mps = 0.0;
-  double both_hold_time_s = 0.0;  ///< time both hold the rod [s]
-  std::uint64_t failed_grasps = 0;
+  double both_hold_time_s = 0.0;    ///< time both hold the rod [s]
+  std::uint64_t failed_grasps = 0;  ///< grasps that missed the rod (and were retried)
 };
 
+/// One simulated handover: the skill (handover::HandoverSkill) driving a simulated world stage by
+/// stage at the scenario's control period, with the outcome decided from the world's truth.
 class Trial {
  public:
   /// Builds the skill and the first stage's world with `world` (the kinematic world if empty).
@@ -179,13 +188,21 @@ class Trial {
   /// Fills the summary (also called by run()).
   const TrialSummary& finish();
 
+  /// The summary as last filled by finish() (or run()).
   const TrialSummary& summary() const noexcept { return summary_; }
+  /// Trial time [s] (0 at the start of the first stage).
   double time() const noexcept;
+  /// Whether the trial has ended.
   bool done() const noexcept { return done_; }
+  /// The current stage's world.
   const WorldBackend& world() const noexcept { return *world_; }
+  /// The skill.
   const handover::HandoverSkill& skill() const noexcept { return *skill_; }
+  /// The skill's last output (command, state, hand).
   const handover::SkillOutput& output() const noexcept { return *out_; }
+  /// The trial's stages.
   const TrialSpec& spec() const noexcept { return spec_; }
+  /// The index of the current stage in spec().stages.
   std::size_t stage() const noexcept { return stage_; }
 
  private:
