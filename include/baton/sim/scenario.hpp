@@ -16,7 +16,11 @@
 
 namespace baton::sim {
 
-enum class HumanRole { giver, receiver };
+/// What the simulated person does in a stage.
+enum class HumanRole {
+  giver,    ///< offers the rod to the robot (human-to-robot)
+  receiver  ///< takes the rod the robot presents (robot-to-human)
+};
 
 class MotionRecording;
 
@@ -39,7 +43,11 @@ struct WorldParams {
   double table_height = 0.0;  ///< the table's top in {w} [m]; robot links below it collide
 };
 
-enum class Handedness { right, left };
+/// The hand the person offers or takes the rod with.
+enum class Handedness {
+  right,  ///< the right hand
+  left    ///< the left hand
+};
 
 /// The one-actuator soft hand.
 struct HandParams {
@@ -66,6 +74,8 @@ struct Dropout {
   double duration = 0.0;  ///< [s]
 };
 
+/// The object tracker (a motion-capture system seeing the rod's top end): rate, latency, noise,
+/// dropouts, occlusion and calibration error.
 struct TrackerParams {
   double rate = 250.0;             ///< [Hz]
   double latency = 0.022;          ///< [s]
@@ -87,15 +97,20 @@ struct TrackerParams {
   /// Calibration error of the tracker-to-robot transform: measured poses are turned by the
   /// rotation vector `calibration_rotation` [rad] about `calibration_centre` ({w}, the centre of
   /// the points a calibration registers) and shifted by `calibration_position` [m], {w}.
-  expr::Vector3 calibration_position = expr::Vector3::Zero();
-  expr::Vector3 calibration_rotation = expr::Vector3::Zero();
-  expr::Vector3 calibration_centre = expr::Vector3(0.5, 0.0, 0.4);
+  expr::Vector3 calibration_position = expr::Vector3::Zero();       ///< shift, {w} [m]
+  expr::Vector3 calibration_rotation = expr::Vector3::Zero();       ///< rotation vector, {w} [rad]
+  expr::Vector3 calibration_centre = expr::Vector3(0.5, 0.0, 0.4);  ///< its centre, {w} [m]
 };
 
 /// The frame the wrench bias is fixed in: the sensor's (it turns with the flange, as on a robot)
 /// or {w} (the model before issue 10, kept to reproduce earlier results).
-enum class BiasFrame { sensor, world };
+enum class BiasFrame {
+  sensor,  ///< fixed in the sensor frame (turns with the flange)
+  world    ///< fixed in {w}
+};
 
+/// The wrist's force/torque sensor: bias, drift, noise, a model error of the robot's dynamics,
+/// and the inertial load of the hand and the held rod.
 struct WrenchParams {
   double bias_force = 2.0;            ///< magnitude of the initial force bias [N] (random dir.)
   double bias_moment = 0.5;           ///< magnitude of the initial moment bias [N·m]
@@ -109,7 +124,7 @@ struct WrenchParams {
   double model_error_mass = 0.0;
   /// ... plus this damping times the hand's velocity [N·s/m] (unmodelled friction).
   double model_error_damping = 0.0;
-  BiasFrame bias_frame = BiasFrame::sensor;
+  BiasFrame bias_frame = BiasFrame::sensor;  ///< the frame the bias is fixed in
   /// The hand's and the held rod's inertial force and moment in the wrench (true and measured);
   /// false: their weight only (the quasi-static model before issue 10).
   bool inertia = true;
@@ -125,14 +140,14 @@ struct HumanParams {
   expr::Vector3 start_position = expr::Vector3(0.95, 0.05, 0.15);
   /// The giver's offer: {obj} position in {w} and orientation.
   expr::Vector3 offer_position = expr::Vector3(0.55, 0.0, 0.40);
-  expr::Matrix3 offer_orientation = expr::Matrix3::Identity();
-  double reach_duration = 0.8;         ///< minimum-jerk [s]
-  double withdraw_duration = 0.8;      ///< [s]
+  expr::Matrix3 offer_orientation = expr::Matrix3::Identity();  ///< {obj} at the offer, in {w}
+  double reach_duration = 0.8;                                  ///< minimum-jerk [s]
+  double withdraw_duration = 0.8;                               ///< [s]
   double stiffness = 400.0;            ///< arm stiffness holding the rod [N/m]
   double reaction_delay = 0.15;        ///< [s]
   double release_load_fraction = 0.3;  ///< releases when carrying below this share of m g
   double release_confirm_time = 0.05;  ///< ... sustained this long (then the reaction delay) [s]
-  bool hold_forever = false;
+  bool hold_forever = false;           ///< never releases (the giver keeps holding)
   /// The grip opens over this time once the person lets go, carrying a decreasing share of the
   /// load and the arm spring (0: at once) [s].
   double release_duration = 0.0;
@@ -152,15 +167,15 @@ struct HumanParams {
   bool has_stand_position = false;
   expr::Vector3 stand_position = expr::Vector3::Zero();  ///< z unused
   double stand_distance = 0.45;                          ///< [m]
-  Handedness handedness = Handedness::right;
-  double tremor_frequency = 8.0;    ///< [Hz]
-  double tremor_amplitude = 5e-5;   ///< [m]
-  double drift_amplitude = 0.002;   ///< slow drift while holding [m]
-  double drift_period = 10.0;       ///< [s]
+  Handedness handedness = Handedness::right;             ///< the hand holding the rod
+  double tremor_frequency = 8.0;                         ///< [Hz]
+  double tremor_amplitude = 5e-5;                        ///< [m]
+  double drift_amplitude = 0.002;                        ///< slow drift while holding [m]
+  double drift_period = 10.0;                            ///< [s]
   double intent_break_time = -1.0;  ///< withdraw (with the rod) at this time; < 0: never [s]
   double reoffer_time = -1.0;       ///< reach again at this time; < 0: never [s]
-  expr::Vector3 reoffer_position = expr::Vector3(0.55, 0.0, 0.40);
-  expr::Matrix3 reoffer_orientation = expr::Matrix3::Identity();
+  expr::Vector3 reoffer_position = expr::Vector3(0.55, 0.0, 0.40);  ///< {obj} position, {w} [m]
+  expr::Matrix3 reoffer_orientation = expr::Matrix3::Identity();    ///< {obj} in {w}
   /// Body (capsules at the proportions of a 1.75 m adult; docs/sim.md): the elbow from the
   /// shoulder and the hand with a two-link arm, elbow down.
   double forearm_length = 0.33;     ///< elbow to the grip point [m]
@@ -179,20 +194,22 @@ struct HumanParams {
   std::shared_ptr<const MotionRecording> replay;
 };
 
+/// One stage of a trial: the world, the rod, the soft hand, the contact, the person and the
+/// sensors (YAML keys: docs/sim.md).
 struct Scenario {
-  std::string name = "default";
-  std::uint64_t seed = 1;
-  double duration = 20.0;  ///< time limit [s]
-  double dt = 0.001;       ///< step [s]
+  std::string name = "default";  ///< the scenario's name
+  std::uint64_t seed = 1;        ///< seeds every random stream of the stage
+  double duration = 20.0;        ///< time limit [s]
+  double dt = 0.001;             ///< step [s]
   /// Robot's initial joint positions (dim = the model's joints; empty: the Panda's ready pose).
   Eigen::VectorXd q0;
-  WorldParams world;
-  RodParams rod;
-  HandParams hand;
-  ContactParams contact;
-  HumanParams human;
-  TrackerParams tracker;
-  WrenchParams wrench;
+  WorldParams world;      ///< the table
+  RodParams rod;          ///< the object handed over
+  HandParams hand;        ///< the robot's soft hand
+  ContactParams contact;  ///< palm–rod contact
+  HumanParams human;      ///< the person
+  TrackerParams tracker;  ///< the object tracker
+  WrenchParams wrench;    ///< the wrist's force/torque sensor
 };
 
 /// Loads a scenario file; every key is optional (defaults above). Throws baton::Error naming the
