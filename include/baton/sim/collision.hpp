@@ -18,6 +18,7 @@
 
 namespace baton::sim {
 
+/// What touched what (each a failure of the trial, docs/sim.md).
 enum class CollisionKind {
   robot_person,   ///< a robot link touched the person's body (CollisionEvent::other: the part)
   rod_hand_back,  ///< the rod touched the hand outside the palm region (back or side)
@@ -25,13 +26,15 @@ enum class CollisionKind {
   robot_table,    ///< a robot link went below the table's top
   self,           ///< two non-adjacent robot links touched (CollisionEvent::other: the second)
 };
-constexpr int kCollisionKinds = 5;
+constexpr int kCollisionKinds = 5;  ///< the number of CollisionKind values
 
+/// Snake-case name ("robot_person", "rod_hand_back", ...).
 std::string_view to_string(CollisionKind kind) noexcept;
 
+/// One collision the world detected in a step (allocation-free: the names are views).
 struct CollisionEvent {
-  double time = 0.0;  ///< [s]
-  CollisionKind kind = CollisionKind::robot_person;
+  double time = 0.0;                                 ///< [s]
+  CollisionKind kind = CollisionKind::robot_person;  ///< what touched what
   int capsule = -1;        ///< index into RobotModel::collision_capsules()
   std::string_view link;   ///< the robot link (a view of the model's link name)
   std::string_view other;  ///< the person's body part, the second link (self), or empty
