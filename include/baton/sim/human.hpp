@@ -15,6 +15,7 @@
 
 namespace baton::sim {
 
+/// The person's phase (summary.json and trial.csv name it in timeouts).
 enum class HumanPhase {
   waiting,      ///< before the reach (or after an intent break, until the re-offer)
   reaching,     ///< giver: bringing the rod to the offer pose; receiver: empty hand to the rod
@@ -28,28 +29,37 @@ enum class HumanPhase {
   done,         ///< at rest after withdrawing
 };
 
+/// Snake-case name ("waiting", "reaching", ...).
 std::string_view to_string(HumanPhase phase) noexcept;
 
 /// The person's body as capsules (BodyPart order).
-enum class BodyPart { hand, forearm, upper_arm, torso, head };
-constexpr std::size_t kBodyParts = 5;
+enum class BodyPart {
+  hand,       ///< the hand holding (or taking) the rod
+  forearm,    ///< wrist to elbow
+  upper_arm,  ///< elbow to shoulder
+  torso,      ///< hips to neck
+  head        ///< a sphere
+};
+constexpr std::size_t kBodyParts = 5;  ///< the number of BodyPart values
+/// Name of a body part ("hand", "forearm", "upper_arm", "torso", "head").
 std::string_view to_string(BodyPart part) noexcept;
+/// The body's capsules in {w}, indexed by BodyPart.
 using Body = std::array<WorldCapsule, kBodyParts>;
 
 /// Body proportions of a 1.75 m adult standing on a floor `floor_below_table` under the table's
 /// top (docs/sim.md, "The person's body") [m].
 struct BodyDimensions {
-  static constexpr double floor_below_table = 0.75;
-  static constexpr double hip_height = 0.93;       ///< above the floor
-  static constexpr double shoulder_height = 1.43;  ///< above the floor
-  static constexpr double neck_height = 1.45;      ///< top of the torso capsule's axis
-  static constexpr double head_height = 1.63;      ///< head centre above the floor
-  static constexpr double shoulder_offset = 0.19;  ///< shoulder joint from the body's mid-plane
-  static constexpr double torso_radius = 0.15;
-  static constexpr double head_radius = 0.10;
-  static constexpr double upper_arm_radius = 0.045;
-  static constexpr double forearm_radius = 0.035;
-  static constexpr double hand_length = 0.08;  ///< grip point to wrist
+  static constexpr double floor_below_table = 0.75;  ///< the floor under the table's top
+  static constexpr double hip_height = 0.93;         ///< above the floor
+  static constexpr double shoulder_height = 1.43;    ///< above the floor
+  static constexpr double neck_height = 1.45;        ///< top of the torso capsule's axis
+  static constexpr double head_height = 1.63;        ///< head centre above the floor
+  static constexpr double shoulder_offset = 0.19;    ///< shoulder joint from the body's mid-plane
+  static constexpr double torso_radius = 0.15;       ///< torso capsule
+  static constexpr double head_radius = 0.10;        ///< head sphere
+  static constexpr double upper_arm_radius = 0.045;  ///< upper arm capsule
+  static constexpr double forearm_radius = 0.035;    ///< forearm capsule
+  static constexpr double hand_length = 0.08;        ///< grip point to wrist
   static constexpr double max_stretch = 0.95;  ///< leans in beyond this share of the arm's reach
 };
 
@@ -57,14 +67,17 @@ struct BodyDimensions {
 /// load they carry, and where the robot's hand is and how fast it moves (what they see). Nothing
 /// of the controller.
 struct HumanPerception {
-  Frame rod;  ///< the rod's {obj} in {w}
-  Vector3 rod_velocity = Vector3::Zero();
-  bool robot_holds = false;  ///< the robot's hand holds the rod
-  double load = 0.0;         ///< vertical force the person exerts on the rod [N] (up > 0)
+  Frame rod;                               ///< the rod's {obj} in {w}
+  Vector3 rod_velocity = Vector3::Zero();  ///< of {obj}'s origin, in {w} [m/s]
+  bool robot_holds = false;                ///< the robot's hand holds the rod
+  double load = 0.0;  ///< vertical force the person exerts on the rod [N] (up > 0)
   Vector3 robot_hand = Vector3::Zero();  ///< the robot's {tf} origin in {w} [m]
   double robot_hand_speed = 0.0;         ///< [m/s]
 };
 
+/// The simulated person (giver or receiver): a spring-held hand on a minimum-jerk target, their
+/// own release rule, hesitation, withdrawal and a body of capsules (docs/sim.md). Per-step code:
+/// no allocation.
 class Human {
  public:
   /// `table_height`: the table's top in {w} (the person stands on the floor below it) [m].
@@ -74,6 +87,7 @@ class Human {
   /// Advances the person to time t [s] (one step of dt).
   void step(double t, double dt, const HumanPerception& in) noexcept;
 
+  /// The person's phase.
   HumanPhase phase() const noexcept { return phase_; }
   /// The person holds the rod.
   bool holds() const noexcept { return holds_; }
@@ -94,9 +108,11 @@ class Human {
   const Vector3& stand() const noexcept { return stand_; }
   /// Where the hand is when it does not hold the rod (the target's grip point).
   Vector3 free_hand() const noexcept { return grip_point(target_); }
-  /// Times of events (< 0: not yet) [s].
+  /// When the giver decided to let go (< 0: not yet) [s].
   double release_time() const noexcept { return release_time_; }
+  /// When the receiver's hand closed on the rod (< 0: not yet) [s].
   double grasp_time() const noexcept { return grasp_time_; }
+  /// When the person broke off the offer (< 0: not yet) [s].
   double intent_break_time() const noexcept { return break_time_; }
   /// The person withdrew reacting to the robot's hand (withdraw_if_closer_than) [s].
   double withdrew_time() const noexcept { return withdrew_time_; }
