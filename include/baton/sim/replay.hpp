@@ -16,19 +16,21 @@
 
 namespace baton::sim {
 
+/// A recorded motion of the rod's {obj} frame: samples of time and pose in {w}.
 class MotionRecording {
  public:
   /// At least one sample; times strictly increasing [s]; poses in {w}.
   MotionRecording(std::vector<double> times, std::vector<Frame> poses);
 
+  /// The number of samples (≥ 1).
   std::size_t size() const noexcept { return t_.size(); }
-  double start_time() const noexcept { return t_.front(); }  ///< first sample's time [s]
-  double end_time() const noexcept { return t_.back(); }     ///< last sample's time [s]
-  double duration() const noexcept { return t_.back() - t_.front(); }
-  const Frame& front() const noexcept { return poses_.front(); }
-  const Frame& back() const noexcept { return poses_.back(); }
-  double time(std::size_t i) const noexcept { return t_[i]; }
-  const Frame& pose(std::size_t i) const noexcept { return poses_[i]; }
+  double start_time() const noexcept { return t_.front(); }            ///< first sample's time [s]
+  double end_time() const noexcept { return t_.back(); }               ///< last sample's time [s]
+  double duration() const noexcept { return t_.back() - t_.front(); }  ///< [s]
+  const Frame& front() const noexcept { return poses_.front(); }       ///< the first pose, {w}
+  const Frame& back() const noexcept { return poses_.back(); }         ///< the last pose, {w}
+  double time(std::size_t i) const noexcept { return t_[i]; }          ///< sample i's time [s]
+  const Frame& pose(std::size_t i) const noexcept { return poses_[i]; }  ///< sample i's pose, {w}
 
   /// The pose at recording time t [s]: linear in position, slerp in orientation between the two
   /// samples around t; the first (last) pose before (after) the recording. `cursor` is a sample
