@@ -8,10 +8,13 @@
 
 namespace baton::sim {
 
+/// xoshiro256++ with uniform and Gaussian draws; the same sequence for a seed everywhere.
 class Random {
  public:
+  /// A generator seeded with `seed` (its state from splitmix64 of the seed).
   explicit Random(std::uint64_t seed = 1) noexcept { reseed(seed); }
 
+  /// Restarts the sequence of `seed`.
   void reseed(std::uint64_t seed) noexcept {
     std::uint64_t x = seed;
     for (auto& s : s_)
