@@ -20,6 +20,8 @@ namespace baton::sim {
 /// at 1 kHz (a row is about 900 bytes). Beyond it, recording stops and close() throws.
 inline constexpr std::uint64_t kMaxRecordingBytes = std::uint64_t{1} << 30;
 
+/// Writes a trial's trial.csv, one row per control cycle (columns: csv_columns(), docs/sim.md),
+/// whole or not at all (a temporary file renamed by close()).
 class Recorder {
  public:
   /// Opens a temporary file beside `csv_file` and writes the header. Throws baton::Error if it
@@ -36,7 +38,9 @@ class Recorder {
   /// write error or when the recording reached kMaxRecordingBytes. Without close(), the
   /// destructor removes the temporary file.
   void close();
+  /// Rows written so far.
   std::uint64_t rows() const noexcept { return rows_; }
+  /// The file written (its final name).
   const std::filesystem::path& file() const noexcept { return file_.path(); }
 
  private:
