@@ -34,6 +34,7 @@ class OutputFile {
   /// Closes and removes the temporary file; the target stays as it was.
   void discard() noexcept;
 
+  /// The target file (the name it gets when committed).
   const std::filesystem::path& path() const noexcept { return path_; }
 
  private:
