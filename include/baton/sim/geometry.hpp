@@ -21,10 +21,11 @@ using expr::SegmentClosest;
 /// A capsule in {w}: points within `radius` of segment a–b.
 using WorldCapsule = expr::Capsule;
 
-/// Frame composition and inverse helpers.
+/// The composition a · b: b's frame given in a's, expressed in a's reference frame.
 inline Frame compose(const Frame& a, const Frame& b) noexcept {
   return {a.R * b.R, a.R * b.p + a.p};
 }
+/// The inverse transform: a⁻¹ = (Rᵀ, −Rᵀ p).
 inline Frame inverse(const Frame& a) noexcept {
   return {a.R.transpose(), -(a.R.transpose() * a.p)};
 }
