@@ -22,6 +22,8 @@ struct RobotStatus {
   std::uint64_t position_violations = 0;      ///< q clamped at a position limit
 };
 
+/// The kinematic robot of the simulated world: integrates the commanded joint velocities, checks
+/// them against the model's limits (RobotStatus) and keeps the link poses and capsules in {w}.
 class Robot {
  public:
   /// `tool_link`: the link whose frame is {tf} (the Panda's: model::kPandaToolLink). Allocates.
@@ -31,8 +33,11 @@ class Robot {
   /// Integrates q̇ over dt and updates all poses. noexcept, allocation-free.
   void step(const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept;
 
+  /// The robot's model.
   const model::RobotModel& model() const noexcept { return *model_; }
+  /// Joint positions [rad].
   const Eigen::VectorXd& q() const noexcept { return q_; }
+  /// Joint velocities, the last step's applied command [rad/s].
   const Eigen::VectorXd& qdot() const noexcept { return qdot_; }
   /// The last step's joint acceleration (backward difference) [rad/s²].
   const Eigen::VectorXd& qddot() const noexcept { return qddot_; }
@@ -45,17 +50,19 @@ class Robot {
   /// command checks. Ignored unless the sizes match.
   void set_state(const Eigen::Ref<const Eigen::VectorXd>& q,
                  const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept;
-  /// {tf} in {w}.
   /// Index of the tool link in the model.
   int tool_link() const noexcept { return tool_index_; }
+  /// {tf} in {w}.
   const Frame& tool() const noexcept { return poses_[static_cast<std::size_t>(tool_index_)]; }
   /// Tool velocity in {w} [m/s] (finite difference of the last step).
   const Vector3& tool_velocity() const noexcept { return tool_velocity_; }
+  /// Every link's pose in {w}, indexed like RobotModel::link_index().
   std::span<const Frame> link_poses() const noexcept { return poses_; }
   /// The model's collision capsules posed in {w} (same order as model().collision_capsules()).
   std::span<const WorldCapsule> capsules() const noexcept { return capsules_; }
   /// Index into capsules() → link index.
   int capsule_link(std::size_t i) const noexcept { return capsule_links_[i]; }
+  /// The command problems counted so far.
   const RobotStatus& status() const noexcept { return status_; }
   /// Zeroes the counters (a copy continuing in the next stage of a trial).
   void clear_status() noexcept { status_ = RobotStatus{}; }
