@@ -10,14 +10,17 @@ namespace baton::sim {
 using handover::HandCommand;
 using handover::HandState;
 
+/// The simulated soft hand's actuator (its grasp is decided by the World from the rod's pose).
 class SoftHand {
  public:
+  /// An open hand with `params`' closing and opening times.
   explicit SoftHand(const HandParams& params) noexcept : params_(params) {}
 
   /// Advances the actuator by dt [s] under `command`. Returns true in the step in which the
   /// hand finishes closing (the moment the grasp is decided).
   bool step(HandCommand command, double dt) noexcept;
 
+  /// open, closing, closed or opening.
   HandState state() const noexcept { return state_; }
   /// Closure 0 (open) … 1 (closed).
   double closure() const noexcept { return closure_; }
