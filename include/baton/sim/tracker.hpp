@@ -34,6 +34,8 @@ bool line_of_sight_blocked(const Vector3& eye, const Vector3& target,
 /// The tracker-to-robot calibration error of `params` applied to a pose in {w}.
 Frame apply_calibration_error(const TrackerParams& params, const Frame& pose) noexcept;
 
+/// The simulated object tracker: captures the rod's pose at its rate, delivers it after the
+/// latency (with jitter), with noise, dropouts, occlusion and calibration error (TrackerParams).
 class Tracker {
  public:
   /// Allocates the queue of pending captures. `dt`: the world's step [s].
@@ -47,7 +49,9 @@ class Tracker {
   /// allocation-free.
   void step(std::uint64_t step_index, const Frame& true_pose, bool visible = true) noexcept;
 
+  /// The last delivered sample (what the skill sees).
   const TrackedPose& output() const noexcept { return out_; }
+  /// Whether the rod is lost (a dropout or an occlusion).
   bool in_dropout() const noexcept { return dropped_; }
   /// Losses of the rod (dropouts and occlusions, each counted once at its start).
   std::uint64_t dropouts() const noexcept { return dropout_count_; }
@@ -57,9 +61,9 @@ class Tracker {
   bool captures_at(std::uint64_t step_index) const noexcept {
     return step_index % static_cast<std::uint64_t>(period_) == 0;
   }
-  int period_steps() const noexcept { return period_; }
-  int latency_steps() const noexcept { return latency_; }
-  int jitter_steps() const noexcept { return jitter_; }
+  int period_steps() const noexcept { return period_; }    ///< world steps between captures
+  int latency_steps() const noexcept { return latency_; }  ///< the latency in world steps
+  int jitter_steps() const noexcept { return jitter_; }    ///< the jitter's bound in world steps
   /// The last delivered sample's latency [s] (delivery − capture).
   double last_latency() const noexcept { return last_latency_; }
 
