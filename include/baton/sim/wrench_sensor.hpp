@@ -18,8 +18,8 @@ namespace baton::sim {
 
 /// A wrench: force [N] and moment [N·m], both in {w}.
 struct Wrench {
-  Vector3 force = Vector3::Zero();
-  Vector3 moment = Vector3::Zero();
+  Vector3 force = Vector3::Zero();   ///< [N], {w}
+  Vector3 moment = Vector3::Zero();  ///< [N·m], {w}
 };
 
 /// The motion of the rigid body the sensor carries (the hand and what it holds), in {w}.
@@ -39,6 +39,7 @@ class HandMotionEstimator {
   void reset(const Frame& frame) noexcept;
   /// The pose after a step of `dt` [s]. noexcept, allocation-free.
   const HandMotion& update(const Frame& frame, double dt) noexcept;
+  /// The last update's motion.
   const HandMotion& motion() const noexcept { return m_; }
 
  private:
@@ -51,8 +52,11 @@ class HandMotionEstimator {
 /// kg·m² for the hand: 0.005 N·m at 5 rad/s², a tenth of the moment noise).
 Wrench carried_load_wrench(double mass, const Vector3& com, const HandMotion& motion) noexcept;
 
+/// The simulated wrist force/torque sensor: bias (drifting, fixed in its frame), model error and
+/// noise on the true wrench (WrenchParams).
 class WrenchSensor {
  public:
+  /// `dt`: the world's step [s]; `seed`: the bias direction and the noise streams.
   WrenchSensor(const WrenchParams& params, double dt, std::uint64_t seed) noexcept;
 
   /// Measures `true_wrench` (what the robot exerts on its environment, {w}, about the {tf}
@@ -60,6 +64,7 @@ class WrenchSensor {
   /// error and noise. noexcept, allocation-free.
   void step(const Wrench& true_wrench, const HandMotion& motion) noexcept;
 
+  /// The last measurement, {w}, moment about the {tf} origin.
   const Wrench& output() const noexcept { return out_; }
   /// The current bias in the sensor frame {s} (ground truth).
   const Wrench& bias() const noexcept { return bias_; }
