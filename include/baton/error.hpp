@@ -11,6 +11,7 @@ namespace baton {
 /// constraint).
 class Error : public std::runtime_error {
  public:
+  /// An error whose what() is "baton: " + `message`.
   explicit Error(const std::string& message)
       : std::runtime_error("baton: " + message), message_(message) {}
   /// The message without the "baton: " prefix (for wrapping into a more specific message).
