@@ -15,10 +15,11 @@ namespace baton::expr {
 /// Parallel segments (sin² of their angle ≤ 1e-14): s = 0 unless that puts t outside [0, 1], where
 /// t is clamped and s recomputed — one of the closest pairs of an overlap, at p0's end.
 struct SegmentClosest {
-  double s = 0.0;
-  double t = 0.0;
+  double s = 0.0;         ///< on p0–p1, in [0, 1]
+  double t = 0.0;         ///< on q0–q1, in [0, 1]
   double distance = 0.0;  ///< distance between the closest points [m]
 };
+/// The closest points of segments p0–p1 and q0–q1 (see SegmentClosest).
 SegmentClosest closest_segments(const Vector3& p0, const Vector3& p1, const Vector3& q0,
                                 const Vector3& q1) noexcept;
 
@@ -27,9 +28,9 @@ double closest_on_segment(const Vector3& a, const Vector3& b, const Vector3& p) 
 
 /// A capsule: the points within `radius` [m] of segment a–b.
 struct Capsule {
-  Vector3 a = Vector3::Zero();
-  Vector3 b = Vector3::Zero();
-  double radius = 0.0;
+  Vector3 a = Vector3::Zero();  ///< one end of the core segment [m]
+  Vector3 b = Vector3::Zero();  ///< the other end [m] (= a: a sphere)
+  double radius = 0.0;          ///< [m], ≥ 0
 };
 
 /// Signed distance between two capsules' surfaces [m] (negative: penetration depth).
