@@ -26,14 +26,16 @@
 
 namespace baton::expr {
 
+/// A typed handle to an output of a Plan (T: double, Vector3, Matrix3 or Frame).
 template <class T>
 struct Output {
-  int slot = -1;
-};  ///< typed handle to an output of a Plan
+  int slot = -1;  ///< the output's index in its plan (-1: none)
+};
+/// A typed handle to an input channel of a Plan (T: double, Vector3, Matrix3 or Frame).
 template <class T>
 struct Input {
-  int slot = -1;
-};  ///< typed handle to an input channel of a Plan
+  int slot = -1;  ///< the channel's value slot in its plan (-1: none)
+};
 
 class Plan;
 
@@ -42,23 +44,29 @@ class Plan;
 /// plan the set was made for (unchecked).
 class OutputSet {
  public:
+  /// An empty set of no plan's outputs (use Plan::output_set()).
   OutputSet() = default;
+  /// Adds output `o`.
   template <class T>
   void insert(Output<T> o) noexcept {
     bits_[word(o.slot)] |= bit(o.slot);
   }
+  /// Removes output `o`.
   template <class T>
   void erase(Output<T> o) noexcept {
     bits_[word(o.slot)] &= ~bit(o.slot);
   }
+  /// Adds (`on`) or removes output `o`.
   template <class T>
   void set(Output<T> o, bool on) noexcept {
     on ? insert(o) : erase(o);
   }
+  /// Whether output `o` is in the set.
   template <class T>
   bool contains(Output<T> o) const noexcept {
     return (bits_[word(o.slot)] & bit(o.slot)) != 0;
   }
+  /// Removes every output.
   void clear() noexcept;
   /// Every output of the plan.
   void insert_all() noexcept;
@@ -82,9 +90,13 @@ class PlanBuilder {
   /// duplicates; throws baton::Error naming the offending entry otherwise.
   explicit PlanBuilder(std::vector<ScalarExpr> variables);
 
+  /// Adds a scalar output (its Jacobian: 1 × n).
   Output<double> add(const ScalarExpr& e);
+  /// Adds a vector output (its Jacobian: 3 × n).
   Output<Vector3> add(const VectorExpr& e);
+  /// Adds a rotation output (its Jacobian: 3 × n angular velocities, reference frame).
   Output<Matrix3> add(const RotationExpr& e);
+  /// Adds a frame output (its Jacobian: 6 × n, linear rows first).
   Output<Frame> add(const FrameExpr& e);
 
   /// Lowers the outputs into a Plan. Throws baton::Error if an output depends on a variable that
@@ -129,13 +141,19 @@ struct InputSlot {
 /// A compiled set of outputs. Copyable and movable (copies are independent).
 class Plan {
  public:
+  /// A scalar output's Jacobian: 1 × num_variables(), a view into the plan.
   using Jacobian1 = Eigen::Map<const Eigen::Matrix<double, 1, Eigen::Dynamic>>;
+  /// A vector's or rotation's Jacobian: 3 × num_variables(), a view into the plan.
   using Jacobian3 = Eigen::Map<const Eigen::Matrix<double, 3, Eigen::Dynamic>>;
+  /// A frame's Jacobian: 6 × num_variables() (∂p/∂x over ω), a view into the plan.
   using Jacobian6 = Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>>;
 
   // --- setup-time helpers -------------------------------------------------------------------
+  /// The number n of derivative columns.
   int num_variables() const noexcept { return static_cast<int>(variable_names_.size()); }
+  /// The columns' variable names, in column order.
   std::span<const std::string> variable_names() const noexcept { return variable_names_; }
+  /// The columns' variable kinds, in column order.
   std::span<const VariableKind> variable_kinds() const noexcept { return variable_kinds_; }
   /// The column of a variable, or -1 if it is not one of the plan's columns.
   int column(const ScalarExpr& variable) const noexcept;
@@ -145,18 +163,23 @@ class Plan {
   int num_constant_instructions() const noexcept { return num_constant_instructions_; }
   /// Size of the derivative arena [doubles] (a measure of the sparsity exploited).
   int derivative_arena_size() const noexcept { return static_cast<int>(d_.size()); }
+  /// The number of outputs added to the builder.
   int num_outputs() const noexcept { return static_cast<int>(outs_.size()); }
   /// An empty set of this plan's outputs (allocates; setup time).
   OutputSet output_set() const;
   /// Per-cycle instructions that evaluate(set) runs: those the outputs in `set` depend on.
   int num_instructions(const OutputSet& set) const noexcept;
 
-  /// Input channel handles; throw baton::Error if the plan has no input of that name or it has
-  /// another type.
+  /// The handle of a scalar input channel; throws baton::Error if the plan has no input of that
+  /// name or it has another type.
   Input<double> input_scalar(std::string_view name) const;
+  /// The handle of a vector input channel (throws as input_scalar()).
   Input<Vector3> input_vector(std::string_view name) const;
+  /// The handle of a rotation input channel (throws as input_scalar()).
   Input<Matrix3> input_rotation(std::string_view name) const;
+  /// The handle of a frame input channel (throws as input_scalar()).
   Input<Frame> input_frame(std::string_view name) const;
+  /// Whether the plan has an input channel of that name (of any type).
   bool has_input(std::string_view name) const noexcept;
   /// The input channels: name, type (0 scalar, 1 vector, 2 rotation, 3 frame) and value slot (the
   /// `slot` of the Input<T> handle of that type).
@@ -168,7 +191,9 @@ class Plan {
   /// All columns at once (values.size() must be num_variables(); unchecked). Pass contiguous
   /// storage (a vector, or a head/segment of one): Eigen::Ref copies other expressions.
   void set_variables(const Eigen::Ref<const Eigen::VectorXd>& values) noexcept;
+  /// Writes a scalar input channel (its value until the next write).
   void set_input(Input<double> in, double value) noexcept { s_[in.slot] = value; }
+  /// Writes a vector input channel.
   void set_input(Input<Vector3> in, const Vector3& value) noexcept { v_[in.slot] = value; }
   /// R must be orthonormal (not checked).
   void set_input(Input<Matrix3> in, const Matrix3& value) noexcept { r_[in.slot] = value; }
@@ -189,20 +214,28 @@ class Plan {
   /// diagnostics; constant folding at compile is not counted).
   std::uint64_t instructions_executed() const noexcept { return executed_; }
 
+  /// A scalar output's value (as of the last evaluation).
   double value(Output<double> o) const noexcept { return s_[outs_[o.slot].value]; }
+  /// A vector output's value.
   const Vector3& value(Output<Vector3> o) const noexcept { return v_[outs_[o.slot].value]; }
+  /// A rotation output's value.
   const Matrix3& value(Output<Matrix3> o) const noexcept { return r_[outs_[o.slot].value]; }
+  /// A frame output's value.
   const Frame& value(Output<Frame> o) const noexcept { return f_[outs_[o.slot].value]; }
 
+  /// A scalar output's Jacobian ∂s/∂x (as of the last evaluation with derivatives).
   Jacobian1 jacobian(Output<double> o) const noexcept {
     return Jacobian1(d_.data() + outs_[o.slot].jac, 1, num_variables());
   }
+  /// A vector output's Jacobian ∂v/∂x.
   Jacobian3 jacobian(Output<Vector3> o) const noexcept {
     return Jacobian3(d_.data() + outs_[o.slot].jac, 3, num_variables());
   }
+  /// A rotation output's Jacobian: column j is ω_j with ∂R/∂x_j = [ω_j]× R (reference frame).
   Jacobian3 jacobian(Output<Matrix3> o) const noexcept {
     return Jacobian3(d_.data() + outs_[o.slot].jac, 3, num_variables());
   }
+  /// A frame output's geometric Jacobian: rows 0–2 ∂p/∂x, rows 3–5 ω (reference frame).
   Jacobian6 jacobian(Output<Frame> o) const noexcept {
     return Jacobian6(d_.data() + outs_[o.slot].jac, 6, num_variables());
   }
