@@ -32,7 +32,10 @@ class ScalarExpr {
   ScalarExpr();
   /// A constant; throws baton::Error if value is NaN or infinite.
   ScalarExpr(double value);  // NOLINT(google-explicit-constructor): deliberate convenience
+  /// The expression of a graph node (the layer's own construction; users build with the
+  /// functions below).
   explicit ScalarExpr(detail::NodePtr node) : node_(std::move(node)) {}
+  /// The graph node (shared, immutable).
   const detail::NodePtr& node() const noexcept { return node_; }
 
  private:
@@ -44,7 +47,9 @@ class VectorExpr {
  public:
   /// The constant zero vector.
   VectorExpr();
+  /// The expression of a graph node.
   explicit VectorExpr(detail::NodePtr node) : node_(std::move(node)) {}
+  /// The graph node (shared, immutable).
   const detail::NodePtr& node() const noexcept { return node_; }
 
  private:
@@ -56,7 +61,9 @@ class RotationExpr {
  public:
   /// The constant identity.
   RotationExpr();
+  /// The expression of a graph node.
   explicit RotationExpr(detail::NodePtr node) : node_(std::move(node)) {}
+  /// The graph node (shared, immutable).
   const detail::NodePtr& node() const noexcept { return node_; }
 
  private:
@@ -68,7 +75,9 @@ class FrameExpr {
  public:
   /// The constant identity frame.
   FrameExpr();
+  /// The expression of a graph node.
   explicit FrameExpr(detail::NodePtr node) : node_(std::move(node)) {}
+  /// The graph node (shared, immutable).
   const detail::NodePtr& node() const noexcept { return node_; }
 
  private:
@@ -78,8 +87,9 @@ class FrameExpr {
 // ---------------------------------------------------------------------------------------------
 // Leaves
 
-/// Constants. Throw baton::Error on NaN/inf entries.
+/// A constant scalar; throws baton::Error on NaN or inf.
 ScalarExpr constant(double value);
+/// A constant vector; throws baton::Error on NaN or inf entries.
 VectorExpr constant(const Vector3& value);
 /// A constant rotation; throws baton::Error unless R is orthonormal with det +1 (to 1e-9).
 RotationExpr constant_rotation(const Matrix3& R);
@@ -94,30 +104,30 @@ ScalarExpr variable(std::string name, VariableKind kind);
 /// plan, inputs with the same name and type are one channel; the same name with different types is
 /// an error at compile. Throw baton::Error on an empty name.
 ScalarExpr input_scalar(std::string name);
-VectorExpr input_vector(std::string name);
-RotationExpr input_rotation(std::string name);
-FrameExpr input_frame(std::string name);
+VectorExpr input_vector(std::string name);      ///< a vector input channel (see input_scalar)
+RotationExpr input_rotation(std::string name);  ///< a rotation input channel (see input_scalar)
+FrameExpr input_frame(std::string name);        ///< a frame input channel (see input_scalar)
 
 // ---------------------------------------------------------------------------------------------
 // Scalar operations
 
-ScalarExpr operator+(const ScalarExpr& a, const ScalarExpr& b);
-ScalarExpr operator-(const ScalarExpr& a, const ScalarExpr& b);
-ScalarExpr operator*(const ScalarExpr& a, const ScalarExpr& b);
+ScalarExpr operator+(const ScalarExpr& a, const ScalarExpr& b);  ///< a + b
+ScalarExpr operator-(const ScalarExpr& a, const ScalarExpr& b);  ///< a − b
+ScalarExpr operator*(const ScalarExpr& a, const ScalarExpr& b);  ///< a · b
 ScalarExpr operator/(const ScalarExpr& a, const ScalarExpr& b);  ///< IEEE on division by 0
-ScalarExpr operator-(const ScalarExpr& a);
+ScalarExpr operator-(const ScalarExpr& a);                       ///< −a
 
-ScalarExpr sin(const ScalarExpr& a);
-ScalarExpr cos(const ScalarExpr& a);
-ScalarExpr tan(const ScalarExpr& a);
+ScalarExpr sin(const ScalarExpr& a);   ///< sin a (a in [rad])
+ScalarExpr cos(const ScalarExpr& a);   ///< cos a (a in [rad])
+ScalarExpr tan(const ScalarExpr& a);   ///< tan a (a in [rad]; IEEE at the poles)
 ScalarExpr asin(const ScalarExpr& a);  ///< argument clamped to [-1, 1]; derivative 0 at |a| ≥ 1
 ScalarExpr acos(const ScalarExpr& a);  ///< argument clamped to [-1, 1]; derivative 0 at |a| ≥ 1
 ScalarExpr atan2(const ScalarExpr& y, const ScalarExpr& x);  ///< derivative 0 at (0, 0)
-ScalarExpr exp(const ScalarExpr& a);
-ScalarExpr log(const ScalarExpr& a);   ///< natural log of max(a, DBL_MIN)
-ScalarExpr sqrt(const ScalarExpr& a);  ///< sqrt(max(a, 0)); derivative 0 at a ≤ 0
-ScalarExpr abs(const ScalarExpr& a);   ///< derivative sign(a), 0 at 0
-ScalarExpr square(const ScalarExpr& a);
+ScalarExpr exp(const ScalarExpr& a);                         ///< eᵃ
+ScalarExpr log(const ScalarExpr& a);                         ///< natural log of max(a, DBL_MIN)
+ScalarExpr sqrt(const ScalarExpr& a);    ///< sqrt(max(a, 0)); derivative 0 at a ≤ 0
+ScalarExpr abs(const ScalarExpr& a);     ///< derivative sign(a), 0 at 0
+ScalarExpr square(const ScalarExpr& a);  ///< a²
 ScalarExpr min(const ScalarExpr& a, const ScalarExpr& b);  ///< ties pick a
 ScalarExpr max(const ScalarExpr& a, const ScalarExpr& b);  ///< ties pick a
 /// x limited to [lo, hi] (lo if x < lo, hi if x > hi), derivative of the selected operand.
@@ -138,22 +148,23 @@ ScalarExpr min_jerk(const ScalarExpr& t, const ScalarExpr& t0, const ScalarExpr&
 // ---------------------------------------------------------------------------------------------
 // Vector operations
 
-VectorExpr operator+(const VectorExpr& a, const VectorExpr& b);
-VectorExpr operator-(const VectorExpr& a, const VectorExpr& b);
-VectorExpr operator-(const VectorExpr& a);
-VectorExpr operator*(const ScalarExpr& s, const VectorExpr& v);
+VectorExpr operator+(const VectorExpr& a, const VectorExpr& b);  ///< a + b
+VectorExpr operator-(const VectorExpr& a, const VectorExpr& b);  ///< a − b
+VectorExpr operator-(const VectorExpr& a);                       ///< −a
+VectorExpr operator*(const ScalarExpr& s, const VectorExpr& v);  ///< s v
 VectorExpr operator*(const VectorExpr& v, const ScalarExpr& s);  ///< same node as s * v
-VectorExpr operator/(const VectorExpr& v, const ScalarExpr& s);
-ScalarExpr dot(const VectorExpr& a, const VectorExpr& b);
-VectorExpr cross(const VectorExpr& a, const VectorExpr& b);
-ScalarExpr norm(const VectorExpr& v);  ///< derivative 0 at v = 0
+VectorExpr operator/(const VectorExpr& v, const ScalarExpr& s);  ///< v / s (IEEE at s = 0)
+ScalarExpr dot(const VectorExpr& a, const VectorExpr& b);        ///< a · b
+VectorExpr cross(const VectorExpr& a, const VectorExpr& b);      ///< a × b
+ScalarExpr norm(const VectorExpr& v);                            ///< derivative 0 at v = 0
 /// v / |v|; the zero vector gives the zero vector with zero derivative.
 VectorExpr normalized(const VectorExpr& v);
 /// Component i ∈ {0, 1, 2}; throws baton::Error otherwise.
 ScalarExpr coord(const VectorExpr& v, int i);
-ScalarExpr x(const VectorExpr& v);
-ScalarExpr y(const VectorExpr& v);
-ScalarExpr z(const VectorExpr& v);
+ScalarExpr x(const VectorExpr& v);  ///< component 0
+ScalarExpr y(const VectorExpr& v);  ///< component 1
+ScalarExpr z(const VectorExpr& v);  ///< component 2
+/// The vector (sx, sy, sz).
 VectorExpr vector(const ScalarExpr& sx, const ScalarExpr& sy, const ScalarExpr& sz);
 /// a + s (b − a).
 VectorExpr lerp(const VectorExpr& a, const VectorExpr& b, const ScalarExpr& s);
@@ -173,15 +184,15 @@ ScalarExpr segment_distance(const VectorExpr& p0, const VectorExpr& p1, const Ve
 // ---------------------------------------------------------------------------------------------
 // Rotation operations
 
-RotationExpr operator*(const RotationExpr& a, const RotationExpr& b);
-RotationExpr inverse(const RotationExpr& R);  ///< transpose; ω' = −Rᵀ ω
-VectorExpr operator*(const RotationExpr& R, const VectorExpr& v);
-VectorExpr x_axis(const RotationExpr& R);  ///< column 0
-VectorExpr y_axis(const RotationExpr& R);  ///< column 1
-VectorExpr z_axis(const RotationExpr& R);  ///< column 2
-RotationExpr rot_x(const ScalarExpr& angle);
-RotationExpr rot_y(const ScalarExpr& angle);
-RotationExpr rot_z(const ScalarExpr& angle);
+RotationExpr operator*(const RotationExpr& a, const RotationExpr& b);  ///< a b (compose)
+RotationExpr inverse(const RotationExpr& R);                       ///< transpose; ω' = −Rᵀ ω
+VectorExpr operator*(const RotationExpr& R, const VectorExpr& v);  ///< R v (rotate)
+VectorExpr x_axis(const RotationExpr& R);                          ///< column 0
+VectorExpr y_axis(const RotationExpr& R);                          ///< column 1
+VectorExpr z_axis(const RotationExpr& R);                          ///< column 2
+RotationExpr rot_x(const ScalarExpr& angle);  ///< rotation by angle [rad] about x
+RotationExpr rot_y(const ScalarExpr& angle);  ///< rotation by angle [rad] about y
+RotationExpr rot_z(const ScalarExpr& angle);  ///< rotation by angle [rad] about z
 /// Rotation by angle [rad] about a constant axis (normalised here; throws baton::Error if zero or
 /// not finite). The fast path for revolute joints: frame(rot_axis(axis, q)).
 RotationExpr rot_axis(const Vector3& axis, const ScalarExpr& angle);
@@ -198,15 +209,15 @@ RotationExpr slerp(const RotationExpr& R0, const RotationExpr& R1, const ScalarE
 // ---------------------------------------------------------------------------------------------
 // Frame operations
 
-FrameExpr operator*(const FrameExpr& a, const FrameExpr& b);
-FrameExpr inverse(const FrameExpr& F);
+FrameExpr operator*(const FrameExpr& a, const FrameExpr& b);  ///< a b (compose transforms)
+FrameExpr inverse(const FrameExpr& F);                        ///< (Rᵀ, −Rᵀ p)
 /// Transform a point: R v + p.
 VectorExpr operator*(const FrameExpr& F, const VectorExpr& point);
-VectorExpr origin(const FrameExpr& F);
-RotationExpr rotation(const FrameExpr& F);
-FrameExpr frame(const RotationExpr& R, const VectorExpr& p);
-FrameExpr frame(const RotationExpr& R);  ///< zero translation
-FrameExpr frame(const VectorExpr& p);    ///< identity rotation
+VectorExpr origin(const FrameExpr& F);                        ///< p
+RotationExpr rotation(const FrameExpr& F);                    ///< R
+FrameExpr frame(const RotationExpr& R, const VectorExpr& p);  ///< the frame (R, p)
+FrameExpr frame(const RotationExpr& R);                       ///< zero translation
+FrameExpr frame(const VectorExpr& p);                         ///< identity rotation
 /// frame(d · constant(axis)) with axis normalised (throws if zero): a prismatic joint's motion.
 FrameExpr translate(const Vector3& axis, const ScalarExpr& d);
 
