@@ -64,16 +64,27 @@ struct ProblemView {
 };
 
 /// Owning problem data (setup-time container; instance files hold these).
+/// The fields mean what ProblemView's do.
 struct Problem {
-  int n = 0;
-  int m = 0;
-  int ne = 0;
-  int ni = 0;
-  std::vector<double> J, b, w, wq;
-  double mu = 0.0;
-  std::vector<double> lb, ub, A, lA, uA;
-  int me = 0;
-  std::vector<double> E, lE, uE, wE;
+  int n = 0;               ///< variables
+  int m = 0;               ///< soft rows
+  int ne = 0;              ///< hard equality rows (the first ne rows of A)
+  int ni = 0;              ///< general inequality rows (after the equalities)
+  std::vector<double> J;   ///< soft-row Jacobian, m × n, row-major
+  std::vector<double> b;   ///< soft-row targets, dim m
+  std::vector<double> w;   ///< soft-row weights ≥ 0, dim m
+  std::vector<double> wq;  ///< regularisation weights ≥ 0, dim n
+  double mu = 0.0;         ///< regularisation factor μ ≥ 0
+  std::vector<double> lb;  ///< lower bounds on x, dim n
+  std::vector<double> ub;  ///< upper bounds on x, dim n
+  std::vector<double> A;   ///< general rows, (ne + ni) × n, row-major
+  std::vector<double> lA;  ///< lower sides of the general rows, dim ne + ni
+  std::vector<double> uA;  ///< upper sides of the general rows, dim ne + ni
+  int me = 0;              ///< elastic rows
+  std::vector<double> E;   ///< elastic rows, me × n, row-major
+  std::vector<double> lE;  ///< lower sides of the elastic rows, dim me
+  std::vector<double> uE;  ///< upper sides of the elastic rows, dim me
+  std::vector<double> wE;  ///< weights of the elastic rows' slacks ≥ 0, dim me
 
   /// A view of this problem (valid while *this lives and is not resized).
   [[nodiscard]] ProblemView view() const noexcept {
