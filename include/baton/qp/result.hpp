@@ -67,8 +67,8 @@ enum class Reason : std::uint8_t {
 
 /// The constraint or datum at fault (status infeasible or invalid_input).
 struct Fault {
-  Field field = Field::none;
-  Reason reason = Reason::none;
+  Field field = Field::none;     ///< the problem field at fault
+  Reason reason = Reason::none;  ///< what is wrong with it
   int row = -1;     ///< row of J/b/w/A/lA/uA, or variable index for wq/lb/ub; −1 if none
   int column = -1;  ///< column of J or A; −1 if none
 };
@@ -89,7 +89,10 @@ struct WorkingSet {
   /// (its penalty is in the objective), inactive when the row holds.
   std::vector<Activity> elastic;
 
+  /// An empty working set (no capacity).
   WorkingSet() = default;
+  /// Everything inactive, sized for `n` variables and up to `m_general_max` general and
+  /// `m_elastic_max` elastic rows.
   WorkingSet(int n, int m_general_max, int m_elastic_max = 0)
       : bounds(static_cast<std::size_t>(n), Activity::inactive),
         rows(static_cast<std::size_t>(m_general_max), Activity::inactive),
@@ -108,8 +111,8 @@ struct WorkingSet {
 /// The result of a solve, owned by the solver and overwritten by its next solve. All vectors are
 /// sized at the solver's construction; only the first n / m / m_general entries are meaningful.
 struct Result {
-  Status status = Status::invalid_input;
-  Fault fault;         ///< set for infeasible and invalid_input
+  Status status = Status::invalid_input;  ///< optimal, or why not
+  Fault fault;                            ///< set for infeasible and invalid_input
   int iterations = 0;  ///< working-set changes (additions + removals), all passes
   /// Passes over the elastic rows (1 when there are none or the first guess was right; at most
   /// Settings::elastic_passes).
@@ -129,8 +132,10 @@ struct Result {
   std::vector<double> row_multiplier;    ///< dim m_general
   /// Elastic rows: E x, the slack s = E x − clamp(E x, lE, uE) of the slack formulation, and its
   /// row's multiplier −wE·s (same sign convention as row_multiplier), dim m_elastic each.
-  std::vector<double> elastic_value, elastic_slack, elastic_multiplier;
-  WorkingSet working_set;  ///< the final working set
+  std::vector<double> elastic_value;
+  std::vector<double> elastic_slack;       ///< s (see elastic_value), dim m_elastic
+  std::vector<double> elastic_multiplier;  ///< −wE·s (see elastic_value), dim m_elastic
+  WorkingSet working_set;                  ///< the final working set
 
   /// True when x is the solution (status optimal).
   [[nodiscard]] bool ok() const noexcept { return status == Status::optimal; }
