@@ -12,23 +12,24 @@ namespace baton::qp {
 
 /// One instance: the problem, the data the file adds (q, H, g, c) and the reference solution.
 struct Instance {
-  int index = 0;
-  Problem problem;
-  std::vector<double> q;  ///< configuration (dim n)
-  std::vector<double> H;  ///< n × n, row-major
-  std::vector<double> g;  ///< dim n
-  double c = 0.0;
+  int index = 0;             ///< its index in the file (the cycle of a sequence)
+  Problem problem;           ///< the QP
+  std::vector<double> q;     ///< configuration (dim n)
+  std::vector<double> H;     ///< n × n, row-major
+  std::vector<double> g;     ///< dim n
+  double c = 0.0;            ///< the objective's constant: f(x) = ½ xᵀH x + gᵀx + c
   std::vector<double> xref;  ///< reference optimal x (dim n)
   double fref = 0.0;         ///< objective at xref
 };
 
 /// A whole instance file.
 struct InstanceFile {
-  std::string family;  ///< e.g. "reach", "limit_seq"
-  std::string kind;    ///< "cold" or "seq"
-  double dt = 0.0;     ///< [s], 0 for independent instances
-  std::vector<Instance> instances;
+  std::string family;               ///< e.g. "reach", "limit_seq"
+  std::string kind;                 ///< "cold" or "seq"
+  double dt = 0.0;                  ///< [s], 0 for independent instances
+  std::vector<Instance> instances;  ///< in file order
 
+  /// Whether the instances are consecutive cycles (solved warm, one after the other).
   [[nodiscard]] bool is_sequence() const noexcept { return kind == "seq"; }
 };
 
