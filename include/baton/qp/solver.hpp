@@ -35,14 +35,17 @@ struct Settings {
   int elastic_passes = 12;
 };
 
+/// baton's dense QP solver (docs/qp.md): a primal–dual box fast path, then the Goldfarb–Idnani
+/// dual active-set method with warm starts. Construction allocates; every solve is noexcept and
+/// allocation-free, with the work bounded by iteration_bound().
 class Solver {
  public:
   /// Allocates all memory for problems up to `dims` (exactly dims.n variables). Throws
   /// baton::Error if dims or settings are invalid (n < 1, negative sizes, bad tolerances).
   explicit Solver(Dimensions dims, Settings settings = {});
   ~Solver();
-  Solver(Solver&&) noexcept;
-  Solver& operator=(Solver&&) noexcept;
+  Solver(Solver&&) noexcept;             ///< takes over the other's memory
+  Solver& operator=(Solver&&) noexcept;  ///< takes over the other's memory
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
 
@@ -64,7 +67,9 @@ class Solver {
   /// Worst case of Result::iterations (working-set changes) of any solve with this solver:
   /// 2·max_iterations + 3n·(refinement_passes + 2) (docs/qp.md, "Bounded work").
   [[nodiscard]] int iteration_bound() const noexcept;
+  /// The capacity it was constructed for.
   [[nodiscard]] const Dimensions& dimensions() const noexcept;
+  /// The settings it was constructed with.
   [[nodiscard]] const Settings& settings() const noexcept;
 
   /// Checks a problem against this solver without solving: returns optimal when valid, else
