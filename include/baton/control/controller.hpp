@@ -36,7 +36,8 @@ inline constexpr double kMaxRotationEntry = 1.001;
 /// meant: update() returns invalid_input naming the joint, with the braking command.
 inline constexpr double kMinJointRangeSlack = 1.0;
 /// Accepted control periods [s] (ControllerSettings::dt).
-inline constexpr double kMinDt = 1e-5, kMaxDt = 0.1;
+inline constexpr double kMinDt = 1e-5;  ///< shortest control period [s]
+inline constexpr double kMaxDt = 0.1;   ///< longest control period [s]
 
 /// Controller settings; the defaults suit a Panda at 1 kHz.
 struct ControllerSettings {
@@ -55,7 +56,7 @@ struct ControllerSettings {
   /// Start each cycle's QP from the last cycle's working set, matched by row identity (a row that
   /// was switched off keeps its state for when it returns). Off: every cycle solves cold.
   bool warm_start = true;
-  qp::Settings qp;
+  qp::Settings qp;  ///< the QP solver's tolerances and limits (docs/qp.md)
 };
 
 /// Hard conflicts: at most this many rows the QP names are given up one by one before all hard
@@ -78,14 +79,15 @@ enum class Status : std::uint8_t {
   numerical_failure,  ///< the QP overflowed or could not be factorised (fault_row names the row
                       ///< when one is at fault): braking command
 };
+/// Snake-case name ("ok", "hard_conflict", ...).
 std::string_view to_string(Status status) noexcept;
 
 /// What a cycle reports. The spans are views into the controller, overwritten by the next
 /// update() (copy what must outlive the cycle); they stay valid while the controller lives and is
 /// not moved from.
 struct Diagnostics {
-  Status status = Status::ok;
-  qp::Status qp_status = qp::Status::optimal;
+  Status status = Status::ok;                  ///< the cycle's status (update()'s return)
+  qp::Status qp_status = qp::Status::optimal;  ///< the last QP solve's status
   int qp_iterations = 0;  ///< working-set changes of the last solve (≤ qp_iteration_bound())
   /// QP solves in this cycle: 1; up to max_qp_solves() while resolving a hard conflict; 0 when
   /// the cycle stopped before the QP.
@@ -104,15 +106,20 @@ struct Diagnostics {
   std::span<const double> slack;
   /// Whether each row took part in this cycle (switched on and its group, if any, active).
   std::span<const std::uint8_t> row_active;
-  /// Per joint: the velocity box of this cycle [rad/s] and whether the command sits at it.
-  std::span<const double> box_lower, box_upper;
-  std::span<const std::uint8_t> at_limit;
+  /// Per joint: the lower side of this cycle's velocity box [rad/s] (JointLimitShaper).
+  std::span<const double> box_lower;
+  std::span<const double> box_upper;       ///< per joint: the upper side [rad/s]
+  std::span<const std::uint8_t> at_limit;  ///< per joint: the command sits at a side of the box
   /// Monitors (indices into TaskSpec::monitors()) that fired in this cycle.
   std::span<const int> events;
   /// Wall time of update() [ns].
   std::int64_t time_ns = 0;
 };
 
+/// The controller (§3.1, eq. 1–4): compiles a TaskSpec once, then every cycle evaluates the task
+/// functions and their Jacobians, solves one weighted-slack QP within the joint-limit box and
+/// gives the joint velocity command. Construction allocates and throws baton::Error; reset(),
+/// set_input(), update() and the accessors never allocate, throw, lock or do I/O.
 class Controller {
  public:
   /// Compiles `spec`. The controller keeps its own copy of the spec (sharing the spec's robot
@@ -120,21 +127,29 @@ class Controller {
   /// constraint or setting at fault.
   Controller(const task::TaskSpec& spec, const ControllerSettings& settings = {});
   ~Controller();
-  Controller(Controller&&) noexcept;
-  Controller& operator=(Controller&&) noexcept;
+  Controller(Controller&&) noexcept;             ///< takes over the other's compiled spec
+  Controller& operator=(Controller&&) noexcept;  ///< takes over the other's compiled spec
 
   // --- setup-time lookups (throw baton::Error when the name is unknown) ----------------------
+  /// The handle of a scalar input channel of the spec (for set_input()).
   expr::Input<double> input_scalar(std::string_view name) const;
+  /// The handle of a vector input channel.
   expr::Input<expr::Vector3> input_vector(std::string_view name) const;
+  /// The handle of a rotation input channel.
   expr::Input<expr::Matrix3> input_rotation(std::string_view name) const;
+  /// The handle of a frame input channel.
   expr::Input<expr::Frame> input_frame(std::string_view name) const;
+  /// Index of a group (TaskSpec::groups()).
   int group(std::string_view name) const;
+  /// Index of a monitor (TaskSpec::monitors(); Diagnostics::events).
   int monitor(std::string_view name) const;
-  /// Index of a row (TaskSpec::rows(), e.g. "position.x") / of a constraint by name.
+  /// Index of a row (TaskSpec::rows(), e.g. "position.x") by name.
   int row(std::string_view name) const;
+  /// Index of a constraint (TaskSpec::constraints()) by name.
   int constraint(std::string_view name) const;
   /// Number of rows (TaskSpec::rows().size()); a row's index is fixed from compile time.
   int num_rows() const noexcept;
+  /// Number of joints (dim q of update() and command()).
   int num_joints() const noexcept;
   /// Worst case of Diagnostics::qp_iterations (qp::Solver::iteration_bound()).
   int qp_iteration_bound() const noexcept;
@@ -149,16 +164,23 @@ class Controller {
   /// features to their initial values and the groups to their initial activity. Row switches
   /// (set_row_active) are the application's and stay as they are.
   void reset() noexcept;
+  /// reset() from a moving robot: `velocity` [rad/s] and `acceleration` [rad/s²], dim q.
   void reset(const Eigen::Ref<const Eigen::VectorXd>& velocity,
              const Eigen::Ref<const Eigen::VectorXd>& acceleration) noexcept;
 
+  /// Writes a scalar input channel, read by the next update() (checked there: a NaN or a
+  /// magnitude beyond kMaxInputMagnitude is invalid_input naming the channel).
   void set_input(expr::Input<double> input, double value) noexcept;
+  /// Writes a vector input channel (checked by update()).
   void set_input(expr::Input<expr::Vector3> input, const expr::Vector3& value) noexcept;
+  /// Writes a rotation input channel (checked by update(): entries within kMaxRotationEntry).
   void set_input(expr::Input<expr::Matrix3> input, const expr::Matrix3& value) noexcept;
+  /// Writes a frame input channel (checked by update()).
   void set_input(expr::Input<expr::Frame> input, const expr::Frame& value) noexcept;
 
   /// Switches a group on or off; takes effect at the next update(). Activated monitors re-arm.
   void set_group_active(int group, bool active) noexcept;
+  /// Whether a group is active.
   bool group_active(int group) const noexcept;
   /// Switches one row on or off (O(1); takes effect at the next update(); every row starts on). A
   /// row takes part in a cycle when it is switched on, its group, if any, is active and its
@@ -166,6 +188,7 @@ class Controller {
   /// that does not costs no QP work and its expression is not evaluated. Unknown indices are
   /// ignored.
   void set_row_active(int row, bool active) noexcept;
+  /// Whether a row is switched on (set_row_active()).
   bool row_switched_on(int row) const noexcept;
   /// Switches all rows of a constraint (TaskSpec::constraints() index).
   void set_constraint_active(int constraint, bool active) noexcept;
@@ -180,7 +203,9 @@ class Controller {
   const Eigen::VectorXd& command() const noexcept;
   /// Feature variables' current values and velocities (TaskSpec::features() order).
   const Eigen::VectorXd& feature_values() const noexcept;
+  /// The feature variables' velocities of the last update [unit/s].
   const Eigen::VectorXd& feature_velocities() const noexcept;
+  /// What the last update reports (status, the row or input at fault, errors, slacks, the box).
   const Diagnostics& diagnostics() const noexcept;
   /// The QP result of the last solve (working set, multipliers, residuals), in the QP's row order
   /// of that cycle (only the rows that took part, packed).
