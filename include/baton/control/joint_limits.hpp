@@ -37,6 +37,7 @@ struct JointLimitSet {
   Eigen::VectorXd a_max;  ///< |acceleration| limit [rad/s²]
   Eigen::VectorXd j_max;  ///< |jerk| limit [rad/s³]
 
+  /// The number of joints n.
   [[nodiscard]] Eigen::Index size() const noexcept { return q_min.size(); }
   /// Throws baton::Error naming the joint index and the field: sizes differ or are 0, NaN,
   /// v/a/j not finite or ≤ 0, q_min > q_max, q_min = +inf or q_max = −inf.
@@ -50,7 +51,7 @@ struct JointLimitOptions {
   double position_margin = 0.0;
 };
 
-/// Bits of JointBoxFlags::active and ::relaxed.
+/// Bits of JointBoxFlags::active and JointBoxFlags::relaxed.
 namespace limit {
 inline constexpr std::uint8_t position_lower = 1 << 0;  ///< braking before q_min
 inline constexpr std::uint8_t position_upper = 1 << 1;  ///< braking before q_max
@@ -81,7 +82,9 @@ enum class CommitStatus : std::uint8_t {
   invalid_command,  ///< NaN/Inf entries were replaced by the box's braking point
   size_mismatch,    ///< v is not of dim n: nothing recorded
 };
+/// Snake-case name ("ok", "relaxed", ...).
 std::string_view to_string(BoxStatus status) noexcept;
+/// Snake-case name ("ok", "clamped", ...).
 std::string_view to_string(CommitStatus status) noexcept;
 
 /// Maximal displacement in the direction of +v (≥ 0) of the continuous braking profile used as the
@@ -111,9 +114,13 @@ class JointLimitShaper {
   /// ≥ 0 and at most half of every range) and sizes everything. Starts at rest (v = a = 0).
   JointLimitShaper(JointLimitSet limits, double dt, JointLimitOptions options = {});
 
+  /// The number of joints n.
   [[nodiscard]] Eigen::Index size() const noexcept { return n_; }
+  /// The control period [s].
   [[nodiscard]] double dt() const noexcept { return h_; }
+  /// The limits it was constructed with.
   [[nodiscard]] const JointLimitSet& limits() const noexcept { return limits_; }
+  /// The options it was constructed with.
   [[nodiscard]] const JointLimitOptions& options() const noexcept { return options_; }
 
   /// At rest: v_{k−1} = a_{k−1} = 0.
@@ -140,8 +147,9 @@ class JointLimitShaper {
   [[nodiscard]] const Eigen::VectorXd& previous_velocity() const noexcept { return v_prev_; }
   /// a_{k−1} of the next cycle [rad/s²], dim n.
   [[nodiscard]] const Eigen::VectorXd& previous_acceleration() const noexcept { return a_prev_; }
-  /// The last box (dim n).
+  /// The last box's lower side (dim n) [rad/s].
   [[nodiscard]] const Eigen::VectorXd& lower() const noexcept { return lower_; }
+  /// The last box's upper side (dim n) [rad/s].
   [[nodiscard]] const Eigen::VectorXd& upper() const noexcept { return upper_; }
   /// Per-joint flags of the last compute_box().
   [[nodiscard]] std::span<const JointBoxFlags> flags() const noexcept { return flags_; }
