@@ -32,11 +32,12 @@ struct ReachingInputs {
       "reach.duration";  ///< scalar: trajectory duration [s] (> 0)
 };
 
+/// The reaching phase's parameters (eq. 5–8; YAML section `reaching`).
 struct ReachingParameters {
-  double gain_translation = 2.0;  ///< k of eq. 5 [1/s] (Table 1)
-  double gain_rotation = 2.0;     ///< k of eq. 7–8 [1/s] (Table 1)
-  double weight_translation = 1.0;
-  double weight_rotation = 1.0;
+  double gain_translation = 2.0;    ///< k of eq. 5 [1/s] (Table 1)
+  double gain_rotation = 2.0;       ///< k of eq. 7–8 [1/s] (Table 1)
+  double weight_translation = 1.0;  ///< slack weight of the 3 translation rows (Table 1)
+  double weight_rotation = 1.0;     ///< slack weight of the 2 rotation rows (Table 1)
   /// Weight of the rotation about the rod's axis (row "reach.axis_rotation.z"), which follows the
   /// trajectory to the goal chosen within `approach_cone`. 0 leaves it free, as in eq. 7–8 (the
   /// paper); a low weight lets it yield first when the rows conflict.
@@ -52,7 +53,7 @@ struct ReachingParameters {
   double standoff = 0.10;
   /// Share of the trajectory's duration spent on the final straight approach (with a standoff).
   double approach_share = 0.35;
-  Profile profile = Profile::minimum_jerk;
+  Profile profile = Profile::minimum_jerk;  ///< the trajectory's time profile (the paper: linear)
 
   /// The paper's reaching (§3.2): a linear profile and the axis rotation left free.
   static ReachingParameters paper();
@@ -83,12 +84,16 @@ struct PassingInputs {
   static constexpr const char* desired_share = "pass.desired_share";
 };
 
+/// The passing phase's parameters (eq. 9–15; YAML section `passing`).
 struct PassingParameters {
-  double gain_translation = 1.5;  ///< k_t (Table 1)
-  double gain_rotation = 1.0;     ///< k_r
-  double gain_force = 1.5;        ///< k_f
-  double gain_moment = 1.0;       ///< k_m
-  double weight_translation = 1.0, weight_rotation = 1.0, weight_force = 1.0, weight_moment = 1.0;
+  double gain_translation = 1.5;    ///< k_t [1/s] (Table 1)
+  double gain_rotation = 1.0;       ///< k_r [1/s]
+  double gain_force = 1.5;          ///< k_f [1/s]
+  double gain_moment = 1.0;         ///< k_m [1/s]
+  double weight_translation = 1.0;  ///< w_t, slack weight of the position rows (Table 1)
+  double weight_rotation = 1.0;     ///< w_r, of the orientation rows
+  double weight_force = 1.0;        ///< w_f, of the force rows
+  double weight_moment = 1.0;       ///< w_m, of the moment rows
   expr::Vector3 stiffness_force = {200.0, 70.0, 170.0};  ///< C_f⁻¹ diagonal [N/m]
   expr::Vector3 stiffness_moment = {3.0, 3.0, 3.0};      ///< C_m⁻¹ diagonal [N·m/rad]
   /// F_des [N] in {w}. The paper's 10 N lifts a rod held by a person of 200–400 N/m by
@@ -112,16 +117,17 @@ void add_passing(task::TaskSpec& spec, const expr::FrameExpr& tool,
 /// Input channels of the retracting phase: "retract.q_start.<i>", "retract.q_goal.<i>" (scalars,
 /// one per joint [rad]), "retract.t0" and "retract.duration" [s].
 struct RetractingInputs {
-  static std::string q_start(int joint);
-  static std::string q_goal(int joint);
-  static constexpr const char* t0 = "retract.t0";
-  static constexpr const char* duration = "retract.duration";
+  static std::string q_start(int joint);           ///< "retract.q_start.<joint>": its start [rad]
+  static std::string q_goal(int joint);            ///< "retract.q_goal.<joint>": its goal [rad]
+  static constexpr const char* t0 = "retract.t0";  ///< scalar: start time [s]
+  static constexpr const char* duration = "retract.duration";  ///< scalar: duration [s] (> 0)
 };
 
+/// The retracting phase's parameters (§3.4; YAML section `retracting`).
 struct RetractingParameters {
-  double gain = 3.0;  ///< k of e_joint [1/s] (Table 1)
-  double weight = 1.0;
-  Profile profile = Profile::minimum_jerk;
+  double gain = 3.0;                        ///< k of e_joint [1/s] (Table 1)
+  double weight = 1.0;                      ///< slack weight of the joint rows
+  Profile profile = Profile::minimum_jerk;  ///< the trajectory's time profile
 };
 
 /// Retracting (§3.4): e_joint = q − q_traj(t), a joint-space trajectory from q_start to q_goal.
