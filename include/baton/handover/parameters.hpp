@@ -33,11 +33,13 @@ struct Workspace {
   bool contains(const expr::Vector3& p, double margin = 0.0) const noexcept;
 };
 
+/// The handover skill's parameters (docs/handover.md lists every YAML key); the defaults are the
+/// paper's where it gives them.
 struct Parameters {
   ReachingParameters reaching;      ///< eq. 5–8; Table 1 gains
   PassingParameters passing;        ///< eq. 9–12; Table 1 gains, C_f⁻¹, C_m⁻¹, F_des
   RetractingParameters retracting;  ///< §3.4; gain 3
-  Workspace workspace;
+  Workspace workspace;              ///< where an object counts as offered
 
   double reach_speed = 0.4;         ///< mean tool speed of a reaching trajectory [m/s]
   double reach_min_duration = 1.0;  ///< [s]
@@ -90,27 +92,27 @@ struct Parameters {
   /// this cut-off [Hz], and needs the object inside the workspace for `intent_enter_time` or
   /// outside it (by the hysteresis) for `intent_leave_time` without a break [s].
   double intent_filter_cutoff = 2.0;
-  double intent_enter_time = 0.05;
-  double intent_leave_time = 0.2;
+  double intent_enter_time = 0.05;  ///< inside this long to count as offered [s]
+  double intent_leave_time = 0.2;   ///< outside this long to count as withdrawn [s]
   /// An object inside the workspace is an offer only once it has come in from outside (by the
   /// hysteresis) or has moved at least `intent_motion` from where it was first seen still
   /// (its filtered position `intent_settle_time` after the tracker first saw it, or after the
   /// skill returned to idle): a rod a person merely holds at their side within the robot's reach
   /// is not reached for [m], [s].
   double intent_motion = 0.10;
-  double intent_settle_time = 0.3;
+  double intent_settle_time = 0.3;  ///< [s]: see intent_motion
   /// The reach aims at the tracked position low-passed at this cut-off [Hz].
   double tracker_filter_cutoff = 10.0;
   /// In passing, the object this far from the hand for `withdraw_time` means the person took it
   /// away (or re-offers it): the hand opens and the skill returns to idle [m], [s].
   double withdraw_distance = 0.08;
-  double withdraw_time = 0.1;
+  double withdraw_time = 0.1;  ///< [s]: see withdraw_distance
 
   bool robot_to_human = true;  ///< present the object and hand it back after retracting
 
   /// Joint configuration the robot retracts to with the object, and rests at [rad].
   Eigen::VectorXd retract_configuration;
-  Eigen::VectorXd rest_configuration;
+  Eigen::VectorXd rest_configuration;  ///< where the robot rests (idle) [rad]
   /// Pose at which the robot presents the object to the person ({obj} of the held rod, in {w}).
   expr::Frame present_pose;
 
