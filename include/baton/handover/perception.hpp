@@ -16,16 +16,22 @@ namespace baton::handover {
 /// The first sample primes it (y = x).
 class LowPass {
  public:
+  /// A filter of cut-off frequency `cutoff` [Hz], unprimed.
   explicit LowPass(double cutoff = 5.0) noexcept : cutoff_(cutoff) {}
+  /// Unprimed: the next sample primes it.
   void reset() noexcept { primed_ = false; }
+  /// Primed at x.
   void reset(const expr::Vector3& x) noexcept {
     value_ = x;
     primed_ = true;
   }
   /// Feeds x after a step of dt [s] (dt ≤ 0 or a non-finite x keeps the estimate).
   const expr::Vector3& update(const expr::Vector3& x, double dt) noexcept;
+  /// The filtered value (in x's unit and frame).
   const expr::Vector3& value() const noexcept { return value_; }
+  /// Whether a sample has primed it.
   bool primed() const noexcept { return primed_; }
+  /// The cut-off frequency [Hz].
   double cutoff() const noexcept { return cutoff_; }
 
  private:
@@ -41,10 +47,12 @@ class LowPass {
 /// 0.5 kg hand at the reach's 2 m/s², which is the contact threshold.
 class ToolAcceleration {
  public:
+  /// Forgets the samples (zero until three new ones).
   void reset() noexcept { count_ = 0; }
   /// Feeds the tool position p [m] at time t [s]; a non-finite p or a step ≤ 0 keeps the
   /// estimate.
   const expr::Vector3& update(double t, const expr::Vector3& p) noexcept;
+  /// The acceleration estimate, {w} [m/s²].
   const expr::Vector3& value() const noexcept { return value_; }
 
  private:
@@ -66,6 +74,7 @@ class Sustained {
     if (since_ < 0.0) since_ = t;
     return t - since_ >= confirm - 1e-12;
   }
+  /// Forgets the condition's history.
   void reset() noexcept { since_ = -1.0; }
 
  private:
@@ -93,23 +102,23 @@ struct ReleaseParameters {
   double max_side_force = 2.0;
   /// The robot carries an object of plausible mass (load_z / g within these) [kg].
   double min_mass = 0.05;
-  double max_mass = 3.0;
+  double max_mass = 3.0;  ///< [kg]: see min_mass
   /// All of the above held without a break this long [s].
   double confirm_time = 0.05;
   /// A load that neither moves nor changes for `probe_time` tells nothing: the weight expected
   /// drops by `probe_drop`, so the hand sinks (skill.cpp, the lift) [s], [N]. The lift never
   /// expects more than `probe_load` [N].
   double probe_time = 0.2;
-  double probe_drop = 2.0;
-  double probe_load = 12.0;
+  double probe_drop = 2.0;   ///< [N]: see probe_time
+  double probe_load = 12.0;  ///< [N]: see probe_time
   /// The lift (skill.cpp): until the load has transferred, the weight the robot expects grows
   /// at `lift_rate` while the hand's distance from where it closed, predicted `lift_lead` ahead
   /// at its current rate of rise, is below `lift_rise`. A person holding on is a spring of
   /// 200–800 N/m: 1.5 cm up, the robot carries 3–12 N of the load, and the world counts a rod
   /// moved 2 cm while the person holds it as pulled from them [kg/s], [s], [m].
   double lift_rate = 0.3;
-  double lift_lead = 0.7;
-  double lift_rise = 0.015;
+  double lift_lead = 0.7;    ///< [s]: see lift_rate
+  double lift_rise = 0.015;  ///< [m]: see lift_rate
   /// Until the tool is this far from where the retraction started, the contact force (the load
   /// less the estimated weight) is watched; above `resist_force` the person still holds: stop and
   /// hold again [m]. A hand of 200 N/m or stiffer pulls with 10 N before the end of the watch.
@@ -127,7 +136,9 @@ class LoadMonitor {
  public:
   static constexpr std::size_t kSlots = 64;  ///< samples of the window (one each window/64)
 
+  /// A monitor with the default parameters.
   LoadMonitor() = default;
+  /// A monitor with `parameters` and the gravity g [m/s²].
   LoadMonitor(const ReleaseParameters& parameters, double gravity) noexcept
       : p_(parameters), gravity_(gravity) {}
 
@@ -135,6 +146,7 @@ class LoadMonitor {
   void start(double t) noexcept;
   /// Feeds one cycle; returns whether the load has transferred (sustained).
   bool update(double t, const expr::Vector3& load, const expr::Frame& tool) noexcept;
+  /// Whether the load has transferred (the last update's result).
   bool transferred() const noexcept { return transferred_; }
   /// The tool has not moved (less than min_motion) and the load has not changed (less than
   /// max_stiffness · min_motion) over the window: nothing tells a held object from a free one.
@@ -174,16 +186,21 @@ struct DropParameters {
   double max_side_share = 0.5;
 };
 
+/// Detects a dropped object from the tracker (DropParameters). Per-cycle calls: no allocation.
 class DropDetector {
  public:
-  static constexpr std::size_t kSlots = 32;
+  static constexpr std::size_t kSlots = 32;  ///< samples of the window
 
+  /// A detector with the default parameters.
   DropDetector() = default;
+  /// A detector with `parameters`.
   explicit DropDetector(const DropParameters& parameters) noexcept
       : p_(parameters), filter_(parameters.filter_cutoff) {}
+  /// Forgets the samples and the drop.
   void reset() noexcept;
   /// Feeds a tracker sample (`valid` false: none this cycle); returns whether the object fell.
   bool update(double t, const expr::Vector3& position, bool valid) noexcept;
+  /// Whether the object fell (the last update's result).
   bool dropped() const noexcept { return dropped_; }
 
  private:
