@@ -26,6 +26,7 @@
 
 namespace baton::handover {
 
+/// The skill's state (the paper's Fig. 2: the phases and transitions of a bidirectional handover).
 enum class State : std::uint8_t {
   idle,              ///< waiting for an offer (holding the rest pose)
   reaching,          ///< approaching the offered object (eq. 5–8)
@@ -35,6 +36,7 @@ enum class State : std::uint8_t {
   passing_give,      ///< the person holds it too: impedance, open when they take the load
   retracting_empty,  ///< back to the rest configuration without the object
 };
+/// Snake-case name ("idle", "passing_receive", ...).
 std::string_view to_string(State state) noexcept;
 
 /// Why a transition happened.
@@ -52,13 +54,15 @@ enum class Reason : std::uint8_t {
   object_dropped,    ///< the object fell before the hand held it
   missed_grasp,      ///< the hand closed beside the object: open it and reach again
 };
+/// Snake-case name ("contact", "released", ...).
 std::string_view to_string(Reason reason) noexcept;
 
+/// One transition of the state machine.
 struct Transition {
-  double t = 0.0;  ///< [s]
-  State from = State::idle;
-  State to = State::idle;
-  Reason reason = Reason::contact;
+  double t = 0.0;                   ///< [s]
+  State from = State::idle;         ///< the state left
+  State to = State::idle;           ///< the state entered
+  Reason reason = Reason::contact;  ///< why
 };
 
 /// What the skill reads each cycle (a robot driver's measurements).
@@ -69,15 +73,15 @@ struct SkillInput {
   bool object_valid = false;  ///< a tracker sample is available (false during dropouts)
   expr::Vector3 force = expr::Vector3::Zero();   ///< wrench the robot exerts, in {w} [N]
   expr::Vector3 moment = expr::Vector3::Zero();  ///< [N·m]
-  HandState hand = HandState::open;
+  HandState hand = HandState::open;              ///< the hand's reported state
 };
 
 /// What it commands.
 struct SkillOutput {
-  Eigen::VectorXd joint_velocity;  ///< [rad/s], dim 7: always within the Panda's limits
-  HandCommand hand = HandCommand::open;
-  State state = State::idle;
-  control::Status control_status = control::Status::ok;
+  Eigen::VectorXd joint_velocity;        ///< [rad/s], dim 7: always within the Panda's limits
+  HandCommand hand = HandCommand::open;  ///< open or close the hand
+  State state = State::idle;             ///< the state after this cycle
+  control::Status control_status = control::Status::ok;  ///< the controller's status
   expr::Vector3 contact_force = expr::Vector3::Zero();   ///< filtered, expected wrench removed [N]
   expr::Vector3 contact_moment = expr::Vector3::Zero();  ///< [N·m]
   /// The F_des the passing admittance aims the contact force at this cycle, s·F_des with s the
@@ -85,6 +89,9 @@ struct SkillOutput {
   expr::Vector3 desired_force = expr::Vector3::Zero();
 };
 
+/// The handover skill (§3): the phases as task specifications compiled into one controller, the
+/// state machine switching their groups, and the perception (filters, tare, release and drop
+/// detection) that drives it. Construction allocates; reset() and step() never allocate or throw.
 class HandoverSkill {
  public:
   /// Builds the phase specs (one group each) and compiles them; `robot` must outlive the skill.
@@ -98,9 +105,11 @@ class HandoverSkill {
   /// One cycle. Allocation-free; never throws.
   const SkillOutput& step(const SkillInput& input) noexcept;
 
+  /// The current state.
   State state() const noexcept;
   /// All transitions since reset (capacity is fixed at construction; see dropped_transitions()).
   std::span<const Transition> transitions() const noexcept;
+  /// Transitions since reset beyond the log's capacity (not in transitions()).
   std::size_t dropped_transitions() const noexcept;
   /// Whether the robot believes it holds the object.
   bool holding() const noexcept;
@@ -109,7 +118,9 @@ class HandoverSkill {
   double object_mass() const noexcept;
   /// Whether the skill saw the object drop (cleared when it is lifted again).
   bool object_dropped() const noexcept;
+  /// The controller of the phase specs.
   const control::Controller& controller() const noexcept;
+  /// The parameters it was built with.
   const Parameters& parameters() const noexcept;
 
   class Impl;
