@@ -16,7 +16,7 @@ set_target_properties(baton_python PROPERTIES OUTPUT_NAME _baton
 baton_set_compile_options(baton_python)
 
 # The pure-Python files, copied beside the extension at build time.
-set(python_sources __init__.py campaign.py recording.py)
+set(python_sources __init__.py campaign.py cluster.py recording.py)
 foreach(file IN LISTS python_sources)
   configure_file(baton/${file} ${package_dir}/${file} COPYONLY)
 endforeach()

@@ -15,16 +15,10 @@ class CampaignResult:
     summary: object
 
 
-def campaign(model, protocol="paper28", n=None, seed=1, parameters=None, jobs=1, shard=None,
-             bidirectional=False, linear=False):
-    """Runs a campaign as `baton campaign --protocol PROTOCOL [--n N] --seed SEED --jobs JOBS
-    [--shard K/N] [--bidirectional] [--linear]` does.
-
-    protocol: "paper28", "random", "workspace" or a protocol file; n: the number of offers
-    (generated protocols: default 100 as the CLI; fixed ones: the first n); parameters: a
-    handover.Parameters, used as given (default: the defaults with robot_to_human off, as the
-    CLI without --params); bidirectional turns robot_to_human on; shard: "K/N" or a sim.Shard.
-    """
+def setup(protocol="paper28", n=None, seed=1, parameters=None, shard=None, bidirectional=False,
+          linear=False, jobs=1, params=""):
+    """What `baton campaign` sets up before running: the sim.Protocol, the sim.CampaignOptions and
+    the sim.CampaignInfo (summary.json's identity; `params` is its parameter-file entry)."""
     sim = _baton.sim
     handover = _baton.handover
     n_given = n is not None
@@ -58,5 +52,20 @@ def campaign(model, protocol="paper28", n=None, seed=1, parameters=None, jobs=1,
     else:
         info.reaching = "minimum_jerk"
     info.bidirectional = parameters.robot_to_human
-    rows = sim.run_campaign(model, prot, options)
-    return CampaignResult(info, rows, sim.summarize(info, rows))
+    info.params = params
+    return prot, options, info
+
+
+def campaign(model, protocol="paper28", n=None, seed=1, parameters=None, jobs=1, shard=None,
+             bidirectional=False, linear=False):
+    """Runs a campaign as `baton campaign --protocol PROTOCOL [--n N] --seed SEED --jobs JOBS
+    [--shard K/N] [--bidirectional] [--linear]` does.
+
+    protocol: "paper28", "random", "workspace" or a protocol file; n: the number of offers
+    (generated protocols: default 100 as the CLI; fixed ones: the first n); parameters: a
+    handover.Parameters, used as given (default: the defaults with robot_to_human off, as the
+    CLI without --params); bidirectional turns robot_to_human on; shard: "K/N" or a sim.Shard.
+    """
+    prot, options, info = setup(protocol, n, seed, parameters, shard, bidirectional, linear, jobs)
+    rows = _baton.sim.run_campaign(model, prot, options)
+    return CampaignResult(info, rows, _baton.sim.summarize(info, rows))
