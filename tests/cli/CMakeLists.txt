@@ -40,6 +40,10 @@ set_tests_properties(cli.campaign_shard_1 cli.campaign_shard_2 PROPERTIES FIXTUR
 baton_cli_test(campaign_merge 0 "2 trials from 2 folder"
   COMMAND campaign merge ${work}/shard1 ${work}/shard2 --out ${work}/merged --no-figures)
 set_tests_properties(cli.campaign_merge PROPERTIES FIXTURES_REQUIRED shards)
+# examples/slurm: the job array's scripts run as Slurm runs its tasks; merged = the whole campaign.
+add_test(NAME cli.slurm_array
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_local.sh $<TARGET_FILE:baton_cli> ${work}/slurm)
+set_tests_properties(cli.slurm_array PROPERTIES LABELS cli TIMEOUT 300)
 baton_cli_test(model 0 "panda_joint7 .*rev. \\[rad\\]" COMMAND model)
 baton_cli_test(model_json 0 "\"jacobian\"" COMMAND model --json)
 baton_cli_test(bench_qp 0 "reach_seq .* 0$" COMMAND bench qp ${models}/qp/reach_seq.txt.gz
