@@ -249,13 +249,13 @@ void bind_handover(py::module_& m) {
           [](handover::HandoverSkill& s, double t, const py::object& q, const expr::Frame& object,
              bool object_valid, const py::object& force, const py::object& moment,
              handover::HandState hand) {
-            handover::SkillInput in;
-            in.t = t;
+            handover::RobotState in;
+            in.time = t;
             in.q = to_vector(q, "q", s.controller().num_joints());
-            in.object = object;
-            in.object_valid = object_valid;
-            in.force = to_vector3(force, "force");
-            in.moment = to_vector3(moment, "moment");
+            in.object.pose = object;
+            in.object.valid = object_valid;
+            in.wrench.force = to_vector3(force, "force");
+            in.wrench.moment = to_vector3(moment, "moment");
             in.hand = hand;
             return s.step(in);
           },

@@ -162,7 +162,7 @@ class HandoverSkill::Impl {
   SkillOutput output;
 
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept;
-  const SkillOutput& step(const SkillInput& in) noexcept;
+  const SkillOutput& step(const RobotState& in) noexcept;
 
  private:
   void enter(State to, Reason reason, double t) noexcept;
@@ -431,8 +431,8 @@ void HandoverSkill::Impl::go_idle(Reason reason, double t,
   activate(retract_group);
 }
 
-const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
-  const double t = in.t;
+const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
+  const double t = in.time;
   const double dt = t - t_previous;
   if (in.q.size() == robot->num_joints() && in.q.allFinite()) {
     robot->forward_kinematics(in.q, poses);
@@ -441,23 +441,23 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
   // The wrench less the inertial force of what the wrist carries (the hand, and the object once
   // held): the weights are tared, the inertia is predicted from the tool's acceleration.
   const double carried = params.hand_mass + (holding ? mass : 0.0);
-  force_filter.update(in.force - carried * tool_acceleration.update(t, tool.p), dt);
-  moment_filter.update(in.moment, dt);
-  const bool seen = in.object_valid && in.object.p.allFinite();
+  force_filter.update(in.wrench.force - carried * tool_acceleration.update(t, tool.p), dt);
+  moment_filter.update(in.wrench.moment, dt);
+  const bool seen = in.object.valid && in.object.pose.p.allFinite();
   if (seen) {
     if (!intent_filter.primed()) watch_since = t;
-    intent_filter.update(in.object.p, t - last_seen);
-    tracker_filter.update(in.object.p, t - last_seen);
+    intent_filter.update(in.object.pose.p, t - last_seen);
+    tracker_filter.update(in.object.pose.p, t - last_seen);
     last_seen = t;
   }
-  drop_detector.update(t, in.object.p, seen);
+  drop_detector.update(t, in.object.pose.p, seen);
   t_previous = t;
   const expr::Vector3& force_filtered = force_filter.value();
   const expr::Vector3& moment_filtered = moment_filter.value();
   // The tracked object as the skill decides on it: its position low-passed (intent, and the
   // reach's aim), its orientation as measured.
   const expr::Vector3& object_at = intent_filter.value();
-  const expr::Frame aim{in.object.R, tracker_filter.value()};
+  const expr::Frame aim{in.object.pose.R, tracker_filter.value()};
   const bool tracked = intent_filter.primed();
 
   // The sensor's bias is tared (in {tf}: it turns with the flange) from the free hand's wrench,
@@ -541,7 +541,7 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
         output.hand = HandCommand::close;
       } else if (leaving.update(outside, t, params.intent_leave_time)) {
         go_idle(Reason::object_left_workspace, t, in.q);
-      } else if (!in.object_valid && t - last_seen > params.object_lost_timeout) {
+      } else if (!in.object.valid && t - last_seen > params.object_lost_timeout) {
         go_idle(Reason::object_lost, t, in.q);
       }
       break;
@@ -711,8 +711,11 @@ HandoverSkill::~HandoverSkill() = default;
 void HandoverSkill::reset(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept {
   impl_->reset(q, t);
 }
-const SkillOutput& HandoverSkill::step(const SkillInput& input) noexcept {
+const SkillOutput& HandoverSkill::step(const RobotState& input) noexcept {
   return impl_->step(input);
+}
+const SkillOutput& HandoverSkill::output() const noexcept {
+  return impl_->output;
 }
 State HandoverSkill::state() const noexcept {
   return impl_->state;

@@ -281,6 +281,7 @@ void MujocoWorld::Impl::place_initial() {
   hand_motion.reset(actual.tool());
   human_held = human.holds();
   meas.q = q;
+  meas.qdot = qd;
   read_contacts();
   read_wrench();
   Vector3 bottom, top;
@@ -669,6 +670,7 @@ const Measurements& MujocoWorld::step(const Eigen::Ref<const Eigen::VectorXd>& q
   w.wrench.step(w.truth.wrench, w.hand_motion.motion());
 
   w.meas.q = w.q;
+  w.meas.qdot = w.qd;
   w.meas.object = w.tracker.output();
   w.meas.wrench = w.wrench.output();
   w.meas.hand = w.hand.state();
@@ -751,6 +753,7 @@ void MujocoWorld::continue_from(const WorldBackend& previous) {
   w.read_contacts();
   w.read_wrench();
   w.meas.q = o.meas.q;
+  w.meas.qdot = o.meas.qdot;
   w.tracker.prime(w.rod_frame());
   w.meas.object = w.tracker.output();
   w.meas.hand = w.hand.state();

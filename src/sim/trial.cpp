@@ -390,7 +390,8 @@ Trial::Trial(const model::RobotModel& model, TrialSpec spec, const handover::Par
   // Without a q0 the robot starts where the skill rests, waiting for a handover.
   start_stage(0, first.q0.size() > 0 ? first.q0 : params_.rest_configuration);
   skill_->reset(world_->measurements().q, 0.0);
-  input_.q = world_->measurements().q;
+  out_ = &skill_->output();
+  input_ = world_->measurements();
 }
 
 Trial::~Trial() = default;
@@ -413,18 +414,23 @@ void Trial::start_stage(std::size_t k, const Eigen::VectorXd& q) {
   seen_collisions_ = 0;
 }
 
+const handover::RobotState& Trial::robot_state() noexcept {
+  const Measurements& m = world_->measurements();
+  input_ = m;  // the same sizes: no allocation
+  input_.time += t_offset_;
+  if (input_.object.stamp >= 0.0) input_.object.stamp += t_offset_;
+  return input_;
+}
+
 bool Trial::step(Recorder* recorder) {
   if (done_) return false;
-  const Measurements& m = world_->measurements();
-  input_.t = t_offset_ + m.time;
-  input_.q = m.q;
-  input_.object = m.object.pose;
-  input_.object_valid = m.object.valid;
-  input_.force = m.wrench.force;
-  input_.moment = m.wrench.moment;
-  input_.hand = m.hand;
-  out_ = &skill_->step(input_);
-  world_->step(out_->joint_velocity, out_->hand);
+  skill_->step(robot_state());
+  return apply(*out_, recorder);
+}
+
+bool Trial::apply(const handover::RobotCommand& command, Recorder* recorder) {
+  if (done_) return false;
+  world_->step(command.joint_velocity, command.hand);
   ++cycles_;
   accumulate();
 

@@ -105,6 +105,7 @@ World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& sce
   cap_centre_.assign(n, Vector3::Zero());
   cap_bound_.assign(n, 0.0);
   meas_.q = robot_.q();
+  meas_.qdot = robot_.qdot();
   if (scenario_.human.role == HumanRole::receiver) {
     hand_.set_closed();
     robot_holds_ = true;
@@ -133,6 +134,7 @@ void World::continue_from(const WorldBackend& previous) {
                 "' world (a trial's stages run in one kind of world)");
   }
   robot_.set_motion(p->robot_.qdot(), p->robot_.qddot());
+  meas_.qdot = robot_.qdot();
   wrench_ = p->wrench_;
   hand_motion_ = p->hand_motion_;
 }
@@ -474,6 +476,7 @@ const Measurements& World::step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
   wrench_.step(truth_.wrench, hand_motion_.motion());
 
   meas_.q = robot_.q();
+  meas_.qdot = robot_.qdot();
   meas_.object = tracker_.output();
   meas_.wrench = wrench_.output();
   meas_.hand = hand_.state();

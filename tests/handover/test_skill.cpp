@@ -46,16 +46,16 @@ class Harness {
   bool run(double seconds, Done done) {
     const long steps = static_cast<long>(seconds / kDt);
     for (long k = 0; k < steps; ++k) {
-      input_.t = t_;
-      input_.object = object_;
-      input_.object_valid = visible;
+      input_.time = t_;
+      input_.object.pose = object_;
+      input_.object.valid = visible;
       // The free-hand wrench is a bias fixed in the sensor's frame: it turns with the hand.
       panda_.forward_kinematics(input_.q, poses_);
       if (holding_object) object_.p = poses_[tool_link_].p;  // held: it moves with the hand
-      input_.force = poses_[tool_link_].R * R_rest_.transpose() * free_wrench + contact +
-                     (holding_object ? Vector3(0, 0, object_mass * 9.81) : Vector3::Zero()) +
-                     spring();
-      input_.moment = Vector3::Zero();
+      input_.wrench.force = poses_[tool_link_].R * R_rest_.transpose() * free_wrench + contact +
+                            (holding_object ? Vector3(0, 0, object_mass * 9.81) : Vector3::Zero()) +
+                            spring();
+      input_.wrench.moment = Vector3::Zero();
       // The hand follows its command within a second.
       const SkillOutput& out = skill_.step(input_);
       hand_progress_ += (out.hand == HandCommand::close ? kDt : -kDt);
@@ -91,7 +91,7 @@ class Harness {
 
   model::RobotModel panda_;
   HandoverSkill skill_;
-  SkillInput input_;
+  RobotState input_;
   Frame object_;
   bool visible = false;
   bool holding_object = false;  // the robot carries the object's weight
@@ -273,7 +273,7 @@ void expect_waits_then_times_out(double stiffness) {
   h.person_stiffness = stiffness;
   double largest = 0.0, farthest_closed = 0.0;
   const bool timed_out = h.run(Parameters{}.passing_timeout + 0.5, [&](const SkillOutput& o) {
-    largest = std::max(largest, (h.input_.force - h.free_wrench).norm());
+    largest = std::max(largest, (h.input_.wrench.force - h.free_wrench).norm());
     if (h.input_.hand != HandState::open) {
       farthest_closed = std::max(farthest_closed, (h.tool().p - h.person_anchor).norm());
     }
@@ -286,7 +286,7 @@ void expect_waits_then_times_out(double stiffness) {
   ASSERT_TRUE(h.run(2.0, [&](const SkillOutput&) {
     if (h.input_.hand != HandState::open) {
       farthest_closed = std::max(farthest_closed, (h.tool().p - h.person_anchor).norm());
-      largest = std::max(largest, (h.input_.force - h.free_wrench).norm());
+      largest = std::max(largest, (h.input_.wrench.force - h.free_wrench).norm());
     }
     return h.input_.hand == HandState::open;
   }));
@@ -362,12 +362,12 @@ TEST(HandoverSkill, AResistedRetractionStopsAndHoldsAgain) {
   h.holding_object = false;  // ... and carries the weight again
   double largest = 0.0;
   ASSERT_TRUE(h.run(1.0, [&](const SkillOutput& o) {
-    largest = std::max(largest, (h.input_.force - h.free_wrench).norm());
+    largest = std::max(largest, (h.input_.wrench.force - h.free_wrench).norm());
     return o.state == State::passing_receive;
   }));
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::resisted);
   h.run(2.0, [&](const SkillOutput&) {
-    largest = std::max(largest, (h.input_.force - h.free_wrench).norm());
+    largest = std::max(largest, (h.input_.wrench.force - h.free_wrench).norm());
     return false;
   });
   EXPECT_LT(largest, 20.0);

@@ -8,7 +8,7 @@
 //   HandoverSkill skill(panda, parameters);                 // setup: compiles, allocates
 //   skill.reset(q0, t0);
 //   every cycle (noexcept, no allocation):
-//     const SkillOutput& out = skill.step(input);           // out.joint_velocity, out.hand
+//     const SkillOutput& out = skill.step(state);           // out.joint_velocity, out.hand
 //     for (const Transition& tr : skill.transitions()) ...  // what happened, when and why
 
 #include <Eigen/Core>
@@ -22,6 +22,7 @@
 #include "baton/control/controller.hpp"
 #include "baton/handover/hand.hpp"
 #include "baton/handover/parameters.hpp"
+#include "baton/handover/robot_state.hpp"
 #include "baton/model/robot_model.hpp"
 
 namespace baton::handover {
@@ -61,21 +62,9 @@ struct Transition {
   Reason reason = Reason::contact;
 };
 
-/// What the skill reads each cycle (a robot driver's measurements).
-struct SkillInput {
-  double t = 0.0;             ///< [s]
-  Eigen::VectorXd q;          ///< measured joint positions [rad], dim 7
-  expr::Frame object;         ///< tracked {obj} in {w}
-  bool object_valid = false;  ///< a tracker sample is available (false during dropouts)
-  expr::Vector3 force = expr::Vector3::Zero();   ///< wrench the robot exerts, in {w} [N]
-  expr::Vector3 moment = expr::Vector3::Zero();  ///< [N·m]
-  HandState hand = HandState::open;
-};
-
-/// What it commands.
-struct SkillOutput {
-  Eigen::VectorXd joint_velocity;  ///< [rad/s], dim 7: always within the Panda's limits
-  HandCommand hand = HandCommand::open;
+/// What it commands (the RobotCommand: joint_velocity always within the Panda's limits, and the
+/// hand) and why.
+struct SkillOutput : RobotCommand {
   State state = State::idle;
   control::Status control_status = control::Status::ok;
   expr::Vector3 contact_force = expr::Vector3::Zero();   ///< filtered, expected wrench removed [N]
@@ -95,9 +84,12 @@ class HandoverSkill {
 
   /// Starts in idle at q (at rest) and time t.
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept;
-  /// One cycle. Allocation-free; never throws.
-  const SkillOutput& step(const SkillInput& input) noexcept;
+  /// One cycle from the robot's measurements (robot_state.hpp; the skill reads the time, q, the
+  /// object, the wrench and the hand). Allocation-free; never throws.
+  const SkillOutput& step(const RobotState& input) noexcept;
 
+  /// The last step()'s output (default-constructed before the first).
+  const SkillOutput& output() const noexcept;
   State state() const noexcept;
   /// All transitions since reset (capacity is fixed at construction; see dropped_transitions()).
   std::span<const Transition> transitions() const noexcept;

@@ -12,19 +12,15 @@
 #include <span>
 #include <vector>
 
+#include "baton/handover/robot_state.hpp"
 #include "baton/sim/geometry.hpp"
 #include "baton/sim/random.hpp"
 #include "baton/sim/scenario.hpp"
 
 namespace baton::sim {
 
-/// What the skill sees of the object.
-struct TrackedPose {
-  Frame pose;                  ///< measured {obj} in {w}
-  double stamp = -1.0;         ///< capture time of the sample [s] (< 0: no sample yet)
-  bool valid = false;          ///< false before the first sample and during a dropout
-  std::uint64_t sequence = 0;  ///< increments with every delivered sample
-};
+/// What the skill sees of the object (baton/handover/robot_state.hpp).
+using TrackedPose = handover::ObjectPose;
 
 /// True if the segment from `eye` to `target` passes through one of `capsules` ({w}). The last
 /// `clearance` [m] before the target are not checked (the tracker's own mount). noexcept.

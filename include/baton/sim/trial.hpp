@@ -170,10 +170,17 @@ class Trial {
   Trial(const Trial&) = delete;
   Trial& operator=(const Trial&) = delete;
 
-  /// One cycle (measurements → skill → world). Returns false once the trial has ended. Does not
-  /// allocate (except when a later stage's world is built, once per stage) and does no I/O but
-  /// the recorder's.
+  /// One cycle: skill().step(robot_state()), then apply(the skill's output). Returns false once
+  /// the trial has ended. Does not allocate (except when a later stage's world is built, once per
+  /// stage) and does no I/O but the recorder's.
   bool step(Recorder* recorder = nullptr);
+  /// The two halves of step() for a driver that runs the skill itself (baton::robot's sim
+  /// driver): the world's measurements in trial time (time and the object's stamp offset by the
+  /// earlier stages) ...
+  const handover::RobotState& robot_state() noexcept;
+  /// ... and one world step with `command` (the skill's, or a controlled stop's), the metrics,
+  /// the events and the end conditions. Returns false once the trial has ended.
+  bool apply(const handover::RobotCommand& command, Recorder* recorder = nullptr);
   /// Steps until the end and fills the summary.
   const TrialSummary& run(Recorder* recorder = nullptr);
   /// Fills the summary (also called by run()).
@@ -184,6 +191,8 @@ class Trial {
   bool done() const noexcept { return done_; }
   const WorldBackend& world() const noexcept { return *world_; }
   const handover::HandoverSkill& skill() const noexcept { return *skill_; }
+  /// The trial's skill, for a driver that steps it (robot_state(), apply()).
+  handover::HandoverSkill& skill() noexcept { return *skill_; }
   const handover::SkillOutput& output() const noexcept { return *out_; }
   const TrialSpec& spec() const noexcept { return spec_; }
   std::size_t stage() const noexcept { return stage_; }
@@ -202,7 +211,7 @@ class Trial {
   std::unique_ptr<WorldBackend> world_;
   std::size_t stage_ = 0;
   double t_offset_ = 0.0;
-  handover::SkillInput input_;
+  handover::RobotState input_;  // the measurements in trial time
   const handover::SkillOutput* out_ = nullptr;
   std::size_t seen_transitions_ = 0;
   std::size_t seen_collisions_ = 0;

@@ -15,6 +15,7 @@
 #include <span>
 #include <string_view>
 
+#include "baton/handover/robot_state.hpp"
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/collision.hpp"
 #include "baton/sim/geometry.hpp"
@@ -27,26 +28,13 @@
 
 namespace baton::sim {
 
-/// The controller's command for one step.
-struct Command {
-  Eigen::VectorXd qdot;  ///< joint velocities [rad/s], dim q
-  HandCommand hand = HandCommand::open;
-};
-
-/// What the controller measures after a step.
-struct Measurements {
-  double time = 0.0;   ///< [s]
-  Eigen::VectorXd q;   ///< measured joint positions [rad], dim q
-  TrackedPose object;  ///< tracked {obj} in {w}, with validity and capture time
-  /// The wrench the robot exerts on its environment at the wrist (the negative of the external
-  /// wrench on the robot, like −O_F_ext_hat_K on a Panda), in {w}; the moment is about the {tf}
-  /// origin. Includes the hand's and the held rod's weight and inertial force, contact and the
-  /// person's pull, plus a bias fixed in {tf} (it turns with the hand), the model error and noise;
-  /// not filtered.
-  Wrench wrench;
-  HandState hand = HandState::open;
-  double hand_closure = 0.0;  ///< 0 open … 1 closed
-};
+/// The controller's command for one step and what it measures after a step: the one robot
+/// state/command type set of baton/handover/robot_state.hpp, shared by the skill, the worlds and
+/// the robot layer's drivers. A world fills every field of the state: time, q, q̇ (the robot's
+/// joint velocities), the tracked object, the wrist wrench (its bias fixed in {tf}, the model
+/// error and noise included; not filtered), the hand and its closure.
+using Command = handover::RobotCommand;
+using Measurements = handover::RobotState;
 
 /// Who supports the rod.
 enum class RodHolder { human, robot, both, none };
@@ -118,7 +106,7 @@ class WorldBackend {
   virtual const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
                                    HandCommand hand) noexcept = 0;
   const Measurements& step(const Command& command) noexcept {
-    return step(command.qdot, command.hand);
+    return step(command.joint_velocity, command.hand);
   }
 
   virtual const Measurements& measurements() const noexcept = 0;

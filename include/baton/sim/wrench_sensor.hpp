@@ -10,17 +10,15 @@
 
 #include <cstdint>
 
+#include "baton/handover/robot_state.hpp"
 #include "baton/sim/geometry.hpp"
 #include "baton/sim/random.hpp"
 #include "baton/sim/scenario.hpp"
 
 namespace baton::sim {
 
-/// A wrench: force [N] and moment [N·m], both in {w}.
-struct Wrench {
-  Vector3 force = Vector3::Zero();
-  Vector3 moment = Vector3::Zero();
-};
+/// A wrench: force [N] and moment [N·m], both in {w} (baton/handover/robot_state.hpp).
+using handover::Wrench;
 
 /// The motion of the rigid body the sensor carries (the hand and what it holds), in {w}.
 struct HandMotion {

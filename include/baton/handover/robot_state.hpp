@@ -1,0 +1,51 @@
+#pragma once
+// The one robot state/command type set: what a robot (a simulated world, a driver for a real
+// Panda, a network bridge) measures and what it is commanded, per 1 kHz cycle. The handover
+// skill reads RobotState and its output is a RobotCommand; the simulated worlds
+// (baton/sim/world_backend.hpp) produce RobotState and take a RobotCommand; the robot layer's
+// drivers (baton/robot/, docs/realtime.md) translate it to and from a robot's own interface.
+// Plain data: copying a state into one of the same joint count does not allocate.
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "baton/expr/types.hpp"
+#include "baton/handover/hand.hpp"
+
+namespace baton::handover {
+
+/// A wrench: force [N] and moment [N·m], both in {w}.
+struct Wrench {
+  expr::Vector3 force = expr::Vector3::Zero();
+  expr::Vector3 moment = expr::Vector3::Zero();
+};
+
+/// One sample of the tracked object.
+struct ObjectPose {
+  expr::Frame pose;            ///< measured {obj} in {w}
+  double stamp = -1.0;         ///< capture time of the sample [s] (< 0: no sample yet)
+  bool valid = false;          ///< false before the first sample and during a dropout
+  std::uint64_t sequence = 0;  ///< increments with every delivered sample
+};
+
+/// What the robot measures, once per cycle.
+struct RobotState {
+  double time = 0.0;     ///< [s]
+  Eigen::VectorXd q;     ///< measured joint positions [rad], dim 7
+  Eigen::VectorXd qdot;  ///< measured joint velocities [rad/s], dim 7 (empty: not measured)
+  ObjectPose object;     ///< tracked {obj} in {w}, with validity and capture time
+  /// The wrench the robot exerts on its environment at the wrist (the negative of the external
+  /// wrench on the robot, −O_F_ext_hat_K on a Panda), in {w}; the moment is about the {tf}
+  /// origin. Not filtered.
+  Wrench wrench;
+  HandState hand = HandState::open;
+  double hand_closure = 0.0;  ///< 0 open … 1 closed (a hand that does not report it: 0)
+};
+
+/// What the robot is commanded, once per cycle.
+struct RobotCommand {
+  Eigen::VectorXd joint_velocity;  ///< [rad/s], dim 7
+  HandCommand hand = HandCommand::open;
+};
+
+}  // namespace baton::handover
