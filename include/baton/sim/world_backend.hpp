@@ -29,8 +29,8 @@ namespace baton::sim {
 
 /// The controller's command for one step.
 struct Command {
-  Eigen::VectorXd qdot;  ///< joint velocities [rad/s], dim q
-  HandCommand hand = HandCommand::open;
+  Eigen::VectorXd qdot;                  ///< joint velocities [rad/s], dim q
+  HandCommand hand = HandCommand::open;  ///< open or close the hand
 };
 
 /// What the controller measures after a step.
@@ -44,21 +44,27 @@ struct Measurements {
   /// person's pull, plus a bias fixed in {tf} (it turns with the hand), the model error and noise;
   /// not filtered.
   Wrench wrench;
-  HandState hand = HandState::open;
-  double hand_closure = 0.0;  ///< 0 open … 1 closed
+  HandState hand = HandState::open;  ///< the hand's reported state
+  double hand_closure = 0.0;         ///< 0 open … 1 closed
 };
 
 /// Who supports the rod.
-enum class RodHolder { human, robot, both, none };
+enum class RodHolder {
+  human,  ///< the person alone
+  robot,  ///< the robot's hand alone
+  both,   ///< the person and the robot
+  none    ///< nobody: falling or lying on the table
+};
+/// "human", "robot", "both" or "none".
 std::string_view to_string(RodHolder holder) noexcept;
 
 /// Ground truth after a step.
 struct Truth {
-  Frame object;   ///< true {obj} in {w}
-  Frame tool;     ///< true {tf} in {w}
-  Wrench wrench;  ///< true wrench the robot exerts (no bias, no noise)
-  RodHolder holder = RodHolder::human;
-  double hand_object_distance = 0.0;  ///< |p_tf − p_obj| [m]
+  Frame object;                         ///< true {obj} in {w}
+  Frame tool;                           ///< true {tf} in {w}
+  Wrench wrench;                        ///< true wrench the robot exerts (no bias, no noise)
+  RodHolder holder = RodHolder::human;  ///< who supports the rod
+  double hand_object_distance = 0.0;    ///< |p_tf − p_obj| [m]
   double axis_distance = 0.0;  ///< distance from the {tf} origin to the rod's axis segment [m]
   double axis_angle = 0.0;     ///< angle between the rod axis and z_tf, folded to [0, π/2] [rad]
   /// Force exchanged between robot and person through the rod, beyond the weight: the palm
@@ -72,7 +78,7 @@ struct Truth {
   double human_robot_distance = 0.0;
   /// The same for the person's hand and forearm only [m].
   double hand_robot_distance = 0.0;
-  HumanPhase human_phase = HumanPhase::waiting;
+  HumanPhase human_phase = HumanPhase::waiting;  ///< what the person is doing
   double human_grip = 0.0;   ///< the person's grip (1 holding … 0 open; 0 when not holding)
   bool rod_falling = false;  ///< nobody holds the rod and it has not landed
   bool rod_dropped = false;  ///< the rod fell and lies on the table
@@ -88,7 +94,7 @@ struct WorldLimits {
 
 /// Outcome flags and counters of the trial so far.
 struct WorldStatus {
-  std::uint64_t steps = 0;
+  std::uint64_t steps = 0;   ///< steps taken
   bool time_up = false;      ///< time ≥ scenario duration
   bool failed = false;       ///< a collision happened (trial-ending)
   bool rod_dropped = false;  ///< the rod landed on the table
@@ -106,29 +112,39 @@ struct WorldStatus {
   double grasp_time = -1.0;         ///< first successful grasp [s]
   double robot_release_time = -1.0;  ///< robot let go of the rod [s]
   std::uint64_t events_dropped = 0;  ///< collision events beyond the capacity
-  RobotStatus robot;
+  RobotStatus robot;                 ///< the robot's command problems
 };
 
+/// A simulated world a Trial steps: the kinematic World or the MuJoCo world. Setup allocates
+/// and throws baton::Error; step() and the accessors are noexcept and allocation-free.
 class WorldBackend {
  public:
-  virtual ~WorldBackend() = default;
+  virtual ~WorldBackend() = default;  ///< a world is owned through a pointer to its backend
 
   /// One step of dt: applies the command, moves the person and the rod, resolves forces,
   /// detects collisions, updates the sensors. noexcept, allocation-free.
   virtual const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
                                    HandCommand hand) noexcept = 0;
+  /// The same with a Command.
   const Measurements& step(const Command& command) noexcept {
     return step(command.qdot, command.hand);
   }
 
+  /// What the controller measured after the last step.
   virtual const Measurements& measurements() const noexcept = 0;
+  /// The ground truth after the last step (what the judge reads).
   virtual const Truth& truth() const noexcept = 0;
+  /// Outcome flags and counters so far.
   virtual const WorldStatus& status() const noexcept = 0;
   /// Collision events so far (each ends the trial).
   virtual std::span<const CollisionEvent> collisions() const noexcept = 0;
+  /// The world's time [s].
   double time() const noexcept { return measurements().time; }
+  /// The step [s] (the scenario's dt).
   double dt() const noexcept { return scenario().dt; }
+  /// The scenario the world was set up from.
   virtual const Scenario& scenario() const noexcept = 0;
+  /// The robot's model.
   virtual const model::RobotModel& model() const noexcept = 0;
   /// The robot as measured: joint positions and velocities, link and capsule poses, the tool's
   /// velocity.
@@ -142,11 +158,11 @@ class WorldBackend {
   virtual void continue_from(const WorldBackend& previous) = 0;
 
  protected:
-  WorldBackend() = default;
-  WorldBackend(const WorldBackend&) = default;
-  WorldBackend(WorldBackend&&) = default;
-  WorldBackend& operator=(const WorldBackend&) = default;
-  WorldBackend& operator=(WorldBackend&&) = default;
+  WorldBackend() = default;                                ///< for the worlds
+  WorldBackend(const WorldBackend&) = default;             ///< for the worlds
+  WorldBackend(WorldBackend&&) = default;                  ///< for the worlds
+  WorldBackend& operator=(const WorldBackend&) = default;  ///< for the worlds
+  WorldBackend& operator=(WorldBackend&&) = default;       ///< for the worlds
 };
 
 /// Builds a trial stage's world (setup; throws baton::Error).
