@@ -27,6 +27,8 @@
 
 namespace baton::sim {
 
+/// The kinematic world (docs/sim.md): the robot integrates its commands exactly, the soft hand,
+/// the rod and its palm contact, the person, the tracker and the wrench sensor, collisions.
 class World final : public WorldBackend {
  public:
   /// Sets up the world: the robot at scenario.q0 (the Panda's ready pose if empty), the person
@@ -36,7 +38,7 @@ class World final : public WorldBackend {
   World(const model::RobotModel& model, const Scenario& scenario);
   /// Movable (the model is shared, nothing points into the world); not copyable.
   World(World&&) noexcept = default;
-  World& operator=(World&&) noexcept = default;
+  World& operator=(World&&) noexcept = default;  ///< see the move constructor
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
@@ -59,9 +61,9 @@ class World final : public WorldBackend {
   /// see no jump, and the wrench sensor its drifted bias and noise stream, so the measured wrench
   /// does not jump back to the initial bias.
   void continue_from(const WorldBackend& previous) override;
-  const SoftHand& hand() const noexcept { return hand_; }
-  const Tracker& tracker() const noexcept { return tracker_; }
-  const WrenchSensor& wrench_sensor() const noexcept { return wrench_; }
+  const SoftHand& hand() const noexcept { return hand_; }                 ///< the soft hand
+  const Tracker& tracker() const noexcept { return tracker_; }            ///< the object tracker
+  const WrenchSensor& wrench_sensor() const noexcept { return wrench_; }  ///< the wrist's sensor
   /// The hand's motion the wrench includes (backward differences of {tf}).
   const HandMotion& hand_motion() const noexcept { return hand_motion_.motion(); }
   /// The rod's cylinder axis end points (bottom, top) in {w}.
