@@ -26,8 +26,8 @@ struct PhysicsParams {
   int substeps = 2;  ///< physics steps per control step (timestep = dt / substeps)
   /// Joint stiffness [N·m/rad] and damping [N·m·s/rad] of the tracking loop (libfranka's
   /// joint_impedance example).
-  std::array<double, 7> kp{600, 600, 600, 600, 250, 150, 50};
-  std::array<double, 7> kd{50, 50, 50, 50, 30, 25, 15};
+  std::array<double, 7> kp{600, 600, 600, 600, 250, 150, 50};      ///< stiffness [N·m/rad]
+  std::array<double, 7> kd{50, 50, 50, 50, 30, 25, 15};            ///< damping [N·m·s/rad]
   std::array<double, 7> torque_limit{87, 87, 87, 87, 12, 12, 12};  ///< [N·m]
   double torque_rate_limit = 1000.0;                               ///< [N·m/s]
   double joint_damping = 0.5;      ///< viscous joint damping in the model [N·m·s/rad]
@@ -45,6 +45,9 @@ struct PhysicsParams {
 std::string mujoco_model_xml(const std::filesystem::path& urdf, const model::RobotModel& model,
                              const Scenario& scenario, const PhysicsParams& params = {});
 
+/// The physics world (docs/physics.md): MuJoCo simulates the Panda with its inertias under a
+/// joint-impedance tracking loop with gravity compensation and torque/rate limits, a two-finger
+/// friction hand, the rod as a free body and the person as spring-damper and mocap capsules.
 class MujocoWorld final : public WorldBackend {
  public:
   /// Builds the model from `urdf` and the scenario, the robot at scenario.q0 (the Panda's ready
@@ -52,8 +55,8 @@ class MujocoWorld final : public WorldBackend {
   MujocoWorld(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario,
               const std::filesystem::path& urdf, const PhysicsParams& params = {});
   ~MujocoWorld() override;
-  MujocoWorld(MujocoWorld&&) noexcept;
-  MujocoWorld& operator=(MujocoWorld&&) noexcept;
+  MujocoWorld(MujocoWorld&&) noexcept;             ///< takes over the other's MuJoCo model and data
+  MujocoWorld& operator=(MujocoWorld&&) noexcept;  ///< takes over the other's MuJoCo model and data
   MujocoWorld(const MujocoWorld&) = delete;
   MujocoWorld& operator=(const MujocoWorld&) = delete;
 
@@ -80,8 +83,8 @@ class MujocoWorld final : public WorldBackend {
   const Eigen::VectorXd& torque() const noexcept;
   /// The fingers' closure as MuJoCo has it (0 open … 1 closed on nothing).
   double finger_closure() const noexcept;
-  const mjModel_* mj_model() const noexcept;
-  const mjData_* mj_data() const noexcept;
+  const mjModel_* mj_model() const noexcept;  ///< MuJoCo's model (read-only)
+  const mjData_* mj_data() const noexcept;    ///< MuJoCo's state after the last step (read-only)
 
  private:
   struct Impl;
