@@ -94,6 +94,17 @@ if(BATON_BUILD_TESTS AND BATON_PYTHON)
   add_subdirectory(tests/python)
 endif()
 
+# The API reference (docs/api/): the `docs` target, and its test, when Doxygen is installed.
+find_package(Doxygen 1.9 OPTIONAL_COMPONENTS dot)
+option(BATON_DOCS "The API reference target docs (needs doxygen; graphviz for its diagrams)"
+  ${DOXYGEN_FOUND})
+if(BATON_DOCS)
+  if(NOT DOXYGEN_FOUND)
+    message(FATAL_ERROR "BATON_DOCS is ON but doxygen was not found (Debian: doxygen graphviz)")
+  endif()
+  add_subdirectory(docs/api)
+endif()
+
 if(BATON_FUZZ)
   enable_testing()
   add_subdirectory(fuzz)
