@@ -77,11 +77,17 @@ const std::vector<std::string>& row_columns() {
                                                    "retracted",
                                                    "taken",
                                                    "handover_time_s",
+                                                   "reach_time_s",
+                                                   "closing_time_s",
+                                                   "holding_time_s",
+                                                   "release_time_s",
+                                                   "give_time_s",
                                                    "duration_s",
                                                    "max_contact_force_n",
                                                    "mean_contact_force_n",
                                                    "peak_approach_speed_mps",
                                                    "peak_speed_near_hand_mps",
+                                                   "speed_at_contact_mps",
                                                    "both_hold_time_s",
                                                    "violations_position",
                                                    "violations_velocity",
@@ -183,6 +189,9 @@ bool operator==(const TrialRow& a, const TrialRow& b) noexcept {
          a.variation == b.variation && a.failure_reason == b.failure_reason &&
          a.failure == b.failure && a.grasped == b.grasped && a.retracted == b.retracted &&
          a.taken == b.taken && a.handover_time_s == b.handover_time_s &&
+         a.reach_time_s == b.reach_time_s && a.closing_time_s == b.closing_time_s &&
+         a.holding_time_s == b.holding_time_s && a.release_time_s == b.release_time_s &&
+         a.give_time_s == b.give_time_s && a.speed_at_contact_mps == b.speed_at_contact_mps &&
          a.duration_s == b.duration_s && a.max_contact_force_n == b.max_contact_force_n &&
          a.mean_contact_force_n == b.mean_contact_force_n &&
          a.peak_approach_speed_mps == b.peak_approach_speed_mps &&
@@ -267,6 +276,14 @@ TrialRow make_row(std::size_t index, const Offer& offer, const TrialSummary& s) 
   // 0.3740000000000003 (trials.csv then holds exactly the row's values).
   const auto ns = [](double t) { return std::round(t * 1e9) / 1e9; };
   if (s.handover_time_s) r.handover_time_s = ns(*s.handover_time_s);
+  if (s.handover_phases) {
+    r.reach_time_s = ns(s.handover_phases->reach_s);
+    r.closing_time_s = ns(s.handover_phases->closing_s);
+    r.holding_time_s = ns(s.handover_phases->holding_s);
+    r.release_time_s = ns(s.handover_phases->release_s);
+  }
+  if (s.give_time_s) r.give_time_s = ns(*s.give_time_s);
+  r.speed_at_contact_mps = s.speed_at_contact_mps;
   r.duration_s = ns(s.duration_s);
   r.max_contact_force_n = s.max_contact_force_n;
   r.mean_contact_force_n = s.mean_contact_force_n;
@@ -371,7 +388,8 @@ CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows) 
   CampaignSummary s;
   s.info = info;
   s.trials = rows.size();
-  std::vector<double> handover, max_force, mean_force, approach, near, both;
+  std::vector<double> handover, max_force, mean_force, approach, near, contact, both;
+  std::vector<double> reach, closing, holding, release, give;
   std::set<std::size_t> present;
   for (const TrialRow& r : rows) {
     present.insert(r.index);
@@ -386,6 +404,14 @@ CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows) 
       for (RegionSummary* region : regions)
         ++region->successes;
       if (r.handover_time_s) handover.push_back(*r.handover_time_s);
+      if (r.reach_time_s) reach.push_back(*r.reach_time_s);
+      if (r.closing_time_s) closing.push_back(*r.closing_time_s);
+      if (r.holding_time_s) holding.push_back(*r.holding_time_s);
+      if (r.release_time_s) release.push_back(*r.release_time_s);
+      if (r.give_time_s) give.push_back(*r.give_time_s);
+      contact.push_back(r.speed_at_contact_mps);
+      if (r.peak_speed_near_hand_mps > kSpeedNearHand) ++s.over_speed_near_hand;
+      if (r.speed_at_contact_mps > kSpeedAtContact) ++s.over_speed_at_contact;
       both.push_back(r.both_hold_time_s);
       // Forces and speeds of handovers that happened: a failed trial's zero force (never
       // touched) or cut-short motion would bias them.
@@ -420,6 +446,12 @@ CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows) 
   s.mean_contact_force_n = statistics(std::move(mean_force));
   s.peak_approach_speed_mps = statistics(std::move(approach));
   s.peak_speed_near_hand_mps = statistics(std::move(near));
+  s.speed_at_contact_mps = statistics(std::move(contact));
+  s.reach_time_s = statistics(std::move(reach));
+  s.closing_time_s = statistics(std::move(closing));
+  s.holding_time_s = statistics(std::move(holding));
+  s.release_time_s = statistics(std::move(release));
+  s.give_time_s = statistics(std::move(give));
   s.both_hold_time_s = statistics(std::move(both));
   for (std::size_t i = 0; i < info.offers; ++i) {
     if (!present.count(i)) s.missing.push_back(i);
@@ -456,11 +488,17 @@ std::string rows_csv(std::vector<TrialRow> rows) {
         r.retracted ? "1" : "0",
         r.taken ? "1" : "0",
         r.handover_time_s ? number(*r.handover_time_s) : std::string(),
+        r.reach_time_s ? number(*r.reach_time_s) : std::string(),
+        r.closing_time_s ? number(*r.closing_time_s) : std::string(),
+        r.holding_time_s ? number(*r.holding_time_s) : std::string(),
+        r.release_time_s ? number(*r.release_time_s) : std::string(),
+        r.give_time_s ? number(*r.give_time_s) : std::string(),
         number(r.duration_s),
         number(r.max_contact_force_n),
         number(r.mean_contact_force_n),
         number(r.peak_approach_speed_mps),
         number(r.peak_speed_near_hand_mps),
+        number(r.speed_at_contact_mps),
         number(r.both_hold_time_s),
         std::to_string(v.position),
         std::to_string(v.velocity),
@@ -561,16 +599,25 @@ std::vector<TrialRow> rows_from_csv(std::string_view csv, std::string_view sourc
     r.grasped = flag();
     r.retracted = flag();
     r.taken = flag();
-    if (cells[c].empty()) {
-      ++c;
-    } else {
-      r.handover_time_s = real();
-    }
+    auto optional_real = [&](std::optional<double>& v) {
+      if (cells[c].empty()) {
+        ++c;
+      } else {
+        v = real();
+      }
+    };
+    optional_real(r.handover_time_s);
+    optional_real(r.reach_time_s);
+    optional_real(r.closing_time_s);
+    optional_real(r.holding_time_s);
+    optional_real(r.release_time_s);
+    optional_real(r.give_time_s);
     r.duration_s = real();
     r.max_contact_force_n = real();
     r.mean_contact_force_n = real();
     r.peak_approach_speed_mps = real();
     r.peak_speed_near_hand_mps = real();
+    r.speed_at_contact_mps = real();
     r.both_hold_time_s = real();
     r.violations.position = integer();
     r.violations.velocity = integer();
@@ -638,7 +685,17 @@ std::string campaign_summary_json(const CampaignSummary& s, const Shard& shard) 
   j["max_contact_force_n"] = stats_json(s.max_contact_force_n);
   j["mean_contact_force_n"] = stats_json(s.mean_contact_force_n);
   j["peak_approach_speed_mps"] = stats_json(s.peak_approach_speed_mps);
+  j["handover_phases_s"] = {{"reach", stats_json(s.reach_time_s)},
+                            {"closing", stats_json(s.closing_time_s)},
+                            {"holding", stats_json(s.holding_time_s)},
+                            {"release", stats_json(s.release_time_s)}};
+  j["give_time_s"] = stats_json(s.give_time_s);
   j["peak_speed_near_hand_mps"] = stats_json(s.peak_speed_near_hand_mps);
+  j["speed_at_contact_mps"] = stats_json(s.speed_at_contact_mps);
+  j["speed_limits"] = {{"near_hand_mps", kSpeedNearHand},
+                       {"at_contact_mps", kSpeedAtContact},
+                       {"successes_over_near_hand", s.over_speed_near_hand},
+                       {"successes_over_at_contact", s.over_speed_at_contact}};
   j["both_hold_time_s"] = stats_json(s.both_hold_time_s);
   j["violations"] = {
       {"position", s.violations.position},         {"velocity", s.violations.velocity},

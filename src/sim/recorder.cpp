@@ -207,6 +207,15 @@ std::string summary_json(const TrialSummary& s) {
   j["retracted"] = s.retracted;
   j["taken"] = s.taken;
   j["handover_time_s"] = optional_number(s.handover_time_s);
+  if (s.handover_phases) {
+    const HandoverPhases& h = *s.handover_phases;
+    j["handover_phases_s"] = {{"reach", round6(h.reach_s)},
+                              {"closing", round6(h.closing_s)},
+                              {"holding", round6(h.holding_s)},
+                              {"release", round6(h.release_s)}};
+  } else {
+    j["handover_phases_s"] = nullptr;
+  }
   j["give_time_s"] = optional_number(s.give_time_s);
   j["duration_s"] = round6(s.duration_s);
   j["cycles"] = s.cycles;
@@ -236,6 +245,7 @@ std::string summary_json(const TrialSummary& s) {
   j["collisions"] = collisions;
   j["peak_approach_speed_mps"] = round6(s.peak_approach_speed_mps);
   j["peak_speed_near_hand_mps"] = round6(s.peak_speed_near_hand_mps);
+  j["speed_at_contact_mps"] = round6(s.speed_at_contact_mps);
   j["both_hold_time_s"] = round6(s.both_hold_time_s);
   j["failed_grasps"] = s.failed_grasps;
   return j.dump(2);

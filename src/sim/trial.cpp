@@ -436,6 +436,7 @@ bool Trial::step(Recorder* recorder) {
     const handover::Transition& tr = transitions[i];
     event = "transition";
     if (tr.to == handover::State::presenting) entered_presenting = true;
+    if (stage_ == 0) note_phase(tr);
     if (tr.from == handover::State::retracting_full && tr.reason == handover::Reason::retracted) {
       // The retraction with the object is over: did the person let go?
       not_released_ = not_released_ || world_->truth().holder != RodHolder::robot;
@@ -518,13 +519,52 @@ void Trial::accumulate() noexcept {
   } else {
     both_held_ = false;
   }
+  const double v = world_->robot().tool_velocity().norm();
   if (out_->state == handover::State::reaching) {
-    const double v = world_->robot().tool_velocity().norm();
     peak_approach_ = std::max(peak_approach_, v);
     if (tr.hand_robot_distance < kNearHand) peak_near_ = std::max(peak_near_, v);
   }
+  if (stage_ == 0) {
+    // The palm's first touch of the rod the person holds (the contact force rising through
+    // kContactSample), the hand closing and the person letting go, for the handover's phases.
+    const double palm = tr.holder == RodHolder::human ? tr.contact_force : 0.0;
+    if (palm > kContactSample && palm_force_ <= kContactSample) {
+      contact_speed_ = std::max(contact_speed_, v);
+    }
+    palm_force_ = palm;
+    const bool closed = world_->measurements().hand == handover::HandState::closed;
+    if (closed && !hand_closed_ && approach_at_ >= 0.0) closed_at_ = time();
+    hand_closed_ = closed;
+    if (holder_ == RodHolder::both && tr.holder == RodHolder::robot && approach_at_ >= 0.0) {
+      let_go_at_ = time();
+    }
+    holder_ = tr.holder;
+  }
   if (st.grasps > 0 && stage_ == 0) grasped_ = true;
   if (stage_ > 0 && st.robot_release_time >= 0.0 && tr.holder == RodHolder::human) taken_ = true;
+}
+
+// The phases of the paper's handover time (giver stage): an approach starts them afresh, the
+// contact ends the reach, and each start of the retraction with the object splits the time since
+// the approach at the contact, the hand closed and the let-go (each clamped into order; the last
+// retraction's split is the handover's, as handover_time_s is).
+void Trial::note_phase(const handover::Transition& tr) noexcept {
+  using handover::State;
+  if (tr.to == State::reaching) {
+    approach_at_ = tr.t;
+    contact_at_ = closed_at_ = let_go_at_ = -1.0;
+  } else if (tr.from == State::reaching && tr.to == State::passing_receive) {
+    contact_at_ = tr.t;
+  } else if (tr.from == State::passing_receive && tr.to == State::retracting_full &&
+             approach_at_ >= 0.0) {
+    const double retract = tr.t;
+    const double contact =
+        std::clamp(contact_at_ >= 0.0 ? contact_at_ : retract, approach_at_, retract);
+    const double closed = std::clamp(closed_at_ >= 0.0 ? closed_at_ : contact, contact, retract);
+    const double let_go = std::clamp(let_go_at_ >= 0.0 ? let_go_at_ : retract, closed, retract);
+    phases_ =
+        HandoverPhases{contact - approach_at_, closed - contact, let_go - closed, retract - let_go};
+  }
 }
 
 const TrialSummary& Trial::run(Recorder* recorder) {
@@ -558,6 +598,7 @@ const TrialSummary& Trial::finish() {
   s.mean_contact_force_n = force_samples_ ? force_sum_ / static_cast<double>(force_samples_) : 0.0;
   s.peak_approach_speed_mps = peak_approach_;
   s.peak_speed_near_hand_mps = peak_near_;
+  s.speed_at_contact_mps = contact_speed_;
   s.both_hold_time_s = both_hold_;
   s.grasped = grasped_;
 
@@ -570,7 +611,10 @@ const TrialSummary& Trial::finish() {
     if (tr.to == State::reaching) last_reach = tr.t;
     if (tr.to == State::retracting_full && tr.from == State::passing_receive) {
       s.retracted = true;  // provisionally: retraction started with the object
-      if (last_reach >= 0.0) s.handover_time_s = tr.t - last_reach;
+      if (last_reach >= 0.0) {
+        s.handover_time_s = tr.t - last_reach;
+        s.handover_phases = phases_;
+      }
     }
     if (tr.to == State::presenting && present_start < 0.0) present_start = tr.t;
     if (tr.to == State::retracting_empty && tr.reason == handover::Reason::taken &&

@@ -306,7 +306,9 @@ void World::detect_collisions() noexcept {
   const auto bound = [](const WorldCapsule& c) { return 0.5 * (c.b - c.a).norm() + c.radius; };
   const Vector3 rod_c = centre(rod);
   const double rod_r = bound(rod);
-  const double margin = 0.05;  // exact distances within this range (for truth's closest distance)
+  // Exact distances within this range (truth's closest distances; 10 cm: the tool speed "within
+  // 10 cm of the person's hand" is measured on it), a lower bound beyond.
+  const double margin = 0.10;
   const double table = scenario_.world.table_height;
   double closest = std::numeric_limits<double>::infinity(), closest_hand = closest;
   std::array<Vector3, kBodyParts> part_c;

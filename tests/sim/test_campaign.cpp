@@ -336,6 +336,13 @@ std::vector<TrialRow> known_rows() {
     r.peak_approach_speed_mps = 0.1 * static_cast<double>(i);
     if (r.success) {
       r.handover_time_s = times[i];
+      r.reach_time_s = 0.5 * times[i];
+      r.closing_time_s = 0.1;
+      r.holding_time_s = 0.25 * times[i] - 0.1;
+      r.release_time_s = 0.25 * times[i];
+      r.give_time_s = 1.0 + times[i];
+      r.speed_at_contact_mps = times[i] < 3.5 ? 0.1 : 0.2;  // one above the limit
+      r.peak_speed_near_hand_mps = 0.1;
       r.grasped = r.retracted = true;
     }
   }
@@ -373,6 +380,14 @@ TEST(Campaign, SummaryCountsFailuresByReason) {
   EXPECT_DOUBLE_EQ(s.handover_time_s.mean, 3.0);  // successes only: 2, 3, 4
   EXPECT_DOUBLE_EQ(s.handover_time_s.std, 1.0);
   EXPECT_DOUBLE_EQ(s.handover_time_s.median, 3.0);
+  EXPECT_DOUBLE_EQ(s.reach_time_s.median, 1.5);
+  EXPECT_DOUBLE_EQ(s.closing_time_s.median, 0.1);
+  EXPECT_DOUBLE_EQ(s.holding_time_s.median, 0.65);
+  EXPECT_DOUBLE_EQ(s.release_time_s.max, 1.0);
+  EXPECT_DOUBLE_EQ(s.give_time_s.median, 4.0);
+  EXPECT_DOUBLE_EQ(s.speed_at_contact_mps.max, 0.2);
+  EXPECT_EQ(s.over_speed_at_contact, 1u);
+  EXPECT_EQ(s.over_speed_near_hand, 0u);
   EXPECT_DOUBLE_EQ(s.max_contact_force_n.max, 4.0);  // successes only: 1, 2, 4
   EXPECT_EQ(s.max_contact_force_n.count, 3u);
   EXPECT_EQ(s.violations.velocity, 3u);
@@ -382,7 +397,8 @@ TEST(Campaign, SummaryCountsFailuresByReason) {
   const std::string json = campaign_summary_json(s);
   for (const char* key :
        {"\"trials\": 5", "\"successes\": 3", "\"success_rate\": 0.6", "\"failures_by_reason\"",
-        "\"handover_time_s\"", "\"median\": 3.0", "\"max_contact_force_n\"", "\"violations\""}) {
+        "\"handover_time_s\"", "\"median\": 3.0", "\"max_contact_force_n\"", "\"violations\"",
+        "\"handover_phases_s\"", "\"speed_limits\"", "\"successes_over_at_contact\": 1"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   }
 }

@@ -123,6 +123,28 @@ TEST(Trial, HandoverTimeIsFromTheLastApproachToTheRetraction) {
   EXPECT_DOUBLE_EQ(*s.give_time_s, taken - present);
 }
 
+TEST(Trial, HandoverPhasesSplitTheHandoverTime) {
+  const TrialSummary& s = demo_summary();
+  ASSERT_TRUE(s.handover_time_s && s.handover_phases);
+  const HandoverPhases& p = *s.handover_phases;
+  EXPECT_NEAR(p.reach_s + p.closing_s + p.holding_s + p.release_s, *s.handover_time_s, 1e-9);
+  // The reach ends at the contact transition of the last approach.
+  double reach = -1.0, contact = -1.0;
+  for (const TransitionRecord& tr : s.transitions) {
+    if (tr.to == State::reaching) reach = tr.t;
+    if (tr.from == State::reaching && tr.to == State::passing_receive) contact = tr.t;
+  }
+  EXPECT_NEAR(p.reach_s, contact - reach, 1e-9);
+  EXPECT_GT(p.holding_s, 0.0);  // both held the rod before the person let go
+  EXPECT_GT(p.release_s, 0.0);  // the release is detected after the let-go
+  EXPECT_GT(s.speed_at_contact_mps, 0.0);
+  EXPECT_LE(s.speed_at_contact_mps, s.peak_approach_speed_mps);
+  const std::string json = summary_json(s);
+  for (const char* key : {"\"handover_phases_s\"", "\"closing\"", "\"speed_at_contact_mps\""}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+}
+
 TEST(Trial, SameSeedSameSummaryDifferentSeedDifferentRun) {
   const TrialSummary again = run_trial(panda(), demo_spec(), parameters());
   EXPECT_EQ(summary_json(again), summary_json(demo_summary()));

@@ -211,11 +211,15 @@ struct TrialRow {
   std::optional<double> failure_time_s;  ///< Outcome::time, when there is one [s]
   bool grasped = false, retracted = false, taken = false;
   std::optional<double> handover_time_s;  ///< the paper's (TrialSummary::handover_time_s) [s]
+  /// Its phases (TrialSummary::handover_phases) [s].
+  std::optional<double> reach_time_s, closing_time_s, holding_time_s, release_time_s;
+  std::optional<double> give_time_s;      ///< robot-to-human (TrialSummary::give_time_s) [s]
   double duration_s = 0.0;                ///< [s]
   double max_contact_force_n = 0.0;       ///< [N]
   double mean_contact_force_n = 0.0;      ///< [N]
   double peak_approach_speed_mps = 0.0;   ///< [m/s]
   double peak_speed_near_hand_mps = 0.0;  ///< [m/s]
+  double speed_at_contact_mps = 0.0;      ///< [m/s]
   double both_hold_time_s = 0.0;          ///< [s]
   Violations violations;
   std::uint64_t failed_grasps = 0;
@@ -292,12 +296,24 @@ struct CampaignSummary {
   Statistics mean_contact_force_n;      ///< successful trials
   Statistics peak_approach_speed_mps;   ///< successful trials
   Statistics peak_speed_near_hand_mps;  ///< successful trials
-  Statistics both_hold_time_s;          ///< successful trials
-  Violations violations;                ///< summed over trials
+  Statistics speed_at_contact_mps;      ///< successful trials
+  /// The handover time's phases (TrialSummary::handover_phases), successful trials.
+  Statistics reach_time_s, closing_time_s, holding_time_s, release_time_s;
+  Statistics give_time_s;  ///< robot-to-human, successful trials
+  /// Successful trials faster than kSpeedNearHand within 10 cm of the person's hand, or than
+  /// kSpeedAtContact at contact.
+  std::size_t over_speed_near_hand = 0, over_speed_at_contact = 0;
+  Statistics both_hold_time_s;  ///< successful trials
+  Violations violations;        ///< summed over trials
   std::size_t trials_with_violations = 0;
   std::size_t collisions = 0;
   std::vector<std::size_t> missing;  ///< indices < info.offers without a row (partial merge)
 };
+/// Collaborative-robot comfort limits near a person (issue 14): the tool speed within 10 cm of
+/// their hand and at the palm's contact with the rod they hold [m/s].
+inline constexpr double kSpeedNearHand = 0.25;
+inline constexpr double kSpeedAtContact = 0.15;
+
 /// The summary of `rows` (sorted by index first).
 CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows);
 

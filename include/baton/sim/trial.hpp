@@ -130,6 +130,18 @@ std::string reason(const Outcome& outcome);
 /// The full message: the reason with the time and detail.
 std::string message(const Outcome& outcome);
 
+/// The paper's handover time split where the time goes: from the start of the last approach to
+/// the palm's contact (the skill's contact transition), to the hand closed on the rod, to the
+/// person letting go (both held it), to the start of the retraction with the object. The four sum
+/// to TrialSummary::handover_time_s [s].
+struct HandoverPhases {
+  double reach_s = 0.0;    ///< last approach start → contact
+  double closing_s = 0.0;  ///< contact → the hand closed (0 when it closed before contact)
+  double holding_s = 0.0;  ///< closed → the person let go (both hold the rod)
+  double release_s = 0.0;  ///< let go → the retraction starts (the robot detects the release)
+  bool operator==(const HandoverPhases&) const = default;
+};
+
 struct TrialSummary {
   std::string scenario;
   std::uint64_t seed = 0;
@@ -145,6 +157,8 @@ struct TrialSummary {
   /// Paper: from the start of the last approach (the last transition into reaching before the
   /// grasp) to the start of the retraction with the object [s]; nullopt without one.
   std::optional<double> handover_time_s;
+  /// handover_time_s by phase (with it).
+  std::optional<HandoverPhases> handover_phases;
   /// Robot-to-human: from the start of presenting to the start of the empty retraction [s].
   std::optional<double> give_time_s;
   std::vector<TransitionRecord> transitions;
@@ -156,6 +170,9 @@ struct TrialSummary {
   double peak_approach_speed_mps = 0.0;  ///< max tool speed while reaching [m/s]
   /// ... while the robot is within 10 cm of the person's hand/forearm capsule [m/s]
   double peak_speed_near_hand_mps = 0.0;
+  /// Tool speed when the palm first touches the rod (the true palm contact force rising above
+  /// 0.1 N while only the person holds it), the largest over the trial's approaches [m/s].
+  double speed_at_contact_mps = 0.0;
   double both_hold_time_s = 0.0;  ///< time both hold the rod [s]
   std::uint64_t failed_grasps = 0;
 };
@@ -192,6 +209,7 @@ class Trial {
   enum class End { none, collision, world_failure, time_up, sequence_done };
   void start_stage(std::size_t k, const Eigen::VectorXd& q);
   void accumulate() noexcept;
+  void note_phase(const handover::Transition& transition) noexcept;
 
   const model::RobotModel& model_;
   std::shared_ptr<const model::RobotModel> shared_model_;  // the worlds' (one copy per trial)
@@ -221,6 +239,13 @@ class Trial {
   double max_force_ = 0.0, force_sum_ = 0.0;
   std::uint64_t force_samples_ = 0, cycles_ = 0;
   double peak_approach_ = 0.0, peak_near_ = 0.0, both_hold_ = 0.0;
+  // The handover's phases (giver stage): the last approach's start, the contact, the hand closed
+  // and the person's let-go since it [s] (< 0: not yet), and the phases at the last retraction.
+  double approach_at_ = -1.0, contact_at_ = -1.0, closed_at_ = -1.0, let_go_at_ = -1.0;
+  bool hand_closed_ = false;
+  RodHolder holder_ = RodHolder::human;
+  double palm_force_ = 0.0, contact_speed_ = 0.0;
+  std::optional<HandoverPhases> phases_;
   TrialSummary summary_;
 };
 

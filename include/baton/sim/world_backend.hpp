@@ -68,7 +68,7 @@ struct Truth {
   double human_load = 0.0;                ///< its vertical component [N]
   Vector3 human_hand = Vector3::Zero();   ///< the person's hand centre {w}
   /// Distance between the person's body capsules and the closest robot capsule [m]: exact up to
-  /// 5 cm, beyond that a lower bound (bounding spheres).
+  /// 10 cm, beyond that a lower bound (bounding spheres).
   double human_robot_distance = 0.0;
   /// The same for the person's hand and forearm only [m].
   double hand_robot_distance = 0.0;
