@@ -228,11 +228,15 @@ struct TrialRow {
   bool retracted = false;                        ///< the robot retracted holding it
   bool taken = false;                            ///< bidirectional: the person took the rod back
   std::optional<double> handover_time_s;  ///< the paper's (TrialSummary::handover_time_s) [s]
+  /// Its phases (TrialSummary::handover_phases) [s].
+  std::optional<double> reach_time_s, closing_time_s, holding_time_s, release_time_s;
+  std::optional<double> give_time_s;      ///< robot-to-human (TrialSummary::give_time_s) [s]
   double duration_s = 0.0;                ///< [s]
   double max_contact_force_n = 0.0;       ///< [N]
   double mean_contact_force_n = 0.0;      ///< [N]
   double peak_approach_speed_mps = 0.0;   ///< [m/s]
   double peak_speed_near_hand_mps = 0.0;  ///< [m/s]
+  double speed_at_contact_mps = 0.0;      ///< [m/s]
   double both_hold_time_s = 0.0;          ///< [s]
   Violations violations;                  ///< joint limit violations (TrialSummary::violations)
   std::uint64_t failed_grasps = 0;        ///< grasps missed and retried
@@ -321,12 +325,24 @@ struct CampaignSummary {
   Statistics mean_contact_force_n;         ///< successful trials
   Statistics peak_approach_speed_mps;      ///< successful trials
   Statistics peak_speed_near_hand_mps;     ///< successful trials
+  Statistics speed_at_contact_mps;         ///< successful trials
+  /// The handover time's phases (TrialSummary::handover_phases), successful trials.
+  Statistics reach_time_s, closing_time_s, holding_time_s, release_time_s;
+  Statistics give_time_s;  ///< robot-to-human, successful trials
+  /// Successful trials faster than kSpeedNearHand within 10 cm of the person's hand, or than
+  /// kSpeedAtContact at contact.
+  std::size_t over_speed_near_hand = 0, over_speed_at_contact = 0;
   Statistics both_hold_time_s;             ///< successful trials
   Violations violations;                   ///< summed over trials
   std::size_t trials_with_violations = 0;  ///< trials with at least one limit violation
   std::size_t collisions = 0;              ///< collision events, summed over trials
   std::vector<std::size_t> missing;        ///< indices < info.offers without a row (partial merge)
 };
+/// Collaborative-robot comfort limits near a person (issue 14): the tool speed within 10 cm of
+/// their hand and at the palm's contact with the rod they hold [m/s].
+inline constexpr double kSpeedNearHand = 0.25;
+inline constexpr double kSpeedAtContact = 0.15;
+
 /// The summary of `rows` (sorted by index first).
 CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows);
 
