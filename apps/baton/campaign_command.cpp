@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -71,10 +72,10 @@ std::string stats_line(const sim::Statistics& s, const char* unit, int digits) {
 void print_table(const sim::CampaignSummary& s, const sim::Shard& shard) {
   const sim::CampaignInfo& i = s.info;
   fmt::print(
-      "\ncampaign: protocol {}, seed {}, {} offers{}, reaching {}, {}{}{}\n", i.protocol, i.seed,
-      i.offers,
+      "\ncampaign: protocol {}, seed {}, {} offers{}, {} world, reaching {}, {}{}{}\n", i.protocol,
+      i.seed, i.offers,
       shard.whole() ? std::string() : fmt::format(" (shard {}/{})", shard.index, shard.count),
-      i.reaching, i.bidirectional ? "bidirectional" : "human-to-robot",
+      i.world, i.reaching, i.bidirectional ? "bidirectional" : "human-to-robot",
       i.params.empty() ? "" : ", parameters " + i.params,
       i.replay.empty() ? "" : ", replay " + i.replay);
   fmt::print("  trials                  {}\n", s.trials);
@@ -158,7 +159,8 @@ void plot(const sim::CampaignSummary& s, const std::vector<sim::TrialRow>& rows,
   write_text(dir / "robot.dat", robot_polyline(q0));
   write_text(dir / "handover_times.dat", times);
   const std::string title = fmt::format(
-      "{}: {}/{} succeeded ({} reaching){}", s.info.protocol, s.successes, s.trials,
+      "{}{}: {}/{} succeeded ({} reaching){}", s.info.protocol,
+      s.info.world == "kinematic" ? "" : " (" + s.info.world + " world)", s.successes, s.trials,
       s.info.reaching,
       s.handover_time_s.count ? fmt::format(", handover time {:.2f} ± {:.2f} s",
                                             s.handover_time_s.mean, s.handover_time_s.std)
@@ -292,6 +294,28 @@ int rerun(const model::RobotModel& robot, const sim::Protocol& protocol,
   return report_trial(s, recorder, dir, figures);
 }
 
+// --render-failures: every failed trial again, filmed: failures/<label>/film_strip.png.
+void render_failures(const model::RobotModel& robot, const sim::Protocol& protocol,
+                     const sim::CampaignOptions& run, const std::vector<sim::TrialRow>& rows,
+                     const std::filesystem::path& dir) {
+  std::size_t failed = 0;
+  for (const sim::TrialRow& r : rows)
+    failed += r.success ? 0 : 1;
+  fmt::print("\nrendering the film strips of {} failed trial(s) into {}\n", failed,
+             (dir / "failures").string());
+  for (const sim::TrialRow& r : rows) {
+    if (r.success) continue;
+    std::string name = r.label;
+    for (char& c : name) {
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+    }
+    fmt::print("{} ({}):\n", r.label, r.failure);
+    sim::Trial trial(robot, sim::trial_spec(protocol.offer(r.index), run.seed, r.index),
+                     run.parameters, run.world);
+    run_filmed(trial, nullptr, dir / "failures" / name, true, false);
+  }
+}
+
 }  // namespace
 
 int campaign(const CampaignCommandOptions& o) {
@@ -336,6 +360,15 @@ int campaign(const CampaignCommandOptions& o) {
     run.parameters.reaching.standoff = paper.standoff;
   }
   if (o.bidirectional) run.parameters.robot_to_human = true;
+  const sim::WorldKind world = world_kind(o.common, protocol.world);
+  if (o.render_failures && world != sim::WorldKind::mujoco) {
+    throw Error(
+        "--render-failures: rendering needs the physics world (--world mujoco, or "
+        "`world: mujoco` in the protocol file)");
+  }
+  run.world = world_factory(world);
+  info.world = std::string(sim::to_string(world));
+  protocol.modifiers.push_back([world](sim::Offer& offer) { offer.scenario.world.kind = world; });
   info.reaching = o.linear                                                       ? "paper (linear)"
                   : run.parameters.reaching.profile == handover::Profile::linear ? "linear"
                                                                                  : "minimum_jerk";
@@ -347,11 +380,12 @@ int campaign(const CampaignCommandOptions& o) {
   std::size_t in_shard = 0;
   for (std::size_t i = 0; i < protocol.size(); ++i)
     in_shard += run.shard.contains(i) ? 1 : 0;
-  fmt::print("baton campaign: {} offers of protocol {}{}, {} worker(s)\n", in_shard, info.protocol,
+  fmt::print("baton campaign: {} offers of protocol {}{}, {} worker(s), {} world\n", in_shard,
+             info.protocol,
              run.shard.whole() ? std::string()
                                : fmt::format(" (shard {}/{} of {})", run.shard.index,
                                              run.shard.count, info.offers),
-             o.jobs);
+             o.jobs, info.world);
   std::fflush(stdout);
   Progress progress(in_shard);
   run.progress = [&progress](std::size_t done, std::size_t total) { progress(done, total); };
@@ -367,6 +401,7 @@ int campaign(const CampaignCommandOptions& o) {
       protocol.size() == 0 ? Eigen::VectorXd() : protocol.offer(0).scenario.q0;
   const Eigen::VectorXd q0 = first_q0.size() == 0 ? run.parameters.rest_configuration : first_q0;
   report(info, rows, run.shard, q0, out, o.common.figures);
+  if (o.render_failures) render_failures(robot, protocol, run, rows, out);
   return kExitOk;
 }
 

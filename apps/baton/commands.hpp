@@ -16,6 +16,7 @@
 namespace baton::sim {
 struct TrialSummary;
 class Recorder;
+class Trial;
 }  // namespace baton::sim
 
 namespace baton::app {
@@ -37,12 +38,26 @@ struct CommonOptions {
   std::optional<std::uint64_t> seed;  ///< --seed: replaces the input's seed (scenario or campaign)
   bool json = false;                  ///< --json: print JSON instead of tables
   bool figures = true;                ///< false with --no-figures
-  std::string world = "kinematic";    ///< --world: kinematic or mujoco (docs/physics.md)
+  /// --world: kinematic or mujoco (docs/physics.md); empty: the input file's `world` key
+  std::string world;
+  /// --render: film the trial (film_strip.png, trial.mp4; the physics world only)
+  bool render = false;
 };
 
-/// The trial's world for --world: the kinematic world, or the MuJoCo world on the shipped Panda.
-/// Throws baton::Error if this build has no MuJoCo.
-sim::WorldFactory world_factory(const CommonOptions& common);
+/// The world to run in: --world if given, else the input's (a scenario's `world.kind`, a
+/// protocol's `world`; kinematic by default).
+sim::WorldKind world_kind(const CommonOptions& common, sim::WorldKind input);
+/// The kinematic world, or the MuJoCo world on the shipped Panda. Throws baton::Error if this
+/// build has no MuJoCo.
+sim::WorldFactory world_factory(sim::WorldKind kind);
+
+/// Runs `trial` to its end (recording into `recorder` if set). With `render`, films it into `dir`
+/// (film_strip.png, and trial.mp4 unless `video` is false; docs/physics.md) and prints what the
+/// film cost. Throws baton::Error if rendering is impossible (not the physics world, no OSMesa, no
+/// ffmpeg, an output that cannot be written).
+const sim::TrialSummary& run_filmed(sim::Trial& trial, sim::Recorder* recorder,
+                                    const std::filesystem::path& dir, bool render,
+                                    bool video = true);
 
 /// The parameter policy of every subcommand that runs the skill: the parameter file (--params) or
 /// the paper's defaults; `robot_to_human` is the file's if the file sets it, else the command's
@@ -99,6 +114,7 @@ struct CampaignCommandOptions {
   bool bidirectional = false;            ///< also hand the rod back (robot_to_human)
   double duration = 0.0;                 ///< time limit per trial [s]; 0: the protocol's (15 s)
   std::string rerun;                     ///< a trial's label: re-run it alone with recording on
+  bool render_failures = false;          ///< re-run every failed trial and write its film strip
 };
 
 /// `baton campaign`: runs the protocol's trials (or the shard's), prints the table and writes

@@ -4,12 +4,15 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <chrono>
 #include <cstdlib>
 
 #include "baton/error.hpp"
 #include "baton/sim/output_file.hpp"
+#include "baton/sim/trial.hpp"
 #include "commands.hpp"
 #ifdef BATON_HAVE_MUJOCO
+#include "baton/sim/mujoco_render.hpp"
 #include "baton/sim/mujoco_world.hpp"
 #endif
 
@@ -29,18 +32,57 @@ bool sets_robot_to_human(const std::filesystem::path& file) {
 
 }  // namespace
 
-sim::WorldFactory world_factory(const CommonOptions& common) {
-  if (common.world == "kinematic") return sim::kinematic_world_factory();
-  if (common.world == "mujoco") {
+sim::WorldKind world_kind(const CommonOptions& common, sim::WorldKind input) {
+  if (common.world.empty()) return input;
+  const auto kind = sim::world_kind_from_string(common.world);
+  if (!kind) throw Error("--world: '" + common.world + "' is not a world (kinematic or mujoco)");
+  return *kind;
+}
+
+sim::WorldFactory world_factory(sim::WorldKind kind) {
+  if (kind == sim::WorldKind::kinematic) return sim::kinematic_world_factory();
 #ifdef BATON_HAVE_MUJOCO
-    return sim::mujoco_world_factory(models_dir() / "panda" / "panda.urdf");
+  return sim::mujoco_world_factory(models_dir() / "panda" / "panda.urdf");
 #else
-    throw Error(
-        "--world mujoco: this baton was built without MuJoCo (install libmujoco-dev with "
-        "scripts/install-deps, then rebuild)");
+  throw Error(
+      "the mujoco world: this baton was built without MuJoCo (install libmujoco-dev with "
+      "scripts/install-deps, then rebuild)");
 #endif
+}
+
+const sim::TrialSummary& run_filmed(sim::Trial& trial, sim::Recorder* recorder,
+                                    const std::filesystem::path& dir, bool render, bool video) {
+  if (!render) return trial.run(recorder);
+  if (trial.world().name() != "mujoco") {
+    throw Error(
+        "--render: rendering needs the physics world (--world mujoco, or `world: mujoco` "
+        "in the scenario); this trial runs in the " +
+        std::string(trial.world().name()) + " world");
   }
-  throw Error("--world: '" + common.world + "' is not a world (kinematic or mujoco)");
+#ifdef BATON_HAVE_MUJOCO
+  sim::FilmOptions options;
+  options.video = video;
+  sim::TrialFilm film(dir, options);
+  const auto t0 = std::chrono::steady_clock::now();
+  film.capture(trial);
+  while (trial.step(recorder))
+    film.capture(trial);
+  const sim::TrialSummary& s = trial.finish();
+  const sim::FilmReport r = film.finish(trial);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fmt::print(
+      "film: {} video frames and {} film strip frames: rendering {:.2f} s, encoding {:.2f} s, "
+      "the trial itself {:.2f} s (wall)\n",
+      r.frames, r.strip_frames, r.render_s, r.encode_s, wall - r.render_s - r.encode_s);
+  if (!r.film_strip.empty()) fmt::print("wrote {}\n", r.film_strip.string());
+  if (!r.video.empty()) fmt::print("wrote {}\n", r.video.string());
+  fmt::print("\n");
+  return s;
+#else
+  (void)dir;
+  (void)video;
+  throw Error("--render: this baton was built without MuJoCo");
+#endif
 }
 
 handover::Parameters skill_parameters(const CommonOptions& common, bool default_robot_to_human) {

@@ -86,7 +86,8 @@ enum Common : unsigned {
   kSeed = 4,
   kJson = 8,
   kNoFigures = 16,
-  kWorld = 32
+  kWorld = 32,
+  kRender = 64
 };
 
 struct CommonText {
@@ -113,8 +114,14 @@ void add_common(CLI::App* cmd, CommonOptions& o, CommonText& text, unsigned whic
   if (which & kJson) cmd->add_flag("--json", o.json, "Print JSON");
   if (which & kWorld) {
     cmd->add_option("--world", o.world,
-                    "The simulated world: kinematic (default) or mujoco (physics, docs/physics.md)")
+                    "The simulated world: kinematic or mujoco (physics, docs/physics.md); default: "
+                    "the input file's `world`, else kinematic")
         ->check(CLI::IsMember({"kinematic", "mujoco"}));
+  }
+  if (which & kRender) {
+    cmd->add_flag("--render", o.render,
+                  "Film the trial offscreen (physics world): film_strip.png and trial.mp4 "
+                  "(docs/physics.md)");
   }
   if (which & kNoFigures) {
     cmd->add_flag_callback(
@@ -175,7 +182,8 @@ int main(int argc, char** argv) {
   CommonText demo_text;
   auto* demo_cmd = app.add_subcommand(
       "demo", "A simulated bidirectional handover (the paper's Fig. 7 sequence), with figures");
-  add_common(demo_cmd, demo_common, demo_text, kOut | kSeed | kNoFigures | kWorld, "out/demo");
+  add_common(demo_cmd, demo_common, demo_text, kOut | kSeed | kNoFigures | kWorld | kRender,
+             "out/demo");
 
   CommonOptions sim_common;
   CommonText sim_text;
@@ -187,7 +195,7 @@ int main(int argc, char** argv) {
                    "Scenario or trial file, YAML (models/scenarios/: giver_*.yaml, demo_fig7.yaml)")
       ->required()
       ->check(CLI::ExistingFile);
-  add_common(sim_cmd, sim_common, sim_text, kOut | kParams | kSeed | kNoFigures | kWorld,
+  add_common(sim_cmd, sim_common, sim_text, kOut | kParams | kSeed | kNoFigures | kWorld | kRender,
              "out/simulate");
 
   CampaignCommandOptions campaign_options;
@@ -224,8 +232,11 @@ int main(int argc, char** argv) {
   campaign_cmd->add_option("--rerun", campaign_options.rerun,
                            "Re-run one trial (its label in trials.csv) with recording on: "
                            "trial.csv, summary.json, fig8.png in --out");
+  campaign_cmd->add_flag("--render-failures", campaign_options.render_failures,
+                         "Re-run every failed trial and write its film strip to "
+                         "failures/<label>/film_strip.png (physics world)");
   add_common(campaign_cmd, campaign_options.common, campaign_text,
-             kOut | kParams | kSeed | kNoFigures, "out/campaign");
+             kOut | kParams | kSeed | kNoFigures | kWorld, "out/campaign");
 
   std::vector<std::filesystem::path> merge_dirs;
   CommonOptions merge_common;

@@ -140,13 +140,16 @@ bool plot(const sim::TrialSummary& s, const std::filesystem::path& dir) {
   return run_gnuplot(dir, "fig8.gp", "fig8.png");
 }
 
-int run(const sim::TrialSpec& spec, const handover::Parameters& params,
+int run(sim::TrialSpec spec, const handover::Parameters& params,
         const std::filesystem::path& out_dir, const CommonOptions& common) {
   const model::RobotModel robot = model::RobotModel::panda(models_dir());
-  sim::Trial trial(robot, spec, params, world_factory(common));
-  if (common.world != "kinematic") fmt::print("world: {}\n\n", trial.world().name());
+  const sim::WorldKind kind = world_kind(common, spec.stages.front().world.kind);
+  for (sim::Scenario& stage : spec.stages)
+    stage.world.kind = kind;
+  sim::Trial trial(robot, spec, params, world_factory(kind));
+  if (kind != sim::WorldKind::kinematic) fmt::print("world: {}\n\n", trial.world().name());
   sim::Recorder recorder(out_dir / "trial.csv");
-  const sim::TrialSummary& s = trial.run(&recorder);
+  const sim::TrialSummary& s = run_filmed(trial, &recorder, out_dir, common.render);
   recorder.close();
   return report_trial(s, recorder, out_dir, common.figures);
 }

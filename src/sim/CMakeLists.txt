@@ -12,8 +12,8 @@ baton_add_layer(sim
 find_package(mujoco 2.2 QUIET)
 if(mujoco_FOUND)
   baton_add_layer(sim_mujoco
-    SOURCES mujoco_model.cpp mujoco_world.cpp
-    DEPENDS baton_sim mujoco::mujoco urdfdom::urdfdom_model)
+    SOURCES mujoco_model.cpp mujoco_world.cpp mujoco_render.cpp
+    DEPENDS baton_sim mujoco::mujoco urdfdom::urdfdom_model ZLIB::ZLIB ${CMAKE_DL_LIBS})
   target_compile_definitions(baton_sim_mujoco PUBLIC BATON_HAVE_MUJOCO=1)
   set(BATON_HAVE_MUJOCO ON CACHE INTERNAL "MuJoCo found: the physics world is built")
   message(STATUS "baton: MuJoCo ${mujoco_VERSION} found, building the physics world")

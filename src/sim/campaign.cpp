@@ -296,7 +296,7 @@ std::vector<TrialRow> run_campaign(const model::RobotModel& model, const Protoco
       for (std::size_t k = next++; k < indices.size() && !stop; k = next++) {
         const std::size_t i = indices[k];
         const Offer offer = protocol.offer(i);
-        Trial trial(model, trial_spec(offer, options.seed, i), options.parameters);
+        Trial trial(model, trial_spec(offer, options.seed, i), options.parameters, options.world);
         rows[k] = make_row(i, offer, trial.run());
         ++done;
         finished.notify_one();
@@ -338,7 +338,8 @@ TrialSummary rerun_trial(const model::RobotModel& model, const Protocol& protoco
     throw Error("rerun: trial " + std::to_string(index) + " is beyond the protocol's " +
                 std::to_string(protocol.size()) + " offers");
   }
-  Trial trial(model, trial_spec(protocol.offer(index), options.seed, index), options.parameters);
+  Trial trial(model, trial_spec(protocol.offer(index), options.seed, index), options.parameters,
+              options.world);
   return trial.run(recorder);
 }
 
@@ -597,6 +598,7 @@ std::string campaign_summary_json(const CampaignSummary& s, const Shard& shard) 
   j["bidirectional"] = s.info.bidirectional;
   j["params"] = s.info.params;
   j["replay"] = s.info.replay;
+  j["world"] = s.info.world;
   if (!shard.whole()) j["shard"] = std::to_string(shard.index) + "/" + std::to_string(shard.count);
   j["trials"] = s.trials;
   j["successes"] = s.successes;
@@ -682,6 +684,7 @@ std::pair<CampaignInfo, std::vector<TrialRow>> read_campaigns(
       here.bidirectional = j.at("bidirectional").get<bool>();
       here.params = j.at("params").get<std::string>();
       here.replay = j.at("replay").get<std::string>();
+      here.world = j.value("world", std::string("kinematic"));  // older summaries: kinematic
       trials = j.at("trials").get<std::size_t>();
     } catch (const nlohmann::json::exception& e) {
       throw Error(json_file.string() + ": not a campaign summary: " + e.what());
@@ -697,7 +700,8 @@ std::pair<CampaignInfo, std::vector<TrialRow>> read_campaigns(
       info = here;
     } else if (!(here == info)) {
       throw Error("merge: " + dir.string() + " is from another campaign than " +
-                  dirs.front().string() + " (protocol, seed, offers, reaching, params or replay)");
+                  dirs.front().string() +
+                  " (protocol, seed, offers, reaching, params, replay or world)");
     }
     const auto csv_file = dir / "trials.csv";
     std::vector<TrialRow> shard_rows = rows_from_csv(read_file(csv_file), csv_file.string());

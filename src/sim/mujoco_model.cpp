@@ -72,7 +72,7 @@ void emit_fingers(Writer& w, const std::string& indent) {
     w.out << indent << "  <geom name=\"" << name << "\" type=\"capsule\" fromto=\"0 0 "
           << num(-FingerGeometry::half_length) << " 0 0 " << num(FingerGeometry::half_length)
           << "\" size=\"" << num(FingerGeometry::radius)
-          << "\" contype=\"1\" conaffinity=\"3\" condim=\"4\"/>\n";
+          << "\" contype=\"1\" conaffinity=\"3\" condim=\"4\" rgba=\"0.15 0.15 0.17 1\"/>\n";
     w.out << indent << "</body>\n";
   }
 }
@@ -111,7 +111,10 @@ void emit_link(Writer& w, const urdf::LinkConstSharedPtr& link, const std::strin
     } else {
       w.out << "type=\"capsule\" fromto=\"" << vec(caps[i].a) << " " << vec(caps[i].b) << "\"";
     }
-    w.out << " size=\"" << num(caps[i].radius) << "\" contype=\"1\" conaffinity=\"3\"/>\n";
+    // The Panda's white links, its dark joints' links (every other one) and hand.
+    const bool dark = name == "panda_hand" || w.model.link_index(name) % 2 == 1;
+    w.out << " size=\"" << num(caps[i].radius) << "\" contype=\"1\" conaffinity=\"3\" rgba=\""
+          << (dark ? "0.35 0.36 0.4 1" : "0.92 0.92 0.94 1") << "\"/>\n";
   }
   if (name == w.tool_link) emit_fingers(w, indent);
   std::vector<urdf::JointSharedPtr> children = link->child_joints;
@@ -196,12 +199,18 @@ std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model
   o << "  <size nconmax=\"200\" njmax=\"1000\" nstack=\"2000000\"/>\n";
   o << "  <default><geom friction=\"" << num(params.friction)
     << " 0.005 0.0001\" solref=\"0.004 1\" solimp=\"0.95 0.99 0.001\"/></default>\n";
-  o << "  <visual><quality shadowsize=\"2048\"/></visual>\n";
+  // What rendering needs (mujoco_render.hpp): the offscreen buffer, shadows, a floor texture.
+  o << "  <visual><global offwidth=\"1280\" offheight=\"960\"/><quality shadowsize=\"2048\"/>"
+       "<headlight ambient=\"0.35 0.35 0.35\" diffuse=\"0.3 0.3 0.3\"/></visual>\n";
+  o << "  <asset><texture name=\"floor\" type=\"2d\" builtin=\"checker\" rgb1=\"0.78 0.74 0.66\" "
+       "rgb2=\"0.7 0.66 0.58\" width=\"64\" height=\"64\"/><material name=\"floor\" "
+       "texture=\"floor\" texrepeat=\"12 12\"/></asset>\n";
   o << "  <worldbody>\n";
-  o << "    <light name=\"sun\" directional=\"true\" pos=\"1 -1 3\" dir=\"-0.3 0.3 -1\"/>\n";
+  o << "    <light name=\"sun\" directional=\"true\" castshadow=\"true\" pos=\"0.6 -1 3\" "
+       "dir=\"-0.1 0.35 -1\" diffuse=\"0.6 0.6 0.6\"/>\n";
   o << "    <geom name=\"" << kTable << "\" type=\"plane\" pos=\"0 0 "
     << num(scenario.world.table_height)
-    << "\" size=\"3 3 0.05\" contype=\"1\" conaffinity=\"1\" rgba=\"0.75 0.7 0.6 1\"/>\n";
+    << "\" size=\"3 3 0.05\" contype=\"1\" conaffinity=\"1\" material=\"floor\"/>\n";
   o << "    <body name=\"" << model.base_link() << "\" pos=\"0 0 0\">\n";
   emit_link(w, u->getRoot(), "      ");
   o << "    </body>\n";
@@ -222,9 +231,12 @@ std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model
   for (std::size_t b = 0; b < kBodyParts; ++b) {
     const std::string part = person_geom_name(b);
     o << "    <body name=\"" << part << "\" mocap=\"true\" pos=\"0 0 -5\">\n";
+    // Skin for the hand and the head, a blue shirt for the rest.
+    const auto bp = static_cast<BodyPart>(b);
+    const bool skin = bp == BodyPart::hand || bp == BodyPart::head;
     o << "      <geom name=\"" << part
-      << "\" type=\"capsule\" size=\"0.05 0.1\" contype=\"2\" conaffinity=\"0\" "
-         "rgba=\"0.3 0.5 0.8 1\"/>\n";
+      << "\" type=\"capsule\" size=\"0.05 0.1\" contype=\"2\" conaffinity=\"0\" rgba=\""
+      << (skin ? "0.93 0.74 0.6 1" : "0.25 0.45 0.75 1") << "\"/>\n";
     o << "    </body>\n";
   }
   o << "  </worldbody>\n";

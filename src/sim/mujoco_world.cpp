@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <vector>
 
 #include "baton/error.hpp"
@@ -183,7 +184,14 @@ void MujocoWorld::Impl::load(const std::string& xml, const std::filesystem::path
   const int i = mj_findFileVFS(vfs.get(), file);
   std::memcpy(vfs->filedata[i], xml.data(), xml.size());
   char error[1000] = "";
-  mjModel* raw = mj_loadXML(file, vfs.get(), error, sizeof error);
+  // One load at a time: campaign workers build worlds concurrently, and MuJoCo 2.2.2's XML loader
+  // keeps the last parsed model in a global (mj_saveLastXML).
+  static std::mutex loading;
+  mjModel* raw = nullptr;
+  {
+    const std::lock_guard lock(loading);
+    raw = mj_loadXML(file, vfs.get(), error, sizeof error);
+  }
   mj_deleteVFS(vfs.get());
   if (!raw) {
     throw Error("sim::MujocoWorld: MuJoCo rejected the model generated from " + urdf.string() +

@@ -424,12 +424,24 @@ Protocol protocol_from_string(std::string_view yaml, std::string_view source) {
   try {
     for (const auto& entry : root) {
       const std::string key = entry.first.as<std::string>();
-      if (key != "name" && key != "base" && key != "offers") {
-        r.fail(entry.first, key, "unknown key (expected name, base, offers)");
+      if (key != "name" && key != "world" && key != "base" && key != "offers") {
+        r.fail(entry.first, key, "unknown key (expected name, world, base, offers)");
       }
     }
     if (root["name"]) p.name = root["name"].as<std::string>();
-    const Scenario base = root["base"] ? r.base(root["base"]) : campaign_base_scenario();
+    Scenario base = root["base"] ? r.base(root["base"]) : campaign_base_scenario();
+    if (const YAML::Node world = root["world"]) {
+      // The protocol's world (docs/physics.md); base.world.kind says the same or nothing.
+      const auto kind = world_kind_from_string(world.IsScalar() ? world.Scalar() : "");
+      if (!kind) r.fail(world, "world", "expected kinematic or mujoco");
+      if (root["base"] && root["base"]["world"] && base.world.kind != *kind) {
+        r.fail(world, "world",
+               std::string(to_string(*kind)) + ", but base.world.kind is " +
+                   std::string(to_string(base.world.kind)));
+      }
+      base.world.kind = *kind;
+    }
+    p.world = base.world.kind;
     const YAML::Node offers = root["offers"];
     if (!offers || !offers.IsSequence() || offers.size() == 0) {
       if (offers) r.fail(offers, "offers", "expected a non-empty list of offers");

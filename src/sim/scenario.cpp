@@ -230,7 +230,17 @@ void parse(const YAML::Node& root, Reader& r, Scenario& s) {
           {"q0", [&](const YAML::Node& n, const std::string& k) { s.q0 = r.vector(n, k, -1); }},
           {"world",
            [&](const YAML::Node& n, const std::string& k) {
-             r.map(n, k, {r.num_in("table_height", world.table_height, -2.0, 1.0)});
+             const auto kind = [&](const YAML::Node& v, const std::string& kk) {
+               const auto parsed = world_kind_from_string(v.IsScalar() ? v.Scalar() : "");
+               if (!parsed) r.fail_at(v, kk, "expected kinematic or mujoco");
+               world.kind = *parsed;
+             };
+             if (n.IsScalar()) {
+               kind(n, k);
+             } else {
+               r.map(n, k,
+                     {{"kind", kind}, r.num_in("table_height", world.table_height, -2.0, 1.0)});
+             }
            }},
           {"rod",
            [&](const YAML::Node& n, const std::string& k) {
@@ -396,6 +406,16 @@ struct Checker {
 };
 
 }  // namespace
+
+std::string_view to_string(WorldKind kind) noexcept {
+  return kind == WorldKind::mujoco ? "mujoco" : "kinematic";
+}
+
+std::optional<WorldKind> world_kind_from_string(std::string_view name) noexcept {
+  if (name == "kinematic") return WorldKind::kinematic;
+  if (name == "mujoco") return WorldKind::mujoco;
+  return std::nullopt;
+}
 
 void validate(const Scenario& s, std::string_view source) {
   const Checker c{source};

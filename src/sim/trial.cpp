@@ -316,6 +316,12 @@ TrialSpec trial_from_string(std::string_view yaml, std::string_view source) {
       throw Error(src + ": key 'stages': stage " + std::to_string(i + 1) +
                   " must be a receiver (the robot hands the rod back)");
     }
+    const WorldKind first = spec.stages.front().world.kind, kind = spec.stages[i].world.kind;
+    if (kind != first) {
+      throw Error(src + ": key 'stages[" + std::to_string(i) +
+                  "].world.kind': " + std::string(to_string(kind)) + ", but stage 1 runs in the " +
+                  std::string(to_string(first)) + " world (a trial runs in one world)");
+    }
   }
   set_seed(spec, spec.seed);
   return spec;

@@ -424,6 +424,44 @@ TEST(Campaign, ShardsPartitionTheTrials) {
   }
 }
 
+TEST(Protocol, TheWorldKeyChoosesTheWorldOfEveryOffer) {
+  const char* offers = "offers:\n  - {position: [0.55, 0, 0.4], axis: [0, 0, 1]}\n";
+  EXPECT_EQ(protocol_from_string(offers, "p.yaml").world, WorldKind::kinematic);
+  const Protocol top = protocol_from_string(std::string("world: mujoco\n") + offers, "p.yaml");
+  EXPECT_EQ(top.world, WorldKind::mujoco);
+  EXPECT_EQ(top.offer(0).scenario.world.kind, WorldKind::mujoco);
+  const Protocol base =
+      protocol_from_string(std::string("base: {world: {kind: mujoco}}\n") + offers, "p.yaml");
+  EXPECT_EQ(base.world, WorldKind::mujoco);
+  expect_protocol_error(std::string("world: ode\n") + offers,
+                        {"p.yaml", "world", "expected kinematic or mujoco"});
+  expect_protocol_error(std::string("world: mujoco\nbase: {world: kinematic}\n") + offers,
+                        {"p.yaml", "world", "base.world.kind is kinematic"});
+  expect_protocol_error(std::string("base: {world: physx}\n") + offers, {"p.yaml", "world"});
+}
+
+TEST(Campaign, TheSummaryNamesTheWorldAndMergeKeepsWorldsApart) {
+  const Protocol protocol = paper28_protocol();
+  CampaignInfo info;
+  info.protocol = "paper28";
+  info.offers = 2;
+  info.world = "mujoco";
+  EXPECT_NE(campaign_summary_json(summarize(info, {})).find("\"world\": \"mujoco\""),
+            std::string::npos);
+  const auto a = scratch("world_a"), b = scratch("world_b");
+  TrialRow row;
+  row.index = 0;
+  row.label = protocol.offer(0).label;
+  write_campaign(a, info, {row}, parse_shard("1/2"));
+  CampaignInfo kinematic = info;
+  kinematic.world = "kinematic";
+  row.index = 1;
+  write_campaign(b, kinematic, {row}, parse_shard("2/2"));
+  test::expect_error([&] { read_campaigns({a, b}); }, {"another campaign", "world"});
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
+}
+
 TEST(Campaign, ProtocolFile) {
   const Protocol p = protocol_from_string(R"(
 name: mine

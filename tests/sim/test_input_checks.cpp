@@ -25,6 +25,21 @@ TEST(InputChecks, Utf8) {
   EXPECT_FALSE(common::valid_utf8("\xf4\x90\x80\x80"));  // beyond U+10FFFF
 }
 
+TEST(InputChecks, ATrialsStagesRunInOneWorld) {
+  const TrialSpec same = trial_from_string(
+      "stages:\n  - {world: mujoco, human: {role: giver}}\n"
+      "  - {world: mujoco, human: {role: receiver}}\n",
+      "t.yaml");
+  EXPECT_EQ(same.stages[1].world.kind, WorldKind::mujoco);
+  expect_error(
+      [] {
+        trial_from_string(
+            "stages:\n  - {world: mujoco, human: {role: giver}}\n  - {human: {role: receiver}}\n",
+            "t.yaml");
+      },
+      {"t.yaml", "stages[1].world.kind", "kinematic", "one world"});
+}
+
 TEST(InputChecks, DuplicateKeysAreRejected) {
   expect_error([] { scenario_from_string("name: a\nseed: 1\nseed: 2\n", "s.yaml"); },
                {"s.yaml:3", "key 'seed'", "appears twice"});

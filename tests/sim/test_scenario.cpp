@@ -38,6 +38,23 @@ TEST(Scenario, DefaultsFollowDesignTable) {
   EXPECT_DOUBLE_EQ(s.hand.closing_time, 1.0);
 }
 
+TEST(Scenario, TheWorldKeyNamesTheWorldAndRejectsOthers) {
+  EXPECT_EQ(scenario_from_string("").world.kind, WorldKind::kinematic);
+  EXPECT_EQ(scenario_from_string("world: mujoco\n").world.kind, WorldKind::mujoco);
+  const Scenario s = scenario_from_string("world: {kind: mujoco, table_height: -0.1}\n");
+  EXPECT_EQ(s.world.kind, WorldKind::mujoco);
+  EXPECT_DOUBLE_EQ(s.world.table_height, -0.1);
+  EXPECT_EQ(scenario_from_string("world: {table_height: 0}\n").world.kind, WorldKind::kinematic);
+  for (const char* bad : {"world: bullet\n", "world: {kind: [mujoco]}\n", "world: {kind: ''}\n"}) {
+    const std::string e = error_of(bad);
+    EXPECT_NE(e.find("test.yaml"), std::string::npos) << bad << ": " << e;
+    EXPECT_NE(e.find("world"), std::string::npos) << bad << ": " << e;
+    EXPECT_NE(e.find("expected kinematic or mujoco"), std::string::npos) << bad << ": " << e;
+  }
+  EXPECT_NE(error_of("world: {kind: mujoco, gravity: 1}\n").find("world.gravity"),
+            std::string::npos);
+}
+
 TEST(Scenario, ShippedFilesLoad) {
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kScenarios)) {

@@ -103,6 +103,8 @@ struct Protocol {
   std::function<Offer(std::size_t)> generate;  ///< offer i of a generated protocol
   /// Applied to every offer, in order (time limit, replay).
   std::vector<std::function<void(Offer&)>> modifiers;
+  /// The world its trials run in (a file's `world:` or `base.world.kind`; `--world` overrides).
+  WorldKind world = WorldKind::kinematic;
 
   std::size_t size() const noexcept { return generate ? generated : offers.size(); }
   /// Offer i (generated or from the list, with the modifiers applied).
@@ -142,9 +144,9 @@ Protocol workspace_protocol(std::size_t n, std::uint64_t seed,
 /// person stands (±40° around the offer's azimuth, 0.3–0.6 m out) and where their hand rests,
 /// handedness, the release rule, early release, holding on, hesitation, withdrawal, the rod.
 void vary_person_and_rod(Offer& offer, Random& rng);
-/// A protocol file (YAML): `name`, an optional `base` scenario (docs/sim.md keys) and `offers`, a
-/// list of {position, axis | rpy, label, and per-offer person keys}. Throws baton::Error naming
-/// the file, the line and the key.
+/// A protocol file (YAML): `name`, an optional `world` (kinematic or mujoco), an optional `base`
+/// scenario (docs/sim.md keys) and `offers`, a list of {position, axis | rpy, label, and per-offer
+/// person keys}. Throws baton::Error naming the file, the line and the key.
 Protocol load_protocol(const std::filesystem::path& file);
 Protocol protocol_from_string(std::string_view yaml, std::string_view source = "<string>");
 /// `paper28`, `random` or `workspace` (n offers from `seed`, n ≥ 1) or a protocol file.
@@ -232,6 +234,9 @@ TrialRow make_row(std::size_t index, const Offer& offer, const TrialSummary& sum
 /// is called from the calling thread about 5 times a second and at the end with (done, total).
 struct CampaignOptions {
   handover::Parameters parameters;
+  /// Builds every trial's world (empty: the kinematic world); shared by the worker threads, so it
+  /// must be callable concurrently (both worlds' factories are).
+  WorldFactory world;
   std::uint64_t seed = 1;
   std::size_t jobs = 1;
   Shard shard;
@@ -263,6 +268,7 @@ struct CampaignInfo {
   bool bidirectional = false;             ///< robot_to_human (a receiver stage)
   std::string params;                     ///< parameter file, or empty
   std::string replay;                     ///< motion recording, or empty
+  std::string world = "kinematic";        ///< the world the trials ran in (docs/physics.md)
   bool operator==(const CampaignInfo&) const = default;
 };
 

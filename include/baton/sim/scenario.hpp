@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -34,8 +35,16 @@ struct RodParams {
   double com() const noexcept { return com_height < 0.0 ? grasp_height : com_height; }
 };
 
-/// The world around the robot: a table plane the robot's base stands on.
+/// Which world a trial runs in (docs/physics.md): the kinematic one or the MuJoCo physics one.
+enum class WorldKind { kinematic, mujoco };
+std::string_view to_string(WorldKind kind) noexcept;
+/// "kinematic" or "mujoco"; nullopt for anything else.
+std::optional<WorldKind> world_kind_from_string(std::string_view name) noexcept;
+
+/// The world around the robot: a table plane the robot's base stands on. In a scenario file
+/// `world: {kind: mujoco, table_height: 0}`, or `world: mujoco` for the kind alone.
 struct WorldParams {
+  WorldKind kind = WorldKind::kinematic;  ///< the world a program builds for it (`--world` rules)
   double table_height = 0.0;  ///< the table's top in {w} [m]; robot links below it collide
 };
 
