@@ -105,6 +105,8 @@ struct Protocol {
   std::function<Offer(std::size_t)> generate;  ///< offer i of a generated protocol
   /// Applied to every offer, in order (time limit, replay).
   std::vector<std::function<void(Offer&)>> modifiers;
+  /// The world its trials run in (a file's `world:` or `base.world.kind`; `--world` overrides).
+  WorldKind world = WorldKind::kinematic;
 
   /// The number of offers (trials of the campaign).
   std::size_t size() const noexcept { return generate ? generated : offers.size(); }
@@ -145,9 +147,9 @@ Protocol workspace_protocol(std::size_t n, std::uint64_t seed,
 /// person stands (±40° around the offer's azimuth, 0.3–0.6 m out) and where their hand rests,
 /// handedness, the release rule, early release, holding on, hesitation, withdrawal, the rod.
 void vary_person_and_rod(Offer& offer, Random& rng);
-/// A protocol file (YAML): `name`, an optional `base` scenario (docs/sim.md keys) and `offers`, a
-/// list of {position, axis | rpy, label, and per-offer person keys}. Throws baton::Error naming
-/// the file, the line and the key.
+/// A protocol file (YAML): `name`, an optional `world` (kinematic or mujoco), an optional `base`
+/// scenario (docs/sim.md keys) and `offers`, a list of {position, axis | rpy, label, and per-offer
+/// person keys}. Throws baton::Error naming the file, the line and the key.
 Protocol load_protocol(const std::filesystem::path& file);
 /// The same from a YAML text; `source` names it in errors.
 Protocol protocol_from_string(std::string_view yaml, std::string_view source = "<string>");
@@ -254,9 +256,12 @@ TrialRow make_row(std::size_t index, const Offer& offer, const TrialSummary& sum
 /// is called from the calling thread about 5 times a second and at the end with (done, total).
 struct CampaignOptions {
   handover::Parameters parameters;  ///< the skill's, the same for every trial
-  std::uint64_t seed = 1;           ///< the campaign seed (trial_seed)
-  std::size_t jobs = 1;             ///< worker threads, ≥ 1
-  Shard shard;                      ///< the trials to run (default: all)
+  /// Builds every trial's world (empty: the kinematic world); shared by the worker threads, so it
+  /// must be callable concurrently (both worlds' factories are).
+  WorldFactory world;
+  std::uint64_t seed = 1;  ///< the campaign seed (trial_seed)
+  std::size_t jobs = 1;    ///< worker threads, ≥ 1
+  Shard shard;             ///< the trials to run (default: all)
   /// Called with (done, total) trials; may be empty.
   std::function<void(std::size_t done, std::size_t total)> progress;
 };
@@ -291,6 +296,7 @@ struct CampaignInfo {
   bool bidirectional = false;             ///< robot_to_human (a receiver stage)
   std::string params;                     ///< parameter file, or empty
   std::string replay;                     ///< motion recording, or empty
+  std::string world = "kinematic";        ///< the world the trials ran in (docs/physics.md)
   /// Field by field (merge accepts only shards of equal info).
   bool operator==(const CampaignInfo&) const = default;
 };
