@@ -230,8 +230,10 @@ struct TrialRow {
   bool retracted = false;                        ///< the robot retracted holding it
   bool taken = false;                            ///< bidirectional: the person took the rod back
   std::optional<double> handover_time_s;  ///< the paper's (TrialSummary::handover_time_s) [s]
-  /// Its phases (TrialSummary::handover_phases) [s].
-  std::optional<double> reach_time_s, closing_time_s, holding_time_s, release_time_s;
+  std::optional<double> reach_time_s;     ///< its phases (TrialSummary::handover_phases): reach [s]
+  std::optional<double> closing_time_s;   ///< ... closing the hand [s]
+  std::optional<double> holding_time_s;   ///< ... both holding [s]
+  std::optional<double> release_time_s;   ///< ... detecting the release [s]
   std::optional<double> give_time_s;      ///< robot-to-human (TrialSummary::give_time_s) [s]
   double duration_s = 0.0;                ///< [s]
   double max_contact_force_n = 0.0;       ///< [N]
@@ -326,18 +328,21 @@ struct CampaignSummary {
   /// By region of the envelope: "near"/"far", "low"/"middle"/"high", "right"/"centre"/"left",
   /// and the cells "near/low/right" etc.
   std::map<std::string, RegionSummary> by_region;
-  Statistics handover_time_s;              ///< over the successful trials
-  Statistics max_contact_force_n;          ///< per-trial maxima, successful trials
-  Statistics mean_contact_force_n;         ///< successful trials
-  Statistics peak_approach_speed_mps;      ///< successful trials
-  Statistics peak_speed_near_hand_mps;     ///< successful trials
-  Statistics speed_at_contact_mps;         ///< successful trials
-  /// The handover time's phases (TrialSummary::handover_phases), successful trials.
-  Statistics reach_time_s, closing_time_s, holding_time_s, release_time_s;
-  Statistics give_time_s;  ///< robot-to-human, successful trials
-  /// Successful trials faster than kSpeedNearHand within 10 cm of the person's hand, or than
-  /// kSpeedAtContact at contact.
-  std::size_t over_speed_near_hand = 0, over_speed_at_contact = 0;
+  Statistics handover_time_s;           ///< over the successful trials
+  Statistics max_contact_force_n;       ///< per-trial maxima, successful trials
+  Statistics mean_contact_force_n;      ///< successful trials
+  Statistics peak_approach_speed_mps;   ///< successful trials
+  Statistics peak_speed_near_hand_mps;  ///< successful trials
+  Statistics speed_at_contact_mps;      ///< successful trials
+  /// The handover time's phases (TrialSummary::handover_phases), successful trials: reach [s].
+  Statistics reach_time_s;
+  Statistics closing_time_s;  ///< ... closing the hand [s]
+  Statistics holding_time_s;  ///< ... both holding [s]
+  Statistics release_time_s;  ///< ... detecting the release [s]
+  Statistics give_time_s;     ///< robot-to-human, successful trials
+  /// Successful trials faster than kSpeedNearHand within 10 cm of the person's hand.
+  std::size_t over_speed_near_hand = 0;
+  std::size_t over_speed_at_contact = 0;   ///< ... faster than kSpeedAtContact at contact
   Statistics both_hold_time_s;             ///< successful trials
   Violations violations;                   ///< summed over trials
   std::size_t trials_with_violations = 0;  ///< trials with at least one limit violation
@@ -346,8 +351,8 @@ struct CampaignSummary {
 };
 /// Collaborative-robot comfort limits near a person (issue 14): the tool speed within 10 cm of
 /// their hand and at the palm's contact with the rod they hold [m/s].
-inline constexpr double kSpeedNearHand = 0.25;
-inline constexpr double kSpeedAtContact = 0.15;
+inline constexpr double kSpeedNearHand = 0.25;   ///< within 10 cm of the hand [m/s]
+inline constexpr double kSpeedAtContact = 0.15;  ///< at the palm's contact with the rod [m/s]
 
 /// The summary of `rows` (sorted by index first).
 CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows);
