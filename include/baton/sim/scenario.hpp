@@ -41,6 +41,7 @@ struct RodParams {
 
 /// Which world a trial runs in (docs/physics.md): the kinematic one or the MuJoCo physics one.
 enum class WorldKind { kinematic, mujoco };
+/// "kinematic" or "mujoco".
 std::string_view to_string(WorldKind kind) noexcept;
 /// "kinematic" or "mujoco"; nullopt for anything else.
 std::optional<WorldKind> world_kind_from_string(std::string_view name) noexcept;
