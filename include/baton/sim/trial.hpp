@@ -144,6 +144,7 @@ struct HandoverPhases {
   double closing_s = 0.0;  ///< contact → the hand closed (0 when it closed before contact)
   double holding_s = 0.0;  ///< closed → the person let go (both hold the rod)
   double release_s = 0.0;  ///< let go → the retraction starts (the robot detects the release)
+  /// Field by field.
   bool operator==(const HandoverPhases&) const = default;
 };
 
