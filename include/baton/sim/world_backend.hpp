@@ -34,7 +34,7 @@ namespace baton::sim {
 /// joint velocities), the tracked object, the wrist wrench (its bias fixed in {tf}, the model
 /// error and noise included; not filtered), the hand and its closure.
 using Command = handover::RobotCommand;
-using Measurements = handover::RobotState;
+using Measurements = handover::RobotState;  ///< see Command
 
 /// Who supports the rod.
 enum class RodHolder {
