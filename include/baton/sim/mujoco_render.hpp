@@ -26,8 +26,9 @@ class Trial;
 
 /// An RGB image, rows top to bottom, 3 bytes a pixel.
 struct Image {
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;
+  int width = 0;                  ///< [px]
+  int height = 0;                 ///< [px]
+  std::vector<std::uint8_t> rgb;  ///< width × height × 3 bytes, rows top to bottom
 };
 
 /// Writes `image` as a PNG file. Throws baton::Error naming the file.
@@ -37,7 +38,8 @@ void write_png(const std::filesystem::path& file, const Image& image);
 class WorldRenderer {
  public:
   /// Largest image [px] (the model's offscreen buffer, mujoco_model_xml).
-  static constexpr int kMaxWidth = 1280, kMaxHeight = 960;
+  static constexpr int kMaxWidth = 1280;
+  static constexpr int kMaxHeight = 960;  ///< [px], see kMaxWidth
   /// Creates the GL context. Throws baton::Error if OSMesa cannot be loaded or fails.
   WorldRenderer();
   ~WorldRenderer();
@@ -54,21 +56,26 @@ class WorldRenderer {
   std::unique_ptr<Impl> impl_;
 };
 
+/// What a film of a trial writes.
 struct FilmOptions {
-  bool video = true;                        ///< trial.mp4
-  bool film_strip = true;                   ///< film_strip.png
-  int width = 640, height = 480;            ///< video frame [px]
-  int tile_width = 480, tile_height = 360;  ///< film strip frame [px]
-  int columns = 4;                          ///< film strip frames per row
-  double fps = 30.0;
+  bool video = true;       ///< trial.mp4
+  bool film_strip = true;  ///< film_strip.png
+  int width = 640;         ///< video frame width [px]
+  int height = 480;        ///< video frame height [px]
+  int tile_width = 480;    ///< film strip frame width [px]
+  int tile_height = 360;   ///< film strip frame height [px]
+  int columns = 4;         ///< film strip frames per row
+  double fps = 30.0;       ///< video frames per second of trial time [1/s]
 };
 
 /// What a film cost and wrote.
 struct FilmReport {
-  std::filesystem::path film_strip, video;  ///< empty if not written
-  std::size_t frames = 0, strip_frames = 0;
-  double render_s = 0.0;  ///< wall time rendering (GL) [s]
-  double encode_s = 0.0;  ///< wall time writing the PNG and feeding ffmpeg [s]
+  std::filesystem::path film_strip;  ///< film_strip.png; empty if not written
+  std::filesystem::path video;       ///< trial.mp4; empty if not written
+  std::size_t frames = 0;            ///< video frames written
+  std::size_t strip_frames = 0;      ///< film strip frames drawn
+  double render_s = 0.0;             ///< wall time rendering (GL) [s]
+  double encode_s = 0.0;             ///< wall time writing the PNG and feeding ffmpeg [s]
 };
 
 /// Films a trial in the physics world: capture() after every Trial::step (and once before the
