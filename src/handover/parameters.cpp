@@ -171,6 +171,7 @@ void Parameters::validate(std::string_view source) const {
     for (int i = 0; i < q.size(); ++i)
       in_range(source, key, q[i], -2.0 * pi, true, 2.0 * pi, "rad");
   };
+  avoidance.validate(std::string(source));
   check_q(retract_configuration, "retracting.configuration");
   check_q(rest_configuration, "idle.rest_configuration");
 }
@@ -225,6 +226,15 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
     return Setter([&, source](const YAML::Node& n, const std::string& k) {
       const auto v = numbers(n, k, source, 7);
       field = Eigen::Map<const Eigen::VectorXd>(v.data(), 7);
+    });
+  };
+  const auto flag = [&](bool& field) {
+    return Setter([&, source](const YAML::Node& n, const std::string& k) {
+      try {
+        field = n.as<bool>();
+      } catch (const YAML::Exception&) {
+        throw Error(std::string(source) + ": '" + k + "' must be true or false");
+      }
     });
   };
   const auto prof = [&](Profile& field) {
@@ -322,6 +332,20 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"give_release", d(p.give_release_threshold)},
         {"contact_distance", d(p.contact_distance)},
         {"grasp_check_distance", d(p.grasp_check_distance)}}},
+      {"avoidance",
+       {{"enabled", flag(p.avoidance.enabled)},
+        {"safe_distance", d(p.avoidance.safe_distance)},
+        {"influence_distance", d(p.avoidance.influence_distance)},
+        {"approach_speed", d(p.avoidance.approach_speed)},
+        {"self_safe_distance", d(p.avoidance.self_safe_distance)},
+        {"self_influence_distance", d(p.avoidance.self_influence_distance)},
+        {"weight", d(p.avoidance.weight)},
+        {"person_hand_radius", d(p.avoidance.person_hand_radius)},
+        {"person_forearm_radius", d(p.avoidance.person_forearm_radius)},
+        {"grip_near", d(p.avoidance.grip_near)},
+        {"grip_far", d(p.avoidance.grip_far)},
+        {"rod_top", d(p.avoidance.rod_top)},
+        {"rod_radius", d(p.avoidance.rod_radius)}}},
       {"wrench",
        {{"filter_cutoff", d(p.filter_cutoff)},
         {"hand_mass", d(p.hand_mass)},

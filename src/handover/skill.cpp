@@ -108,6 +108,12 @@ class HandoverSkill::Impl {
   expr::Input<expr::Matrix3> pass_rotation;
   std::vector<expr::Input<double>> retract_start, retract_goal;
   expr::Input<double> retract_t0, retract_duration;
+  // Collision avoidance (absent with avoidance.enabled = false).
+  bool avoiding = false;
+  expr::Input<expr::Vector3> avoid_hand_a, avoid_hand_b, avoid_forearm_a, avoid_forearm_b;
+  expr::Input<expr::Vector3> avoid_rod_a, avoid_rod_b;
+  std::vector<int> person_hand_rows, person_forearm_rows, rod_rows;  // constraint indices
+  bool person_hand_on = true, person_forearm_on = true, rod_on = true;
 
   // Perception.
   LowPass force_filter, moment_filter;
@@ -177,6 +183,7 @@ class HandoverSkill::Impl {
   void update_lift(double t, double dt, const expr::Vector3& load,
                    const expr::Vector3& tool_position) noexcept;
   void go_idle(Reason reason, double t, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+  void update_avoidance(const TrackedArm& arm, const expr::Frame& aim, bool tracked) noexcept;
   void free_wrench(const expr::Frame& tool, double mass_held, expr::Vector3& force,
                    expr::Vector3& moment) const noexcept;
   void tare(const expr::Frame& tool, double mass_held, const expr::Vector3& force,
@@ -227,7 +234,24 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   add_reaching(spec, tool, params.reaching, "reach");
   add_passing(spec, tool, params.passing, "pass");
   add_retracting(spec, params.retracting, "retract");
+  AvoidanceConstraints avoidance;
+  if (params.avoidance.enabled) avoidance = add_avoidance(spec, params.avoidance);
   controller = std::make_unique<control::Controller>(spec, control::ControllerSettings{.dt = dt});
+  if (params.avoidance.enabled) {
+    avoiding = true;
+    avoid_hand_a = controller->input_vector(AvoidanceInputs::hand_a);
+    avoid_hand_b = controller->input_vector(AvoidanceInputs::hand_b);
+    avoid_forearm_a = controller->input_vector(AvoidanceInputs::forearm_a);
+    avoid_forearm_b = controller->input_vector(AvoidanceInputs::forearm_b);
+    for (const std::string& name : avoidance.person_hand)
+      person_hand_rows.push_back(controller->constraint(name));
+    for (const std::string& name : avoidance.person_forearm)
+      person_forearm_rows.push_back(controller->constraint(name));
+    avoid_rod_a = controller->input_vector(AvoidanceInputs::rod_a);
+    avoid_rod_b = controller->input_vector(AvoidanceInputs::rod_b);
+    for (const std::string& name : avoidance.rod)
+      rod_rows.push_back(controller->constraint(name));
+  }
   reach_group = controller->group("reach");
   if (params.reaching.weight_axis_rotation > 0.0) axis_group = controller->group("reach.axis");
   pass_group = controller->group("pass");
@@ -265,6 +289,53 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   output.joint_velocity = Eigen::VectorXd::Zero(r.num_joints());
   controller->set_input(reach_duration, 1.0);
   controller->set_input(retract_duration, 1.0);
+  update_avoidance(TrackedArm{}, expr::Frame{}, false);
+}
+
+// The person as the avoidance rows see them: the tracked arm's hand (hand centre → wrist) and
+// forearm (wrist → elbow); without a tracked arm, the hand on the tracked rod's axis between
+// grip_near and grip_far below the grasp, and no forearm; with neither, no person rows. The rod:
+// its axis from grip_far below to rod_top above the tracked grasp, while it is tracked.
+void HandoverSkill::Impl::update_avoidance(const TrackedArm& arm, const expr::Frame& aim,
+                                           bool tracked) noexcept {
+  if (!avoiding) return;
+  const bool arm_seen =
+      arm.valid && arm.hand.allFinite() && arm.wrist.allFinite() && arm.elbow.allFinite();
+  const bool hand_on = arm_seen || tracked;
+  if (arm_seen) {
+    controller->set_input(avoid_hand_a, arm.hand);
+    controller->set_input(avoid_hand_b, arm.wrist);
+    controller->set_input(avoid_forearm_a, arm.wrist);
+    controller->set_input(avoid_forearm_b, arm.elbow);
+  }
+  const expr::Vector3 axis = aim.R.col(2);
+  const AvoidanceParameters& a = params.avoidance;
+  if (!arm_seen && tracked) {
+    controller->set_input(avoid_hand_a, expr::Vector3(aim.p - a.grip_near * axis));
+    controller->set_input(avoid_hand_b, expr::Vector3(aim.p - a.grip_far * axis));
+  }
+  if (tracked) {
+    controller->set_input(avoid_rod_a, expr::Vector3(aim.p - a.grip_far * axis));
+    controller->set_input(avoid_rod_b, expr::Vector3(aim.p + a.rod_top * axis));
+  }
+  // A held rod moves with the hand; its true length is not known, and the rows would hold the
+  // retraction back on the longest rod's.
+  const bool rod = tracked && !holding;
+  if (rod != rod_on) {
+    for (const int c : rod_rows)
+      controller->set_constraint_active(c, rod);
+    rod_on = rod;
+  }
+  if (hand_on != person_hand_on) {
+    for (const int c : person_hand_rows)
+      controller->set_constraint_active(c, hand_on);
+    person_hand_on = hand_on;
+  }
+  if (arm_seen != person_forearm_on) {
+    for (const int c : person_forearm_rows)
+      controller->set_constraint_active(c, arm_seen);
+    person_forearm_on = arm_seen;
+  }
 }
 
 void HandoverSkill::Impl::activate(int group) noexcept {
@@ -695,6 +766,7 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
   controller->set_input(pass_share, share);
   controller->set_input(pass_force, contact);
   controller->set_input(pass_moment, contact_moment);
+  update_avoidance(in.person, aim, tracked);
   output.control_status = controller->update(in.q, t);
   output.joint_velocity = controller->command();
   output.state = state;

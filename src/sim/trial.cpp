@@ -423,6 +423,10 @@ bool Trial::step(Recorder* recorder) {
   input_.force = m.wrench.force;
   input_.moment = m.wrench.moment;
   input_.hand = m.hand;
+  input_.person.valid = m.person_hand.valid && m.person_wrist.valid && m.person_elbow.valid;
+  input_.person.hand = m.person_hand.pose.p;
+  input_.person.wrist = m.person_wrist.pose.p;
+  input_.person.elbow = m.person_elbow.pose.p;
   out_ = &skill_->step(input_);
   world_->step(out_->joint_velocity, out_->hand);
   ++cycles_;

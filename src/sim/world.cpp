@@ -20,6 +20,21 @@ Eigen::VectorXd initial_q(const model::RobotModel& model, const Scenario& s) {
   return Eigen::VectorXd::Zero(model.num_joints());
 }
 
+// Non-adjacent link pairs whose coarse capsules overlap where the real links never touch, left
+// out of the self-collision check. The Panda's link 1 (the column below the shoulder) and link 3
+// (the upper arm): both capsules lie on joint axes (joint 1's, joint 3's), so their distance
+// depends on q2 alone, and the capsules touch for |q2| ≥ 1.29 rad of the ±1.7628 rad that the
+// Panda's joint 2 may travel with no other joint involved; MoveIt's Panda SRDF lists the pair as
+// never colliding (docs/sim.md, "Self-collision"; test World.PandaLink1AndLink3NeverCollide).
+bool never_collide(std::string_view a, std::string_view b) noexcept {
+  constexpr std::pair<std::string_view, std::string_view> kPairs[] = {
+      {"panda_link1", "panda_link3"}};
+  for (const auto& [x, y] : kPairs) {
+    if ((a == x && b == y) || (a == y && b == x)) return true;
+  }
+  return false;
+}
+
 std::uint64_t sub_seed(std::uint64_t seed, std::uint64_t stream) noexcept {
   return seed * 0x9e3779b97f4a7c15ULL + stream * 0xd1b54a32d192ed03ULL + 1;
 }
@@ -66,6 +81,9 @@ World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& sce
       human_(scenario_.human, scenario_.rod, scenario_.world.table_height,
              sub_seed(scenario_.seed, 1)),
       tracker_(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 2)),
+      arm_trackers_{Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 4)),
+                    Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 5)),
+                    Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 6))},
       wrench_(scenario_.wrench, scenario_.dt, sub_seed(scenario_.seed, 3)) {
   // The hand is the tool link itself or its nearest ancestor that carries a capsule.
   const std::vector<int> tool_chain = model_->chain_to(model_->link_name(robot_.tool_link()));
@@ -93,7 +111,8 @@ World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& sce
   for (std::size_t i = 0; i < n; ++i) {
     on_table_[i] = rank(i) < 2;
     for (std::size_t j = i + 1; j < n; ++j) {
-      if (std::abs(rank(i) - rank(j)) > 1) {
+      if (std::abs(rank(i) - rank(j)) > 1 && !never_collide(model_->collision_capsules()[i].link,
+                                                            model_->collision_capsules()[j].link)) {
         self_pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
       }
     }
@@ -120,6 +139,9 @@ World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& sce
   tracker_.prime(rod_, !rod_occluded());
   compute_wrench();
   detect_collisions();
+  for (std::size_t i = 0; i < arm_trackers_.size(); ++i)
+    arm_trackers_[i].prime(Frame{Matrix3::Identity(), arm_point(i)});
+  track_arm();
   meas_.wrench = wrench_.noiseless(truth_.wrench, hand_motion_.motion());
   meas_.hand = hand_.state();
   meas_.hand_closure = hand_.closure();
@@ -141,6 +163,21 @@ WorldFactory kinematic_world_factory() {
   return [](std::shared_ptr<const model::RobotModel> model, const Scenario& scenario) {
     return std::make_unique<World>(std::move(model), scenario);
   };
+}
+
+// The person's hand centre (0), wrist (1) and elbow (2) in {w}: the ends of the body's hand and
+// forearm capsules (detect_collisions computes the body).
+Vector3 World::arm_point(std::size_t i) const noexcept {
+  const WorldCapsule& hand = body_[static_cast<std::size_t>(BodyPart::hand)];
+  if (i == 0) return hand.a;
+  if (i == 1) return hand.b;
+  return body_[static_cast<std::size_t>(BodyPart::forearm)].b;
+}
+
+void World::track_arm() noexcept {
+  meas_.person_hand = arm_trackers_[0].output();
+  meas_.person_wrist = arm_trackers_[1].output();
+  meas_.person_elbow = arm_trackers_[2].output();
 }
 
 void World::rod_axis(Vector3& bottom, Vector3& top) const noexcept {
@@ -471,6 +508,9 @@ const Measurements& World::step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
   detect_collisions();
   check_limits();
   tracker_.step(k, rod_, !(tracker_.captures_at(k) && rod_occluded()));
+  for (std::size_t i = 0; i < arm_trackers_.size(); ++i)
+    arm_trackers_[i].step(k, Frame{Matrix3::Identity(), arm_point(i)});
+  track_arm();
   wrench_.step(truth_.wrench, hand_motion_.motion());
 
   meas_.q = robot_.q();

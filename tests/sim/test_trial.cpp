@@ -236,7 +236,9 @@ TEST(Trial, AMissedGraspIsNamedAsSuchNotAsThePassingTimeout) {
   // (the robot does not retract with an empty hand) and the passing timeout follows; the cause is
   // the missed grasp.
   TrialSpec spec = scenario("giver_default.yaml");
-  spec.stages.front().hand.capture_radius = 0.002;
+  // No capture region: every closing misses (2 mm was enough to miss until the avoidance rows
+  // changed the final approach, which now ends within it).
+  spec.stages.front().hand.capture_radius = 0.0;
   const TrialSummary s = run_trial(panda(), spec, parameters(false));
   EXPECT_FALSE(s.success);
   ASSERT_TRUE(s.failure);

@@ -502,6 +502,68 @@ TEST(World, NoSelfCollisionAtTheRestAndReadyPoses) {
   }
 }
 
+// Links 1 and 3 of the Panda: their capsules lie on the joint-1 and joint-3 axes, so their
+// distance depends on q2 alone, and they overlap for |q2| ≥ 1.29 rad, within the ±1.7628 rad
+// joint 2 travels on the real robot with nothing touching (MoveIt's Panda SRDF: "Never"). The
+// overlap is the coarse capsules', not a collision: the world does not check the pair.
+TEST(World, PandaLink1AndLink3NeverCollide) {
+  const model::RobotModel& m = panda();
+  std::vector<Frame> poses(static_cast<std::size_t>(m.num_links()));
+  const auto capsule_of = [&](const std::string& link) {
+    for (const model::Capsule& c : m.collision_capsules()) {
+      if (c.link != link) continue;
+      const Frame& T = poses[static_cast<std::size_t>(m.link_index(link))];
+      return WorldCapsule{T.R * c.a + T.p, T.R * c.b + T.p, c.radius};
+    }
+    return WorldCapsule{};
+  };
+  const auto distance = [&](const Eigen::VectorXd& q) {
+    m.forward_kinematics(q, poses);
+    return capsule_distance(capsule_of("panda_link1"), capsule_of("panda_link3"));
+  };
+  Eigen::VectorXd q = model::panda_ready_configuration();
+  for (const double q2 : {1.5, -1.5}) {
+    q[1] = q2;
+    const double d = distance(q);
+    EXPECT_LT(d, 0.0) << "q2 = " << q2;  // the capsules overlap
+    Eigen::VectorXd other = q;
+    other << 1.0, q2, -2.0, -0.3, 2.0, 0.5, -1.0;  // every joint but joint 2 changed
+    EXPECT_NEAR(distance(other), d, 1e-12);
+    Scenario s = quiet();
+    s.q0 = q;
+    s.q0[3] = -0.5;  // the elbow stretched: no other pair comes close
+    s.human.start_time = 100.0;
+    s.world.table_height = -2.0;
+    World world(m, s);
+    const Eigen::VectorXd still = Eigen::VectorXd::Zero(7);
+    for (int k = 0; k < 10; ++k)
+      world.step(still, HandCommand::open);
+    EXPECT_TRUE(world.collisions().empty())
+        << "q2 = " << q2 << ": "
+        << (world.collisions().empty() ? std::string()
+                                       : std::string(world.collisions()[0].link) + "/" +
+                                             std::string(world.collisions()[0].other));
+  }
+}
+
+TEST(World, TracksThePersonsArmWithTheRodsTracker) {
+  Scenario s = quiet();
+  World world(panda(), s);
+  const Eigen::VectorXd still = Eigen::VectorXd::Zero(7);
+  while (world.time() < s.human.start_time + s.human.reach_duration + 0.5)
+    world.step(still, HandCommand::open);
+  const Measurements& m = world.measurements();
+  const Body& body = world.human_body();
+  ASSERT_TRUE(m.person_hand.valid && m.person_wrist.valid && m.person_elbow.valid);
+  const std::size_t hand = static_cast<std::size_t>(BodyPart::hand);
+  const std::size_t forearm = static_cast<std::size_t>(BodyPart::forearm);
+  // Noise off, the person holding still: the samples are the body's points (the calibration
+  // error of the default tracker is a few millimetres at most).
+  EXPECT_LT((m.person_hand.pose.p - body[hand].a).norm(), 0.01);
+  EXPECT_LT((m.person_wrist.pose.p - body[hand].b).norm(), 0.01);
+  EXPECT_LT((m.person_elbow.pose.p - body[forearm].b).norm(), 0.01);
+}
+
 TEST(World, HandDrivenIntoTheShoulderIsASelfCollision) {
   Scenario s = quiet();
   s.human.start_time = 100.0;

@@ -8,6 +8,7 @@
 #include <string_view>
 
 #include "baton/expr/types.hpp"
+#include "baton/handover/avoidance.hpp"
 #include "baton/handover/perception.hpp"
 #include "baton/handover/phases.hpp"
 
@@ -38,6 +39,9 @@ struct Parameters {
   PassingParameters passing;        ///< eq. 9–12; Table 1 gains, C_f⁻¹, C_m⁻¹, F_des
   RetractingParameters retracting;  ///< §3.4; gain 3
   Workspace workspace;
+  /// Collision avoidance: velocity-damper rows on capsule distances to the person and between the
+  /// robot's own links (avoidance.hpp, docs/handover.md "Collision avoidance").
+  AvoidanceParameters avoidance;
 
   double reach_speed = 0.4;         ///< mean tool speed of a reaching trajectory [m/s]
   double reach_min_duration = 1.0;  ///< [s]

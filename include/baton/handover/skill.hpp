@@ -70,6 +70,9 @@ struct SkillInput {
   expr::Vector3 force = expr::Vector3::Zero();   ///< wrench the robot exerts, in {w} [N]
   expr::Vector3 moment = expr::Vector3::Zero();  ///< [N·m]
   HandState hand = HandState::open;
+  /// The person's tracked arm, if the tracking system reports it (the avoidance rows' person;
+  /// without it the skill takes the person's hand to be at the tracked rod's held end).
+  TrackedArm person;
 };
 
 /// What it commands.

@@ -8,6 +8,7 @@
 // through counters and statuses. Ground truth for recorders and metrics is available per step.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -70,6 +71,8 @@ class World final : public WorldBackend {
   const Body& human_body() const noexcept { return body_; }
 
  private:
+  Vector3 arm_point(std::size_t i) const noexcept;
+  void track_arm() noexcept;
   struct PalmContact {
     bool in_region = false;           // the rod's axis is in front of / at the palm
     Vector3 point = Vector3::Zero();  // closest point of the axis to the {tf} origin, {w}
@@ -91,6 +94,7 @@ class World final : public WorldBackend {
   SoftHand hand_;
   Human human_;
   Tracker tracker_;
+  std::array<Tracker, 3> arm_trackers_;  // the person's hand centre, wrist, elbow
   WrenchSensor wrench_;
   HandMotionEstimator hand_motion_;
   Measurements meas_;

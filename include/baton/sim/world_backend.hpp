@@ -38,6 +38,11 @@ struct Measurements {
   double time = 0.0;   ///< [s]
   Eigen::VectorXd q;   ///< measured joint positions [rad], dim q
   TrackedPose object;  ///< tracked {obj} in {w}, with validity and capture time
+  /// The person's arm as the same tracking system reports it (only the positions are meant): the
+  /// hand's centre, the wrist and the elbow in {w}, each with the rod tracker's rate, latency,
+  /// jitter, noise, calibration error and random dropouts, never occluded. A backend that does not
+  /// track the arm leaves them invalid (the skill then knows the person from the rod alone).
+  TrackedPose person_hand, person_wrist, person_elbow;
   /// The wrench the robot exerts on its environment at the wrist (the negative of the external
   /// wrench on the robot, like −O_F_ext_hat_K on a Panda), in {w}; the moment is about the {tf}
   /// origin. Includes the hand's and the held rod's weight and inertial force, contact and the

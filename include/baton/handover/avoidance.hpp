@@ -1,0 +1,105 @@
+#pragma once
+// Collision avoidance of the handover skill (issue 13): inequality rows on capsule distances with
+// a velocity damper (the eTaSL/Faverjon–Tournassoud form)
+//
+//   ḋ ≥ −ξ (d − d_s) / (d_i − d_s)
+//
+// d the distance between two capsules' surfaces [m] (expr::segment_distance less the radii), d_s
+// the distance kept, d_i the influence distance and ξ the approach speed the damper allows at
+// d_i [m/s]. Each pair is a `bounds` row d ≥ d_s with gain ξ/(d_i − d_s) (docs/control.md), soft
+// (an elastic row of the QP: it never makes a hard conflict with the joint limits) at a high
+// weight, with a guard — a lower bound of d: the distance from the robot capsule's centre to the
+// other segment less the capsule's half length and the radii — so that it takes part only once
+// the pair may be within d_i and costs one point–segment value otherwise.
+//
+// The rows (constraint names):
+//   avoid.<link>.person_hand      every robot capsule from link 3 to the hand against the
+//   avoid.<link>.person_forearm   person's hand and forearm, capsules given as inputs
+//   avoid.<link>.rod              the same capsules but the hand's against the offered rod (the
+//                                 palm must touch it), from the tracked rod pose
+//   self.<link>.<link>            the self-collision pairs that a reach can bring together
+// <link> is the URDF link name less its robot prefix ("panda_link5" → "link5"); a link's second
+// capsule gets a "b" ("link5b"). The person is known only from the skill's inputs: a tracked arm
+// (SkillInput::person) or, without it, the tracked rod's held end (docs/handover.md, "Collision
+// avoidance").
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "baton/expr/types.hpp"
+#include "baton/task/task_spec.hpp"
+
+namespace baton::handover {
+
+/// The person's arm as a tracker reports it (e.g. a skeleton tracker, or markers on the wrist and
+/// the elbow of the same tracking system as the rod's), in {w} [m].
+struct TrackedArm {
+  expr::Vector3 hand = expr::Vector3::Zero();   ///< the hand's centre (where it grips a rod)
+  expr::Vector3 wrist = expr::Vector3::Zero();  ///< the wrist
+  expr::Vector3 elbow = expr::Vector3::Zero();  ///< the elbow
+  bool valid = false;                           ///< a sample is available
+};
+
+struct AvoidanceParameters {
+  bool enabled = true;  ///< add the rows (off: the skill before issue 13's avoidance)
+  /// Robot–person: d_s kept from the person's hand and forearm [m], d_i [m], ξ [m/s].
+  double safe_distance = 0.005;
+  double influence_distance = 0.15;
+  double approach_speed = 0.3;
+  /// Self-collision pairs: d_s [m] and d_i [m] (ξ as above).
+  double self_safe_distance = 0.01;
+  double self_influence_distance = 0.10;
+  /// Slack weight of the (soft, elastic) rows: well above the reach's weights (1), so a reach
+  /// yields to them.
+  double weight = 1000.0;
+  /// Radii of the person's hand (hand centre → wrist) and forearm (wrist → elbow) capsules [m]
+  /// (an adult's hand 4 cm, forearm 3.5 cm, with 5 mm for the tracker's error).
+  double person_hand_radius = 0.045;
+  double person_forearm_radius = 0.04;
+  /// Without a tracked arm, the person's hand is taken to lie on the rod's axis between these
+  /// distances below the grasp ({obj} origin, along −z of {obj}) [m]: where a person holds a rod
+  /// offered to this robot (the held end).
+  double grip_near = 0.09;
+  double grip_far = 0.19;
+  /// The rod as the avoidance rows see it: its axis from grip_far below to `rod_top` above the
+  /// grasp, with radius `rod_radius` (the longest and thickest rod the skill expects) [m].
+  double rod_top = 0.20;
+  double rod_radius = 0.025;
+
+  /// Throws baton::Error naming the key (`source` the file) for an out-of-range value.
+  void validate(const std::string& source) const;
+};
+
+/// Input channels of the avoidance rows (vectors in {w} [m]): the person's hand capsule a–b and
+/// forearm capsule a–b.
+struct AvoidanceInputs {
+  static constexpr const char* hand_a = "avoid.person_hand.a";
+  static constexpr const char* hand_b = "avoid.person_hand.b";
+  static constexpr const char* forearm_a = "avoid.person_forearm.a";
+  static constexpr const char* forearm_b = "avoid.person_forearm.b";
+  static constexpr const char* rod_a = "avoid.rod.a";
+  static constexpr const char* rod_b = "avoid.rod.b";
+};
+
+/// The constraints add_avoidance added, by kind (names, as in TaskSpec::constraints()).
+struct AvoidanceConstraints {
+  std::vector<std::string> person_hand, person_forearm, rod, self;
+};
+
+/// The self-collision pairs the skill guards (link names): the Panda's wrist folding onto the
+/// forearm (link 5 – hand) and the folded elbow bringing the forearm to the shoulder (link 2 –
+/// link 5), the pairs a reach brought together in the `workspace` protocol.
+std::vector<std::pair<std::string, std::string>> panda_self_pairs();
+
+/// Adds the avoidance rows for the robot of `spec` (its collision capsules) to `spec`, always
+/// active (no group). `self_pairs`: pairs of link names; a pair whose link has no capsule is an
+/// error. Throws baton::Error for bad parameters.
+AvoidanceConstraints add_avoidance(
+    task::TaskSpec& spec, const AvoidanceParameters& parameters,
+    const std::vector<std::pair<std::string, std::string>>& self_pairs = panda_self_pairs());
+
+/// "panda_link5" → "link5": the link's name after its first '_' (the whole name without one).
+std::string short_link_name(const std::string& link);
+
+}  // namespace baton::handover

@@ -1,0 +1,143 @@
+#include "baton/handover/avoidance.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "baton/error.hpp"
+
+namespace baton::handover {
+namespace {
+
+struct CapsuleExpr {
+  std::string name;  // short link name, "b" for a link's second capsule
+  expr::VectorExpr a, b;
+  double radius = 0.0;
+  double length = 0.0;  // |b − a| [m], fixed in the link
+};
+
+// Lower bound of the distance between the robot capsule c and the capsule a–b of radius r: the
+// distance from c's centre to the segment a–b less c's half length and both radii (every point of
+// c's segment is within its half length of its centre) [m]. One point–segment value, tighter
+// than bounding spheres for a long a–b (the rod, the forearm).
+expr::ScalarExpr lower_bound(const CapsuleExpr& c, const expr::VectorExpr& a,
+                             const expr::VectorExpr& b, double r) {
+  return expr::point_segment_distance(0.5 * (c.a + c.b), a, b) - (0.5 * c.length + c.radius + r);
+}
+
+void in_range(const std::string& source, const char* key, double v, double lo, double hi,
+              const char* unit) {
+  if (std::isfinite(v) && v > lo && v <= hi) return;
+  throw Error(source + ": 'avoidance." + key + "' must be in (" + std::to_string(lo) + ", " +
+              std::to_string(hi) + "] " + unit + " (got " + std::to_string(v) + ")");
+}
+
+void add_pair(task::TaskSpec& spec, const std::string& name, const CapsuleExpr& robot,
+              const expr::VectorExpr& a, const expr::VectorExpr& b, double radius, double safe,
+              double influence, const AvoidanceParameters& p) {
+  const expr::ScalarExpr d =
+      expr::segment_distance(robot.a, robot.b, a, b) - (robot.radius + radius);
+  task::ConstraintOptions options;
+  options.gain = p.approach_speed / (influence - safe);  // ξ / (d_i − d_s) [1/s]
+  options.weight = p.weight;
+  options.hard = false;
+  options.guard = lower_bound(robot, a, b, radius);
+  options.guard_threshold = influence;
+  spec.add_bounds(name, d, safe, task::kUnbounded, options);
+}
+
+}  // namespace
+
+std::string short_link_name(const std::string& link) {
+  const auto underscore = link.find('_');
+  if (underscore == std::string::npos || underscore + 1 >= link.size()) return link;
+  return link.substr(underscore + 1);
+}
+
+void AvoidanceParameters::validate(const std::string& source) const {
+  in_range(source, "safe_distance", safe_distance, 0.0, 0.5, "m");
+  in_range(source, "influence_distance", influence_distance, safe_distance, 1.0, "m");
+  in_range(source, "approach_speed", approach_speed, 0.0, 2.0, "m/s");
+  in_range(source, "self_safe_distance", self_safe_distance, 0.0, 0.5, "m");
+  in_range(source, "self_influence_distance", self_influence_distance, self_safe_distance, 1.0,
+           "m");
+  in_range(source, "weight", weight, 0.0, 1e6, "");
+  in_range(source, "person_hand_radius", person_hand_radius, 0.0, 0.5, "m");
+  in_range(source, "person_forearm_radius", person_forearm_radius, 0.0, 0.5, "m");
+  in_range(source, "grip_near", grip_near, 0.0, 1.0, "m");
+  in_range(source, "grip_far", grip_far, grip_near, 1.0, "m");
+  in_range(source, "rod_top", rod_top, 0.0, 2.0, "m");
+  in_range(source, "rod_radius", rod_radius, 0.0, 0.5, "m");
+}
+
+std::vector<std::pair<std::string, std::string>> panda_self_pairs() {
+  return {{"panda_link5", "panda_hand"}, {"panda_link2", "panda_link5"}};
+}
+
+AvoidanceConstraints add_avoidance(
+    task::TaskSpec& spec, const AvoidanceParameters& p,
+    const std::vector<std::pair<std::string, std::string>>& self_pairs) {
+  p.validate("avoidance");
+  const model::RobotModel& robot = spec.robot();
+  // The robot's capsules as expressions of q, with each link's rank among the links that carry
+  // capsules (in chain order: the base 0, the first link 1, ...).
+  std::vector<CapsuleExpr> capsules;
+  std::vector<std::string> links;  // capsule-carrying links, in model order
+  std::vector<int> rank;
+  for (const model::Capsule& c : robot.collision_capsules()) {
+    const auto seen = std::find(links.begin(), links.end(), c.link);
+    const bool second = seen != links.end();
+    if (!second) links.push_back(c.link);
+    const expr::FrameExpr pose = robot.pose(c.link);
+    capsules.push_back({short_link_name(c.link) + (second ? "b" : ""), pose * expr::constant(c.a),
+                        pose * expr::constant(c.b), c.radius, (c.b - c.a).norm()});
+    rank.push_back(static_cast<int>(std::find(links.begin(), links.end(), c.link) - links.begin()));
+  }
+
+  AvoidanceConstraints out;
+  // Robot–person: the capsules from the third link on (the base, the first link and the shoulder
+  // stay where the person cannot reach them).
+  const expr::VectorExpr hand_a = expr::input_vector(AvoidanceInputs::hand_a);
+  const expr::VectorExpr hand_b = expr::input_vector(AvoidanceInputs::hand_b);
+  const expr::VectorExpr forearm_a = expr::input_vector(AvoidanceInputs::forearm_a);
+  const expr::VectorExpr forearm_b = expr::input_vector(AvoidanceInputs::forearm_b);
+  const expr::VectorExpr rod_a = expr::input_vector(AvoidanceInputs::rod_a);
+  const expr::VectorExpr rod_b = expr::input_vector(AvoidanceInputs::rod_b);
+  const int hand_rank = rank.empty() ? -1 : *std::max_element(rank.begin(), rank.end());
+  for (std::size_t i = 0; i < capsules.size(); ++i) {
+    if (rank[i] < 3) continue;
+    const CapsuleExpr& c = capsules[i];
+    if (rank[i] != hand_rank) {  // the last link, the hand, grasps the rod
+      out.rod.push_back("avoid." + c.name + ".rod");
+      add_pair(spec, out.rod.back(), c, rod_a, rod_b, p.rod_radius, p.safe_distance,
+               p.influence_distance, p);
+    }
+    out.person_hand.push_back("avoid." + c.name + ".person_hand");
+    add_pair(spec, out.person_hand.back(), c, hand_a, hand_b, p.person_hand_radius, p.safe_distance,
+             p.influence_distance, p);
+    out.person_forearm.push_back("avoid." + c.name + ".person_forearm");
+    add_pair(spec, out.person_forearm.back(), c, forearm_a, forearm_b, p.person_forearm_radius,
+             p.safe_distance, p.influence_distance, p);
+  }
+  // Self-collision.
+  const std::vector<model::Capsule>& model_capsules = robot.collision_capsules();
+  for (const auto& [first, second] : self_pairs) {
+    bool any = false;
+    for (std::size_t i = 0; i < capsules.size(); ++i) {
+      if (model_capsules[i].link != first) continue;
+      for (std::size_t j = 0; j < capsules.size(); ++j) {
+        if (model_capsules[j].link != second) continue;
+        any = true;
+        out.self.push_back("self." + capsules[i].name + "." + capsules[j].name);
+        add_pair(spec, out.self.back(), capsules[i], capsules[j].a, capsules[j].b,
+                 capsules[j].radius, p.self_safe_distance, p.self_influence_distance, p);
+      }
+    }
+    if (!any) {
+      throw Error("avoidance: self-collision pair (" + first + ", " + second +
+                  "): a link without a collision capsule");
+    }
+  }
+  return out;
+}
+
+}  // namespace baton::handover

@@ -1,0 +1,239 @@
+// The skill's collision-avoidance rows (avoidance.hpp): names, switching by what the skill knows
+// of the person, a reach whose straight path crosses the person's forearm, allocation-free cycles.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <limits>
+
+#include "baton/error.hpp"
+#include "baton/expr/geometry.hpp"
+#include "baton/handover/skill.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace baton::handover {
+namespace {
+
+using expr::Frame;
+using expr::Vector3;
+
+const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
+constexpr double kDt = 1e-3;
+
+bool has_constraint(const control::Controller& c, const std::string& name) {
+  const auto& cs = c.spec().constraints();
+  return std::any_of(cs.begin(), cs.end(), [&](const auto& k) { return k.name == name; });
+}
+
+TEST(Avoidance, TheRowsAreNamedPerLinkAndObject) {
+  const model::RobotModel panda = model::RobotModel::panda(kModels);
+  const HandoverSkill skill(panda, Parameters{});
+  const control::Controller& c = skill.controller();
+  for (const char* name :
+       {"avoid.hand.person_hand", "avoid.hand.person_forearm", "avoid.link7.person_hand",
+        "avoid.link6.person_forearm", "avoid.link5.person_forearm", "avoid.link5b.person_hand",
+        "avoid.link3.person_forearm", "avoid.link7.rod", "avoid.link5b.rod", "self.link5.hand",
+        "self.link5b.hand", "self.link2.link5", "self.link2.link5b"}) {
+    EXPECT_TRUE(has_constraint(c, name)) << name;
+    EXPECT_GE(c.row(name), 0) << name;
+  }
+  // The base, the first link and the shoulder are not checked against the person.
+  EXPECT_FALSE(has_constraint(c, "avoid.link1.person_hand"));
+  EXPECT_FALSE(has_constraint(c, "avoid.link2.person_forearm"));
+  // The palm grasps the rod: no hand–rod row.
+  EXPECT_FALSE(has_constraint(c, "avoid.hand.rod"));
+  // Without avoidance there are none.
+  Parameters off;
+  off.avoidance.enabled = false;
+  const HandoverSkill plain(panda, off);
+  EXPECT_FALSE(has_constraint(plain.controller(), "avoid.hand.person_hand"));
+  EXPECT_FALSE(has_constraint(plain.controller(), "self.link5.hand"));
+}
+
+TEST(Avoidance, TheRowsAreVelocityDampersWithAGuard) {
+  const model::RobotModel panda = model::RobotModel::panda(kModels);
+  Parameters p;
+  p.avoidance.safe_distance = 0.02;
+  p.avoidance.influence_distance = 0.12;
+  p.avoidance.approach_speed = 0.5;
+  const HandoverSkill skill(panda, p);
+  const task::TaskSpec& spec = skill.controller().spec();
+  const task::Constraint& k = spec.constraints()[static_cast<std::size_t>(
+      skill.controller().constraint("avoid.hand.person_forearm"))];
+  EXPECT_EQ(k.form, task::RowForm::bounds);
+  EXPECT_FALSE(k.options.hard);
+  EXPECT_DOUBLE_EQ(k.options.gain, 0.5 / (0.12 - 0.02));  // ξ / (d_i − d_s)
+  EXPECT_TRUE(k.options.guard.has_value());
+  EXPECT_DOUBLE_EQ(k.options.guard_threshold, 0.12);
+  const task::Row& row = spec.rows()[static_cast<std::size_t>(k.first_row)];
+  EXPECT_DOUBLE_EQ(row.lower, 0.02);
+  EXPECT_EQ(row.upper, task::kUnbounded);
+}
+
+TEST(Avoidance, ParametersAreReadAndChecked) {
+  const Parameters p = parse_parameters(
+      "avoidance: {enabled: false, safe_distance: 0.03, influence_distance: 0.2, weight: 50}");
+  EXPECT_FALSE(p.avoidance.enabled);
+  EXPECT_DOUBLE_EQ(p.avoidance.safe_distance, 0.03);
+  EXPECT_DOUBLE_EQ(p.avoidance.influence_distance, 0.2);
+  EXPECT_DOUBLE_EQ(p.avoidance.weight, 50.0);
+  try {
+    parse_parameters("avoidance: {safe_distance: 0.2, influence_distance: 0.1}", "p.yaml");
+    FAIL() << "an influence distance below the safe distance was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("avoidance.influence_distance"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(parse_parameters("avoidance: {enabled: 3}"), Error);
+  EXPECT_THROW(parse_parameters("avoidance: {radius: 1}"), Error);
+}
+
+// A kinematic Panda reaching for a rod offered 0.55 m out, while a tracked forearm lies across
+// the straight line from the resting tool to the rod.
+class ForearmAcrossThePath {
+ public:
+  explicit ForearmAcrossThePath(const Parameters& p)
+      : panda_(model::RobotModel::panda(kModels)), skill_(panda_, with_harness(p)), p_(p) {
+    input_.q = p.rest_configuration;
+    poses_.resize(static_cast<std::size_t>(panda_.num_links()));
+    tool_ = static_cast<std::size_t>(panda_.link_index(model::kPandaToolLink));
+    panda_.forward_kinematics(input_.q, poses_);
+    skill_.reset(input_.q, 0.0);
+    object_.p = Vector3(0.60, 0.15, 0.36);
+    object_.R = Eigen::AngleAxisd(0.3, Vector3::UnitX()).toRotationMatrix();
+    // The forearm crosses the line from the tool to the rod halfway, horizontally and across it.
+    const Vector3 start = poses_[tool_].p;
+    const Vector3 mid = 0.5 * (start + object_.p);
+    const Vector3 path = (object_.p - start).normalized();
+    const Vector3 across = path.cross(Vector3::UnitZ()).normalized();
+    arm_.wrist = mid + 0.10 * across;
+    arm_.elbow = mid - 0.15 * across;
+    arm_.hand = arm_.wrist + 0.08 * across;
+    arm_.valid = true;
+  }
+
+  static Parameters with_harness(Parameters p) {
+    p.hand_mass = 0.0;  // the harness's wrench has no inertial term
+    return p;
+  }
+
+  // Smallest distance over the run between the robot's capsules from link 3 on and the person's
+  // forearm capsule (the rows' radius) [m]; `cycle` is called after each step.
+  template <typename Cycle>
+  double run(double seconds, Cycle cycle) {
+    double closest = std::numeric_limits<double>::infinity();
+    const Frame rest_tool = poses_[tool_];
+    for (long k = 0; k < static_cast<long>(seconds / kDt); ++k) {
+      input_.t = static_cast<double>(k) * kDt;
+      // Seen outside the workspace for the first 20 ms, then offered.
+      input_.object = object_;
+      if (k < 20) input_.object.p = Vector3(0.95, 0.2, 0.4);
+      input_.object_valid = true;
+      input_.person = arm_;
+      panda_.forward_kinematics(input_.q, poses_);
+      input_.force = poses_[tool_].R * rest_tool.R.transpose() * Vector3(0.0, 0.0, 5.0);
+      input_.moment = Vector3::Zero();
+      input_.hand = HandState::open;
+      const SkillOutput& out = skill_.step(input_);
+      cycle(out);
+      input_.q += out.joint_velocity * kDt;
+      panda_.forward_kinematics(input_.q, poses_);
+      closest = std::min(closest, forearm_distance());
+    }
+    return closest;
+  }
+
+  double forearm_distance() const {
+    double d = std::numeric_limits<double>::infinity();
+    const expr::Capsule forearm{arm_.wrist, arm_.elbow, p_.avoidance.person_forearm_radius};
+    const std::vector<model::Capsule>& caps = panda_.collision_capsules();
+    for (const model::Capsule& c : caps) {
+      if (c.link == "panda_link0" || c.link == "panda_link1" || c.link == "panda_link2") continue;
+      const Frame& pose = poses_[static_cast<std::size_t>(panda_.link_index(c.link))];
+      const expr::Capsule robot{pose.R * c.a + pose.p, pose.R * c.b + pose.p, c.radius};
+      d = std::min(d, expr::capsule_distance(robot, forearm));
+    }
+    return d;
+  }
+
+  HandoverSkill& skill() { return skill_; }
+  State state() const { return skill_.state(); }
+
+ private:
+  model::RobotModel panda_;
+  HandoverSkill skill_;
+  Parameters p_;
+  SkillInput input_;
+  std::vector<Frame> poses_;
+  std::size_t tool_ = 0;
+  Frame object_;
+  TrackedArm arm_;
+};
+
+TEST(Avoidance, AReachAcrossTheForearmKeepsTheSafeDistance) {
+  const Parameters p;
+  ForearmAcrossThePath with(p);
+  const int row = with.skill().controller().row("avoid.hand.person_forearm");
+  bool took_part = false, reached = false;
+  const double closest = with.run(4.0, [&](const SkillOutput& out) {
+    took_part = took_part || with.skill().controller().diagnostics().row_active[row] != 0;
+    reached = reached || out.state == State::reaching;
+  });
+  EXPECT_TRUE(reached);
+  EXPECT_TRUE(took_part) << "the forearm row never took part";
+  // Discrete time and the damper's first-order approach: within 2 mm of d_s.
+  EXPECT_GE(closest, p.avoidance.safe_distance - 0.002);
+
+  // Without the rows the same reach goes through the forearm: the check above can fail.
+  Parameters off;
+  off.avoidance.enabled = false;
+  ForearmAcrossThePath without(off);
+  EXPECT_LT(without.run(4.0, [](const SkillOutput&) {}), 0.0);
+}
+
+TEST(Avoidance, ACycleWithTheRowsTakingPartAllocatesNothing) {
+  ForearmAcrossThePath with{Parameters{}};
+  const control::Controller& c = with.skill().controller();
+  const int row = c.row("avoid.hand.person_forearm");
+  int active_cycles = 0;
+  const testing::AllocationCounter counter;
+  with.run(3.0, [&](const SkillOutput&) { active_cycles += c.diagnostics().row_active[row]; });
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_GT(active_cycles, 100);
+}
+
+TEST(Avoidance, WithoutATrackedArmThePersonsHandIsAtTheRodsHeldEnd) {
+  const model::RobotModel panda = model::RobotModel::panda(kModels);
+  Parameters p;
+  p.hand_mass = 0.0;
+  HandoverSkill skill(panda, p);
+  const control::Controller& c = skill.controller();
+  SkillInput in;
+  in.q = p.rest_configuration;
+  skill.reset(in.q, 0.0);
+  const int hand_row = c.row("avoid.hand.person_hand");
+  const int forearm_row = c.row("avoid.hand.person_forearm");
+  const int rod_row = c.row("avoid.link7.rod");
+  // Nothing tracked: no person or rod rows.
+  skill.step(in);
+  EXPECT_FALSE(c.row_switched_on(hand_row));
+  EXPECT_FALSE(c.row_switched_on(forearm_row));
+  EXPECT_FALSE(c.row_switched_on(rod_row));
+  // The rod tracked, not the arm: the hand region on the rod's axis, no forearm.
+  in.object.p = Vector3(0.5, 0.0, 0.4);
+  in.object_valid = true;
+  in.t = 1e-3;
+  skill.step(in);
+  EXPECT_TRUE(c.row_switched_on(hand_row));
+  EXPECT_FALSE(c.row_switched_on(forearm_row));
+  EXPECT_TRUE(c.row_switched_on(rod_row));
+  // The arm tracked too: both.
+  in.person = {Vector3(0.5, 0.0, 0.28), Vector3(0.55, 0.0, 0.25), Vector3(0.75, 0.0, 0.15), true};
+  in.t = 2e-3;
+  skill.step(in);
+  EXPECT_TRUE(c.row_switched_on(hand_row));
+  EXPECT_TRUE(c.row_switched_on(forearm_row));
+}
+
+}  // namespace
+}  // namespace baton::handover
