@@ -40,6 +40,13 @@ struct RobotState {
   Wrench wrench;
   HandState hand = HandState::open;  ///< the hand's reported state
   double hand_closure = 0.0;         ///< 0 open … 1 closed (a hand that does not report it: 0)
+  /// The person's arm as a tracking system reports it (a skeleton tracker, or markers on the
+  /// wrist and the elbow of the rod's tracking system; only the positions are meant), in {w}: the
+  /// hand's centre, the wrist and the elbow. A robot without arm tracking leaves them invalid, and
+  /// the skill then knows the person from the rod alone (docs/handover.md "Collision avoidance").
+  ObjectPose person_hand;
+  ObjectPose person_wrist;  ///< see person_hand
+  ObjectPose person_elbow;  ///< see person_hand
 };
 
 /// What the robot is commanded, once per cycle.
