@@ -6,6 +6,7 @@ add_executable(baton_cli
   baton/campaign_command.cpp
   baton/bench_qp_command.cpp
   baton/bench_control_command.cpp
+  baton/qp_generate_command.cpp
   # The allocation counter of the tests: `baton bench control` reports allocations per cycle.
   ${PROJECT_SOURCE_DIR}/tests/support/allocation_counter.cpp)
 target_include_directories(baton_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)

@@ -129,6 +129,13 @@ int campaign_merge(const std::vector<std::filesystem::path>& dirs, const CommonO
 /// and agreement with the reference solutions; exit status 2 if an instance is not solved.
 int bench_qp(const std::vector<std::string>& files, int repeats, bool json);
 
+/// `baton bench qp-generate --out DIR`: writes the instance files of `bench qp` — reach, pass,
+/// limit, mixed (`count` each), their sequences (`sequence_count` cycles each) and two random dense
+/// families — generated from the shipped Panda with references checked by two solver paths and
+/// the KKT conditions (docs/qp.md, "Instance files").
+int bench_qp_generate(const std::filesystem::path& out, int count, int sequence_count,
+                      std::uint64_t seed);
+
 /// `baton bench control`: times `cycles` calls of Controller::update() for the reaching and the
 /// passing spec and counts their heap allocations. Exit status 2 if any allocated or failed.
 int bench_control(long cycles, bool json);

@@ -289,6 +289,18 @@ int main(int argc, char** argv) {
   bench_control_cmd->add_option("--cycles", control_cycles, "Cycles per spec (default 100000)");
   add_common(bench_control_cmd, control_common, control_text, kJson);
 
+  std::string generate_count = "100", generate_sequence = "100";
+  CommonOptions generate_common;
+  CommonText generate_text;
+  auto* bench_generate_cmd = bench_cmd->add_subcommand(
+      "qp-generate",
+      "Write the QP instance files of `bench qp` (models/qp/), generated from the shipped Panda");
+  bench_generate_cmd->add_option("--count", generate_count,
+                                 "Instances per cold family (default 100)");
+  bench_generate_cmd->add_option("--sequence-count", generate_sequence,
+                                 "Cycles per *_seq family (default 100)");
+  add_common(bench_generate_cmd, generate_common, generate_text, kOut | kSeed, "out/qp");
+
   if (const std::string message = check_commands(app, argc, argv); !message.empty()) {
     std::cerr << message << '\n';
     return kExitBadInput;
@@ -341,6 +353,14 @@ int main(int argc, char** argv) {
     if (bench_qp_cmd->parsed()) {
       const auto repeats = static_cast<int>(parse_integer("--repeats", qp_repeats, 1, 1'000'000));
       return bench_qp(qp_files, repeats, qp_common.json);
+    }
+    if (bench_generate_cmd->parsed()) {
+      finish_common(generate_common, generate_text);
+      const auto count = static_cast<int>(parse_integer("--count", generate_count, 1, 100'000));
+      const auto sequence =
+          static_cast<int>(parse_integer("--sequence-count", generate_sequence, 1, 100'000));
+      return bench_qp_generate(output_folder(generate_common, "out/qp"), count, sequence,
+                               generate_common.seed.value_or(1));
     }
     if (bench_control_cmd->parsed()) {
       const auto cycles =

@@ -1,4 +1,4 @@
-// Reader for QP instance files: zlib's gzopen/gzread read gzip and plain text alike.
+// Reader and writer of QP instance files: zlib's gzopen/gzread read gzip and plain text alike.
 
 #include "baton/qp/instance_file.hpp"
 
@@ -6,8 +6,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <string_view>
+#include <system_error>
 
 #include "baton/error.hpp"
 
@@ -239,6 +242,113 @@ InstanceFile read_instance_file(const std::filesystem::path& path) {
   }
   gzclose(f);
   return parse_instance_file(text, name);
+}
+
+void complete_instance(Instance& instance) {
+  const Problem& p = instance.problem;
+  const auto n = static_cast<std::size_t>(p.n);
+  instance.H.assign(n * n, 0.0);
+  instance.g.assign(n, 0.0);
+  instance.c = 0.0;
+  for (std::size_t r = 0; r < static_cast<std::size_t>(p.m); ++r) {
+    const double* j = p.J.data() + r * n;
+    const double w = p.w[r];
+    for (std::size_t a = 0; a < n; ++a) {
+      for (std::size_t b = 0; b < n; ++b)
+        instance.H[a * n + b] += w * j[a] * j[b];
+      instance.g[a] -= w * j[a] * p.b[r];
+    }
+    instance.c += 0.5 * w * p.b[r] * p.b[r];
+  }
+  for (std::size_t a = 0; a < n; ++a)
+    instance.H[a * n + a] += p.mu * p.wq[a];
+  double f = instance.c;
+  for (std::size_t a = 0; a < n; ++a) {
+    double hx = 0.0;
+    for (std::size_t b = 0; b < n; ++b)
+      hx += instance.H[a * n + b] * instance.xref[b];
+    f += instance.xref[a] * (0.5 * hx + instance.g[a]);
+  }
+  instance.fref = f;
+}
+
+namespace {
+
+void append_array(std::string& out, const char* keyword, const std::vector<double>& values) {
+  out += keyword;
+  char buf[32];
+  for (const double v : values) {
+    std::snprintf(buf, sizeof buf, " %.17g", v);
+    out += buf;
+  }
+  out += '\n';
+}
+
+}  // namespace
+
+std::string format_instance_file(const InstanceFile& file,
+                                 const std::vector<std::string>& comment) {
+  std::string out = "QPANCHORS 1\n";
+  for (const std::string& line : comment)
+    out += "# " + line + "\n";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", file.dt);
+  out += "family " + file.family + "\nkind " + file.kind + "\ndt " + buf + "\ncount " +
+         std::to_string(file.instances.size()) + "\n";
+  for (std::size_t k = 0; k < file.instances.size(); ++k) {
+    const Instance& inst = file.instances[k];
+    const Problem& p = inst.problem;
+    out += "inst " + std::to_string(k) + " n " + std::to_string(p.n) + " m " + std::to_string(p.m) +
+           " ne " + std::to_string(p.ne) + " ni " + std::to_string(p.ni) + "\n";
+    append_array(out, "q", inst.q);
+    append_array(out, "J", p.J);
+    append_array(out, "b", p.b);
+    append_array(out, "w", p.w);
+    append_array(out, "wq", p.wq);
+    append_array(out, "mu", {p.mu});
+    append_array(out, "lb", p.lb);
+    append_array(out, "ub", p.ub);
+    append_array(out, "A", p.A);
+    append_array(out, "lA", p.lA);
+    append_array(out, "uA", p.uA);
+    append_array(out, "H", inst.H);
+    append_array(out, "g", inst.g);
+    append_array(out, "c", {inst.c});
+    append_array(out, "xref", inst.xref);
+    append_array(out, "fref", {inst.fref});
+    out += "end\n";
+  }
+  return out;
+}
+
+void write_instance_file(const std::filesystem::path& path, const InstanceFile& file,
+                         const std::vector<std::string>& comment) {
+  const std::string text = format_instance_file(file, comment);
+  const std::string name = path.string();
+  std::filesystem::path temporary = path;
+  temporary += ".tmp";
+  const std::string tmp = temporary.string();
+  const bool gzip = path.extension() == ".gz";
+  bool ok = false;
+  if (gzip) {
+    gzFile f = gzopen(tmp.c_str(), "wb9");
+    if (f != nullptr) {
+      ok = gzwrite(f, text.data(), static_cast<unsigned>(text.size())) ==
+           static_cast<int>(text.size());
+      ok = gzclose(f) == Z_OK && ok;
+    }
+  } else {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.close();
+    ok = static_cast<bool>(out);
+  }
+  std::error_code ec;
+  if (ok) std::filesystem::rename(temporary, path, ec);
+  if (!ok || ec) {
+    std::filesystem::remove(temporary, ec);
+    throw Error(name + ": cannot write the QP instance file");
+  }
 }
 
 }  // namespace baton::qp

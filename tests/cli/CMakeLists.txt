@@ -20,7 +20,8 @@ function(baton_cli_test name status regex)
 endfunction()
 
 # Help of every subcommand.
-foreach(cmd demo simulate campaign "campaign merge" model "bench qp" "bench control")
+foreach(cmd demo simulate campaign "campaign merge" model "bench qp" "bench control"
+    "bench qp-generate")
   string(REPLACE " " "_" id "${cmd}")
   separate_arguments(args UNIX_COMMAND "${cmd} --help")
   baton_cli_test(help.${id} 0 "Usage:.*${cmd}" COMMAND ${args})
@@ -96,3 +97,11 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/q0_outside.yaml
   "name: q\nq0: [0, -0.785, 0, 0.5, 0, 1.571, 0.785]\n")
 baton_cli_test(q0_outside_limits 1 "key 'q0': panda_joint4 = 0.5.* outside its limits"
   COMMAND simulate ${CMAKE_CURRENT_BINARY_DIR}/q0_outside.yaml --out ${work}/q0)
+
+# The QP instance generator writes files that `bench qp` solves to their references.
+baton_cli_test(qp_generate 0 "reach_seq.txt.gz: 5 instances" COMMAND bench qp-generate --count 5
+  --sequence-count 5 --out ${work}/qp)
+baton_cli_test(qp_generated_solve 0 "mixed_seq" COMMAND bench qp ${work}/qp/reach.txt.gz
+  ${work}/qp/mixed_seq.txt.gz ${work}/qp/rand_n25_m20.txt.gz)
+set_tests_properties(cli.qp_generate PROPERTIES FIXTURES_SETUP qp_generated)
+set_tests_properties(cli.qp_generated_solve PROPERTIES FIXTURES_REQUIRED qp_generated)

@@ -131,6 +131,33 @@ TEST(InstanceFile, ReadsGzipAndPlainFiles) {
   }
 }
 
+// write_instance_file writes what read_instance_file reads back, bit for bit (gzip and plain), and
+// complete_instance gives the H, g, c and fref of the format's definitions.
+TEST(InstanceFile, WrittenFilesReadBackBitwise) {
+  InstanceFile f = parse_instance_file(kGood, "t.txt");
+  f.instances[0].H.clear();
+  complete_instance(f.instances[0]);
+  const InstanceFile original = parse_instance_file(kGood, "t.txt");
+  for (std::size_t i = 0; i < original.instances[0].H.size(); ++i)
+    EXPECT_NEAR(f.instances[0].H[i], original.instances[0].H[i], 1e-15) << i;
+  EXPECT_NEAR(f.instances[0].fref, original.instances[0].fref, 1e-15);
+  const auto dir = std::filesystem::temp_directory_path();
+  for (const char* name : {"baton_qp_written.txt", "baton_qp_written.txt.gz"}) {
+    const auto path = dir / name;
+    write_instance_file(path, f, {"a comment"});
+    const InstanceFile back = read_instance_file(path);
+    ASSERT_EQ(back.instances.size(), 1u);
+    EXPECT_EQ(back.family, f.family);
+    EXPECT_EQ(back.instances[0].problem.J, f.instances[0].problem.J);
+    EXPECT_EQ(back.instances[0].H, f.instances[0].H);
+    EXPECT_EQ(back.instances[0].xref, f.instances[0].xref);
+    EXPECT_EQ(back.instances[0].fref, f.instances[0].fref);
+    EXPECT_FALSE(std::filesystem::exists(dir / (std::string(name) + ".tmp")));
+    std::filesystem::remove(path);
+  }
+  EXPECT_THROW(write_instance_file(dir / "baton_no_such_dir" / "x.txt.gz", f), Error);
+}
+
 TEST(InstanceFile, ShippedInstancesMatchTheirReferences) {
   const std::filesystem::path dir = std::filesystem::path(BATON_SOURCE_DIR) / "models" / "qp";
   int files = 0;

@@ -1,5 +1,6 @@
 #pragma once
-// Reader for QP instance files (format: docs/qp.md, "Instance files"; models/qp/), gzip or plain.
+// Reader and writer of QP instance files (format: docs/qp.md, "Instance files"; models/qp/), gzip
+// or plain.
 
 #include <cstddef>
 #include <filesystem>
@@ -44,5 +45,19 @@ InstanceFile read_instance_file(const std::filesystem::path& path);
 
 /// Parses instance-file text; `name` is used in error messages.
 InstanceFile parse_instance_file(const std::string& text, const std::string& name);
+
+/// Fills an instance's H = JᵀWJ + μ·diag(wq), g = −JᵀWb, c = ½ bᵀWb from its problem and fref
+/// from its xref (the objective ½ xᵀHx + gᵀx + c). The problem and xref must be set (dim n).
+void complete_instance(Instance& instance);
+
+/// The text of an instance file (every number `%.17g`, so parsing it gives the same doubles).
+/// `comment` lines are written after the header, each prefixed with "# ".
+std::string format_instance_file(const InstanceFile& file,
+                                 const std::vector<std::string>& comment = {});
+
+/// Writes an instance file, gzip-compressed when the path ends in ".gz", to a temporary name
+/// beside it and then renamed: the file is whole or absent. Throws baton::Error naming the path.
+void write_instance_file(const std::filesystem::path& path, const InstanceFile& file,
+                         const std::vector<std::string>& comment = {});
 
 }  // namespace baton::qp
