@@ -96,12 +96,16 @@ AvoidanceConstraints add_avoidance(
   AvoidanceConstraints out;
   // Robot–person: the capsules from the third link on (the base, the first link and the shoulder
   // stay where the person cannot reach them).
-  const expr::VectorExpr hand_a = expr::input_vector(AvoidanceInputs::hand_a);
-  const expr::VectorExpr hand_b = expr::input_vector(AvoidanceInputs::hand_b);
-  const expr::VectorExpr forearm_a = expr::input_vector(AvoidanceInputs::forearm_a);
-  const expr::VectorExpr forearm_b = expr::input_vector(AvoidanceInputs::forearm_b);
-  const expr::VectorExpr rod_a = expr::input_vector(AvoidanceInputs::rod_a);
-  const expr::VectorExpr rod_b = expr::input_vector(AvoidanceInputs::rod_b);
+  const expr::ScalarExpr since = spec.time() - expr::input_scalar(AvoidanceInputs::t0);
+  const auto moving = [&](const char* point) {
+    return expr::input_vector(point) + since * expr::input_vector(AvoidanceInputs::velocity(point));
+  };
+  const expr::VectorExpr hand_a = moving(AvoidanceInputs::hand_a);
+  const expr::VectorExpr hand_b = moving(AvoidanceInputs::hand_b);
+  const expr::VectorExpr forearm_a = moving(AvoidanceInputs::forearm_a);
+  const expr::VectorExpr forearm_b = moving(AvoidanceInputs::forearm_b);
+  const expr::VectorExpr rod_a = moving(AvoidanceInputs::rod_a);
+  const expr::VectorExpr rod_b = moving(AvoidanceInputs::rod_b);
   const int hand_rank = rank.empty() ? -1 : *std::max_element(rank.begin(), rank.end());
   for (std::size_t i = 0; i < capsules.size(); ++i) {
     if (rank[i] < 3) continue;

@@ -282,6 +282,7 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"max_mass", d(p.release.max_mass)},
         {"confirm_time", d(p.release.confirm_time)},
         {"probe_time", d(p.release.probe_time)},
+        {"probe_when_still", flag(p.release.probe_when_still)},
         {"probe_drop", d(p.release.probe_drop)},
         {"probe_load", d(p.release.probe_load)},
         {"lift_rate", d(p.release.lift_rate)},

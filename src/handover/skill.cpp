@@ -83,6 +83,8 @@ constexpr std::size_t kTransitionCapacity = 1024;
 constexpr double kRetractTolerance = 2e-3;  // [rad] joint error at which a retraction is done
 constexpr double kBackOffTime = 1.5;        // [s] backing away from the rod after a timeout
 constexpr double kNoPreference = std::numbers::pi;  // approach cone of a present [rad]
+// Low-pass cut-off of the tracked obstacles' velocities (the avoidance rows' feed-forward) [Hz].
+constexpr double kObstacleVelocityCutoff = 5.0;
 }  // namespace
 
 class HandoverSkill::Impl {
@@ -112,6 +114,13 @@ class HandoverSkill::Impl {
   bool avoiding = false;
   expr::Input<expr::Vector3> avoid_hand_a, avoid_hand_b, avoid_forearm_a, avoid_forearm_b;
   expr::Input<expr::Vector3> avoid_rod_a, avoid_rod_b;
+  // The points' velocities (the same order: hand a, b, forearm a, b, rod a, b) and the time of
+  // the positions; the velocities from the tracked points, differenced and low-passed.
+  std::array<expr::Input<expr::Vector3>, 6> avoid_velocity;
+  expr::Input<double> avoid_t0;
+  std::array<LowPass, 4> arm_velocity;  // the arm's hand, wrist, elbow; the rod
+  std::array<expr::Vector3, 4> arm_previous{};
+  bool arm_primed = false, rod_primed = false;
   std::vector<int> person_hand_rows, person_forearm_rows, rod_rows;  // constraint indices
   bool person_hand_on = true, person_forearm_on = true, rod_on = true;
 
@@ -183,7 +192,8 @@ class HandoverSkill::Impl {
   void update_lift(double t, double dt, const expr::Vector3& load,
                    const expr::Vector3& tool_position) noexcept;
   void go_idle(Reason reason, double t, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
-  void update_avoidance(const TrackedArm& arm, const expr::Frame& aim, bool tracked) noexcept;
+  void update_avoidance(double t, double dt, const TrackedArm& arm, const expr::Frame& aim,
+                        bool tracked) noexcept;
   void free_wrench(const expr::Frame& tool, double mass_held, expr::Vector3& force,
                    expr::Vector3& moment) const noexcept;
   void tare(const expr::Frame& tool, double mass_held, const expr::Vector3& force,
@@ -249,6 +259,14 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
       person_forearm_rows.push_back(controller->constraint(name));
     avoid_rod_a = controller->input_vector(AvoidanceInputs::rod_a);
     avoid_rod_b = controller->input_vector(AvoidanceInputs::rod_b);
+    const char* points[] = {AvoidanceInputs::hand_a,    AvoidanceInputs::hand_b,
+                            AvoidanceInputs::forearm_a, AvoidanceInputs::forearm_b,
+                            AvoidanceInputs::rod_a,     AvoidanceInputs::rod_b};
+    for (std::size_t i = 0; i < avoid_velocity.size(); ++i)
+      avoid_velocity[i] = controller->input_vector(AvoidanceInputs::velocity(points[i]));
+    avoid_t0 = controller->input_scalar(AvoidanceInputs::t0);
+    for (LowPass& f : arm_velocity)
+      f = LowPass(kObstacleVelocityCutoff);
     for (const std::string& name : avoidance.rod)
       rod_rows.push_back(controller->constraint(name));
   }
@@ -289,34 +307,60 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   output.joint_velocity = Eigen::VectorXd::Zero(r.num_joints());
   controller->set_input(reach_duration, 1.0);
   controller->set_input(retract_duration, 1.0);
-  update_avoidance(TrackedArm{}, expr::Frame{}, false);
+  update_avoidance(0.0, 0.0, TrackedArm{}, expr::Frame{}, false);
 }
 
 // The person as the avoidance rows see them: the tracked arm's hand (hand centre → wrist) and
 // forearm (wrist → elbow); without a tracked arm, the hand on the tracked rod's axis between
 // grip_near and grip_far below the grasp, and no forearm; with neither, no person rows. The rod:
 // its axis from grip_far below to rod_top above the tracked grasp, while it is tracked.
-void HandoverSkill::Impl::update_avoidance(const TrackedArm& arm, const expr::Frame& aim,
-                                           bool tracked) noexcept {
+void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm& arm,
+                                           const expr::Frame& aim, bool tracked) noexcept {
   if (!avoiding) return;
   const bool arm_seen =
       arm.valid && arm.hand.allFinite() && arm.wrist.allFinite() && arm.elbow.allFinite();
-  const bool hand_on = arm_seen || tracked;
+  // The rod's held end stands for the person's hand only while the robot does not hold the rod
+  // (held, it moves with the robot's hand).
+  const bool hand_on = arm_seen || (tracked && !holding);
+  // Velocities: backward differences of the tracked points, low-passed (zero until primed).
+  const auto velocity = [&](std::size_t i, const expr::Vector3& p, bool primed) {
+    if (primed && dt > 0.0) arm_velocity[i].update((p - arm_previous[i]) / dt, dt);
+    if (!primed) arm_velocity[i].reset(expr::Vector3::Zero());
+    arm_previous[i] = p;
+    return arm_velocity[i].value();
+  };
+  controller->set_input(avoid_t0, t);
   if (arm_seen) {
+    const expr::Vector3 v_hand = velocity(0, arm.hand, arm_primed);
+    const expr::Vector3 v_wrist = velocity(1, arm.wrist, arm_primed);
+    const expr::Vector3 v_elbow = velocity(2, arm.elbow, arm_primed);
+    arm_primed = true;
     controller->set_input(avoid_hand_a, arm.hand);
     controller->set_input(avoid_hand_b, arm.wrist);
     controller->set_input(avoid_forearm_a, arm.wrist);
     controller->set_input(avoid_forearm_b, arm.elbow);
+    controller->set_input(avoid_velocity[0], v_hand);
+    controller->set_input(avoid_velocity[1], v_wrist);
+    controller->set_input(avoid_velocity[2], v_wrist);
+    controller->set_input(avoid_velocity[3], v_elbow);
+  } else {
+    arm_primed = false;
   }
   const expr::Vector3 axis = aim.R.col(2);
   const AvoidanceParameters& a = params.avoidance;
+  const expr::Vector3 v_rod = tracked ? velocity(3, aim.p, rod_primed) : expr::Vector3::Zero();
+  rod_primed = tracked;
   if (!arm_seen && tracked) {
     controller->set_input(avoid_hand_a, expr::Vector3(aim.p - a.grip_near * axis));
     controller->set_input(avoid_hand_b, expr::Vector3(aim.p - a.grip_far * axis));
+    for (std::size_t i = 0; i < 2; ++i)
+      controller->set_input(avoid_velocity[i], v_rod);
   }
   if (tracked) {
     controller->set_input(avoid_rod_a, expr::Vector3(aim.p - a.grip_far * axis));
     controller->set_input(avoid_rod_b, expr::Vector3(aim.p + a.rod_top * axis));
+    controller->set_input(avoid_velocity[4], v_rod);
+    controller->set_input(avoid_velocity[5], v_rod);
   }
   // A held rod moves with the hand; its true length is not known, and the rows would hold the
   // retraction back on the longest rod's.
@@ -370,6 +414,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   entering.reset();
   leaving.reset();
   withdrawn.reset();
+  arm_primed = rod_primed = false;
   t_previous = t;
   phase_start = t;
   passing_since = t;
@@ -478,7 +523,8 @@ void HandoverSkill::Impl::update_lift(double t, double dt, const expr::Vector3& 
   // admittance yields to the person's pull or the wrench model's error).
   const double rise = (tool_position - closed_position).norm();
   const double ceiling = r.probe_load / params.gravity;
-  if (steady.update(load_monitor.steady(), t, r.probe_time)) {
+  const bool probe = r.probe_when_still ? load_monitor.still() : load_monitor.steady();
+  if (steady.update(probe, t, r.probe_time)) {
     mass = std::max(mass - r.probe_drop / params.gravity, 0.0);
     steady.reset();
   } else if (rise + std::max(rise_rate, 0.0) * r.lift_lead < r.lift_rise &&
@@ -613,7 +659,10 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
       } else if (leaving.update(outside, t, params.intent_leave_time)) {
         go_idle(Reason::object_left_workspace, t, in.q);
       } else if (!in.object_valid && t - last_seen > params.object_lost_timeout) {
+        // Lost while reaching (occluded by the robot itself, a dropout): still an offer once seen
+        // again, as it was before the loss, not a rod merely held within reach.
         go_idle(Reason::object_lost, t, in.q);
+        seen_outside = true;
       }
       break;
     case State::passing_receive:
@@ -766,7 +815,7 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
   controller->set_input(pass_share, share);
   controller->set_input(pass_force, contact);
   controller->set_input(pass_moment, contact_moment);
-  update_avoidance(in.person, aim, tracked);
+  update_avoidance(t, dt, in.person, aim, tracked);
   output.control_status = controller->update(in.q, t);
   output.joint_velocity = controller->command();
   output.state = state;

@@ -567,3 +567,28 @@ TEST(Campaign, DifferentSeedsGiveDifferentTrials) {
 
 }  // namespace
 }  // namespace baton::sim
+
+namespace baton::sim {
+namespace {
+
+// paper28-09: on main before the avoidance rows the robot's hand met the person's forearm at
+// 2.37 s; with the rows (the arm tracked by the world's trackers) the same trial has no contact
+// with the person, and without them it collides again (the check can fail).
+TEST(Campaign, Paper28Offer9NoLongerCrossesTheForearm) {
+  const Protocol protocol = paper28_protocol();
+  for (const bool avoid : {true, false}) {
+    handover::Parameters params;
+    params.robot_to_human = false;
+    params.avoidance.enabled = avoid;
+    Trial trial(panda(), trial_spec(protocol.offer(8), 1, 8), params);
+    const TrialSummary& s = trial.run();
+    const bool person = std::any_of(s.collisions.begin(), s.collisions.end(), [](const auto& c) {
+      return c.type == CollisionKind::robot_person;
+    });
+    EXPECT_EQ(person, !avoid) << (avoid ? "with" : "without")
+                              << " avoidance: " << s.failure.value_or("success");
+  }
+}
+
+}  // namespace
+}  // namespace baton::sim

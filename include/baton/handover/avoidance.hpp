@@ -71,8 +71,11 @@ struct AvoidanceParameters {
   void validate(const std::string& source) const;
 };
 
-/// Input channels of the avoidance rows (vectors in {w} [m]): the person's hand capsule a–b and
-/// forearm capsule a–b.
+/// Input channels of the avoidance rows: the end points of the person's hand capsule a–b, forearm
+/// capsule a–b and the rod's a–b (vectors in {w} [m]) as measured at time `t0` [s], and each
+/// point's velocity (the same name + ".velocity", [m/s] in {w}). A point is p + v (t − t0) in the
+/// rows, so that ∂d/∂t — the obstacle's own approach — enters the damper as eq. 3's feed-forward:
+/// J q̇ ≥ −ξ (d − d_s)/(d_i − d_s) − ∂d/∂t, and the robot gives way to a person moving towards it.
 struct AvoidanceInputs {
   static constexpr const char* hand_a = "avoid.person_hand.a";
   static constexpr const char* hand_b = "avoid.person_hand.b";
@@ -80,6 +83,9 @@ struct AvoidanceInputs {
   static constexpr const char* forearm_b = "avoid.person_forearm.b";
   static constexpr const char* rod_a = "avoid.rod.a";
   static constexpr const char* rod_b = "avoid.rod.b";
+  static constexpr const char* t0 = "avoid.t0";
+  /// The velocity input of point `point` (one of the names above).
+  static std::string velocity(const char* point) { return std::string(point) + ".velocity"; }
 };
 
 /// The constraints add_avoidance added, by kind (names, as in TaskSpec::constraints()).

@@ -100,6 +100,11 @@ struct ReleaseParameters {
   /// drops by `probe_drop`, so the hand sinks (skill.cpp, the lift) [s], [N]. The lift never
   /// expects more than `probe_load` [N].
   double probe_time = 0.2;
+  /// Probe also when the hand is still but the load is noisy (it changed by more than
+  /// max_stiffness · min_motion): a held rod whose hand rests between the lift's rise limits,
+  /// with the wrench's noise, otherwise never probes and the passing timeout drops a rod the
+  /// person let go of (docs/handover.md, "Lift and release").
+  bool probe_when_still = false;
   double probe_drop = 2.0;
   double probe_load = 12.0;
   /// The lift (skill.cpp): until the load has transferred, the weight the robot expects grows
