@@ -41,31 +41,32 @@ struct TrackedArm {
   bool valid = false;                           ///< a sample is available
 };
 
+/// The collision avoidance rows' parameters (docs/handover.md).
 struct AvoidanceParameters {
   bool enabled = true;  ///< add the rows (off: the skill before issue 13's avoidance)
   /// Robot–person: d_s kept from the person's hand and forearm [m], d_i [m], ξ [m/s].
   double safe_distance = 0.005;
-  double influence_distance = 0.15;
-  double approach_speed = 0.3;
+  double influence_distance = 0.15;  ///< d_i robot–person [m]: see safe_distance
+  double approach_speed = 0.3;       ///< ξ [m/s]: see safe_distance
   /// Self-collision pairs: d_s [m] and d_i [m] (ξ as above).
   double self_safe_distance = 0.01;
-  double self_influence_distance = 0.10;
+  double self_influence_distance = 0.10;  ///< d_i of the self-collision pairs [m]
   /// Slack weight of the (soft, elastic) rows: well above the reach's weights (1), so a reach
   /// yields to them.
   double weight = 1000.0;
   /// Radii of the person's hand (hand centre → wrist) and forearm (wrist → elbow) capsules [m]
   /// (an adult's hand 4 cm, forearm 3.5 cm, with 5 mm for the tracker's error).
   double person_hand_radius = 0.045;
-  double person_forearm_radius = 0.04;
+  double person_forearm_radius = 0.04;  ///< [m]: see person_hand_radius
   /// Without a tracked arm, the person's hand is taken to lie on the rod's axis between these
   /// distances below the grasp ({obj} origin, along −z of {obj}) [m]: where a person holds a rod
   /// offered to this robot (the held end).
   double grip_near = 0.09;
-  double grip_far = 0.19;
+  double grip_far = 0.19;  ///< [m]: see grip_near
   /// The rod as the avoidance rows see it: its axis from grip_far below to `rod_top` above the
   /// grasp, with radius `rod_radius` (the longest and thickest rod the skill expects) [m].
   double rod_top = 0.20;
-  double rod_radius = 0.025;
+  double rod_radius = 0.025;  ///< [m]: see rod_top
 
   /// Throws baton::Error naming the key (`source` the file) for an out-of-range value.
   void validate(const std::string& source) const;
@@ -74,17 +75,20 @@ struct AvoidanceParameters {
 /// Input channels of the avoidance rows (vectors in {w} [m]): the person's hand capsule a–b and
 /// forearm capsule a–b.
 struct AvoidanceInputs {
-  static constexpr const char* hand_a = "avoid.person_hand.a";
-  static constexpr const char* hand_b = "avoid.person_hand.b";
-  static constexpr const char* forearm_a = "avoid.person_forearm.a";
-  static constexpr const char* forearm_b = "avoid.person_forearm.b";
-  static constexpr const char* rod_a = "avoid.rod.a";
-  static constexpr const char* rod_b = "avoid.rod.b";
+  static constexpr const char* hand_a = "avoid.person_hand.a";        ///< hand capsule, one end
+  static constexpr const char* hand_b = "avoid.person_hand.b";        ///< hand capsule, other end
+  static constexpr const char* forearm_a = "avoid.person_forearm.a";  ///< forearm, one end
+  static constexpr const char* forearm_b = "avoid.person_forearm.b";  ///< forearm, other end
+  static constexpr const char* rod_a = "avoid.rod.a";                 ///< rod axis, one end
+  static constexpr const char* rod_b = "avoid.rod.b";                 ///< rod axis, other end
 };
 
 /// The constraints add_avoidance added, by kind (names, as in TaskSpec::constraints()).
 struct AvoidanceConstraints {
-  std::vector<std::string> person_hand, person_forearm, rod, self;
+  std::vector<std::string> person_hand;     ///< robot links vs the person's hand
+  std::vector<std::string> person_forearm;  ///< robot links vs the person's forearm
+  std::vector<std::string> rod;             ///< robot links but the hand vs the rod
+  std::vector<std::string> self;            ///< the self-collision pairs
 };
 
 /// The self-collision pairs the skill guards (link names): the Panda's wrist folding onto the
