@@ -72,7 +72,7 @@ void emit_fingers(Writer& w, const std::string& indent) {
     w.out << indent << "  <geom name=\"" << name << "\" type=\"capsule\" fromto=\"0 0 "
           << num(-FingerGeometry::half_length) << " 0 0 " << num(FingerGeometry::half_length)
           << "\" size=\"" << num(FingerGeometry::radius)
-          << "\" contype=\"1\" conaffinity=\"3\" condim=\"4\" rgba=\"0.15 0.15 0.17 1\"/>\n";
+          << "\" contype=\"1\" conaffinity=\"11\" condim=\"4\" rgba=\"0.15 0.15 0.17 1\"/>\n";
     w.out << indent << "</body>\n";
   }
 }
@@ -113,7 +113,7 @@ void emit_link(Writer& w, const urdf::LinkConstSharedPtr& link, const std::strin
     }
     // The Panda's white links, its dark joints' links (every other one) and hand.
     const bool dark = name == "panda_hand" || w.model.link_index(name) % 2 == 1;
-    w.out << " size=\"" << num(caps[i].radius) << "\" contype=\"1\" conaffinity=\"3\" rgba=\""
+    w.out << " size=\"" << num(caps[i].radius) << "\" contype=\"1\" conaffinity=\"11\" rgba=\""
           << (dark ? "0.35 0.36 0.4 1" : "0.92 0.92 0.94 1") << "\"/>\n";
   }
   if (name == w.tool_link) emit_fingers(w, indent);
@@ -225,8 +225,11 @@ std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model
     << "\" diaginertia=\"" << num(ia) << " " << num(ia) << " " << num(iz) << "\"/>\n";
   o << "      <geom name=\"" << kRod << "\" type=\"capsule\" fromto=\"0 0 " << num(bottom)
     << " 0 0 " << num(std::max(top, bottom + 1e-4)) << "\" size=\"" << num(r)
-    << "\" contype=\"1\" conaffinity=\"1\" condim=\"4\" rgba=\"0.9 0.5 0.1 1\"/>\n";
+    << "\" contype=\"9\" conaffinity=\"1\" condim=\"4\" rgba=\"0.9 0.5 0.1 1\"/>\n";
   o << "    </body>\n";
+  // Collision bits: the robot (and fingers) contype 1, conaffinity 1|2|8; the table 1, 1; the
+  // rod contype 1|8 (the table and the robot), conaffinity 1 — the world turns its bit 1 off
+  // while the person holds it below the table's plane (mujoco_world.cpp); the person 2, 0.
   // The person's body capsules: mocap bodies colliding with the robot only (contype 2).
   for (std::size_t b = 0; b < kBodyParts; ++b) {
     const std::string part = person_geom_name(b);

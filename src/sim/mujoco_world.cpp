@@ -124,6 +124,8 @@ struct MujocoWorld::Impl {
   void place_initial();
   void set_person_body() noexcept;
   void apply_person_force(double dt) noexcept;
+  void table_contact() noexcept;
+  double rod_lowest() const noexcept;
   void control_torque(double alpha) noexcept;
   void read_contacts() noexcept;
   void read_wrench() noexcept;
@@ -279,6 +281,7 @@ void MujocoWorld::Impl::place_initial() {
   target_grip_prev = human.grip_point(human.target());
   mj_kinematics(m.get(), dd);
   set_person_body();
+  table_contact();
   mj_forward(m.get(), dd);
   for (std::size_t i = 0; i < dof_adr.size(); ++i)
     dd->qfrc_applied[dof_adr[i]] = dd->qfrc_bias[dof_adr[i]];
@@ -326,6 +329,23 @@ void MujocoWorld::Impl::set_person_body() noexcept {
     m->geom_size[3 * g + 1] = std::max(1e-4, 0.5 * len);
     m->geom_rbound[g] = c.radius + 0.5 * len;
   }
+}
+
+double MujocoWorld::Impl::rod_lowest() const noexcept {
+  Vector3 bottom, top;
+  rod_axis(rod_frame(), bottom, top);
+  return std::min(bottom.z(), top.z());
+}
+
+void MujocoWorld::Impl::table_contact() noexcept {
+  // The table is the kinematic world's plane at the base, everywhere: a person standing beyond
+  // the robot's table may hold the rod lower than its top (a hand at rest). While the person holds
+  // it below the plane, the rod does not touch the table (else it starts inside it and the
+  // contact shoots it out); once it is above, or nobody holds it, it does.
+  const bool below = rod_lowest() < scenario.world.table_height - 1e-3;
+  const bool off = below && human.holds() && !robot_holds;
+  m->geom_contype[rod_geom] = off ? 8 : 9;
+  m->geom_conaffinity[rod_geom] = off ? 0 : 1;
 }
 
 void MujocoWorld::Impl::apply_person_force(double dt) noexcept {
@@ -502,6 +522,8 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     status.robot_release_time = meas.time;
   }
   robot_holds = holds;
+  // A rod let go below the table's plane has landed where it was.
+  rod_on_table = rod_on_table || rod_lowest() < scenario.world.table_height;
   if (rod_on_table && !robot_holds && !human.holds() && !status.rod_dropped) {
     status.rod_dropped = true;
     status.drop_time = meas.time;
@@ -625,6 +647,7 @@ const Measurements& MujocoWorld::step(const Eigen::Ref<const Eigen::VectorXd>& q
   w.human.step(t, dt, in);
   w.set_person_body();
 
+  w.table_contact();
   const int n = w.params.substeps;
   for (int s = 0; s < n; ++s) {
     mj_step1(w.m.get(), d);
