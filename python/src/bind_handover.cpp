@@ -204,7 +204,9 @@ void bind_handover(py::module_& m) {
       .value("timeout", handover::Reason::timeout)
       .value("resisted", handover::Reason::resisted)
       .value("object_withdrawn", handover::Reason::object_withdrawn)
-      .value("object_dropped", handover::Reason::object_dropped);
+      .value("object_dropped", handover::Reason::object_dropped)
+      .value("missed_grasp", handover::Reason::missed_grasp)
+      .value("grasped", handover::Reason::grasped);
   m.def("to_string", [](handover::State s) { return std::string(handover::to_string(s)); });
   m.def("to_string", [](handover::Reason r) { return std::string(handover::to_string(r)); });
   py::enum_<handover::HandState>(m, "HandState")

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -21,6 +22,13 @@ bool Workspace::contains(const expr::Vector3& p, double margin) const noexcept {
   const double c = std::cos(yaw), s = std::sin(yaw);
   const double forward = c * d.x() + s * d.y();  // x of the workspace frame
   return d.norm() <= radius + margin && forward >= -margin && p.z() >= min_height - margin;
+}
+
+double ApproachParameters::limit(double d) const noexcept {
+  if (!(d > 0.0)) return contact_speed;
+  if (d < contact_distance)
+    return contact_speed + (near_speed - contact_speed) * d / contact_distance;
+  return std::min(far_speed, near_speed + rise * std::max(d - near_distance, 0.0));
 }
 
 Parameters::Parameters() {
@@ -87,6 +95,21 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "reaching.min_duration", reach_min_duration, 0.0, false, 60.0, "s");
   in_range(source, "reaching.approach_speed", reach_approach_speed, 0.0, false, 1.0, "m/s");
   in_range(source, "reaching.contact_depth", reach_contact_depth, 0.0, true, 0.05, "m");
+  in_range(source, "approach.far_speed", approach.far_speed, 0.0, false, 2.0, "m/s");
+  in_range(source, "approach.near_speed", approach.near_speed, 0.0, false, approach.far_speed,
+           "m/s (and at most approach.far_speed)");
+  in_range(source, "approach.contact_speed", approach.contact_speed, 0.0, false,
+           approach.near_speed, "m/s (and at most approach.near_speed)");
+  in_range(source, "approach.near_distance", approach.near_distance, 0.0, true, 1.0, "m");
+  in_range(source, "approach.contact_distance", approach.contact_distance, 0.0, false,
+           std::max(approach.near_distance, 1e-3), "m (and at most approach.near_distance)");
+  in_range(source, "approach.rise", approach.rise, 0.0, false, 100.0, "(m/s)/m");
+  in_range(source, "approach.mean_speed", approach.mean_speed, 0.0, false, 2.0, "m/s");
+  in_range(source, "approach.min_duration", approach.min_duration, 0.0, false, 60.0, "s");
+  in_range(source, "grasp.closing_time", grasp.closing_time, 0.0, false, 10.0, "s");
+  in_range(source, "grasp.after_contact", grasp.after_contact, 0.0, true, grasp.closing_time,
+           "s (and at most grasp.closing_time)");
+  in_range(source, "grasp.capture_distance", grasp.capture_distance, 0.0, false, 0.2, "m");
   in_range(source, "reaching.lost_timeout", object_lost_timeout, 0.0, false, 60.0, "s");
   gain("passing.gain_translation", passing.gain_translation);
   gain("passing.gain_rotation", passing.gain_rotation);
@@ -217,6 +240,15 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
     return Setter(
         [&, source](const YAML::Node& n, const std::string& k) { field = number(n, k, source); });
   };
+  const auto flag = [&](bool& field) {
+    return Setter([&, source](const YAML::Node& n, const std::string& k) {
+      try {
+        field = n.as<bool>();
+      } catch (const YAML::Exception&) {
+        throw Error(std::string(source) + ": '" + k + "' must be true or false");
+      }
+    });
+  };
   const auto v3 = [&](expr::Vector3& field) {
     return Setter(
         [&, source](const YAML::Node& n, const std::string& k) { field = vector3(n, k, source); });
@@ -247,6 +279,21 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"approach_speed", d(p.reach_approach_speed)},
         {"contact_depth", d(p.reach_contact_depth)},
         {"lost_timeout", d(p.object_lost_timeout)}}},
+      {"approach",
+       {{"shaped", flag(p.approach.shaped)},
+        {"far_speed", d(p.approach.far_speed)},
+        {"near_speed", d(p.approach.near_speed)},
+        {"contact_speed", d(p.approach.contact_speed)},
+        {"near_distance", d(p.approach.near_distance)},
+        {"contact_distance", d(p.approach.contact_distance)},
+        {"rise", d(p.approach.rise)},
+        {"mean_speed", d(p.approach.mean_speed)},
+        {"min_duration", d(p.approach.min_duration)}}},
+      {"grasp",
+       {{"anticipate", flag(p.grasp.anticipate)},
+        {"closing_time", d(p.grasp.closing_time)},
+        {"after_contact", d(p.grasp.after_contact)},
+        {"capture_distance", d(p.grasp.capture_distance)}}},
       {"passing",
        {{"gain_translation", d(p.passing.gain_translation)},
         {"gain_rotation", d(p.passing.gain_rotation)},

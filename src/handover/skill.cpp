@@ -74,6 +74,8 @@ std::string_view to_string(Reason reason) noexcept {
       return "the object fell";
     case Reason::missed_grasp:
       return "the hand closed without the object in it";
+    case Reason::grasped:
+      return "the hand closed on the object before the contact force rose";
   }
   return "unknown";
 }
@@ -83,6 +85,19 @@ constexpr std::size_t kTransitionCapacity = 1024;
 constexpr double kRetractTolerance = 2e-3;  // [rad] joint error at which a retraction is done
 constexpr double kBackOffTime = 1.5;        // [s] backing away from the rod after a timeout
 constexpr double kNoPreference = std::numbers::pi;  // approach cone of a present [rad]
+constexpr double kPredictionStep = 0.005;           // [s] of the time-to-contact prediction
+
+// s(x) of the trajectory's time profile and ds/dx, x the share of a segment's time.
+double profile_value(Profile profile, double x) noexcept {
+  x = std::clamp(x, 0.0, 1.0);
+  if (profile == Profile::linear) return x;
+  return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+}
+double profile_slope(Profile profile, double x) noexcept {
+  if (x <= 0.0 || x >= 1.0) return 0.0;
+  if (profile == Profile::linear) return 1.0;
+  return 30.0 * x * x * (1.0 - x) * (1.0 - x);
+}
 }  // namespace
 
 class HandoverSkill::Impl {
@@ -152,6 +167,11 @@ class HandoverSkill::Impl {
   bool has_retract_turned = false;
   bool retract_is_turned = false;
   expr::Matrix3 reach_start_rotation = expr::Matrix3::Identity();
+  // The reaching trajectory as the skill drives it (the shaped approach): its start and goal, the
+  // progress τ ∈ [0, 1] along it and its rate [1/s], the nominal duration [s].
+  expr::Frame reach_from, reach_to;
+  double reach_tau = 0.0, reach_rate = 1.0, reach_nominal = 1.0;
+  bool reach_shaped = false;
   expr::Vector3 reach_direction = expr::Vector3::Zero();  // preferred approach [m], in {w}
   double reach_cone = 0.0;                                // [rad]
   // The sensor's bias, fixed in {tf} (it turns with the flange), from the last tare [N], [N·m].
@@ -168,9 +188,17 @@ class HandoverSkill::Impl {
   void enter(State to, Reason reason, double t) noexcept;
   void activate(int group) noexcept;
   void plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
-                  const expr::Matrix3& R_obj, double depth, double cone) noexcept;
+                  const expr::Matrix3& R_obj, double depth, double cone, bool shaped) noexcept;
   expr::Frame reach_goal_for(const expr::Frame& object, double depth) const noexcept;
   double approach_time(double standoff) const noexcept;
+  expr::Vector3 setpoint(double tau) const noexcept;
+  double path_speed(double tau) const noexcept;
+  double progress_rate(double tau, double distance) const noexcept;
+  void shape_reach(double t, double dt, const expr::Vector3& object,
+                   const expr::Vector3& tool) noexcept;
+  double time_to_contact(const expr::Vector3& object, const expr::Vector3& tool,
+                         double horizon) const noexcept;
+  void start_passing(const expr::Frame& tool, Reason reason, double t) noexcept;
   void plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::VectorXd& goal) noexcept;
   void capture_passing_target(const expr::Frame& tool) noexcept;
@@ -344,21 +372,107 @@ double HandoverSkill::Impl::approach_time(double standoff) const noexcept {
 }
 
 void HandoverSkill::Impl::plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
-                                     const expr::Matrix3& R_obj, double depth,
-                                     double cone) noexcept {
+                                     const expr::Matrix3& R_obj, double depth, double cone,
+                                     bool shaped) noexcept {
   reach_start_rotation = tool.R;
   reach_direction = target.p - tool.p;
   reach_cone = cone;
   const expr::Frame goal = reach_goal_for(expr::Frame{R_obj, target.p}, depth);
   const double standoff = params.reaching.standoff;
   const double distance = (goal.p - standoff * goal.R.col(0) - tool.p).norm() + standoff;
+  reach_from = tool;
+  reach_to = goal;
+  reach_shaped = shaped;
+  reach_tau = 0.0;
+  // Shaped, the proximity limit replaces the standoff's approach time (shape_reach()).
+  reach_nominal =
+      shaped ? std::max(params.approach.min_duration, distance / params.approach.mean_speed)
+             : std::max({params.reach_min_duration, distance / params.reach_speed,
+                         approach_time(standoff)});
+  reach_rate = 1.0 / reach_nominal;
   controller->set_input(reach_start, tool);
   controller->set_input(reach_goal, goal);
   controller->set_input(reach_object, R_obj);
   controller->set_input(reach_t0, t);
-  controller->set_input(reach_duration,
-                        std::max({params.reach_min_duration, distance / params.reach_speed,
-                                  approach_time(standoff)}));
+  controller->set_input(reach_duration, reach_nominal);
+}
+
+// The set point of add_reaching's trajectory at progress τ (phases.cpp: with a standoff, to the
+// pre-grasp point in the first 1 − approach_share, then along the goal's approach direction) [m].
+expr::Vector3 HandoverSkill::Impl::setpoint(double tau) const noexcept {
+  const ReachingParameters& r = params.reaching;
+  if (r.standoff > 0.0) {
+    const double share = r.approach_share;
+    const expr::Vector3 approach = r.standoff * reach_to.R.col(0);
+    const double s1 = profile_value(r.profile, tau / (1.0 - share));
+    const double s2 = profile_value(r.profile, (tau - (1.0 - share)) / share);
+    return reach_from.p + s1 * (reach_to.p - approach - reach_from.p) + s2 * approach;
+  }
+  return reach_from.p + profile_value(r.profile, tau) * (reach_to.p - reach_from.p);
+}
+
+// |dp/dτ| of the set point [m].
+double HandoverSkill::Impl::path_speed(double tau) const noexcept {
+  const ReachingParameters& r = params.reaching;
+  if (r.standoff > 0.0) {
+    const double share = r.approach_share;
+    const expr::Vector3 approach = r.standoff * reach_to.R.col(0);
+    const double d1 = profile_slope(r.profile, tau / (1.0 - share)) / (1.0 - share);
+    const double d2 = profile_slope(r.profile, (tau - (1.0 - share)) / share) / share;
+    return (d1 * (reach_to.p - approach - reach_from.p) + d2 * approach).norm();
+  }
+  return profile_slope(r.profile, tau) * (reach_to.p - reach_from.p).norm();
+}
+
+// dτ/dt: the nominal 1/duration, or slower where the set point would move faster than the
+// proximity limit at `distance` [m] from the object [1/s].
+double HandoverSkill::Impl::progress_rate(double tau, double distance) const noexcept {
+  const double nominal = 1.0 / reach_nominal;
+  if (!reach_shaped) return nominal;
+  const double g = path_speed(tau);
+  const double v = params.approach.limit(distance);
+  return g * nominal > v ? v / g : nominal;
+}
+
+// The shaped approach (a bound on the reaching dynamics, docs/handover.md): the progress τ
+// advances at progress_rate(), and the trajectory's t0 and duration inputs are set so that the
+// spec's set point is at τ now and moves at dτ/dt = rate (its velocity feed-forward ∂p/∂t is the
+// slowed one).
+void HandoverSkill::Impl::shape_reach(double t, double dt, const expr::Vector3& object,
+                                      const expr::Vector3& tool) noexcept {
+  if (!reach_shaped) return;
+  if (dt > 0.0) reach_tau = std::min(reach_tau + reach_rate * dt, 1.0);
+  const double distance = std::min((setpoint(reach_tau) - object).norm(), (tool - object).norm());
+  reach_rate = std::max(progress_rate(reach_tau, distance), 1e-6);
+  const double duration = 1.0 / reach_rate;
+  controller->set_input(reach_t0, t - reach_tau * duration);
+  controller->set_input(reach_duration, duration);
+}
+
+// The predicted time until the tool reaches the object [s] (at most a little beyond `horizon`):
+// its distance covered at the proximity limit (near the person the limit binds: the tool moves at
+// it), in steps of kPredictionStep · limit.
+double HandoverSkill::Impl::time_to_contact(const expr::Vector3& object, const expr::Vector3& tool,
+                                            double horizon) const noexcept {
+  double d = (tool - object).norm(), elapsed = 0.0;
+  while (d > 0.0 && elapsed <= horizon) {
+    d -= params.approach.limit(d) * kPredictionStep;
+    elapsed += kPredictionStep;
+  }
+  return elapsed;
+}
+
+// Contact (or a grasp closed ahead of it): passing(receive) holds the tool where it is.
+void HandoverSkill::Impl::start_passing(const expr::Frame& tool, Reason reason, double t) noexcept {
+  enter(State::passing_receive, reason, t);
+  passing_since = t;
+  transferred = false;
+  mass = params.object_mass;
+  withdrawn.reset();
+  missed.reset();
+  capture_passing_target(tool);
+  activate(pass_group);
+  output.hand = HandCommand::close;
 }
 
 void HandoverSkill::Impl::plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -517,7 +631,8 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
         enter(State::reaching, Reason::object_entered_workspace, t);
         leaving.reset();
         drop_detector.reset();
-        plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone);
+        plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone,
+                   params.approach.shaped);
         activate(reach_group);
       }
       break;
@@ -525,20 +640,33 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
       if (seen) {
         // Re-planned whenever the object moves: the trajectory's end follows the measured pose;
         // its start and timing stay, so the set point moves continuously.
-        controller->set_input(reach_goal, reach_goal_for(aim, params.reach_contact_depth));
+        reach_to = reach_goal_for(aim, params.reach_contact_depth);
+        controller->set_input(reach_goal, reach_to);
         controller->set_input(reach_object, aim.R);
+      }
+      shape_reach(t, dt, aim.p, tool.p);
+      // Anticipating the contact, the hand starts closing when the predicted time to contact is
+      // its closing time less after_contact (the prediction only within that horizon).
+      if (params.grasp.anticipate && output.hand == HandCommand::open &&
+          in.hand == HandState::open && tracked) {
+        const double lead = params.grasp.closing_time - params.grasp.after_contact;
+        const double reach = params.approach.far_speed * lead + params.reaching.standoff;
+        if ((tool.p - aim.p).norm() < reach && time_to_contact(aim.p, tool.p, lead) <= lead) {
+          output.hand = HandCommand::close;
+        }
       }
       if (contact_norm > params.contact_threshold && tracked &&
           (tool.p - aim.p).norm() <= params.contact_distance) {
-        enter(State::passing_receive, Reason::contact, t);
-        passing_since = t;
-        transferred = false;
-        mass = params.object_mass;
-        withdrawn.reset();
-        missed.reset();
-        capture_passing_target(tool);
-        activate(pass_group);
-        output.hand = HandCommand::close;
+        start_passing(tool, Reason::contact, t);
+      } else if (output.hand == HandCommand::close && in.hand == HandState::closed) {
+        // Closed ahead of the contact force: on the object if it is within the capture distance
+        // of the grasp centre (passing then holds it), else missed: open, and reach again.
+        if (tracked && (tool.p - aim.p).norm() <= params.grasp.capture_distance) {
+          start_passing(tool, Reason::grasped, t);
+        } else {
+          go_idle(Reason::missed_grasp, t, in.q);
+          seen_outside = true;
+        }
       } else if (leaving.update(outside, t, params.intent_leave_time)) {
         go_idle(Reason::object_left_workspace, t, in.q);
       } else if (!in.object_valid && t - last_seen > params.object_lost_timeout) {
@@ -627,7 +755,7 @@ const SkillOutput& HandoverSkill::Impl::step(const SkillInput& in) noexcept {
                 present.R *
                 Eigen::AngleAxisd(std::numbers::pi, expr::Vector3::UnitX()).toRotationMatrix();
           }
-          plan_reach(t, tool, present, present.R, 0.0, kNoPreference);
+          plan_reach(t, tool, present, present.R, 0.0, kNoPreference, false);
           activate(reach_group);
         } else {
           enter(State::idle, Reason::retracted, t);

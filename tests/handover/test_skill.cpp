@@ -20,16 +20,19 @@ constexpr double kDt = 1e-3;
 
 // The skill's parameters for the harness, whose measured wrench has no inertial term: the skill
 // predicts none (hand_mass 0; the hand's weight is in the tared free-hand wrench).
-Parameters harness_parameters() {
+Parameters harness_parameters(bool anticipate = false) {
   Parameters p;
   p.hand_mass = 0.0;
+  p.approach.shaped = anticipate;  // the shaped approach and the hand closing ahead of contact
+  p.grasp.anticipate = anticipate;
   return p;
 }
 
 // A kinematic robot, a scripted person and sensors; the test decides the measured wrench.
 class Harness {
  public:
-  Harness() : panda_(model::RobotModel::panda(kModels)), skill_(panda_, harness_parameters()) {
+  explicit Harness(bool anticipate = false)
+      : panda_(model::RobotModel::panda(kModels)), skill_(panda_, harness_parameters(anticipate)) {
     input_.q = Parameters{}.rest_configuration;
     poses_.resize(static_cast<std::size_t>(panda_.num_links()));
     tool_link_ = static_cast<std::size_t>(panda_.link_index("panda_grasp_centre"));
@@ -263,6 +266,40 @@ TEST(HandoverSkill, AGraspBesideTheRodIsMissedAndRetried) {
   ASSERT_TRUE(h.run_until(1.5, State::reaching));  // once the hand is open (1 s)
 }
 
+// Closing ahead of the contact (grasp.anticipate), the hand closes with the rod not in the palm
+// (the person drew it back 6 cm 0.2 s before the hand had closed): the grasp has failed, the hand
+// re-opens and the robot reaches again.
+TEST(HandoverSkill, AFailedAnticipatedGraspReopensAndRetries) {
+  Harness h(true);
+  h.offer();
+  ASSERT_TRUE(h.run_until(0.2, State::reaching));
+  ASSERT_TRUE(h.run(4.0, [](const SkillOutput& o) { return o.hand == HandCommand::close; }));
+  EXPECT_EQ(h.skill_.state(), State::reaching);  // closing before any contact
+  EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.02);
+  ASSERT_FALSE(h.run(0.8, [](const SkillOutput& o) { return o.state != State::reaching; }));
+  h.object_.p += Vector3(0.06, 0.0, 0.0);  // away from the robot
+  ASSERT_TRUE(h.run_until(1.5, State::idle));
+  EXPECT_EQ(h.skill_.transitions().back().from, State::reaching);
+  EXPECT_EQ(h.skill_.transitions().back().reason, Reason::missed_grasp);
+  EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::open);
+  ASSERT_TRUE(h.run_until(1.5, State::reaching));  // once the hand is open (1 s)
+}
+
+// The same offer without the person drawing back: the hand closes as the palm arrives, with the
+// rod within its capture distance, and passing(receive) starts (reason grasped, or contact if
+// the palm's force came first).
+TEST(HandoverSkill, AnAnticipatedGraspClosesAsThePalmArrives) {
+  Harness h(true);
+  h.offer();
+  ASSERT_TRUE(h.run_until(0.2, State::reaching));
+  ASSERT_TRUE(h.run(4.0, [](const SkillOutput& o) { return o.hand == HandCommand::close; }));
+  const double close_at = h.t_;
+  ASSERT_TRUE(h.run_until(1.5, State::passing_receive));
+  EXPECT_EQ(h.skill_.transitions().back().reason, Reason::grasped);
+  EXPECT_NEAR(h.t_ - close_at, 1.0, 0.01);  // when the hand reported closed
+  EXPECT_LE((h.tool().p - h.object_.p).norm(), 0.02);
+}
+
 // A person who holds on (a spring of `stiffness` at the hand, carrying the weight) until the
 // timeout: the robot waits, the contact force stays low, the hand opens where it is and the robot
 // moves away only once the hand is open.
@@ -447,7 +484,9 @@ TEST(HandoverSkill, BiasIsTaredAndNoiseIsFiltered) {
   ASSERT_FALSE(h.run(3.0, [&](const SkillOutput& o) {
     h.contact = Vector3(noise(rng), noise(rng), noise(rng));
     largest = std::max(largest, o.contact_force.norm());
-    return o.state != State::reaching;
+    // (the hand closing ahead of the contact may start passing, reason grasped: not a contact)
+    return o.state == State::passing_receive &&
+           h.skill_.transitions().back().reason == Reason::contact;
   }));
   EXPECT_LT(largest, 0.5);
 }

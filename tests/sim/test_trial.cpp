@@ -145,6 +145,85 @@ TEST(Trial, HandoverPhasesSplitTheHandoverTime) {
   }
 }
 
+// A nominal offer: the hand starts closing well before the palm touches the rod (timed from the
+// predicted time to contact) and has closed within 0.2 s after it; with the paper's close on
+// contact it starts at the contact and takes the hand's whole closing time.
+struct GraspTiming {
+  double close_command = -1.0, contact = -1.0, closed = -1.0;
+  TrialSummary summary;
+};
+GraspTiming grasp_timing(const handover::Parameters& params) {
+  Trial trial(panda(), scenario("giver_default.yaml"), params);
+  GraspTiming g;
+  while (trial.step()) {
+    if (trial.stage() > 0) continue;
+    const double t = trial.time();
+    const Truth& truth = trial.world().truth();
+    if (g.close_command < 0.0 && trial.output().hand == handover::HandCommand::close) {
+      g.close_command = t;
+    }
+    if (g.contact < 0.0 && truth.holder == RodHolder::human && truth.contact_force > 0.1) {
+      g.contact = t;
+    }
+    if (g.closed < 0.0 && trial.world().measurements().hand == handover::HandState::closed) {
+      g.closed = t;
+    }
+  }
+  g.summary = trial.finish();
+  return g;
+}
+
+TEST(Trial, AnticipatedClosingStartsBeforeContactAndEndsWithin0_2sAfterIt) {
+  handover::Parameters anticipating = parameters(false);
+  anticipating.approach.shaped = true;
+  anticipating.grasp.anticipate = true;
+  const GraspTiming g = grasp_timing(anticipating);
+  ASSERT_TRUE(g.summary.success) << g.summary.failure.value_or("");
+  EXPECT_EQ(g.summary.failed_grasps, 0u);
+  ASSERT_GE(g.close_command, 0.0);
+  ASSERT_GE(g.closed, 0.0);
+  // The palm closes on the rod before or within 0.2 s of touching it (here before: the rod is
+  // captured without a palm contact, contact < 0).
+  if (g.contact >= 0.0) {
+    EXPECT_LT(g.close_command, g.contact - 0.5);  // most of the 1 s closing before the contact
+    EXPECT_LE(g.closed, g.contact + 0.2);
+  }
+  ASSERT_TRUE(g.summary.handover_phases);
+  EXPECT_LE(g.summary.handover_phases->closing_s, 0.2);
+
+  handover::Parameters paper = parameters(false);
+  paper.grasp.anticipate = false;
+  const GraspTiming p = grasp_timing(paper);
+  ASSERT_TRUE(p.summary.success) << p.summary.failure.value_or("");
+  EXPECT_GT(p.close_command, p.contact);
+  EXPECT_NEAR(p.closed - p.close_command, 1.0, 0.01);  // the hand's closing time
+  ASSERT_TRUE(p.summary.handover_phases);
+  EXPECT_GT(p.summary.handover_phases->closing_s, 0.9);
+}
+
+// A fast offer (the person's reach in 0.3 s): the approach is shaped by the proximity to the rod,
+// so the tool is at most 0.25 m/s within 10 cm of the person's hand and 0.15 m/s at contact; the
+// unshaped approach (the standoff's fixed time) is faster there.
+TEST(Trial, TheSpeedLimitsNearThePersonsHandHoldOnAFastOffer) {
+  TrialSpec spec = scenario("giver_default.yaml");
+  for (Scenario& stage : spec.stages)
+    stage.human.reach_duration = 0.3;
+  handover::Parameters shaped = parameters(false);
+  shaped.approach.shaped = true;
+  const TrialSummary s = run_trial(panda(), spec, shaped);
+  ASSERT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_GT(s.peak_approach_speed_mps, 0.5);
+  EXPECT_LE(s.peak_speed_near_hand_mps, 0.25);
+  EXPECT_GT(s.speed_at_contact_mps, 0.0);
+  EXPECT_LE(s.speed_at_contact_mps, 0.15);
+
+  handover::Parameters unshaped = parameters(false);
+  unshaped.approach.shaped = false;
+  unshaped.grasp.anticipate = false;
+  const TrialSummary u = run_trial(panda(), spec, unshaped);
+  EXPECT_GT(std::max(u.peak_speed_near_hand_mps - 0.25, u.speed_at_contact_mps - 0.15), 0.0);
+}
+
 TEST(Trial, SameSeedSameSummaryDifferentSeedDifferentRun) {
   const TrialSummary again = run_trial(panda(), demo_spec(), parameters());
   EXPECT_EQ(summary_json(again), summary_json(demo_summary()));

@@ -33,17 +33,60 @@ struct Workspace {
   bool contains(const expr::Vector3& p, double margin = 0.0) const noexcept;
 };
 
+/// The reach's speed shaped by the tool's proximity to the offered object, which the person's
+/// hand holds (issue 14; not in the paper): the set point's progress along the reaching
+/// trajectory is slowed so that it never moves faster than limit(d), d the distance of the set
+/// point (or the tool, the nearer) to the tracked object. Fast far from the person, slow near
+/// their hand, slower at contact (collaborative-robot practice: ≤ 0.25 m/s near a person's hand).
+struct ApproachParameters {
+  /// Off by default for now (docs/handover.md, "Measured": with it on, tests of the release and
+  /// passing rules fail); false: the trajectory's own timing, with the standoff's approach time.
+  bool shaped = false;
+  double far_speed = 0.95;         ///< anywhere [m/s]
+  double near_speed = 0.20;        ///< within near_distance of the object [m/s]
+  double contact_speed = 0.10;     ///< at the object [m/s]
+  double near_distance = 0.15;     ///< [m]
+  double contact_distance = 0.03;  ///< from contact_speed at 0 to near_speed here [m]
+  double rise = 4.0;  ///< the limit's growth beyond near_distance [(m/s)/m], up to far_speed
+  /// The shaped reach's nominal timing, before the limit slows it: duration = max(min_duration,
+  /// path length / mean_speed) (a minimum-jerk peak of 1.875 × mean_speed) [m/s], [s].
+  double mean_speed = 0.55;
+  double min_duration = 0.6;
+
+  /// The speed limit at distance d [m] from the tracked object [m/s].
+  double limit(double d) const noexcept;
+};
+
+/// When the one-actuator hand closes on an offered object (issue 14). The paper closes it on
+/// contact, and it then takes the hand's whole closing time; anticipating, it starts closing when
+/// the predicted time to contact (the tool's distance to the object covered at the approach's
+/// proximity limit) is closing_time − after_contact, so that it closes as the palm arrives. A
+/// hand that closes before the contact force rose with the tracked object farther than
+/// capture_distance from the grasp centre has missed it: it opens and reaches again (reason
+/// missed_grasp).
+struct GraspParameters {
+  bool anticipate = false;         ///< false: close on contact (the paper; the default for now)
+  double closing_time = 1.0;       ///< the hand's open → closed time [s]
+  double after_contact = 0.1;      ///< the closing is timed to end this long after contact [s]
+  double capture_distance = 0.02;  ///< [m] (the soft hand captures a rod within 2 cm)
+};
+
 /// The handover skill's parameters (docs/handover.md lists every YAML key); the defaults are the
 /// paper's where it gives them.
 struct Parameters {
   ReachingParameters reaching;      ///< eq. 5–8; Table 1 gains
+  ApproachParameters approach;      ///< the reach's speed near the person (issue 14)
+  GraspParameters grasp;            ///< when the hand closes (issue 14)
   PassingParameters passing;        ///< eq. 9–12; Table 1 gains, C_f⁻¹, C_m⁻¹, F_des
   RetractingParameters retracting;  ///< §3.4; gain 3
   Workspace workspace;              ///< where an object counts as offered
 
-  double reach_speed = 0.4;         ///< mean tool speed of a reaching trajectory [m/s]
-  double reach_min_duration = 1.0;  ///< [s]
-  /// Mean tool speed of the final straight approach over the pre-grasp standoff [m/s].
+  /// Mean tool speed of a reaching trajectory [m/s] and its shortest duration [s] (presenting,
+  /// and reaching for the object when the approach is not shaped).
+  double reach_speed = 0.4;
+  double reach_min_duration = 1.0;
+  /// Mean tool speed of the final straight approach over the pre-grasp standoff, when the
+  /// approach is not shaped (approach.shaped = false) [m/s].
   double reach_approach_speed = 0.2;
   /// The reach ends this far past the rod's axis along the approach direction (x of {tf}) [m], so
   /// the palm presses on the offered rod and the contact threshold is crossed at once.

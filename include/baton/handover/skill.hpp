@@ -53,6 +53,7 @@ enum class Reason : std::uint8_t {
   object_withdrawn,  ///< in passing, the object went away from the hand
   object_dropped,    ///< the object fell before the hand held it
   missed_grasp,      ///< the hand closed beside the object: open it and reach again
+  grasped,           ///< the hand, closing ahead of the contact, closed with the object in the palm
 };
 /// Snake-case name ("contact", "released", ...).
 std::string_view to_string(Reason reason) noexcept;
