@@ -260,15 +260,6 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
       field = Eigen::Map<const Eigen::VectorXd>(v.data(), 7);
     });
   };
-  const auto flag = [&](bool& field) {
-    return Setter([&, source](const YAML::Node& n, const std::string& k) {
-      try {
-        field = n.as<bool>();
-      } catch (const YAML::Exception&) {
-        throw Error(std::string(source) + ": '" + k + "' must be true or false");
-      }
-    });
-  };
   const auto prof = [&](Profile& field) {
     return Setter(
         [&, source](const YAML::Node& n, const std::string& k) { field = profile(n, k, source); });
