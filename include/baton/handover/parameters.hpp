@@ -43,16 +43,19 @@ struct ApproachParameters {
   /// Off by default for now (docs/handover.md, "Measured": with it on, tests of the release and
   /// passing rules fail); false: the trajectory's own timing, with the standoff's approach time.
   bool shaped = false;
-  double far_speed = 0.95;         ///< anywhere [m/s]
-  double near_speed = 0.20;        ///< within near_distance of the object [m/s]
-  double contact_speed = 0.10;     ///< at the object [m/s]
-  double near_distance = 0.15;     ///< [m]
+  double far_speed = 0.95;      ///< anywhere [m/s]
+  double near_speed = 0.20;     ///< within near_distance of the object [m/s]
+  double contact_speed = 0.10;  ///< at the object [m/s]
+  /// [m]. 0.18 m, not 0.15: the person's hand lies 9–19 cm below the grasp, and with the
+  /// avoidance rows' feed-forward the tool came within 10 cm of the hand at 0.253 m/s on a 0.3 s
+  /// offer (test Trial.TheSpeedLimitsNearThePersonsHandHoldOnAFastOffer; 0.235 m/s at 0.18 m).
+  double near_distance = 0.18;
   double contact_distance = 0.03;  ///< from contact_speed at 0 to near_speed here [m]
   double rise = 4.0;  ///< the limit's growth beyond near_distance [(m/s)/m], up to far_speed
   /// The shaped reach's nominal timing, before the limit slows it: duration = max(min_duration,
   /// path length / mean_speed) (a minimum-jerk peak of 1.875 × mean_speed) [m/s], [s].
   double mean_speed = 0.55;
-  double min_duration = 0.6;
+  double min_duration = 0.6;  ///< [s]: see mean_speed
 
   /// The speed limit at distance d [m] from the tracked object [m/s].
   double limit(double d) const noexcept;
@@ -88,7 +91,7 @@ struct Parameters {
   /// Mean tool speed of a reaching trajectory [m/s] and its shortest duration [s] (presenting,
   /// and reaching for the object when the approach is not shaped).
   double reach_speed = 0.4;
-  double reach_min_duration = 1.0;
+  double reach_min_duration = 1.0;  ///< [s]: see reach_speed
   /// Mean tool speed of the final straight approach over the pre-grasp standoff, when the
   /// approach is not shaped (approach.shaped = false) [m/s].
   double reach_approach_speed = 0.2;
