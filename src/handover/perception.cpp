@@ -99,8 +99,9 @@ bool DropDetector::update(double t, const expr::Vector3& position, bool valid) n
     const Sample& s = ring_[i];
     if (t - s.t > p_.window) continue;
     const double fall = s.p.z() - p.z();
+    if (fall < p_.fall) continue;
     const double side = std::hypot(p.x() - s.p.x(), p.y() - s.p.y());
-    dropped_ = fall >= p_.fall && side <= p_.max_side_share * fall;
+    dropped_ = side <= p_.max_side_share * fall;
   }
   return dropped_;
 }

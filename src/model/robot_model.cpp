@@ -282,6 +282,12 @@ class ModelBuilder {
           throw Error(std::string(source) + ": joint '" + joint->name + "': axis is zero");
         }
         entry.axis /= norm;
+        for (int k = 0; k < 3; ++k) {
+          if (std::abs(entry.axis[k]) == 1.0) {
+            entry.unit_axis = k;
+            entry.axis_sign = entry.axis[k];
+          }
+        }
         entry.column = static_cast<int>(model.joints_.size());
         model.joints_.push_back(make_joint(*joint, entry, source));
       }
@@ -433,6 +439,14 @@ void RobotModel::forward_kinematics(const Eigen::Ref<const Eigen::VectorXd>& q,
       const double value = q[link.column];
       if (link.type == JointType::prismatic) {
         pose.p += pose.R * (link.axis * value);
+      } else if (link.unit_axis >= 0) {
+        // R·Rot(±e_k, q): the other two columns turn in their plane, column k stays.
+        const int k = link.unit_axis;
+        const int a = (k + 1) % 3, b = (k + 2) % 3;
+        const double c = std::cos(value), s = link.axis_sign * std::sin(value);
+        const Vector3 ca = pose.R.col(a), cb = pose.R.col(b);
+        pose.R.col(a) = c * ca + s * cb;
+        pose.R.col(b) = c * cb - s * ca;
       } else {
         pose.R = pose.R * Eigen::AngleAxisd(value, link.axis).toRotationMatrix();
       }

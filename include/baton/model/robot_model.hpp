@@ -149,7 +149,9 @@ class RobotModel {
     expr::Frame origin;                 // joint frame in the parent link frame
     JointType type = JointType::fixed;  // type of the joint from the parent
     expr::Vector3 axis = expr::Vector3::UnitZ();
-    int column = -1;  // actuated joint column, -1 if fixed or locked
+    int column = -1;         // actuated joint column, -1 if fixed or locked
+    int unit_axis = -1;      // 0, 1 or 2 if axis is ±x, ±y or ±z exactly, else -1 (fast FK path)
+    double axis_sign = 1.0;  // the sign of that unit axis
   };
 
   std::string name_;
