@@ -390,7 +390,7 @@ int campaign(const CampaignCommandOptions& o) {
   }
   run.world = world_factory(world);
   info.world = std::string(sim::to_string(world));
-  protocol.modifiers.push_back([world](sim::Offer& offer) { offer.scenario.world.kind = world; });
+  protocol.set_world(world);
   info.reaching = o.linear                                                       ? "paper (linear)"
                   : run.parameters.reaching.profile == handover::Profile::linear ? "linear"
                                                                                  : "minimum_jerk";

@@ -16,9 +16,11 @@ class CampaignResult:
 
 
 def setup(protocol="paper28", n=None, seed=1, parameters=None, shard=None, bidirectional=False,
-          linear=False, jobs=1, params=""):
+          linear=False, jobs=1, params="", world=None):
     """What `baton campaign` sets up before running: the sim.Protocol, the sim.CampaignOptions and
-    the sim.CampaignInfo (summary.json's identity; `params` is its parameter-file entry)."""
+    the sim.CampaignInfo (summary.json's identity; `params` is its parameter-file entry). world:
+    None (the protocol's own: a file's `world:`, else kinematic), a sim.WorldKind or its name
+    ("kinematic", "mujoco"), as `--world`."""
     sim = _baton.sim
     handover = _baton.handover
     n_given = n is not None
@@ -26,6 +28,8 @@ def setup(protocol="paper28", n=None, seed=1, parameters=None, shard=None, bidir
     prot = sim.make_protocol(protocol, n if n_given else 100, seed)
     if n_given and not generated:
         prot.truncate(n)
+    if world is not None:
+        prot.set_world(world)
     if parameters is None:
         parameters = handover.Parameters()
         parameters.robot_to_human = False
@@ -53,19 +57,23 @@ def setup(protocol="paper28", n=None, seed=1, parameters=None, shard=None, bidir
         info.reaching = "minimum_jerk"
     info.bidirectional = parameters.robot_to_human
     info.params = params
+    info.world = prot.world.name
     return prot, options, info
 
 
 def campaign(model, protocol="paper28", n=None, seed=1, parameters=None, jobs=1, shard=None,
-             bidirectional=False, linear=False):
+             bidirectional=False, linear=False, world=None):
     """Runs a campaign as `baton campaign --protocol PROTOCOL [--n N] --seed SEED --jobs JOBS
-    [--shard K/N] [--bidirectional] [--linear]` does.
+    [--shard K/N] [--bidirectional] [--linear] [--world WORLD]` does.
 
     protocol: "paper28", "random", "workspace" or a protocol file; n: the number of offers
     (generated protocols: default 100 as the CLI; fixed ones: the first n); parameters: a
     handover.Parameters, used as given (default: the defaults with robot_to_human off, as the
-    CLI without --params); bidirectional turns robot_to_human on; shard: "K/N" or a sim.Shard.
+    CLI without --params); bidirectional turns robot_to_human on; shard: "K/N" or a sim.Shard;
+    world: None (the protocol's), a sim.WorldKind or "kinematic"/"mujoco" (sim.has_mujoco says
+    whether this baton has the physics world).
     """
-    prot, options, info = setup(protocol, n, seed, parameters, shard, bidirectional, linear, jobs)
+    prot, options, info = setup(protocol, n, seed, parameters, shard, bidirectional, linear, jobs,
+                                world=world)
     rows = _baton.sim.run_campaign(model, prot, options)
     return CampaignResult(info, rows, _baton.sim.summarize(info, rows))

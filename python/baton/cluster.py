@@ -70,7 +70,8 @@ def _campaign_setup(request):
     text, source, info_params = request["params"]
     return setup(request["protocol"], request["n"], request["seed"],
                  _skill_parameters(text, source), request.get("shard"),
-                 request["bidirectional"], request["linear"], 1, info_params)
+                 request["bidirectional"], request["linear"], 1, info_params,
+                 request.get("world"))
 
 
 def run_shard(request):
@@ -86,10 +87,15 @@ def _threads(client):
     return max(1, sum(client.nthreads().values()))
 
 
-def _request(protocol, n, seed, params, bidirectional, linear):
+def _world_name(world):
+    """`world` (None, a sim.WorldKind or its name) as a picklable name or None."""
+    return world.name if isinstance(world, _baton.sim.WorldKind) else world
+
+
+def _request(protocol, n, seed, params, bidirectional, linear, world):
     request = {"protocol": os.fspath(protocol), "n": n, "seed": seed,
                "params": _parameter_text(params), "bidirectional": bidirectional,
-               "linear": linear}
+               "linear": linear, "world": _world_name(world)}
     _, _, info = _campaign_setup(request)  # bad options fail here, before any task is sent
     return request, info.offers
 
@@ -126,10 +132,13 @@ def _merge_into(outputs, out):
 
 
 def campaign(client, protocol="paper28", n=None, seed=1, params=None, shards=None,
-             bidirectional=False, linear=False, out=None):
+             bidirectional=False, linear=False, out=None, world=None):
     """Runs a campaign as `baton campaign --protocol PROTOCOL [--n N] --seed SEED [--params FILE]
-    [--bidirectional] [--linear]` on the Dask cluster of `client` (a distributed.Client), split
-    into `shards` tasks (default: one per worker thread, at most one per trial).
+    [--bidirectional] [--linear] [--world WORLD]` on the Dask cluster of `client` (a
+    distributed.Client), split into `shards` tasks (default: one per worker thread, at most one
+    per trial). world: None (the protocol's), a sim.WorldKind or "kinematic"/"mujoco" (physics
+    campaigns are where a cluster pays: a MuJoCo paper28 trial costs ≈ 9× a kinematic one,
+    docs/python.md).
 
     params: None (the defaults, robot_to_human off), a parameter file's path (read here, sent as
     text; summary.json names it, as the CLI's does) or a dict of its sections
@@ -138,7 +147,7 @@ def campaign(client, protocol="paper28", n=None, seed=1, params=None, shards=Non
     nothing on disk. Returns a CampaignResult; raises baton.Error for bad options before any task
     runs.
     """
-    request, offers = _request(protocol, n, seed, params, bidirectional, linear)
+    request, offers = _request(protocol, n, seed, params, bidirectional, linear, world)
     futures = _submit(client, request, offers, shards if shards else _threads(client))
     return _merge_into(client.gather(futures), out)
 
@@ -192,7 +201,7 @@ class SweepPoint:
 
 
 def sweep(client, settings, out, protocol="paper28", n=None, seed=1, base=None, shards=None,
-          bidirectional=False, linear=False):
+          bidirectional=False, linear=False, world=None):
     """One campaign per setting on the cluster of `client`, all shards of all settings in flight
     at once. Setting i's parameters (`base` with the setting over it) are written to
     out/setting-ii/params.yaml and its campaign to out/setting-ii/ (trials.csv, summary.json naming
@@ -210,7 +219,8 @@ def sweep(client, settings, out, protocol="paper28", n=None, seed=1, base=None, 
         folder.mkdir(parents=True, exist_ok=True)
         params_file = folder / "params.yaml"
         params_file.write_text(yaml.safe_dump(sections(setting, base), sort_keys=False))
-        request, offers = _request(protocol, n, seed, str(params_file), bidirectional, linear)
+        request, offers = _request(protocol, n, seed, str(params_file), bidirectional, linear,
+                                   world)
         pending.append((setting, str(params_file), folder, _submit(client, request, offers, shards)))
     points = [SweepPoint(setting, params_file, _merge(client.gather(futures), folder))
               for setting, params_file, folder, futures in pending]

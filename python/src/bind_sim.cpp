@@ -4,10 +4,14 @@
 #include <memory>
 #include <optional>
 
+#include "baton/error.hpp"
 #include "baton/sim/campaign.hpp"
 #include "baton/sim/recorder.hpp"
 #include "baton/sim/trial.hpp"
 #include "common.hpp"
+#ifdef BATON_HAVE_MUJOCO
+#include "baton/sim/mujoco_world.hpp"
+#endif
 
 namespace baton::python {
 
@@ -35,6 +39,49 @@ const TrialSummary& run(Trial& trial, const std::optional<std::filesystem::path>
   return trial.summary();
 }
 
+/// The factory of `kind`'s world, as the CLI builds it: the MuJoCo world from the Panda of the
+/// models folder this copy of baton was built or installed with.
+sim::WorldFactory world_factory(sim::WorldKind kind) {
+  if (kind == sim::WorldKind::kinematic) return sim::kinematic_world_factory();
+#ifdef BATON_HAVE_MUJOCO
+  const auto models =
+      py::module_::import("baton._config").attr("MODELS_DIR").cast<std::filesystem::path>();
+  return sim::mujoco_world_factory(models / "panda" / "panda.urdf");
+#else
+  throw Error(
+      "the mujoco world: this baton was built without MuJoCo (install libmujoco-dev with "
+      "scripts/install-deps, then rebuild)");
+#endif
+}
+
+/// `world` (None, a WorldKind or its name) as a kind; None gives `fallback`.
+sim::WorldKind world_kind(const py::object& world, sim::WorldKind fallback) {
+  if (world.is_none()) return fallback;
+  if (py::isinstance<sim::WorldKind>(world)) return world.cast<sim::WorldKind>();
+  if (py::isinstance<py::str>(world)) {
+    const auto name = world.cast<std::string>();
+    const auto kind = sim::world_kind_from_string(name);
+    if (!kind) throw py::value_error("world: '" + name + "' is not a world (kinematic or mujoco)");
+    return *kind;
+  }
+  throw py::type_error("world: expected None, a sim.WorldKind or 'kinematic'/'mujoco'");
+}
+
+/// `spec` with every stage in `world` (None: the first stage's own), and that world's factory.
+sim::WorldFactory trial_world(sim::TrialSpec& spec, const py::object& world) {
+  if (spec.stages.empty()) throw py::value_error("spec: a trial needs at least one stage");
+  const sim::WorldKind kind = world_kind(world, spec.stages.front().world.kind);
+  for (sim::Scenario& stage : spec.stages)
+    stage.world.kind = kind;
+  return world_factory(kind);
+}
+
+/// The options with the protocol's world (Protocol.world) built.
+sim::CampaignOptions with_world(const sim::Protocol& protocol, sim::CampaignOptions options) {
+  options.world = world_factory(protocol.world);
+  return options;
+}
+
 template <class T>
 py::array_t<double> vec3(const T& v) {
   return copy_array(v.data(), 3);
@@ -43,7 +90,19 @@ py::array_t<double> vec3(const T& v) {
 }  // namespace
 
 void bind_sim(py::module_& m) {
+  py::enum_<sim::WorldKind>(m, "WorldKind", "The world a trial runs in (docs/physics.md).")
+      .value("kinematic", sim::WorldKind::kinematic)
+      .value("mujoco", sim::WorldKind::mujoco);
+#ifdef BATON_HAVE_MUJOCO
+  m.attr("has_mujoco") = true;
+#else
+  m.attr("has_mujoco") = false;
+#endif
   py::class_<sim::Scenario>(m, "Scenario", "One stage of a trial (docs/sim.md keys).")
+      .def_property(
+          "world", [](const sim::Scenario& s) { return s.world.kind; },
+          [](sim::Scenario& s, sim::WorldKind kind) { s.world.kind = kind; },
+          "The world it runs in (the `world:` key).")
       .def_readwrite("name", &sim::Scenario::name)
       .def_readwrite("seed", &sim::Scenario::seed)
       .def_readwrite("duration", &sim::Scenario::duration)
@@ -137,9 +196,18 @@ void bind_sim(py::module_& m) {
 
   py::class_<Trial>(m, "Trial", "One simulated handover: the skill driving the simulated world.")
       // The trial points into the robot model: keep it alive.
-      .def(py::init<const model::RobotModel&, sim::TrialSpec, const handover::Parameters&>(),
+      .def(py::init([](const model::RobotModel& model, sim::TrialSpec spec,
+                       const handover::Parameters& parameters, const py::object& world) {
+             sim::WorldFactory factory = trial_world(spec, world);
+             return std::make_unique<Trial>(model, std::move(spec), parameters, std::move(factory));
+           }),
            py::arg("model"), py::arg("spec"), py::arg("parameters") = handover::Parameters{},
-           py::keep_alive<1, 2>())
+           py::arg("world") = py::none(), py::keep_alive<1, 2>(),
+           "world: None (the spec's own `world:`), a sim.WorldKind or its name (overrides every "
+           "stage's, as `--world` does).")
+      .def(
+          "world_name", [](const Trial& t) { return t.world().name(); },
+          "The world backend's name (\"kinematic\", \"mujoco\").")
       .def(
           "step", [](Trial& t) { return t.step(nullptr); }, "One cycle; False once it has ended.")
       .def("run", &run, py::arg("csv_file") = py::none(), py::return_value_policy::copy,
@@ -152,21 +220,31 @@ void bind_sim(py::module_& m) {
       .def("state", [](const Trial& t) { return t.skill().state(); });
   m.def(
       "run_trial",
-      [](const model::RobotModel& model, const sim::TrialSpec& spec,
+      [](const model::RobotModel& model, sim::TrialSpec spec,
          const handover::Parameters& parameters,
-         const std::optional<std::filesystem::path>& csv_file) {
-        Trial trial(model, spec, parameters);
+         const std::optional<std::filesystem::path>& csv_file, const py::object& world) {
+        sim::WorldFactory factory = trial_world(spec, world);
+        Trial trial(model, std::move(spec), parameters, std::move(factory));
         return run(trial, csv_file);
       },
       py::arg("model"), py::arg("spec"), py::arg("parameters") = handover::Parameters{},
-      py::arg("csv_file") = py::none(), py::return_value_policy::copy);
+      py::arg("csv_file") = py::none(), py::arg("world") = py::none(),
+      py::return_value_policy::copy, "As Trial(model, spec, parameters, world).run(csv_file).");
 
   // Campaigns.
   py::class_<sim::Protocol>(m, "Protocol", "A campaign's offers.")
       .def_readonly("name", &sim::Protocol::name)
       .def("size", &sim::Protocol::size)
       .def("__len__", &sim::Protocol::size)
-      .def("truncate", &sim::Protocol::truncate, py::arg("n"));
+      .def("truncate", &sim::Protocol::truncate, py::arg("n"))
+      .def_readonly("world", &sim::Protocol::world,
+                    "The world its trials run in (the file's `world:`, or set_world's).")
+      .def(
+          "set_world",
+          [](sim::Protocol& p, const py::object& world) {
+            p.set_world(world_kind(world, p.world));
+          },
+          py::arg("world"), "Runs every offer in `world` (a WorldKind or its name), as --world.");
   m.def("make_protocol", &sim::make_protocol, py::arg("name_or_file"), py::arg("n") = 1,
         py::arg("seed") = 1, "paper28, random or workspace (n offers from seed), or a file.");
   m.def("paper28_protocol", [] { return sim::paper28_protocol(); });
@@ -245,11 +323,12 @@ void bind_sim(py::module_& m) {
       "run_campaign",
       [](const model::RobotModel& model, const sim::Protocol& protocol,
          const sim::CampaignOptions& options) {
+        const sim::CampaignOptions run = with_world(protocol, options);
         py::gil_scoped_release release;
-        return sim::run_campaign(model, protocol, options);
+        return sim::run_campaign(model, protocol, run);
       },
       py::arg("model"), py::arg("protocol"), py::arg("options") = sim::CampaignOptions{},
-      "The rows of the shard's trials, in index order.");
+      "The rows of the shard's trials, in index order, in the protocol's world (Protocol.world).");
 
   py::class_<sim::CampaignInfo>(m, "CampaignInfo", "What identifies a campaign.")
       .def(py::init<>())
@@ -259,7 +338,8 @@ void bind_sim(py::module_& m) {
       .def_readwrite("reaching", &sim::CampaignInfo::reaching)
       .def_readwrite("bidirectional", &sim::CampaignInfo::bidirectional)
       .def_readwrite("params", &sim::CampaignInfo::params)
-      .def_readwrite("replay", &sim::CampaignInfo::replay);
+      .def_readwrite("replay", &sim::CampaignInfo::replay)
+      .def_readwrite("world", &sim::CampaignInfo::world);
   py::class_<sim::CampaignSummary>(m, "CampaignSummary")
       .def_readonly("info", &sim::CampaignSummary::info)
       .def_readonly("trials", &sim::CampaignSummary::trials)

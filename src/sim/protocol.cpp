@@ -389,6 +389,11 @@ void Protocol::truncate(std::size_t n) {
   }
 }
 
+void Protocol::set_world(WorldKind kind) {
+  world = kind;
+  modifiers.push_back([kind](Offer& offer) { offer.scenario.world.kind = kind; });
+}
+
 bool Envelope::contains(const Vector3& p, double tolerance) const noexcept {
   const double to_shoulder = (p - Vector3(0.0, 0.0, shoulder_height)).norm();
   const double reach = std::hypot(p.x(), p.y());

@@ -70,6 +70,17 @@ def test_a_parameter_file_and_a_bidirectional_campaign_equal_the_clis(tmp_path, 
     assert same_outputs(single, dask_out)
 
 
+@pytest.mark.skipif(not baton.sim.has_mujoco, reason="built without MuJoCo")
+def test_a_physics_campaign_on_two_workers_equals_the_clis(tmp_path, client):
+    single = tmp_path / "single"
+    cli_campaign(single, "--protocol", "paper28", "--n", "4", "--world", "mujoco")
+    dask_out = tmp_path / "dask"
+    result = cluster.campaign(client, "paper28", n=4, shards=2, out=dask_out,
+                              world=baton.sim.WorldKind.mujoco)
+    assert result.info.world == "mujoco"
+    assert same_outputs(single, dask_out)
+
+
 def test_bad_options_raise_before_any_task(client):
     with pytest.raises(baton.Error, match="nope"):
         cluster.campaign(client, "nope")

@@ -94,6 +94,54 @@ def test_a_campaign_from_python_equals_the_clis(tmp_path, panda):
     assert baton.sim.rows_csv(merged) == (cli_out / "trials.csv").read_text()
 
 
+needs_mujoco = pytest.mark.skipif(not baton.sim.has_mujoco, reason="built without MuJoCo")
+
+
+@needs_mujoco
+def test_a_physics_trial_from_python_equals_the_clis(tmp_path, panda):
+    scenario = SCENARIOS / "giver_default.yaml"
+    cli_out = tmp_path / "cli"
+    cli = subprocess.run([str(CLI), "simulate", str(scenario), "--world", "mujoco", "--out",
+                          str(cli_out), "--no-figures"], stdout=subprocess.DEVNULL)
+    spec = baton.sim.load_trial(scenario)
+    assert spec.stages[0].world == baton.sim.WorldKind.kinematic
+    summary = baton.sim.run_trial(panda, spec, baton.handover.Parameters(), world="mujoco")
+    assert summary.to_json() + "\n" == (cli_out / "summary.json").read_text()
+    assert cli.returncode == (0 if summary.success else 2)  # 2: the trial ran and failed
+    trial = baton.sim.Trial(panda, spec, world=baton.sim.WorldKind.mujoco)
+    assert trial.world_name() == "mujoco"
+    # The kinematic world gives another trial (the comparison can fail).
+    kinematic = baton.sim.run_trial(panda, spec, baton.handover.Parameters())
+    assert kinematic.to_json() != summary.to_json()
+
+
+def test_a_bad_world_raises(panda):
+    spec = baton.sim.load_trial(SCENARIOS / "giver_default.yaml")
+    with pytest.raises(ValueError, match="'physics' is not a world"):
+        baton.sim.run_trial(panda, spec, world="physics")
+    with pytest.raises(TypeError, match="world"):
+        baton.sim.Trial(panda, spec, world=3)
+    with pytest.raises(ValueError, match="'physics' is not a world"):
+        baton.sim.campaign(panda, "paper28", n=1, world="physics")
+
+
+@needs_mujoco
+def test_a_physics_campaign_from_python_equals_the_clis(tmp_path, panda):
+    cli_out = tmp_path / "cli"
+    subprocess.run([str(CLI), "campaign", "--protocol", "paper28", "--n", "3", "--world",
+                    "mujoco", "--jobs", "2", "--out", str(cli_out), "--no-figures"], check=True,
+                   stdout=subprocess.DEVNULL)
+    result = baton.sim.campaign(panda, "paper28", n=3, jobs=2, world="mujoco")
+    assert result.info.world == "mujoco"
+    out = tmp_path / "py"
+    baton.sim.write_campaign(str(out), result.info, result.rows)
+    for name in ("trials.csv", "summary.json"):
+        assert (out / name).read_text() == (cli_out / name).read_text(), name
+    kinematic = baton.sim.campaign(panda, "paper28", n=3, jobs=2)
+    assert kinematic.info.world == "kinematic"
+    assert [r.handover_time_s for r in kinematic.rows] != [r.handover_time_s for r in result.rows]
+
+
 def test_the_handover_skill_from_a_driver_loop(panda):
     skill = baton.handover.HandoverSkill(panda, baton.handover.Parameters())
     q = baton.model.panda_ready_configuration()

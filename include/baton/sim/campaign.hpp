@@ -114,6 +114,9 @@ struct Protocol {
   Offer offer(std::size_t i) const;
   /// Keeps the first n offers.
   void truncate(std::size_t n);
+  /// Runs every offer in `kind` (`--world`: overrides the file's `world:`); the campaign's
+  /// CampaignOptions::world must build that world.
+  void set_world(WorldKind kind);
 };
 
 /// The scenario every protocol's offer starts from: a giver with the defaults of docs/sim.md, a
