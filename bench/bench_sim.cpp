@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <vector>
 
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/world.hpp"
@@ -24,6 +25,22 @@ Eigen::VectorXd slow_motion(double sign) {
   qd << 0.01, 0.01, -0.01, 0.01, 0.01, -0.01, 0.01;
   return sign * qd;
 }
+
+// The Panda's forward kinematics (every link frame), as the world and the skill run it per cycle.
+void BM_PandaForwardKinematics(benchmark::State& state) {
+  const auto& robot = panda();
+  std::vector<baton::expr::Frame> poses(static_cast<std::size_t>(robot.num_links()));
+  Eigen::VectorXd q = baton::model::panda_ready_configuration();
+  double k = 0.0;
+  baton::bench::time_each_call(state, [&] {
+    q[1] = -0.785 + 1e-3 * k;
+    k = k > 1000.0 ? 0.0 : k + 1.0;
+    robot.forward_kinematics(q, poses);
+    benchmark::DoNotOptimize(poses.back().p.data());
+  });
+  state.counters["links"] = robot.num_links();
+}
+BENCHMARK(BM_PandaForwardKinematics);
 
 void BM_WorldStep_Giver(benchmark::State& state) {
   baton::sim::Scenario s;

@@ -356,6 +356,23 @@ void World::detect_collisions() noexcept {
     part_c[b] = centre(body_[b]);
     part_r[b] = bound(body_[b]);
   }
+  // Two groups of parts, each in one sphere around its parts' spheres: the arm (hand, forearm:
+  // closest_hand's) and the rest; a robot capsule beyond a group's sphere by the margin is
+  // beyond each of its parts.
+  constexpr std::size_t kArm = static_cast<std::size_t>(BodyPart::forearm) + 1;
+  const auto group_sphere = [&](std::size_t first, std::size_t last, Vector3& c, double& r) {
+    c.setZero();
+    for (std::size_t b = first; b < last; ++b)
+      c += part_c[b];
+    c /= static_cast<double>(last - first);
+    r = 0.0;
+    for (std::size_t b = first; b < last; ++b)
+      r = std::max(r, (part_c[b] - c).norm() + part_r[b]);
+  };
+  std::array<Vector3, 2> group_c;
+  std::array<double, 2> group_r;
+  group_sphere(0, kArm, group_c[0], group_r[0]);
+  group_sphere(kArm, kBodyParts, group_c[1], group_r[1]);
   for (std::size_t i = 0; i < n; ++i) {
     cap_centre_[i] = centre(caps[i]);
     cap_bound_[i] = bound(caps[i]);
@@ -365,9 +382,12 @@ void World::detect_collisions() noexcept {
     const Vector3& cap_c = cap_centre_[i];
     const double cap_r = cap_bound_[i];
     // (a) robot vs the person's body.
+    const std::array<double, 2> group_lower{(cap_c - group_c[0]).norm() - cap_r - group_r[0],
+                                            (cap_c - group_c[1]).norm() - cap_r - group_r[1]};
     for (std::size_t b = 0; b < kBodyParts; ++b) {
       const WorldCapsule& part = body_[b];
-      const double lower = (cap_c - part_c[b]).norm() - cap_r - part_r[b];
+      const double far = group_lower[b < kArm ? 0 : 1];
+      const double lower = far > margin ? far : (cap_c - part_c[b]).norm() - cap_r - part_r[b];
       const double d = lower > margin ? lower : capsule_distance(caps[i], part);
       closest = std::min(closest, d);
       if (b <= static_cast<std::size_t>(BodyPart::forearm))
