@@ -71,7 +71,7 @@ struct FileReport {
 std::string failure_text(int index, const qp::Result& r) {
   std::string text = fmt::format("instance {}: {}", index, qp::to_string(r.status));
   const qp::Fault& f = r.fault;
-  if (f.field != qp::Field::none || f.reason != qp::Reason::none) {
+  if (f.field != qp::Field::none || f.reason != qp::FaultReason::none) {
     text += fmt::format(" ({}{}{}: {})", qp::to_string(f.field),
                         f.row >= 0 ? fmt::format(" row {}", f.row) : std::string(),
                         f.column >= 0 ? fmt::format(" column {}", f.column) : std::string(),
@@ -82,7 +82,7 @@ std::string failure_text(int index, const qp::Result& r) {
 
 /// Accuracy of the solver's current result against an instance's reference.
 void account(const qp::Result& r, const qp::Instance& inst, FileReport& rep) {
-  if (r.status != qp::Status::optimal) {
+  if (r.status != qp::SolveStatus::optimal) {
     ++rep.non_optimal;
     if (rep.failures.size() < 5) rep.failures.push_back(failure_text(inst.index, r));
   }

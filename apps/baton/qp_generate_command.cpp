@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -224,7 +225,7 @@ bool set_reference(qp::Instance& inst, const qp::WorkingSet* warm_default,
   const qp::ProblemView view = inst.problem.view();
   const qp::Result& a = warm_default ? fast.solve(view, *warm_default) : fast.solve(view);
   const qp::Result& b = warm_dual ? dual.solve(view, *warm_dual) : dual.solve(view);
-  if (a.status != qp::Status::optimal || b.status != qp::Status::optimal) return false;
+  if (a.status != qp::SolveStatus::optimal || b.status != qp::SolveStatus::optimal) return false;
   double scale = 1.0, diff = 0.0;
   for (std::size_t i = 0; i < a.x.size(); ++i) {
     scale = std::max(scale, std::abs(b.x[i]));
@@ -312,7 +313,7 @@ qp::InstanceFile sequence_family(Family family, PandaKinematics& k, int count, R
   qp::WorkingSet last_fast = fast.make_working_set(), last_dual = dual.make_working_set();
   for (int step = 0; step < count; ++step) {
     const double t = step * kDt;
-    const double a = phase + 3.14159265358979 * t;
+    const double a = phase + std::numbers::pi * t;
     const Eigen::Vector3d target =
         centre +
         reach * Eigen::Vector3d(std::cos(a) - std::cos(phase), std::sin(a) - std::sin(phase), 0.0);

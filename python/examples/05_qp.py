@@ -32,7 +32,7 @@ def main():
                           uA=[qp.kInfinity, 0.0])
     bad = qp.solve(conflict)
     print(f"conflicting rows: {bad.describe()} (status {bad.status.name}, row {bad.fault.row})")
-    assert bad.status == qp.Status.infeasible
+    assert bad.status == qp.SolveStatus.infeasible
 
 
 if __name__ == "__main__":

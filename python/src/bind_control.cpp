@@ -16,7 +16,7 @@ using control::Controller;
 /// A copy of one cycle's Diagnostics, with the row, constraint and monitors named.
 struct Diagnostics {
   control::Status status = control::Status::ok;
-  qp::Status qp_status = qp::Status::optimal;
+  qp::SolveStatus qp_status = qp::SolveStatus::optimal;
   int qp_iterations = 0, qp_solves = 0, fault_row = -1, fault_joint = -1;
   std::string fault_row_name, fault_constraint, fault_input;
   Eigen::VectorXd error, slack, box_lower, box_upper;

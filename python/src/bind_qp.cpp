@@ -75,12 +75,12 @@ void bind_qp(py::module_& m) {
   m.attr("kInfinity") = qp::kInfinity;
   m.attr("kMaxMagnitude") = qp::kMaxMagnitude;
 
-  py::enum_<qp::Status>(m, "Status")
-      .value("optimal", qp::Status::optimal)
-      .value("iteration_limit", qp::Status::iteration_limit)
-      .value("infeasible", qp::Status::infeasible)
-      .value("invalid_input", qp::Status::invalid_input)
-      .value("numerical_failure", qp::Status::numerical_failure);
+  py::enum_<qp::SolveStatus>(m, "SolveStatus")
+      .value("optimal", qp::SolveStatus::optimal)
+      .value("iteration_limit", qp::SolveStatus::iteration_limit)
+      .value("infeasible", qp::SolveStatus::infeasible)
+      .value("invalid_input", qp::SolveStatus::invalid_input)
+      .value("numerical_failure", qp::SolveStatus::numerical_failure);
   py::enum_<qp::Field>(m, "Field")
       .value("none", qp::Field::none)
       .value("dimensions", qp::Field::dimensions)
@@ -94,20 +94,20 @@ void bind_qp(py::module_& m) {
       .value("A", qp::Field::A)
       .value("lA", qp::Field::lA)
       .value("uA", qp::Field::uA);
-  py::enum_<qp::Reason>(m, "Reason")
-      .value("none", qp::Reason::none)
-      .value("not_finite", qp::Reason::not_finite)
-      .value("negative_weight", qp::Reason::negative_weight)
-      .value("inverted_bounds", qp::Reason::inverted_bounds)
-      .value("equality_not_equal", qp::Reason::equality_not_equal)
-      .value("bad_dimensions", qp::Reason::bad_dimensions)
-      .value("conflicting_constraint", qp::Reason::conflicting_constraint)
-      .value("out_of_range", qp::Reason::out_of_range)
-      .value("overflow", qp::Reason::overflow)
-      .value("not_factorizable", qp::Reason::not_factorizable)
-      .value("non_finite_iterate", qp::Reason::non_finite_iterate);
-  m.def("to_string", [](qp::Status s) { return std::string(qp::to_string(s)); });
-  m.def("to_string", [](qp::Reason r) { return std::string(qp::to_string(r)); });
+  py::enum_<qp::FaultReason>(m, "FaultReason")
+      .value("none", qp::FaultReason::none)
+      .value("not_finite", qp::FaultReason::not_finite)
+      .value("negative_weight", qp::FaultReason::negative_weight)
+      .value("inverted_bounds", qp::FaultReason::inverted_bounds)
+      .value("equality_not_equal", qp::FaultReason::equality_not_equal)
+      .value("bad_dimensions", qp::FaultReason::bad_dimensions)
+      .value("conflicting_constraint", qp::FaultReason::conflicting_constraint)
+      .value("out_of_range", qp::FaultReason::out_of_range)
+      .value("overflow", qp::FaultReason::overflow)
+      .value("not_factorizable", qp::FaultReason::not_factorizable)
+      .value("non_finite_iterate", qp::FaultReason::non_finite_iterate);
+  m.def("to_string", [](qp::SolveStatus s) { return std::string(qp::to_string(s)); });
+  m.def("to_string", [](qp::FaultReason r) { return std::string(qp::to_string(r)); });
   m.def("to_string", [](qp::Field f) { return std::string(qp::to_string(f)); });
   py::enum_<qp::Activity>(m, "Activity")
       .value("inactive", qp::Activity::inactive)
@@ -207,7 +207,7 @@ void bind_qp(py::module_& m) {
           "validate",
           [](const qp::Solver& s, const Problem& p) {
             qp::Fault f;
-            const qp::Status st = s.validate(p.view(), &f);
+            const qp::SolveStatus st = s.validate(p.view(), &f);
             return std::make_pair(st, f);
           },
           py::arg("problem"))

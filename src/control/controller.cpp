@@ -702,7 +702,7 @@ const qp::Result& Controller::Impl::resolve_conflict(const qp::Result& first, in
   const qp::Result* result = &first;
   if (fault_row >= 0) {
     result = &solve(m, ne, ni, me);
-    if (result->status != qp::Status::infeasible) return *result;
+    if (result->status != qp::SolveStatus::infeasible) return *result;
   }
   for (int drop = 0; drop < kMaxConflictDrops; ++drop) {
     const int named = source_of(result->fault);
@@ -715,7 +715,7 @@ const qp::Result& Controller::Impl::resolve_conflict(const qp::Result& first, in
       }
     }
     result = &solve(m, ne, ni, me);
-    if (result->status != qp::Status::infeasible) return *result;
+    if (result->status != qp::SolveStatus::infeasible) return *result;
   }
   blame(source_of(result->fault));
   return *result;
@@ -778,26 +778,26 @@ Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, doub
 
   Status status = Status::ok;
   int fault_row = -1;
-  if (result->status == qp::Status::infeasible) {
+  if (result->status == qp::SolveStatus::infeasible) {
     // Hard constraints conflict: relax hard rows, never the joint-limit box, and name the first
     // row relaxed (docs/control.md, "Hard conflicts").
     status = Status::hard_conflict;
     result = &resolve_conflict(*result, m, ne, ni, me, fault_row);
-  } else if (result->status == qp::Status::optimal) {
+  } else if (result->status == qp::SolveStatus::optimal) {
     remember(*result, ne, ni, me);
   }
   switch (result->status) {
-    case qp::Status::optimal:
-    case qp::Status::infeasible:
+    case qp::SolveStatus::optimal:
+    case qp::SolveStatus::infeasible:
       break;
-    case qp::Status::iteration_limit:
+    case qp::SolveStatus::iteration_limit:
       if (status == Status::ok) status = Status::iteration_limit;
       cold_start = true;
       break;
-    case qp::Status::invalid_input:
+    case qp::SolveStatus::invalid_input:
       brake();
       return finish(Status::invalid_input, source_of(result->fault), result, start);
-    case qp::Status::numerical_failure:
+    case qp::SolveStatus::numerical_failure:
       brake();
       return finish(Status::numerical_failure, source_of(result->fault), result, start);
   }
@@ -836,7 +836,7 @@ Status Controller::Impl::finish(Status status, int fault_row, const qp::Result* 
   }
   Diagnostics& d = diagnostics;
   d.status = status;
-  d.qp_status = result ? result->status : qp::Status::optimal;
+  d.qp_status = result ? result->status : qp::SolveStatus::optimal;
   d.qp_iterations = result ? result->iterations : 0;
   d.qp_solves = solves;
   d.fault_row = fault_row;

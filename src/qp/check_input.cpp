@@ -59,9 +59,9 @@ bool all_valid(const ProblemView& p) noexcept {
   return bad == 0;
 }
 
-Status fail(Fault& fault, Field field, Reason reason, int row, int column = -1) noexcept {
+SolveStatus fail(Fault& fault, Field field, FaultReason reason, int row, int column = -1) noexcept {
   fault = Fault{field, reason, row, column};
-  return Status::invalid_input;
+  return SolveStatus::invalid_input;
 }
 
 /// Checks a row-major rows × cols array: finite and |v| ≤ limit; fills fault with row/column and
@@ -74,11 +74,11 @@ bool check_sides(const double* lo, const double* hi, int count, Field lo_field, 
   for (int i = 0; i < count; ++i) {
     const auto is = static_cast<std::size_t>(i);
     if (!(lo[is] <= kAnyFinite)) {
-      fault = Fault{lo_field, Reason::not_finite, i, -1};
+      fault = Fault{lo_field, FaultReason::not_finite, i, -1};
       return false;
     }
     if (!(hi[is] >= -kAnyFinite)) {
-      fault = Fault{hi_field, Reason::not_finite, i, -1};
+      fault = Fault{hi_field, FaultReason::not_finite, i, -1};
       return false;
     }
   }
@@ -92,7 +92,8 @@ bool check_values(const double* v, int rows, int cols, double limit, Field field
   std::size_t k = 0;
   while (k < count && std::abs(v[k]) <= limit)
     ++k;
-  const Reason reason = std::isfinite(v[k]) ? Reason::out_of_range : Reason::not_finite;
+  const FaultReason reason =
+      std::isfinite(v[k]) ? FaultReason::out_of_range : FaultReason::not_finite;
   if (cols == 1) {
     fault = Fault{field, reason, static_cast<int>(k), -1};
   } else {
@@ -104,7 +105,7 @@ bool check_values(const double* v, int rows, int cols, double limit, Field field
 
 }  // namespace
 
-Status check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) noexcept {
+SolveStatus check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) noexcept {
   fault = Fault{};
   const int n = p.n;
   const int m = p.m;
@@ -112,86 +113,88 @@ Status check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) n
   const auto size_n = static_cast<std::size_t>(n);
   if (n != dims.n || m < 0 || m > dims.m_soft_max || p.ne < 0 || p.ni < 0 ||
       mg > dims.m_general_max || p.me < 0 || p.me > dims.m_elastic_max) {
-    return fail(fault, Field::dimensions, Reason::bad_dimensions, -1);
+    return fail(fault, Field::dimensions, FaultReason::bad_dimensions, -1);
   }
   const auto mn = static_cast<std::size_t>(m) * size_n;
   const auto mgn = static_cast<std::size_t>(mg) * size_n;
-  if (p.J.size() < mn) return fail(fault, Field::J, Reason::bad_dimensions, -1);
+  if (p.J.size() < mn) return fail(fault, Field::J, FaultReason::bad_dimensions, -1);
   if (p.b.size() < static_cast<std::size_t>(m))
-    return fail(fault, Field::b, Reason::bad_dimensions, -1);
+    return fail(fault, Field::b, FaultReason::bad_dimensions, -1);
   if (p.w.size() < static_cast<std::size_t>(m))
-    return fail(fault, Field::w, Reason::bad_dimensions, -1);
-  if (p.wq.size() < size_n) return fail(fault, Field::wq, Reason::bad_dimensions, -1);
-  if (p.lb.size() < size_n) return fail(fault, Field::lb, Reason::bad_dimensions, -1);
-  if (p.ub.size() < size_n) return fail(fault, Field::ub, Reason::bad_dimensions, -1);
+    return fail(fault, Field::w, FaultReason::bad_dimensions, -1);
+  if (p.wq.size() < size_n) return fail(fault, Field::wq, FaultReason::bad_dimensions, -1);
+  if (p.lb.size() < size_n) return fail(fault, Field::lb, FaultReason::bad_dimensions, -1);
+  if (p.ub.size() < size_n) return fail(fault, Field::ub, FaultReason::bad_dimensions, -1);
   if (mg > 0) {
-    if (p.A.size() < mgn) return fail(fault, Field::A, Reason::bad_dimensions, -1);
+    if (p.A.size() < mgn) return fail(fault, Field::A, FaultReason::bad_dimensions, -1);
     if (p.lA.size() < static_cast<std::size_t>(mg))
-      return fail(fault, Field::lA, Reason::bad_dimensions, -1);
+      return fail(fault, Field::lA, FaultReason::bad_dimensions, -1);
     if (p.uA.size() < static_cast<std::size_t>(mg))
-      return fail(fault, Field::uA, Reason::bad_dimensions, -1);
+      return fail(fault, Field::uA, FaultReason::bad_dimensions, -1);
   }
 
   const auto me = static_cast<std::size_t>(p.me);
   if (me > 0) {
-    if (p.E.size() < me * size_n) return fail(fault, Field::E, Reason::bad_dimensions, -1);
-    if (p.lE.size() < me) return fail(fault, Field::lE, Reason::bad_dimensions, -1);
-    if (p.uE.size() < me) return fail(fault, Field::uE, Reason::bad_dimensions, -1);
-    if (p.wE.size() < me) return fail(fault, Field::wE, Reason::bad_dimensions, -1);
+    if (p.E.size() < me * size_n) return fail(fault, Field::E, FaultReason::bad_dimensions, -1);
+    if (p.lE.size() < me) return fail(fault, Field::lE, FaultReason::bad_dimensions, -1);
+    if (p.uE.size() < me) return fail(fault, Field::uE, FaultReason::bad_dimensions, -1);
+    if (p.wE.size() < me) return fail(fault, Field::wE, FaultReason::bad_dimensions, -1);
   }
 
-  if (all_valid(p)) return Status::optimal;
+  if (all_valid(p)) return SolveStatus::optimal;
 
   // Something is wrong: find the first fault, in this order.
   // Finite numbers everywhere; the data of the objective and the rows' normals within
   // kMaxMagnitude (sides: any number but NaN, beyond kInfinity absent; +inf is no lower side and
   // −inf no upper side).
   constexpr double kMax = kMaxMagnitude;
-  if (!check_values(p.J.data(), m, n, kMax, Field::J, fault)) return Status::invalid_input;
-  if (!check_values(p.b.data(), m, 1, kMax, Field::b, fault)) return Status::invalid_input;
-  if (!check_values(p.w.data(), m, 1, kMax, Field::w, fault)) return Status::invalid_input;
-  if (!check_values(p.wq.data(), n, 1, kMax, Field::wq, fault)) return Status::invalid_input;
-  if (!std::isfinite(p.mu)) return fail(fault, Field::mu, Reason::not_finite, -1);
-  if (std::abs(p.mu) > kMax) return fail(fault, Field::mu, Reason::out_of_range, -1);
+  if (!check_values(p.J.data(), m, n, kMax, Field::J, fault)) return SolveStatus::invalid_input;
+  if (!check_values(p.b.data(), m, 1, kMax, Field::b, fault)) return SolveStatus::invalid_input;
+  if (!check_values(p.w.data(), m, 1, kMax, Field::w, fault)) return SolveStatus::invalid_input;
+  if (!check_values(p.wq.data(), n, 1, kMax, Field::wq, fault)) return SolveStatus::invalid_input;
+  if (!std::isfinite(p.mu)) return fail(fault, Field::mu, FaultReason::not_finite, -1);
+  if (std::abs(p.mu) > kMax) return fail(fault, Field::mu, FaultReason::out_of_range, -1);
   if (!check_sides(p.lb.data(), p.ub.data(), n, Field::lb, Field::ub, fault)) {
-    return Status::invalid_input;
+    return SolveStatus::invalid_input;
   }
   if (mg > 0) {
-    if (!check_values(p.A.data(), mg, n, kMax, Field::A, fault)) return Status::invalid_input;
+    if (!check_values(p.A.data(), mg, n, kMax, Field::A, fault)) return SolveStatus::invalid_input;
     if (!check_sides(p.lA.data(), p.uA.data(), mg, Field::lA, Field::uA, fault)) {
-      return Status::invalid_input;
+      return SolveStatus::invalid_input;
     }
   }
 
   if (me > 0) {
-    if (!check_values(p.E.data(), p.me, n, kMax, Field::E, fault)) return Status::invalid_input;
+    if (!check_values(p.E.data(), p.me, n, kMax, Field::E, fault))
+      return SolveStatus::invalid_input;
     if (!check_sides(p.lE.data(), p.uE.data(), p.me, Field::lE, Field::uE, fault)) {
-      return Status::invalid_input;
+      return SolveStatus::invalid_input;
     }
-    if (!check_values(p.wE.data(), p.me, 1, kMax, Field::wE, fault)) return Status::invalid_input;
+    if (!check_values(p.wE.data(), p.me, 1, kMax, Field::wE, fault))
+      return SolveStatus::invalid_input;
   }
 
   // Signs of the weights.
-  if (p.mu < 0.0) return fail(fault, Field::mu, Reason::negative_weight, -1);
+  if (p.mu < 0.0) return fail(fault, Field::mu, FaultReason::negative_weight, -1);
   for (int r = 0; r < p.me; ++r) {
     if (p.wE[static_cast<std::size_t>(r)] < 0.0) {
-      return fail(fault, Field::wE, Reason::negative_weight, r);
+      return fail(fault, Field::wE, FaultReason::negative_weight, r);
     }
   }
   for (int r = 0; r < m; ++r) {
     if (p.w[static_cast<std::size_t>(r)] < 0.0)
-      return fail(fault, Field::w, Reason::negative_weight, r);
+      return fail(fault, Field::w, FaultReason::negative_weight, r);
   }
   for (int i = 0; i < n; ++i) {
     if (p.wq[static_cast<std::size_t>(i)] < 0.0) {
-      return fail(fault, Field::wq, Reason::negative_weight, i);
+      return fail(fault, Field::wq, FaultReason::negative_weight, i);
     }
   }
 
   // Ordered bounds and sides; equalities really equal.
   for (int i = 0; i < n; ++i) {
     if (p.lb[static_cast<std::size_t>(i)] > p.ub[static_cast<std::size_t>(i)]) {
-      return fail(fault, Field::lb, Reason::inverted_bounds, i);
+      return fail(fault, Field::lb, FaultReason::inverted_bounds, i);
     }
   }
   for (int r = 0; r < mg; ++r) {
@@ -199,18 +202,18 @@ Status check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) n
     const double hi = p.uA[static_cast<std::size_t>(r)];
     if (r < p.ne) {
       if (lo != hi || !(std::abs(lo) < kInfinity)) {
-        return fail(fault, Field::lA, Reason::equality_not_equal, r);
+        return fail(fault, Field::lA, FaultReason::equality_not_equal, r);
       }
     } else if (lo > hi) {
-      return fail(fault, Field::lA, Reason::inverted_bounds, r);
+      return fail(fault, Field::lA, FaultReason::inverted_bounds, r);
     }
   }
   for (int r = 0; r < p.me; ++r) {
     if (p.lE[static_cast<std::size_t>(r)] > p.uE[static_cast<std::size_t>(r)]) {
-      return fail(fault, Field::lE, Reason::inverted_bounds, r);
+      return fail(fault, Field::lE, FaultReason::inverted_bounds, r);
     }
   }
-  return Status::optimal;
+  return SolveStatus::optimal;
 }
 
 }  // namespace baton::qp::detail

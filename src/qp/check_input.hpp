@@ -6,8 +6,8 @@
 
 namespace baton::qp::detail {
 
-/// Returns Status::optimal when `p` is valid for a solver of capacity `dims`; otherwise
-/// Status::invalid_input with `fault` naming the field, row and column.
-Status check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) noexcept;
+/// Returns SolveStatus::optimal when `p` is valid for a solver of capacity `dims`; otherwise
+/// SolveStatus::invalid_input with `fault` naming the field, row and column.
+SolveStatus check_input(const ProblemView& p, const Dimensions& dims, Fault& fault) noexcept;
 
 }  // namespace baton::qp::detail

@@ -75,17 +75,17 @@ class Core final : public CoreBase {
   void drop_from_factorization(int pos) noexcept;
   void set_state(int k, Activity a) noexcept;
   // dual_active_set.hpp
-  Status run(const WorkingSet* initial) noexcept;
-  Status add_equalities() noexcept;
+  SolveStatus run(const WorkingSet* initial) noexcept;
+  SolveStatus add_equalities() noexcept;
   void add_working_set(const WorkingSet& initial) noexcept;
   void closed_form() noexcept;
   AddOutcome add_violated(int k, int sign) noexcept;
   [[nodiscard]] int most_violated(int& sign) const noexcept;
   [[nodiscard]] Fault conflict_fault(int k, int sign) const noexcept;
   // fill_result.hpp
-  void fill_result(Status status, Result& out) noexcept;
+  void fill_result(SolveStatus status, Result& out) noexcept;
   // solver.cpp
-  Status solve_inner(const WorkingSet* initial) noexcept;
+  SolveStatus solve_inner(const WorkingSet* initial) noexcept;
   [[nodiscard]] bool find_overflow() noexcept;
   [[nodiscard]] int largest_soft_row() const noexcept;
   void fail_numerically(Fault fault) noexcept;

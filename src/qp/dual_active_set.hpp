@@ -20,7 +20,7 @@ constexpr double kWarmDependentRatio = 1e-12;
 }  // namespace
 
 template <int N>
-Status Core<N>::run(const WorkingSet* initial) noexcept {
+SolveStatus Core<N>::run(const WorkingSet* initial) noexcept {
   const int nn = n();
   q_ = 0;
   drops_ = 0;
@@ -36,11 +36,11 @@ Status Core<N>::run(const WorkingSet* initial) noexcept {
   // Fast exit: nothing to add, the unconstrained minimiser is feasible (𝒥 not needed).
   if (!has_equalities_ && initial == nullptr) {
     int sign = 0;
-    if (most_violated(sign) < 0) return Status::optimal;
+    if (most_violated(sign) < 0) return SolveStatus::optimal;
   }
   reset_factorization();
-  const Status eq = add_equalities();
-  if (eq != Status::optimal) return eq;
+  const SolveStatus eq = add_equalities();
+  if (eq != SolveStatus::optimal) return eq;
   if (initial != nullptr) {
     add_working_set(*initial);
     if (q_ > 0) {
@@ -77,21 +77,21 @@ Status Core<N>::run(const WorkingSet* initial) noexcept {
   for (;;) {
     int sign = 0;
     const int k = most_violated(sign);
-    if (k < 0) return Status::optimal;
+    if (k < 0) return SolveStatus::optimal;
     switch (add_violated(k, sign)) {
       case AddOutcome::added:
       case AddOutcome::skipped:
         break;
       case AddOutcome::infeasible:
-        return Status::infeasible;
+        return SolveStatus::infeasible;
       case AddOutcome::iteration_limit:
-        return Status::iteration_limit;
+        return SolveStatus::iteration_limit;
     }
   }
 }
 
 template <int N>
-Status Core<N>::add_equalities() noexcept {
+SolveStatus Core<N>::add_equalities() noexcept {
   const int nn = n();
   const int total = nn + (use_rows_ ? mg_ : 0);
   // Rows first (the hard equalities of the task), then fixed variables (lb == ub).
@@ -118,9 +118,9 @@ Status Core<N>::add_equalities() noexcept {
           skip_[static_cast<std::size_t>(k)] = drops_ + 1;
           continue;
         }
-        fault_ = Fault{k < nn ? Field::lb : Field::A, Reason::conflicting_constraint,
+        fault_ = Fault{k < nn ? Field::lb : Field::A, FaultReason::conflicting_constraint,
                        k < nn ? k : k - nn, -1};
-        return Status::infeasible;
+        return SolveStatus::infeasible;
       }
       double s = constraint_value(k, 1) - lo;
       const int sign = s > 0.0 ? -1 : 1;
@@ -137,8 +137,8 @@ Status Core<N>::add_equalities() noexcept {
           continue;
         }
         fault_ = k < nn ? conflict_fault(k, sign)
-                        : Fault{Field::A, Reason::conflicting_constraint, k - nn, -1};
-        return Status::infeasible;
+                        : Fault{Field::A, FaultReason::conflicting_constraint, k - nn, -1};
+        return SolveStatus::infeasible;
       }
       const double t = -s / dd2;
       for (int i = 0; i < nn; ++i)
@@ -150,7 +150,7 @@ Status Core<N>::add_equalities() noexcept {
       ++iterations_;
     }
   }
-  return Status::optimal;
+  return SolveStatus::optimal;
 }
 
 template <int N>
@@ -300,7 +300,7 @@ template <int N>
 Fault Core<N>::conflict_fault(int k, int sign) const noexcept {
   const int nn = n();
   if (k >= nn) {
-    return Fault{sign > 0 ? Field::lA : Field::uA, Reason::conflicting_constraint, k - nn, -1};
+    return Fault{sign > 0 ? Field::lA : Field::uA, FaultReason::conflicting_constraint, k - nn, -1};
   }
   int best = -1;
   double weight = 0.0;
@@ -314,11 +314,11 @@ Fault Core<N>::conflict_fault(int k, int sign) const noexcept {
     }
   }
   if (best < 0) {
-    return Fault{sign > 0 ? Field::lb : Field::ub, Reason::conflicting_constraint, k, -1};
+    return Fault{sign > 0 ? Field::lb : Field::ub, FaultReason::conflicting_constraint, k, -1};
   }
   const auto bs = static_cast<std::size_t>(best);
   const Field field = act_eq_[bs] ? Field::A : (act_sign_[bs] > 0 ? Field::lA : Field::uA);
-  return Fault{field, Reason::conflicting_constraint, act_[bs] - nn, -1};
+  return Fault{field, FaultReason::conflicting_constraint, act_[bs] - nn, -1};
 }
 
 template <int N>

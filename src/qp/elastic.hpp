@@ -32,7 +32,7 @@ bool Core<N>::check_elastic_overflow() noexcept {
     if (std::abs(p_.lE[ks]) < kInfinity) side = max2(side, std::abs(p_.lE[ks]));
     if (std::abs(p_.uE[ks]) < kInfinity) side = max2(side, std::abs(p_.uE[ks]));
     if (!std::isfinite(w * s) || !std::isfinite(w * side * norm)) {
-      fault_ = Fault{Field::E, Reason::overflow, k, -1};
+      fault_ = Fault{Field::E, FaultReason::overflow, k, -1};
       return true;
     }
   }

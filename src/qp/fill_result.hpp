@@ -9,7 +9,7 @@
 namespace baton::qp::detail {
 
 template <int N>
-void Core<N>::fill_result(Status status, Result& out) noexcept {
+void Core<N>::fill_result(SolveStatus status, Result& out) noexcept {
   const int nn = n();
   const int m = p_.m;
   const double* __restrict x = x_.data();

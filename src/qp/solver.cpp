@@ -105,24 +105,24 @@ void Core<N>::solve(const ProblemView& p, const WorkingSet* initial, Result& out
   }
   if (check_elastic_overflow()) {
     fail_numerically(fault_);
-    fill_result(Status::numerical_failure, out);
+    fill_result(SolveStatus::numerical_failure, out);
     return;
   }
   // Elastic rows: passes of the inner solve, each warm-started from the last (see elastic.hpp).
   start_elastic(initial);
   const WorkingSet* inner_initial = initial;
-  Status status = Status::optimal;
+  SolveStatus status = SolveStatus::optimal;
   for (;; ++passes_) {
     apply_elastic();
     const int before = iterations_;
     iterations_ = 0;
     status = solve_inner(inner_initial);
     iterations_ += before;
-    if (status != Status::optimal) break;
+    if (status != SolveStatus::optimal) break;
     // This pass's solution is the optimum when the guess it was solved with still holds at it.
     if (!update_elastic_state()) break;
     if (passes_ >= settings_.elastic_passes) {
-      status = Status::iteration_limit;
+      status = SolveStatus::iteration_limit;
       break;
     }
     if (passes_ > 1) {
@@ -151,7 +151,7 @@ void Core<N>::solve(const ProblemView& p, const WorkingSet* initial, Result& out
 // and refined when H is singular), the box-only answer when infeasible. Leaves x_ and the working
 // set; on numerical failure the safe answer (fail_numerically) and that status.
 template <int N>
-Status Core<N>::solve_inner(const WorkingSet* initial) noexcept {
+SolveStatus Core<N>::solve_inner(const WorkingSet* initial) noexcept {
   const int nn = n();
   const ProblemView& p = p_;
   use_rows_ = true;
@@ -159,12 +159,12 @@ Status Core<N>::solve_inner(const WorkingSet* initial) noexcept {
   factored_ = false;
   if (find_overflow()) {
     fail_numerically(fault_);
-    return Status::numerical_failure;
+    return SolveStatus::numerical_failure;
   }
   for (int i = 0; i < ld(); ++i)
     gcur_[static_cast<std::size_t>(i)] = g_[static_cast<std::size_t>(i)];
   const bool fast = !has_row_equalities_ && settings_.box_fast_path;
-  Status status = Status::optimal;
+  SolveStatus status = SolveStatus::optimal;
   bool solved = fast && solve_box(initial);  // factorises H only if it needs the whole factor
   if (!solved) {
     if (!factored_ && !factorize(0.0)) {
@@ -176,8 +176,8 @@ Status Core<N>::solve_inner(const WorkingSet* initial) noexcept {
       shift_ = settings_.regularization * max2(1.0, max_diag);
       for (int attempt = 1; !factorize(shift_); ++attempt) {
         if (attempt >= kMaxRegularizationSteps) {
-          fail_numerically(Fault{Field::none, Reason::not_factorizable, -1, -1});
-          return Status::numerical_failure;
+          fail_numerically(Fault{Field::none, FaultReason::not_factorizable, -1, -1});
+          return SolveStatus::numerical_failure;
         }
         shift_ *= 100.0;
       }
@@ -187,7 +187,7 @@ Status Core<N>::solve_inner(const WorkingSet* initial) noexcept {
     // working set (the primal–dual iterations' last guess is often a poor start).
     status = run(initial);
   }
-  if (status == Status::optimal && shift_ > 0.0) {
+  if (status == SolveStatus::optimal && shift_ > 0.0) {
     // Proximal-point refinement: minimise f(x) + δ/2‖x − x_k‖², warm-started; the fixed point
     // solves the unregularised problem.
     for (int pass = 0; pass < settings_.refinement_passes; ++pass) {
@@ -204,7 +204,7 @@ Status Core<N>::solve_inner(const WorkingSet* initial) noexcept {
       const int iterations = iterations_;
       status = run(&warm_);
       iterations_ = std::max(iterations_, iterations);
-      if (status != Status::optimal) break;
+      if (status != SolveStatus::optimal) break;
       double change = 0.0;
       for (int i = 0; i < nn; ++i) {
         change = max2(change, std::abs(x_[static_cast<std::size_t>(i)] -
@@ -213,7 +213,7 @@ Status Core<N>::solve_inner(const WorkingSet* initial) noexcept {
       if (change <= 1e-14 * (1.0 + xmax)) break;
     }
   }
-  if (status == Status::infeasible) {
+  if (status == SolveStatus::infeasible) {
     // Safe answer: the box-only problem (general rows dropped); bounds are always consistent.
     const Fault fault = fault_;
     const int iterations = iterations_;
@@ -226,8 +226,8 @@ Status Core<N>::solve_inner(const WorkingSet* initial) noexcept {
     iterations_ = 0;
     for (int i = 0; i < nn; ++i)
       gcur_[static_cast<std::size_t>(i)] = g_[static_cast<std::size_t>(i)];
-    const Status box = run(nullptr);
-    if (box != Status::optimal) {
+    const SolveStatus box = run(nullptr);
+    if (box != SolveStatus::optimal) {
       for (int i = 0; i < nn; ++i) {
         const auto is = static_cast<std::size_t>(i);
         x_[is] = std::clamp(x_[is], p.lb[is], p.ub[is]);
@@ -235,7 +235,7 @@ Status Core<N>::solve_inner(const WorkingSet* initial) noexcept {
     }
     fault_ = fault;
     iterations_ += iterations;
-  } else if (status == Status::iteration_limit) {
+  } else if (status == SolveStatus::iteration_limit) {
     for (int i = 0; i < nn; ++i) {
       const auto is = static_cast<std::size_t>(i);
       x_[is] = std::clamp(x_[is], p.lb[is], p.ub[is]);
@@ -253,9 +253,9 @@ Status Core<N>::solve_inner(const WorkingSet* initial) noexcept {
   if (!finite) {
     // Named after the soft row that dominates H and g, the likely cause (huge data in range).
     const int r = largest_soft_row();
-    fail_numerically(r >= 0 ? Fault{Field::J, Reason::non_finite_iterate, r, -1}
-                            : Fault{Field::none, Reason::non_finite_iterate, -1, -1});
-    return Status::numerical_failure;
+    fail_numerically(r >= 0 ? Fault{Field::J, FaultReason::non_finite_iterate, r, -1}
+                            : Fault{Field::none, FaultReason::non_finite_iterate, -1, -1});
+    return SolveStatus::numerical_failure;
   }
   return status;
 }
@@ -278,13 +278,13 @@ bool Core<N>::find_overflow() noexcept {
   if (acc == 0.0) return false;
   for (int r = 0; r < mg_; ++r) {
     if (!std::isfinite(row_norm_[static_cast<std::size_t>(r)])) {
-      fault_ = Fault{Field::A, Reason::overflow, r, -1};
+      fault_ = Fault{Field::A, FaultReason::overflow, r, -1};
       return true;
     }
   }
   const int worst = largest_soft_row();
-  fault_ = worst >= 0 ? Fault{Field::J, Reason::overflow, worst, -1}
-                      : Fault{Field::mu, Reason::overflow, -1, -1};
+  fault_ = worst >= 0 ? Fault{Field::J, FaultReason::overflow, worst, -1}
+                      : Fault{Field::mu, FaultReason::overflow, -1, -1};
   return true;
 }
 
@@ -366,7 +366,7 @@ class Solver::Impl {
 
   const Result& solve(const ProblemView& p, const WorkingSet* initial) noexcept {
     Fault fault;
-    if (detail::check_input(p, dims, fault) != Status::optimal) {
+    if (detail::check_input(p, dims, fault) != SolveStatus::optimal) {
       // Invalid input: all zeros, nothing active, the fault named.
       std::fill(result.x.begin(), result.x.end(), 0.0);
       std::fill(result.soft_residual.begin(), result.soft_residual.end(), 0.0);
@@ -380,7 +380,7 @@ class Solver::Impl {
       std::fill(result.elastic_multiplier.begin(), result.elastic_multiplier.end(), 0.0);
       result.working_set.clear();
       result.elastic_passes = 0;
-      result.status = Status::invalid_input;
+      result.status = SolveStatus::invalid_input;
       result.fault = fault;
       result.iterations = 0;
       result.regularized = false;
@@ -390,7 +390,7 @@ class Solver::Impl {
       return result;
     }
     core->solve(p, initial, result);
-    if (result.status == Status::optimal) {
+    if (result.status == SolveStatus::optimal) {
       std::copy(result.working_set.bounds.begin(), result.working_set.bounds.end(),
                 last.bounds.begin());
       std::copy(result.working_set.rows.begin(), result.working_set.rows.end(), last.rows.begin());
@@ -469,9 +469,9 @@ const Dimensions& Solver::dimensions() const noexcept {
 const Settings& Solver::settings() const noexcept {
   return impl_->settings;
 }
-Status Solver::validate(const ProblemView& problem, Fault* fault) const noexcept {
+SolveStatus Solver::validate(const ProblemView& problem, Fault* fault) const noexcept {
   Fault f;
-  const Status s = detail::check_input(problem, impl_->dims, f);
+  const SolveStatus s = detail::check_input(problem, impl_->dims, f);
   if (fault != nullptr) *fault = f;
   return s;
 }

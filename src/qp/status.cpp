@@ -6,17 +6,17 @@
 
 namespace baton::qp {
 
-std::string_view to_string(Status status) noexcept {
+std::string_view to_string(SolveStatus status) noexcept {
   switch (status) {
-    case Status::optimal:
+    case SolveStatus::optimal:
       return "optimal";
-    case Status::iteration_limit:
+    case SolveStatus::iteration_limit:
       return "iteration limit reached";
-    case Status::infeasible:
+    case SolveStatus::infeasible:
       return "hard constraints are infeasible";
-    case Status::invalid_input:
+    case SolveStatus::invalid_input:
       return "invalid input";
-    case Status::numerical_failure:
+    case SolveStatus::numerical_failure:
       return "numerical failure";
   }
   return "unknown status";
@@ -60,29 +60,29 @@ std::string_view to_string(Field field) noexcept {
   return "unknown field";
 }
 
-std::string_view to_string(Reason reason) noexcept {
+std::string_view to_string(FaultReason reason) noexcept {
   switch (reason) {
-    case Reason::none:
+    case FaultReason::none:
       return "none";
-    case Reason::not_finite:
+    case FaultReason::not_finite:
       return "not a finite number";
-    case Reason::negative_weight:
+    case FaultReason::negative_weight:
       return "negative weight";
-    case Reason::inverted_bounds:
+    case FaultReason::inverted_bounds:
       return "lower side above upper side";
-    case Reason::equality_not_equal:
+    case FaultReason::equality_not_equal:
       return "equality row with lA != uA (or unbounded)";
-    case Reason::bad_dimensions:
+    case FaultReason::bad_dimensions:
       return "dimensions do not match the solver";
-    case Reason::conflicting_constraint:
+    case FaultReason::conflicting_constraint:
       return "conflicts with the active hard constraints";
-    case Reason::out_of_range:
+    case FaultReason::out_of_range:
       return "magnitude above 1e150";
-    case Reason::overflow:
+    case FaultReason::overflow:
       return "overflows the normal equations";
-    case Reason::not_factorizable:
+    case FaultReason::not_factorizable:
       return "H + delta I not positive definite after regularising";
-    case Reason::non_finite_iterate:
+    case FaultReason::non_finite_iterate:
       return "the iterate became NaN/Inf";
   }
   return "unknown reason";
@@ -92,7 +92,7 @@ std::size_t describe(const Result& result, char* buf, std::size_t size) noexcept
   if (buf == nullptr || size == 0) return 0;
   const std::string_view status = to_string(result.status);
   int written = 0;
-  if (result.status == Status::optimal || result.status == Status::iteration_limit) {
+  if (result.status == SolveStatus::optimal || result.status == SolveStatus::iteration_limit) {
     written = std::snprintf(buf, size, "%.*s, %d iterations%s, max violation %.3g",
                             static_cast<int>(status.size()), status.data(), result.iterations,
                             result.regularized ? ", H regularised" : "", result.max_violation);

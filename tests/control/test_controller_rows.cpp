@@ -147,7 +147,7 @@ TEST_F(ControllerRowsTest, TogglingRowsEveryCycleKeepsTheWarmStartCorrect) {
       const qp::Result& r = c.qp_result();
       if (s == Status::ok && c.diagnostics().qp_solves == 1) {
         const qp::Result& cold = reference.solve(c.qp_problem());
-        ASSERT_EQ(cold.status, qp::Status::optimal);
+        ASSERT_EQ(cold.status, qp::SolveStatus::optimal);
         for (int i = 0; i < 7; ++i) {
           ASSERT_NEAR(r.x[static_cast<std::size_t>(i)], cold.x[static_cast<std::size_t>(i)], 1e-9)
               << "step " << step;

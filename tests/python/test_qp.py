@@ -40,7 +40,10 @@ def test_equalities_warm_start_and_infeasibility():
     bad = qp.Problem(J, b, A=[[1, 0, 0], [1, 0, 0]], lA=[1.0, -qp.kInfinity],
                      uA=[qp.kInfinity, 0.0])
     r = solver.solve(bad)
-    assert r.status == qp.Status.infeasible
+    assert r.status == qp.SolveStatus.infeasible
+    assert r.fault.reason == qp.FaultReason.conflicting_constraint
+    assert qp.to_string(r.status) == "hard constraints are infeasible"
+    assert qp.to_string(r.fault.reason) == "conflicts with the active hard constraints"
     assert r.fault.row in (0, 1)
     assert "infeasible" in r.describe()
 
@@ -53,7 +56,7 @@ def test_bad_problems_are_rejected_with_the_field():
     with pytest.raises(ValueError, match="ne"):
         qp.Problem(np.eye(2), [1.0, 2.0], ne=1)
     r = qp.solve(qp.Problem(np.eye(2), [np.nan, 0.0]))
-    assert r.status == qp.Status.invalid_input
+    assert r.status == qp.SolveStatus.invalid_input
     assert r.fault.field == qp.Field.b and r.fault.row == 0
     with pytest.raises(baton.Error):
         qp.Solver(qp.Dimensions(0))

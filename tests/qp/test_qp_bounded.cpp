@@ -29,7 +29,7 @@ void expect_safe(const Problem& p, const Result& r) {
   for (int i = 0; i < p.n; ++i) {
     const auto is = static_cast<std::size_t>(i);
     ASSERT_TRUE(std::isfinite(r.x[is])) << i;
-    if (r.status == Status::invalid_input) continue;
+    if (r.status == SolveStatus::invalid_input) continue;
     EXPECT_GE(r.x[is], p.lb[is]) << i;
     EXPECT_LE(r.x[is], p.ub[is]) << i;
   }
@@ -67,9 +67,9 @@ TEST(Bounded, HugeFiniteDataIsRejectedWithItsPlace) {
       }
       Solver solver = make_solver(p);
       const Result& r = solver.solve(p.view());
-      EXPECT_EQ(r.status, Status::invalid_input) << to_string(c.field);
+      EXPECT_EQ(r.status, SolveStatus::invalid_input) << to_string(c.field);
       EXPECT_EQ(r.fault.field, c.field);
-      EXPECT_EQ(r.fault.reason, Reason::out_of_range);
+      EXPECT_EQ(r.fault.reason, FaultReason::out_of_range);
       EXPECT_EQ(r.fault.row, c.row);
       EXPECT_EQ(r.fault.column, c.column);
       char buf[160];
@@ -79,12 +79,12 @@ TEST(Bounded, HugeFiniteDataIsRejectedWithItsPlace) {
   }
   Problem p = base;
   p.mu = 1e300;
-  EXPECT_EQ(make_solver(p).solve(p.view()).fault.reason, Reason::out_of_range);
+  EXPECT_EQ(make_solver(p).solve(p.view()).fault.reason, FaultReason::out_of_range);
   // Sides may be any finite number (beyond kInfinity: absent).
   p = base;
   p.ub[0] = 1e300;
   p.uA[2] = 1e300;
-  EXPECT_NE(make_solver(p).solve(p.view()).status, Status::invalid_input);
+  EXPECT_NE(make_solver(p).solve(p.view()).status, SolveStatus::invalid_input);
 }
 
 // Data within range whose products overflow H: numerical_failure naming the soft row, x the box
@@ -99,9 +99,9 @@ TEST(Bounded, OverflowInTheNormalEquationsNamesTheRow) {
     Solver solver = make_solver(p);
     for (int pass = 0; pass < 2; ++pass) {
       const Result& r = pass == 0 ? solver.solve(p.view()) : solver.solve_warm(p.view());
-      EXPECT_EQ(r.status, Status::numerical_failure) << n;
+      EXPECT_EQ(r.status, SolveStatus::numerical_failure) << n;
       EXPECT_EQ(r.fault.field, Field::J);
-      EXPECT_EQ(r.fault.reason, Reason::overflow);
+      EXPECT_EQ(r.fault.reason, FaultReason::overflow);
       EXPECT_EQ(r.fault.row, 3);
       expect_safe(p, r);
       for (int i = 0; i < n; ++i) {
@@ -170,10 +170,10 @@ TEST(Bounded, AdversarialProblemsStayWithinTheIterationBound) {
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       worst_ms = std::max(worst_ms, ms);
       ASSERT_LE(r.iterations, solver.iteration_bound()) << "trial " << trial;
-      ASSERT_NE(r.status, Status::invalid_input) << "trial " << trial;
+      ASSERT_NE(r.status, SolveStatus::invalid_input) << "trial " << trial;
       expect_safe(p, r);
-      if (r.status == Status::numerical_failure) ++numerical;
-      if (r.status == Status::optimal) ++solved;
+      if (r.status == SolveStatus::numerical_failure) ++numerical;
+      if (r.status == SolveStatus::optimal) ++solved;
     }
   }
   EXPECT_LT(worst_ms, 1000.0);

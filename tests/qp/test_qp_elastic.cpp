@@ -138,8 +138,9 @@ TEST(Elastic, EqualsTheSlackFormulationOfEq4) {
     Solver slack({q.n, q.m, q.ne + q.ni});
     const Result& re = elastic.solve(p.view());
     const Result& rs = slack.solve(q.view());
-    ASSERT_EQ(rs.status, Status::optimal) << "trial " << trial;
-    ASSERT_EQ(re.status, Status::optimal) << "trial " << trial << " passes " << re.elastic_passes;
+    ASSERT_EQ(rs.status, SolveStatus::optimal) << "trial " << trial;
+    ASSERT_EQ(re.status, SolveStatus::optimal)
+        << "trial " << trial << " passes " << re.elastic_passes;
     ++trials;
     multi_pass += re.elastic_passes > 1 ? 1 : 0;
     for (int i = 0; i < c.n; ++i) {
@@ -185,8 +186,8 @@ TEST(Elastic, DualMethodOnlyAgreesToo) {
     Solver slack({q.n, q.m, q.ne + q.ni}, dual);
     const Result& re = elastic.solve(p.view());
     const Result& rs = slack.solve(q.view());
-    ASSERT_EQ(re.status, Status::optimal);
-    ASSERT_EQ(rs.status, Status::optimal);
+    ASSERT_EQ(re.status, SolveStatus::optimal);
+    ASSERT_EQ(rs.status, SolveStatus::optimal);
     for (int i = 0; i < 7; ++i)
       ASSERT_NEAR(re.x[static_cast<std::size_t>(i)], rs.x[static_cast<std::size_t>(i)], 1e-9);
   }
@@ -200,7 +201,7 @@ TEST(Elastic, HoldingRowsChangeNothing) {
     Problem p = random_problem(rng, 7, 5, 0, 0);
     Solver plain({7, 5, 0});
     const Result base = plain.solve(p.view());
-    ASSERT_EQ(base.status, Status::optimal);
+    ASSERT_EQ(base.status, SolveStatus::optimal);
     add_elastic(p, rng, 20);
     for (int k = 0; k < 20; ++k) {
       // Sides that hold at the optimum, with room.
@@ -212,7 +213,7 @@ TEST(Elastic, HoldingRowsChangeNothing) {
     }
     Solver elastic({7, 5, 0, 20});
     const Result& r = elastic.solve(p.view());
-    ASSERT_EQ(r.status, Status::optimal);
+    ASSERT_EQ(r.status, SolveStatus::optimal);
     EXPECT_EQ(r.elastic_passes, 1);
     EXPECT_EQ(r.iterations, base.iterations);
     for (int i = 0; i < 7; ++i)
@@ -245,8 +246,8 @@ TEST(Elastic, WarmStartGivesTheColdAnswerWithLessWork) {
       }
       const Result& rc = cold.solve(p.view());
       const Result& rw = warm.solve_warm(p.view());
-      ASSERT_EQ(rc.status, Status::optimal);
-      ASSERT_EQ(rw.status, Status::optimal);
+      ASSERT_EQ(rc.status, SolveStatus::optimal);
+      ASSERT_EQ(rw.status, SolveStatus::optimal);
       for (int i = 0; i < 7; ++i) {
         ASSERT_NEAR(rc.x[static_cast<std::size_t>(i)], rw.x[static_cast<std::size_t>(i)], 1e-9)
             << "seq " << seq << " step " << step;
@@ -269,7 +270,7 @@ TEST(Elastic, InvalidElasticDataIsNamed) {
     Problem bad = p;
     bad.E[9] = std::nan("");
     const Result& r = solver.solve(bad.view());
-    EXPECT_EQ(r.status, Status::invalid_input);
+    EXPECT_EQ(r.status, SolveStatus::invalid_input);
     EXPECT_EQ(r.fault.field, Field::E);
     EXPECT_EQ(r.fault.row, 1);
     EXPECT_EQ(r.fault.column, 2);
@@ -279,7 +280,7 @@ TEST(Elastic, InvalidElasticDataIsNamed) {
     bad.wE[3] = -1.0;
     const Result& r = solver.solve(bad.view());
     EXPECT_EQ(r.fault.field, Field::wE);
-    EXPECT_EQ(r.fault.reason, Reason::negative_weight);
+    EXPECT_EQ(r.fault.reason, FaultReason::negative_weight);
     EXPECT_EQ(r.fault.row, 3);
   }
   {
@@ -288,7 +289,7 @@ TEST(Elastic, InvalidElasticDataIsNamed) {
     bad.uE[2] = 0.0;
     const Result& r = solver.solve(bad.view());
     EXPECT_EQ(r.fault.field, Field::lE);
-    EXPECT_EQ(r.fault.reason, Reason::inverted_bounds);
+    EXPECT_EQ(r.fault.reason, FaultReason::inverted_bounds);
     EXPECT_EQ(r.fault.row, 2);
   }
   {
@@ -309,8 +310,8 @@ TEST(Elastic, PassLimitGivesAFeasibleAnswer) {
     add_elastic(p, rng, 10);
     Solver solver({7, 5, 1, 10}, one);
     const Result& r = solver.solve(p.view());
-    ASSERT_TRUE(r.status == Status::optimal || r.status == Status::iteration_limit);
-    if (r.status == Status::iteration_limit) ++limited;
+    ASSERT_TRUE(r.status == SolveStatus::optimal || r.status == SolveStatus::iteration_limit);
+    if (r.status == SolveStatus::iteration_limit) ++limited;
     for (int i = 0; i < 7; ++i) {
       const auto is = static_cast<std::size_t>(i);
       ASSERT_GE(r.x[is], p.lb[is]);
@@ -335,9 +336,9 @@ TEST(Elastic, SolveDoesNotAllocate) {
   const Result& b = s7.solve_warm(p.view());
   const Result& c = s25.solve(p25.view());
   EXPECT_EQ(counter.count(), 0u);
-  EXPECT_EQ(a.status, Status::optimal);
-  EXPECT_EQ(b.status, Status::optimal);
-  EXPECT_EQ(c.status, Status::optimal);
+  EXPECT_EQ(a.status, SolveStatus::optimal);
+  EXPECT_EQ(b.status, SolveStatus::optimal);
+  EXPECT_EQ(c.status, SolveStatus::optimal);
 }
 
 }  // namespace

@@ -71,7 +71,7 @@ TEST(InstanceFile, ParsesAWellFormedFile) {
   EXPECT_DOUBLE_EQ(i.fref, 1.125125);
   Solver s(Dimensions{2, 1, 1});
   const Result& r = s.solve(i.problem.view());
-  ASSERT_EQ(r.status, Status::optimal);
+  ASSERT_EQ(r.status, SolveStatus::optimal);
   EXPECT_NEAR(r.x[0], 0.5, 1e-12);
   EXPECT_NEAR(r.objective, i.fref, 1e-12);
 }
@@ -172,7 +172,7 @@ TEST(InstanceFile, ShippedInstancesMatchTheirReferences) {
       const Instance& inst = f.instances[k];
       const Result& r = k == 0 || !f.is_sequence() ? s.solve(inst.problem.view())
                                                    : s.solve_warm(inst.problem.view());
-      ASSERT_EQ(r.status, Status::optimal) << entry.path() << " instance " << k;
+      ASSERT_EQ(r.status, SolveStatus::optimal) << entry.path() << " instance " << k;
       EXPECT_LE(std::abs(r.objective - inst.fref), 1e-9 * std::abs(inst.fref))
           << entry.path() << " instance " << k;
       for (int i = 0; i < inst.problem.n; ++i) {

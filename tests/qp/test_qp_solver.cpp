@@ -65,13 +65,13 @@ TEST_P(KktTest, EverySolutionSatisfiesKkt) {
     dual_only.box_fast_path = false;
     Solver reference(Dimensions{p.n, p.m, p.ne + p.ni}, dual_only);
     const Result& rd = reference.solve(p.view());
-    ASSERT_EQ(rd.status, Status::optimal) << c.name << " trial " << trial << " (dual only)";
+    ASSERT_EQ(rd.status, SolveStatus::optimal) << c.name << " trial " << trial << " (dual only)";
     const std::string kkt_dual = check_kkt(p, rd);
     ASSERT_TRUE(kkt_dual.empty()) << c.name << " trial " << trial << " (dual only): " << kkt_dual;
     Solver solver = make_solver(p);
     const Result& r = solver.solve(p.view());
     ASSERT_TRUE(all_finite(r, n)) << c.name << " trial " << trial;
-    ASSERT_EQ(r.status, Status::optimal)
+    ASSERT_EQ(r.status, SolveStatus::optimal)
         << c.name << " trial " << trial << ": " << to_string(r.status) << " "
         << to_string(r.fault.field) << " " << r.fault.row << " " << to_string(r.fault.reason);
     const std::string kkt = check_kkt(p, r);
@@ -116,7 +116,7 @@ TEST(Solver, EveryBoundActiveIsReported) {
     }
     Solver solver = make_solver(p);
     const Result& r = solver.solve(p.view());
-    ASSERT_EQ(r.status, Status::optimal);
+    ASSERT_EQ(r.status, SolveStatus::optimal);
     ASSERT_TRUE(check_kkt(p, r).empty()) << check_kkt(p, r);
     int active = 0;
     for (Activity a : r.working_set.bounds)
@@ -145,7 +145,7 @@ TEST(Solver, DuplicateAndOppositeRows) {
   p.uA = {1, 1, kInfinity};
   Solver solver = make_solver(p);
   const Result& r = solver.solve(p.view());
-  ASSERT_EQ(r.status, Status::optimal);
+  ASSERT_EQ(r.status, SolveStatus::optimal);
   EXPECT_TRUE(check_kkt(p, r).empty()) << check_kkt(p, r);
   EXPECT_NEAR(r.x[0], 0.5, 1e-9);
   EXPECT_NEAR(r.x[1], 0.5, 1e-9);
@@ -311,7 +311,7 @@ TEST(Solver, AgreesWithBruteForceEnumeration) {
     ASSERT_TRUE(std::isfinite(b.f)) << "trial " << trial;
     Solver solver = make_solver(p);
     const Result& r = solver.solve(p.view());
-    ASSERT_EQ(r.status, Status::optimal) << "trial " << trial;
+    ASSERT_EQ(r.status, SolveStatus::optimal) << "trial " << trial;
     // Compare ½xᵀHx + gᵀx (the constant c cancels).
     std::vector<double> Hv, gv;
     testing::normal_equations(p, Hv, gv);
@@ -358,8 +358,8 @@ TEST(Solver, EqualityInconsistentWithBoundsIsInfeasible) {
   p.uA = {10};
   Solver solver = make_solver(p);
   const Result& r = solver.solve(p.view());
-  EXPECT_EQ(r.status, Status::infeasible);
-  EXPECT_EQ(r.fault.reason, Reason::conflicting_constraint);
+  EXPECT_EQ(r.status, SolveStatus::infeasible);
+  EXPECT_EQ(r.fault.reason, FaultReason::conflicting_constraint);
   // Safe answer: the box-only solution, inside the bounds, finite.
   ASSERT_TRUE(all_finite(r, 2));
   EXPECT_NEAR(r.x[0], 0.3 / 1.001, 1e-12);
@@ -379,7 +379,7 @@ TEST(Solver, InconsistentEqualitiesAreInfeasible) {
   p.uA = {0.5, 3};
   Solver solver = make_solver(p);
   const Result& r = solver.solve(p.view());
-  EXPECT_EQ(r.status, Status::infeasible);
+  EXPECT_EQ(r.status, SolveStatus::infeasible);
   EXPECT_EQ(r.fault.field, Field::A);
   EXPECT_EQ(r.fault.row, 1);
   EXPECT_TRUE(all_finite(r, 2));
@@ -393,7 +393,7 @@ TEST(Solver, ConflictingInequalitiesAreInfeasible) {
   p.uA = {kInfinity, 0.5};
   Solver solver = make_solver(p);
   const Result& r = solver.solve(p.view());
-  EXPECT_EQ(r.status, Status::infeasible);
+  EXPECT_EQ(r.status, SolveStatus::infeasible);
   EXPECT_TRUE(r.fault.field == Field::lA || r.fault.field == Field::uA);
   EXPECT_TRUE(all_finite(r, 2));
   EXPECT_LE(r.x[0], 1.0);
@@ -456,8 +456,8 @@ TEST(Solver, FastMotionReproducerIsReallyInfeasible) {
     s.box_fast_path = fast_path;
     Solver solver(Dimensions{p.n, p.m, p.ne + p.ni}, s);
     const Result& r = solver.solve(p.view());
-    EXPECT_EQ(r.status, Status::infeasible);
-    EXPECT_EQ(r.fault.reason, Reason::conflicting_constraint);
+    EXPECT_EQ(r.status, SolveStatus::infeasible);
+    EXPECT_EQ(r.fault.reason, FaultReason::conflicting_constraint);
     // The fault names the row that cannot be met inside the box, not the bound that closed the
     // certificate (bounds alone are always consistent).
     EXPECT_EQ(r.fault.field, Field::lA);
@@ -493,15 +493,15 @@ TEST(Solver, FastMotionReproducerFeasibleVariantsSolve) {
     dual_only.box_fast_path = false;
     Solver reference(Dimensions{p.n, p.m, p.ne + p.ni}, dual_only);
     const Result& rd = reference.solve(p.view());
-    ASSERT_EQ(rd.status, Status::optimal) << "variant " << variant;
+    ASSERT_EQ(rd.status, SolveStatus::optimal) << "variant " << variant;
     EXPECT_TRUE(check_kkt(p, rd).empty()) << "variant " << variant << ": " << check_kkt(p, rd);
     Solver solver = make_solver(p);
     const Result& r = solver.solve(p.view());
-    ASSERT_EQ(r.status, Status::optimal) << "variant " << variant;
+    ASSERT_EQ(r.status, SolveStatus::optimal) << "variant " << variant;
     EXPECT_TRUE(check_kkt(p, r).empty()) << "variant " << variant << ": " << check_kkt(p, r);
     EXPECT_NEAR(r.objective, rd.objective, 1e-9 * (1.0 + std::abs(rd.objective)));
     const Result& rw = solver.solve_warm(p.view());
-    ASSERT_EQ(rw.status, Status::optimal) << "variant " << variant << " (warm)";
+    ASSERT_EQ(rw.status, SolveStatus::optimal) << "variant " << variant << " (warm)";
     EXPECT_NEAR(rw.objective, rd.objective, 1e-9 * (1.0 + std::abs(rd.objective)));
   }
 }
@@ -596,14 +596,14 @@ TEST(Solver, NearDependentEqualitiesWithNarrowBoxesAreSolved) {
     dual_only.box_fast_path = false;
     Solver reference(Dimensions{n, m, mg}, dual_only);
     const Result& rd = reference.solve(p.view());
-    ASSERT_EQ(rd.status, Status::optimal)
+    ASSERT_EQ(rd.status, SolveStatus::optimal)
         << "trial " << trial << " n " << n << " (dual only): " << to_string(rd.status) << " "
         << to_string(rd.fault.field) << " " << rd.fault.row;
     const std::string kd = check_kkt(p, rd);
     ASSERT_TRUE(kd.empty()) << "trial " << trial << " (dual only): " << kd;
     Solver solver = make_solver(p);
     const Result& r = solver.solve(p.view());
-    ASSERT_EQ(r.status, Status::optimal) << "trial " << trial << " n " << n;
+    ASSERT_EQ(r.status, SolveStatus::optimal) << "trial " << trial << " n " << n;
     const std::string k = check_kkt(p, r);
     ASSERT_TRUE(k.empty()) << "trial " << trial << ": " << k;
     // When the optimum rests on the round-off entries (an equality pinning a variable through a
@@ -621,7 +621,7 @@ TEST(Solver, NearDependentEqualitiesWithNarrowBoxesAreSolved) {
           << "trial " << trial;
     }
     const Result& rw = solver.solve_warm(p.view());
-    ASSERT_EQ(rw.status, Status::optimal) << "trial " << trial << " (warm)";
+    ASSERT_EQ(rw.status, SolveStatus::optimal) << "trial " << trial << " (warm)";
     const std::string kw = check_kkt(p, rw);
     ASSERT_TRUE(kw.empty()) << "trial " << trial << " (warm): " << kw;
     if (determined) {
@@ -647,7 +647,7 @@ TEST(Solver, RandomConflictsNeverGiveNaN) {
     p.lA[0] = p.uA[0] = 10.0 * (an + 1.0);
     Solver solver = make_solver(p);
     const Result& r = solver.solve(p.view());
-    ASSERT_EQ(r.status, Status::infeasible) << trial;
+    ASSERT_EQ(r.status, SolveStatus::infeasible) << trial;
     ASSERT_TRUE(all_finite(r, n));
     for (int i = 0; i < n; ++i) {
       EXPECT_EQ(r.bound_violation[static_cast<std::size_t>(i)], 0.0);
@@ -663,9 +663,9 @@ TEST(Solver, NaNAndInfAreRejectedWithTheirPlace) {
   Solver solver = make_solver(p);
   p.J[3] = std::numeric_limits<double>::quiet_NaN();
   const Result& r1 = solver.solve(p.view());
-  EXPECT_EQ(r1.status, Status::invalid_input);
+  EXPECT_EQ(r1.status, SolveStatus::invalid_input);
   EXPECT_EQ(r1.fault.field, Field::J);
-  EXPECT_EQ(r1.fault.reason, Reason::not_finite);
+  EXPECT_EQ(r1.fault.reason, FaultReason::not_finite);
   EXPECT_EQ(r1.fault.row, 1);
   EXPECT_EQ(r1.fault.column, 1);
   EXPECT_EQ(r1.x[0], 0.0);
@@ -688,9 +688,9 @@ TEST(Solver, InvertedBoundsAreRejected) {
   p.lb[1] = 2.0;
   Solver solver = make_solver(p);
   const Result& r = solver.solve(p.view());
-  EXPECT_EQ(r.status, Status::invalid_input);
+  EXPECT_EQ(r.status, SolveStatus::invalid_input);
   EXPECT_EQ(r.fault.field, Field::lb);
-  EXPECT_EQ(r.fault.reason, Reason::inverted_bounds);
+  EXPECT_EQ(r.fault.reason, FaultReason::inverted_bounds);
   EXPECT_EQ(r.fault.row, 1);
   char buf[160];
   describe(r, buf, sizeof buf);
@@ -703,28 +703,28 @@ TEST(Solver, InvertedBoundsAreRejected) {
   q.uA = {0};
   Solver s2 = make_solver(q);
   EXPECT_EQ(s2.solve(q.view()).fault.field, Field::lA);
-  EXPECT_EQ(s2.result().fault.reason, Reason::inverted_bounds);
+  EXPECT_EQ(s2.result().fault.reason, FaultReason::inverted_bounds);
 }
 
 TEST(Solver, OtherInvalidInputs) {
   Problem p = two_var_problem();
   Solver solver(Dimensions{2, 2, 1});
   p.w[1] = -1.0;
-  EXPECT_EQ(solver.solve(p.view()).fault.reason, Reason::negative_weight);
+  EXPECT_EQ(solver.solve(p.view()).fault.reason, FaultReason::negative_weight);
   EXPECT_EQ(solver.result().fault.field, Field::w);
   p = two_var_problem();
   p.ne = 1;
   p.A = {1, 0};
   p.lA = {0};
   p.uA = {1};
-  EXPECT_EQ(solver.solve(p.view()).fault.reason, Reason::equality_not_equal);
+  EXPECT_EQ(solver.solve(p.view()).fault.reason, FaultReason::equality_not_equal);
   p = two_var_problem();
   p.n = 3;
-  EXPECT_EQ(solver.solve(p.view()).fault.reason, Reason::bad_dimensions);
+  EXPECT_EQ(solver.solve(p.view()).fault.reason, FaultReason::bad_dimensions);
   p = two_var_problem();
   p.b.pop_back();
   EXPECT_EQ(solver.solve(p.view()).fault.field, Field::b);
-  EXPECT_EQ(solver.validate(two_var_problem().view()), Status::optimal);
+  EXPECT_EQ(solver.validate(two_var_problem().view()), SolveStatus::optimal);
   EXPECT_THROW(Solver(Dimensions{0, 1, 1}), Error);
   Settings bad;
   bad.feasibility_tolerance = -1.0;
@@ -732,12 +732,12 @@ TEST(Solver, OtherInvalidInputs) {
 }
 
 TEST(Solver, StatusMessages) {
-  EXPECT_EQ(to_string(Status::optimal), "optimal");
-  EXPECT_EQ(to_string(Status::iteration_limit), "iteration limit reached");
-  EXPECT_EQ(to_string(Status::infeasible), "hard constraints are infeasible");
-  EXPECT_EQ(to_string(Status::invalid_input), "invalid input");
+  EXPECT_EQ(to_string(SolveStatus::optimal), "optimal");
+  EXPECT_EQ(to_string(SolveStatus::iteration_limit), "iteration limit reached");
+  EXPECT_EQ(to_string(SolveStatus::infeasible), "hard constraints are infeasible");
+  EXPECT_EQ(to_string(SolveStatus::invalid_input), "invalid input");
   EXPECT_EQ(to_string(Field::uA), "uA");
-  EXPECT_EQ(to_string(Reason::not_finite), "not a finite number");
+  EXPECT_EQ(to_string(FaultReason::not_finite), "not a finite number");
 }
 
 TEST(Solver, IterationLimitGivesAClampedAnswer) {
@@ -749,7 +749,7 @@ TEST(Solver, IterationLimitGivesAClampedAnswer) {
   s.max_iterations = 1;
   Solver solver(Dimensions{7, 7, 0}, s);
   const Result& r = solver.solve(p.view());
-  EXPECT_EQ(r.status, Status::iteration_limit);
+  EXPECT_EQ(r.status, SolveStatus::iteration_limit);
   ASSERT_TRUE(all_finite(r, 7));
   for (int i = 0; i < 7; ++i)
     EXPECT_EQ(r.bound_violation[static_cast<std::size_t>(i)], 0.0);
@@ -779,8 +779,8 @@ TEST(Solver, WarmStartGivesTheColdAnswer) {
       }
       const Result& rc = cold.solve(p.view());
       const Result& rw = warm.solve_warm(p.view());
-      ASSERT_EQ(rc.status, Status::optimal);
-      ASSERT_EQ(rw.status, Status::optimal);
+      ASSERT_EQ(rc.status, SolveStatus::optimal);
+      ASSERT_EQ(rw.status, SolveStatus::optimal);
       for (int i = 0; i < n; ++i) {
         ASSERT_NEAR(rw.x[static_cast<std::size_t>(i)], rc.x[static_cast<std::size_t>(i)], 1e-9)
             << "seq " << seq << " step " << step;
@@ -797,7 +797,7 @@ TEST(Solver, AnyInitialWorkingSetGivesTheSameAnswer) {
     const Problem p = random_problem(rng, n, n, trial % 2, trial % 4, {});
     Solver solver = make_solver(p);
     const Result& rc = solver.solve(p.view());
-    ASSERT_EQ(rc.status, Status::optimal);
+    ASSERT_EQ(rc.status, SolveStatus::optimal);
     const std::vector<double> x = std::vector<double>(rc.x.begin(), rc.x.begin() + n);
     WorkingSet guess = solver.make_working_set();
     for (Activity& a : guess.bounds)
@@ -805,13 +805,13 @@ TEST(Solver, AnyInitialWorkingSetGivesTheSameAnswer) {
     for (Activity& a : guess.rows)
       a = static_cast<Activity>(std::uniform_int_distribution<int>(0, 2)(rng));
     const Result& rw = solver.solve(p.view(), guess);
-    ASSERT_EQ(rw.status, Status::optimal);
+    ASSERT_EQ(rw.status, SolveStatus::optimal);
     for (int i = 0; i < n; ++i)
       ASSERT_NEAR(rw.x[static_cast<std::size_t>(i)], x[static_cast<std::size_t>(i)], 1e-9);
     // From its own solution's working set: no further changes needed beyond re-adding it.
     const WorkingSet own = solver.working_set();
     const Result& rs = solver.solve(p.view(), own);
-    ASSERT_EQ(rs.status, Status::optimal);
+    ASSERT_EQ(rs.status, SolveStatus::optimal);
     for (int i = 0; i < n; ++i)
       ASSERT_NEAR(rs.x[static_cast<std::size_t>(i)], x[static_cast<std::size_t>(i)], 1e-9);
   }
@@ -880,8 +880,8 @@ TEST(Solver, UnboundedSidesAreAccepted) {
     Solver b({7, 6, 3});
     const Result& ra = a.solve(p.view());
     const Result& rb = b.solve(q.view());
-    ASSERT_EQ(ra.status, Status::optimal);
-    ASSERT_EQ(rb.status, Status::optimal);
+    ASSERT_EQ(ra.status, SolveStatus::optimal);
+    ASSERT_EQ(rb.status, SolveStatus::optimal);
     for (int i = 0; i < 7; ++i)
       ASSERT_EQ(ra.x[static_cast<std::size_t>(i)], rb.x[static_cast<std::size_t>(i)]);
   }
@@ -890,7 +890,7 @@ TEST(Solver, UnboundedSidesAreAccepted) {
   p.lb[1] = kUnbounded;
   p.ub[1] = kUnbounded;
   EXPECT_EQ(solver.solve(p.view()).fault.field, Field::lb);
-  EXPECT_EQ(solver.result().fault.reason, Reason::not_finite);
+  EXPECT_EQ(solver.result().fault.reason, FaultReason::not_finite);
   p = two_var_problem();
   p.ub[0] = -kUnbounded;
   p.lb[0] = -kUnbounded;

@@ -79,15 +79,15 @@ enum class Status : std::uint8_t {
   numerical_failure,  ///< the QP overflowed or could not be factorised (fault_row names the row
                       ///< when one is at fault): braking command
 };
-/// Snake-case name ("ok", "hard_conflict", ...).
+/// Readable message ("ok", "hard constraints conflict", "invalid input", ...).
 std::string_view to_string(Status status) noexcept;
 
 /// What a cycle reports. The spans are views into the controller, overwritten by the next
 /// update() (copy what must outlive the cycle); they stay valid while the controller lives and is
 /// not moved from.
 struct Diagnostics {
-  Status status = Status::ok;                  ///< the cycle's status (update()'s return)
-  qp::Status qp_status = qp::Status::optimal;  ///< the last QP solve's status
+  Status status = Status::ok;                            ///< the cycle's status (update()'s return)
+  qp::SolveStatus qp_status = qp::SolveStatus::optimal;  ///< the last QP solve's status
   int qp_iterations = 0;  ///< working-set changes of the last solve (≤ qp_iteration_bound())
   /// QP solves in this cycle: 1; up to max_qp_solves() while resolving a hard conflict; 0 when
   /// the cycle stopped before the QP.

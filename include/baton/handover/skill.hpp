@@ -37,7 +37,7 @@ enum class State : std::uint8_t {
   passing_give,      ///< the person holds it too: impedance, open when they take the load
   retracting_empty,  ///< back to the rest configuration without the object
 };
-/// Snake-case name ("idle", "passing_receive", ...).
+/// Readable name ("idle", "passing (receive)", "retracting (with object)", ...).
 std::string_view to_string(State state) noexcept;
 
 /// Why a transition happened.
@@ -56,7 +56,7 @@ enum class Reason : std::uint8_t {
   missed_grasp,      ///< the hand closed beside the object: open it and reach again
   grasped,           ///< the hand, closing ahead of the contact, closed with the object in the palm
 };
-/// Snake-case name ("contact", "released", ...).
+/// Readable message ("contact force above threshold", "the object fell", ...).
 std::string_view to_string(Reason reason) noexcept;
 
 /// One transition of the state machine.

@@ -9,7 +9,7 @@
 namespace baton::qp {
 
 /// Outcome of a solve.
-enum class Status : std::uint8_t {
+enum class SolveStatus : std::uint8_t {
   optimal,          ///< solved to tolerance
   iteration_limit,  ///< Settings::max_iterations working-set changes without convergence
   infeasible,       ///< hard constraints (equalities, general rows, bounds) are inconsistent
@@ -22,7 +22,7 @@ enum class Status : std::uint8_t {
 };
 
 /// Message for a status, e.g. "hard constraints are infeasible".
-[[nodiscard]] std::string_view to_string(Status status) noexcept;
+[[nodiscard]] std::string_view to_string(SolveStatus status) noexcept;
 
 /// Which part of the problem a fault refers to.
 enum class Field : std::uint8_t {
@@ -48,7 +48,7 @@ enum class Field : std::uint8_t {
 [[nodiscard]] std::string_view to_string(Field field) noexcept;
 
 /// Why the input was rejected, or which constraint made the problem infeasible.
-enum class Reason : std::uint8_t {
+enum class FaultReason : std::uint8_t {
   none,
   not_finite,              ///< NaN or ±Inf
   negative_weight,         ///< w, wq or μ < 0
@@ -63,12 +63,12 @@ enum class Reason : std::uint8_t {
 };
 
 /// Message for a reason.
-[[nodiscard]] std::string_view to_string(Reason reason) noexcept;
+[[nodiscard]] std::string_view to_string(FaultReason reason) noexcept;
 
 /// The constraint or datum at fault (status infeasible or invalid_input).
 struct Fault {
-  Field field = Field::none;     ///< the problem field at fault
-  Reason reason = Reason::none;  ///< what is wrong with it
+  Field field = Field::none;               ///< the problem field at fault
+  FaultReason reason = FaultReason::none;  ///< what is wrong with it
   int row = -1;     ///< row of J/b/w/A/lA/uA, or variable index for wq/lb/ub; −1 if none
   int column = -1;  ///< column of J or A; −1 if none
 };
@@ -111,8 +111,8 @@ struct WorkingSet {
 /// The result of a solve, owned by the solver and overwritten by its next solve. All vectors are
 /// sized at the solver's construction; only the first n / m / m_general entries are meaningful.
 struct Result {
-  Status status = Status::invalid_input;  ///< optimal, or why not
-  Fault fault;                            ///< set for infeasible and invalid_input
+  SolveStatus status = SolveStatus::invalid_input;  ///< optimal, or why not
+  Fault fault;                                      ///< set for infeasible and invalid_input
   int iterations = 0;  ///< working-set changes (additions + removals), all passes
   /// Passes over the elastic rows (1 when there are none or the first guess was right; at most
   /// Settings::elastic_passes).
@@ -138,7 +138,7 @@ struct Result {
   WorkingSet working_set;                  ///< the final working set
 
   /// True when x is the solution (status optimal).
-  [[nodiscard]] bool ok() const noexcept { return status == Status::optimal; }
+  [[nodiscard]] bool ok() const noexcept { return status == SolveStatus::optimal; }
 };
 
 /// Writes a one-line diagnosis ("optimal, 3 iterations" or "infeasible: general row 2 (upper

@@ -74,7 +74,8 @@ class Solver {
 
   /// Checks a problem against this solver without solving: returns optimal when valid, else
   /// invalid_input with the fault filled in (also done by every solve).
-  [[nodiscard]] Status validate(const ProblemView& problem, Fault* fault = nullptr) const noexcept;
+  [[nodiscard]] SolveStatus validate(const ProblemView& problem,
+                                     Fault* fault = nullptr) const noexcept;
 
   class Impl;
 
