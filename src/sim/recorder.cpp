@@ -111,7 +111,8 @@ const std::vector<std::string>& csv_columns() {
   return kColumns;
 }
 
-Recorder::Recorder(const std::filesystem::path& csv_file) : file_(csv_file) {
+Recorder::Recorder(const std::filesystem::path& csv_file, std::uint64_t max_bytes)
+    : file_(csv_file), max_bytes_(max_bytes) {
   buffer_.resize(kBufferSize);
   std::setvbuf(file_.stream(), buffer_.data(), _IOFBF, buffer_.size());
   for (std::size_t i = 0; i < kColumns.size(); ++i) {
@@ -164,7 +165,7 @@ void Recorder::record(const Trial& trial, const char* events) noexcept {
   }
   bytes_ += bytes;
   ++rows_;
-  if (bytes_ >= kMaxRecordingBytes) full_ = true;
+  if (bytes_ >= max_bytes_) full_ = true;
 }
 
 void Recorder::close() {
@@ -172,8 +173,9 @@ void Recorder::close() {
   if (full_) {
     file_.discard();
     throw Error(file_.path().string() + ": the recording reached its limit of " +
-                std::to_string(kMaxRecordingBytes >> 20) + " MiB per trial after " +
-                std::to_string(rows_) +
+                (max_bytes_ >= (1u << 20) ? std::to_string(max_bytes_ >> 20) + " MiB"
+                                          : std::to_string(max_bytes_) + " bytes") +
+                " per trial after " + std::to_string(rows_) +
                 " rows; not written (shorten the scenario's duration, or run without recording)");
   }
   if (error_) {

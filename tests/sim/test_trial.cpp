@@ -488,6 +488,25 @@ TEST(Trial, RecordingOnWritesOneRowPerCycleWithoutAllocating) {
   std::filesystem::remove(file);
 }
 
+// A recording that reaches its size limit stops, and close() reports it and leaves no file (the
+// limit is kMaxRecordingBytes by default; 64 KiB here, about 70 rows of a 5000-cycle trial).
+TEST(Trial, ARecordingBeyondItsLimitIsAnErrorAndNoFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "baton_test_recording_limit";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "trial.csv";
+  Trial trial(panda(), scenario("giver_default.yaml"), parameters(false));
+  Recorder recorder(file, 64 * 1024);
+  while (trial.step(&recorder)) {
+  }
+  EXPECT_LT(recorder.rows(), trial.finish().cycles);
+  const std::string message = test::error_of([&] { recorder.close(); });
+  EXPECT_NE(message.find("reached its limit of 65536 bytes"), std::string::npos) << message;
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_TRUE(std::filesystem::is_empty(dir)) << "a half-written recording was left in " << dir;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Trial, BadFilesNameFileAndKey) {
   const std::string unknown = test::error_of([] {
     trial_from_string("name: x\nstages:\n  - human: {role: giver, stifness: 400}\n", "t.yaml");

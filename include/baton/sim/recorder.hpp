@@ -25,8 +25,9 @@ inline constexpr std::uint64_t kMaxRecordingBytes = std::uint64_t{1} << 30;
 class Recorder {
  public:
   /// Opens a temporary file beside `csv_file` and writes the header. Throws baton::Error if it
-  /// cannot.
-  explicit Recorder(const std::filesystem::path& csv_file);
+  /// cannot. `max_bytes` is the recording's size limit [bytes] (tests set a small one).
+  explicit Recorder(const std::filesystem::path& csv_file,
+                    std::uint64_t max_bytes = kMaxRecordingBytes);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -35,7 +36,7 @@ class Recorder {
   /// is written whole, whatever its values (no allocation).
   void record(const Trial& trial, const char* events) noexcept;
   /// Flushes and renames the file to its name. Throws baton::Error (and leaves no file) on a
-  /// write error or when the recording reached kMaxRecordingBytes. Without close(), the
+  /// write error or when the recording reached its limit (`max_bytes`). Without close(), the
   /// destructor removes the temporary file.
   void close();
   /// Rows written so far.
@@ -48,6 +49,7 @@ class Recorder {
   std::vector<char> buffer_;
   std::uint64_t rows_ = 0;
   std::uint64_t bytes_ = 0;
+  std::uint64_t max_bytes_;
   bool error_ = false;
   bool full_ = false;
 };
