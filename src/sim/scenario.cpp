@@ -25,6 +25,10 @@ constexpr double kMaxCalibrationShift = 0.05;    // [m]
 constexpr double kMaxCalibrationAngle = 0.175;   // [rad] (10°)
 constexpr double kMaxModelErrorMass = 5.0;       // [kg]
 constexpr double kMaxModelErrorDamping = 100.0;  // [N·s/m]
+// Positions the person's and the hand's keys can mean (issue 16: 1e300 ran a trial).
+constexpr double kMaxPersonDistance =
+    10.0;                                  // [m] from the robot's base, for the person's positions
+constexpr double kMaxHandComOffset = 0.5;  // [m] the hand's centre of mass from {tf}
 
 using Field = std::pair<const char*, std::function<void(const YAML::Node&, const std::string&)>>;
 
@@ -403,6 +407,15 @@ struct Checker {
       throw Error(os.str());
     }
   }
+  // A position [m] whose norm must be at most `max_norm`.
+  void norm(const char* key, const expr::Vector3& v, double max_norm) const {
+    if (!(v.stableNorm() <= max_norm)) {  // stableNorm: no overflow to inf at 1e300
+      std::ostringstream os;
+      os << source << ": key '" << key << "': norm " << v.stableNorm() << " m is out of range [0, "
+         << max_norm << "]";
+      throw Error(os.str());
+    }
+  }
 };
 
 }  // namespace
@@ -432,6 +445,7 @@ void validate(const Scenario& s, std::string_view source) {
   c.range("hand.release_progress", s.hand.release_progress, 0.0, 1.0);
   c.range("hand.mass", s.hand.mass, 0.0, 10.0);
   c.range("hand.capture_radius", s.hand.capture_radius, 0.0, 0.2);
+  c.norm("hand.com", s.hand.com, kMaxHandComOffset);
   c.range("hand.capture_angle", s.hand.capture_angle, 0.0, std::numbers::pi / 2);
   c.range("contact.stiffness", s.contact.stiffness, 1.0, 1e6);
   c.range("contact.palm_half_width", s.contact.palm_half_width, 0.0, 0.3);
@@ -439,6 +453,10 @@ void validate(const Scenario& s, std::string_view source) {
   c.range("contact.palm_depth", s.contact.palm_depth, 0.0, 0.3);
   const HumanParams& h = s.human;
   c.range("human.start_time", h.start_time, 0.0, inf);
+  c.norm("human.offer_position", h.offer_position, kMaxPersonDistance);
+  c.norm("human.start_position", h.start_position, kMaxPersonDistance);
+  c.norm("human.reoffer_position", h.reoffer_position, kMaxPersonDistance);
+  c.norm("human.stand_position", h.stand_position, kMaxPersonDistance);
   c.range("human.reach_duration", h.reach_duration, 0.05, 10.0);
   c.range("human.withdraw_duration", h.withdraw_duration, 0.05, 10.0);
   c.range("human.stiffness", h.stiffness, 10.0, 1e5);

@@ -97,6 +97,10 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/q0_outside.yaml
   "name: q\nq0: [0, -0.785, 0, 0.5, 0, 1.571, 0.785]\n")
 baton_cli_test(q0_outside_limits 1 "key 'q0': panda_joint4 = 0.5.* outside its limits"
   COMMAND simulate ${CMAKE_CURRENT_BINARY_DIR}/q0_outside.yaml --out ${work}/q0)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/offer_far.yaml
+  "name: far\nhuman: {offer_position: [1e300, 0, 0.4]}\n")
+baton_cli_test(offer_position_huge 1 "key 'human.offer_position': norm 1e\\+300 m is out of range"
+  COMMAND simulate ${CMAKE_CURRENT_BINARY_DIR}/offer_far.yaml --out ${work}/far)
 
 # The QP instance generator writes files that `bench qp` solves to their references.
 baton_cli_test(qp_generate 0 "reach_seq.txt.gz: 5 instances" COMMAND bench qp-generate --count 5

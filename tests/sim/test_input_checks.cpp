@@ -107,5 +107,28 @@ TEST(InputChecks, ConfigurationsOutsideTheJointLimitsAreRejectedAtSetup) {
                {"retracting.configuration", "panda_joint1"});
 }
 
+// Positions that cannot be meant are refused at load (issue 16: an offer_position of 1e300 ran a
+// trial to a timeout): the person's positions within 10 m of the base, hand.com within 0.5 m of
+// {tf}, in scenario files and in a protocol's offers.
+TEST(InputChecks, PositionsThatCannotBeMeantAreRejected) {
+  expect_error([] { scenario_from_string("human: {offer_position: [1e300, 0, 0.4]}\n", "s.yaml"); },
+               {"s.yaml", "key 'human.offer_position'", "norm 1e+300 m is out of range [0, 10]"});
+  expect_error([] { scenario_from_string("human: {start_position: [0, 11, 0]}\n", "s.yaml"); },
+               {"key 'human.start_position'", "out of range [0, 10]"});
+  expect_error([] { scenario_from_string("human: {reoffer_position: [0, 11, 0]}\n", "s.yaml"); },
+               {"key 'human.reoffer_position'", "out of range [0, 10]"});
+  expect_error([] { scenario_from_string("human: {stand_position: [-20, 0]}\n", "s.yaml"); },
+               {"key 'human.stand_position'"});
+  expect_error([] { scenario_from_string("hand: {com: [0.6, 0, 0]}\n", "s.yaml"); },
+               {"key 'hand.com'", "out of range [0, 0.5]"});
+  EXPECT_NO_THROW(scenario_from_string("human: {offer_position: [0.6, 0.1, 0.4]}\n", "s.yaml"));
+  expect_error(
+      [] {
+        protocol_from_string("name: p\noffers:\n  - {position: [0, 1e300, 0.4], axis: [0, 0, 1]}\n",
+                             "p.yaml");
+      },
+      {"p.yaml", "offer_position"});
+}
+
 }  // namespace
 }  // namespace baton::sim
