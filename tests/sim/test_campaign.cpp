@@ -303,6 +303,12 @@ TEST(Campaign, FailureReasonsAreWrittenFromTheTypedOutcome) {
   o.kind = FailureKind::passing_timeout;
   o.other = "passing (receive)";
   EXPECT_EQ(reason(o), "timeout: passing (receive)");
+  // The message says who failed to do what: the giver did not let go, the receiver did not take.
+  EXPECT_NE(message(o).find("the person did not let go"), std::string::npos) << message(o);
+  o.other = "passing (give)";
+  EXPECT_NE(message(o).find("the person did not take the rod"), std::string::npos) << message(o);
+  EXPECT_EQ(message(o).find("let go"), std::string::npos) << message(o);
+  o.other = "passing (receive)";
   o.kind = FailureKind::timeout;
   o.other = "reaching";
   EXPECT_EQ(reason(o), "timeout: still reaching");
