@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <numbers>
 #include <vector>
 
 #include "baton/handover/parameters.hpp"
@@ -80,7 +81,7 @@ void BM_PhysicsWorld_Step(benchmark::State& state) {
     const auto t0 = Clock::now();
     for (int k = 0; k < kChunk; ++k, ++steps) {
       const double t = static_cast<double>(steps % 4000) * s.dt;
-      qdot.setConstant(0.2 * std::sin(2.0 * 3.141592653589793 * t / 4.0));
+      qdot.setConstant(0.2 * std::sin(2.0 * std::numbers::pi * t / 4.0));
       world.step(qdot, steps % 4000 < 2000 ? sim::HandCommand::close : sim::HandCommand::open);
     }
     const double w = std::chrono::duration<double>(Clock::now() - t0).count();

@@ -1,6 +1,7 @@
 // baton.handover: the skill's parameters (from YAML or a dict), the phases as specs, the skill.
 
 #include <memory>
+#include <numbers>
 
 #include "baton/handover/parameters.hpp"
 #include "baton/handover/phases.hpp"
@@ -181,7 +182,7 @@ void bind_handover(py::module_& m) {
                                                     to_vector3(approach, "approach"), cone);
       },
       py::arg("R_obj"), py::arg("R_tf"), py::arg("approach") = py::none(),
-      py::arg("cone") = 3.141592653589793,
+      py::arg("cone") = std::numbers::pi,
       "The member of {R_obj · Rz(θ)} closest to R_tf (within `cone` of `approach` if given).");
 
   // The skill.

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <numbers>
 #include <utility>
 #include <vector>
 
@@ -83,7 +84,7 @@ TEST(Physics, TheRobotTracksAVelocityCommandWithAMeasuredLag) {
   Eigen::VectorXd qdot(7);
   for (int k = 0; k < 2500; ++k) {
     const double t = k * s.dt;
-    qdot = t < T ? Eigen::VectorXd(A * 0.5 * (1.0 - std::cos(2.0 * M_PI * t / T)))
+    qdot = t < T ? Eigen::VectorXd(A * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * t / T)))
                  : Eigen::VectorXd::Zero(7);
     world.step(qdot, HandCommand::open);
     const double e = (world.desired_q() - world.measurements().q).cwiseAbs().maxCoeff();
@@ -173,7 +174,7 @@ double hold_slip(double mass) {
   Eigen::VectorXd qdot = Eigen::VectorXd::Zero(7);
   double slip = 0.0;
   for (int k = 0; k < 2000; ++k) {
-    qdot[1] = k > 500 ? -0.3 * std::sin(2.0 * M_PI * (k - 500) / 1500.0) : 0.0;
+    qdot[1] = k > 500 ? -0.3 * std::sin(2.0 * std::numbers::pi * (k - 500) / 1500.0) : 0.0;
     world.step(qdot, HandCommand::close);
     const Frame now = compose(inverse(world.truth().tool), world.truth().object);
     slip = std::max(slip, (now.p - start.p).norm());
