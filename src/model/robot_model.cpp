@@ -18,6 +18,11 @@
 namespace baton::model {
 namespace {
 
+// The deepest chain a model may have [links from the base]: a link's pose expression nests one
+// product per link, and the expression compiler recurses through it (a 20000-link chain overflowed
+// the default 8 MiB stack; 5000 compiled in 5 s and 760 MB).
+constexpr int kMaxChainDepth = 1000;
+
 using expr::Frame;
 using expr::Matrix3;
 using expr::Vector3;
@@ -194,10 +199,20 @@ class ModelBuilder {
       model.variables_.push_back(expr::variable(joint.name, expr::VariableKind::joint));
     }
     model.link_poses_.reserve(model.links_.size());
+    std::vector<int> depth;  // links from the base; parents come before their children
+    depth.reserve(model.links_.size());
     for (const auto& link : model.links_) {
       if (link.parent < 0) {
         model.link_poses_.push_back(expr::constant(Frame{}));
+        depth.push_back(0);
         continue;
+      }
+      depth.push_back(depth[static_cast<std::size_t>(link.parent)] + 1);
+      if (depth.back() > kMaxChainDepth) {
+        throw Error(std::string(source) + ": link '" + link.name + "' is more than " +
+                    std::to_string(kMaxChainDepth) +
+                    " links from the base; baton supports chains up to that depth (their pose "
+                    "expressions are compiled recursively)");
       }
       expr::FrameExpr pose =
           model.link_poses_[static_cast<std::size_t>(link.parent)] * expr::constant(link.origin);

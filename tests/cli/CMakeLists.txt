@@ -101,6 +101,20 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/offer_far.yaml
   "name: far\nhuman: {offer_position: [1e300, 0, 0.4]}\n")
 baton_cli_test(offer_position_huge 1 "key 'human.offer_position': norm 1e\\+300 m is out of range"
   COMMAND simulate ${CMAKE_CURRENT_BINARY_DIR}/offer_far.yaml --out ${work}/far)
+# A chain deeper than the model's limit (1000 links from the base) is refused, not a stack overflow.
+set(deep_urdf "<robot name='deep'><link name='l0'/>")
+set(deep_limits "joints:\n")
+foreach(i RANGE 1 1001)
+  math(EXPR parent "${i} - 1")
+  string(APPEND deep_urdf "<link name='l${i}'/><joint name='j${i}' type='revolute'>"
+    "<parent link='l${parent}'/><child link='l${i}'/><origin xyz='0 0 0.001'/><axis xyz='0 0 1'/>"
+    "<limit lower='-1' upper='1' velocity='1' effort='1'/></joint>")
+  string(APPEND deep_limits "  j${i}: {acceleration: 10, jerk: 100}\n")
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/deep.urdf "${deep_urdf}</robot>\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/deep_limits.yaml "${deep_limits}")
+baton_cli_test(model_too_deep 1 "link 'l1001' is more than 1000 links from the base"
+  COMMAND model --urdf ${CMAKE_CURRENT_BINARY_DIR}/deep.urdf)
 
 # The QP instance generator writes files that `bench qp` solves to their references.
 baton_cli_test(qp_generate 0 "reach_seq.txt.gz: 5 instances" COMMAND bench qp-generate --count 5

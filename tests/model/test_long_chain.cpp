@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "baton/error.hpp"
 #include "baton/model/robot_model.hpp"
 
 namespace baton::model {
@@ -13,9 +14,9 @@ namespace {
 constexpr int kLinks = 1000;
 const std::string kTip = "l999";
 
-std::string chain_urdf() {
+std::string chain_urdf(int links = kLinks) {
   std::string xml = "<robot name='chain'><link name='l0'/>";
-  for (int i = 1; i < kLinks; ++i) {
+  for (int i = 1; i < links; ++i) {
     const std::string n = std::to_string(i);
     xml.append("<link name='l").append(n).append("'/><joint name='j").append(n);
     xml.append("' type='revolute'><parent link='l").append(std::to_string(i - 1));
@@ -26,9 +27,9 @@ std::string chain_urdf() {
   return xml + "</robot>";
 }
 
-std::string chain_limits() {
+std::string chain_limits(int links = kLinks) {
   std::string yaml = "joints:\n";
-  for (int i = 1; i < kLinks; ++i)
+  for (int i = 1; i < links; ++i)
     yaml.append("  j").append(std::to_string(i)).append(": {acceleration: 10, jerk: 100}\n");
   return yaml;
 }
@@ -65,6 +66,22 @@ TEST(LongChain, ThousandLinksBuildOnASmallStack) {
   EXPECT_EQ(job.error, "");
   EXPECT_EQ(job.joints, kLinks - 1);
   EXPECT_NEAR(job.tip_height, 0.001 * (kLinks - 1), 1e-9);
+}
+
+// Deeper chains are refused with a message: a link's pose expression nests one product per link
+// and compiling it recurses (a 20000-link chain overflowed the default 8 MiB stack in `baton
+// model`). 1001 links (depth 1000) load, 1002 do not.
+TEST(LongChain, ChainsDeeperThanTheLimitAreRefused) {
+  EXPECT_NO_THROW(RobotModel::from_strings(chain_urdf(1001), chain_limits(1001), {}, "c.urdf"));
+  try {
+    RobotModel::from_strings(chain_urdf(1002), chain_limits(1002), {}, "c.urdf");
+    ADD_FAILURE() << "a 1002-link chain loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("c.urdf: link 'l1001' is more than 1000 links from the base"),
+        std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
