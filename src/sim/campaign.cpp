@@ -714,7 +714,13 @@ CampaignSummary write_campaign(const std::filesystem::path& dir, const CampaignI
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error("cannot create the output folder '" + dir.string() + "': " + ec.message());
-  CampaignSummary s = summarize(info, rows);
+  // A shard lists no missing trials (all the other shards' would be missing): summarised with no
+  // offers to look for, its memory does not grow with the campaign's size (--n 10000000 --shard
+  // 1/10000000 took 139 MB for the list).
+  CampaignInfo counted = info;
+  if (!shard.whole()) counted.offers = 0;
+  CampaignSummary s = summarize(counted, rows);
+  s.info = info;
   // Both or neither: a failure to write one leaves the folder's previous pair as it was.
   write_output_files({{dir / "trials.csv", rows_csv(rows)},
                       {dir / "summary.json", campaign_summary_json(s, shard)}});

@@ -446,6 +446,25 @@ TEST(Campaign, ShardsPartitionTheTrials) {
   }
 }
 
+// A shard's summary lists no missing trials, so its memory does not grow with the campaign: one
+// trial of 10 million used to build a list of the 9 999 999 others (80 MB). The whole campaign
+// (and a merge) still lists what is missing, and the shard's summary keeps `offers`.
+TEST(Campaign, AShardsSummaryDoesNotGrowWithTheCampaign) {
+  TrialRow row;
+  row.index = 0;
+  CampaignInfo info;
+  info.protocol = "random";
+  info.offers = 10'000'000;
+  const auto dir = scratch("huge_shard");
+  const CampaignSummary shard = write_campaign(dir, info, {row}, Shard{1, 10'000'000});
+  EXPECT_TRUE(shard.missing.empty()) << shard.missing.size();
+  EXPECT_EQ(shard.info.offers, 10'000'000u);
+  EXPECT_NE(read(dir / "summary.json").find("\"offers\": 10000000"), std::string::npos);
+  info.offers = 3;
+  const CampaignSummary whole = write_campaign(dir, info, {row});
+  EXPECT_EQ(whole.missing, (std::vector<std::size_t>{1, 2}));
+}
+
 TEST(Protocol, TheWorldKeyChoosesTheWorldOfEveryOffer) {
   const char* offers = "offers:\n  - {position: [0.55, 0, 0.4], axis: [0, 0, 1]}\n";
   EXPECT_EQ(protocol_from_string(offers, "p.yaml").world, WorldKind::kinematic);
