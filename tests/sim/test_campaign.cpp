@@ -303,6 +303,12 @@ TEST(Campaign, FailureReasonsAreWrittenFromTheTypedOutcome) {
   o.kind = FailureKind::passing_timeout;
   o.other = "passing (receive)";
   EXPECT_EQ(reason(o), "timeout: passing (receive)");
+  // The message says who failed to do what: the giver did not let go, the receiver did not take.
+  EXPECT_NE(message(o).find("the person did not let go"), std::string::npos) << message(o);
+  o.other = "passing (give)";
+  EXPECT_NE(message(o).find("the person did not take the rod"), std::string::npos) << message(o);
+  EXPECT_EQ(message(o).find("let go"), std::string::npos) << message(o);
+  o.other = "passing (receive)";
   o.kind = FailureKind::timeout;
   o.other = "reaching";
   EXPECT_EQ(reason(o), "timeout: still reaching");
@@ -438,6 +444,25 @@ TEST(Campaign, ShardsPartitionTheTrials) {
       owners += Shard{k, 3}.contains(i) ? 1 : 0;
     EXPECT_EQ(owners, 1);
   }
+}
+
+// A shard's summary lists no missing trials, so its memory does not grow with the campaign: one
+// trial of 10 million used to build a list of the 9 999 999 others (80 MB). The whole campaign
+// (and a merge) still lists what is missing, and the shard's summary keeps `offers`.
+TEST(Campaign, AShardsSummaryDoesNotGrowWithTheCampaign) {
+  TrialRow row;
+  row.index = 0;
+  CampaignInfo info;
+  info.protocol = "random";
+  info.offers = 10'000'000;
+  const auto dir = scratch("huge_shard");
+  const CampaignSummary shard = write_campaign(dir, info, {row}, Shard{1, 10'000'000});
+  EXPECT_TRUE(shard.missing.empty()) << shard.missing.size();
+  EXPECT_EQ(shard.info.offers, 10'000'000u);
+  EXPECT_NE(read(dir / "summary.json").find("\"offers\": 10000000"), std::string::npos);
+  info.offers = 3;
+  const CampaignSummary whole = write_campaign(dir, info, {row});
+  EXPECT_EQ(whole.missing, (std::vector<std::size_t>{1, 2}));
 }
 
 TEST(Protocol, TheWorldKeyChoosesTheWorldOfEveryOffer) {
