@@ -46,6 +46,20 @@ Vector3 rotation_vector(const Matrix3& R) noexcept {
   return aa.angle() * aa.axis();
 }
 
+// The stiffness [N·m/rad] and damping [N·m·s/rad] of a rotational spring-damper of stiffness k
+// and damping ratio zeta on one axis of inertia I [kg·m²], integrated explicitly with step h [s]
+// (the force from the state at the step's start, semi-implicit Euler): its natural frequency is
+// capped at 0.5 / h. Semi-implicit Euler with an explicit damper is stable for a = ω h when
+// ζ a < 1 and 4 − 4 ζ a − a² > 0; at a ≤ 0.5 that holds for every ζ ≤ 1.5 (k h² / I ≤ 0.25,
+// c h / I = 2 ζ a ≤ 1.5). A thin rod's inertia about its own axis (½ m r², 1e-5 kg·m²) is 100–1000
+// times its transverse one: one damper sized for the transverse axes has c h / I above 2 about
+// the axis, and the rod spins up until the simulation diverges (test
+// Physics.AThinRodHeldByThePersonDoesNotSpinUp).
+Eigen::Vector2d axis_gain(double k, double zeta, double inertia, double h) noexcept {
+  const double omega = std::min(std::sqrt(k / inertia), 0.5 / h);
+  return {inertia * omega * omega, 2.0 * zeta * inertia * omega};
+}
+
 // What a geom is in the judge's eyes.
 enum class Role : std::uint8_t { other, robot, finger_a, finger_b, rod, table, person };
 
@@ -109,6 +123,9 @@ struct MujocoWorld::Impl {
   Vector3 target_grip_prev = Vector3::Zero();
   Vector3 rod_p_prev = Vector3::Zero();
   Vector3 person_force = Vector3::Zero();
+  // The person's rotational spring-damper on the rod per principal axis of its inertia (x, y the
+  // transverse axes about the grip, z the rod's own): stiffness [N·m/rad], damping [N·m·s/rad].
+  Eigen::Matrix<double, 3, 2> rotation_gain = Eigen::Matrix<double, 3, 2>::Zero();
   bool robot_holds = false;
   bool human_held = false;
   bool finger_a_touch = false, finger_b_touch = false;
@@ -122,6 +139,7 @@ struct MujocoWorld::Impl {
   void load(const std::string& xml, const std::filesystem::path& urdf);
   void index();
   void place_initial();
+  void set_rotation_gain() noexcept;
   void set_person_body() noexcept;
   void apply_person_force(double dt) noexcept;
   void table_contact() noexcept;
@@ -161,8 +179,16 @@ MujocoWorld::Impl::Impl(std::shared_ptr<const model::RobotModel> model_ptr, cons
   if (params.substeps < 1 || params.substeps > 100) {
     throw Error("sim::MujocoWorld: substeps must be in [1, 100]");
   }
+  if (!(params.arm_damping_ratio >= 0.0 && params.arm_damping_ratio <= 1.5)) {
+    throw Error(
+        "sim::MujocoWorld: arm_damping_ratio must be in [0, 1.5] (stable explicit damping)");
+  }
+  if (!(params.wrist_stiffness >= 0.0)) {
+    throw Error("sim::MujocoWorld: wrist_stiffness must be >= 0");
+  }
   load(mujoco_model_xml(urdf, *model, scenario, params), urdf);
   index();
+  set_rotation_gain();
   events.resize(kEventCapacity);
   const int n = model->num_joints();
   q = Eigen::VectorXd::Zero(n);
@@ -246,6 +272,20 @@ void MujocoWorld::Impl::index() {
     person_geom[b] = id(mjOBJ_GEOM, person_geom_name(b));
     role[static_cast<std::size_t>(person_geom[b])] = Role::person;
     geom_capsule[static_cast<std::size_t>(person_geom[b])] = static_cast<int>(b);
+  }
+}
+
+void MujocoWorld::Impl::set_rotation_gain() noexcept {
+  // The transverse axes turn about the person's grip (the arm's spring holds it): their inertia
+  // there; the rod's own axis passes through the grip.
+  const RodParams& r = scenario.rod;
+  const double lever = r.com() - r.grip_height;
+  const double* inertia = m->body_inertia + 3 * rod_body;
+  for (int i = 0; i < 3; ++i) {
+    const double about_grip = inertia[i] + (i < 2 ? r.mass * lever * lever : 0.0);
+    rotation_gain.row(i) =
+        axis_gain(params.wrist_stiffness, params.arm_damping_ratio, about_grip, m->opt.timestep)
+            .transpose();
   }
 }
 
@@ -371,13 +411,11 @@ void MujocoWorld::Impl::apply_person_force(double dt) noexcept {
   const Vector3 v_target = (target_grip - target_grip_prev) / dt;
   const double c = 2.0 * params.arm_damping_ratio * std::sqrt(scenario.human.stiffness * r.mass);
   const Vector3 F = human.force_on_rod(rod, r.mass) - grip * c * (v_grip - v_target);
-  const double lever = r.com() - r.grip_height;
-  const double inertia =
-      r.mass * (3.0 * r.radius * r.radius + r.length * r.length) / 12.0 + r.mass * lever * lever;
-  const double kr = params.wrist_stiffness;
-  const double cr = 2.0 * params.arm_damping_ratio * std::sqrt(kr * inertia);
-  const Vector3 torque =
-      grip * (kr * rotation_vector(human.target().R * rod.R.transpose()) - cr * w);
+  // The rotational spring-damper per principal axis of the rod (rotation_gain, set_rotation_gain).
+  const Matrix3 Ri = Eigen::Map<const RowMatrix3>(dd->ximat + 9 * rod_body);
+  const Vector3 error = Ri.transpose() * rotation_vector(human.target().R * rod.R.transpose());
+  const Vector3 torque = grip * (Ri * (rotation_gain.col(0).cwiseProduct(error) -
+                                       rotation_gain.col(1).cwiseProduct(Ri.transpose() * w)));
   const Vector3 com = Eigen::Map<const Vector3>(dd->xipos + 3 * rod_body);
   const Vector3 moment = torque + (grip_point - com).cross(F);
   for (int i = 0; i < 3; ++i) {

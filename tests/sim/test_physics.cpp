@@ -16,6 +16,8 @@
 #include "support/allocation_counter.hpp"
 
 #ifdef BATON_HAVE_MUJOCO
+#include <mujoco/mujoco.h>
+
 #include "baton/sim/mujoco_world.hpp"
 #endif
 
@@ -241,6 +243,39 @@ TEST(Physics, ABlowUpEndsTheTrialAsSimulationDivergedWithItsTime) {
   EXPECT_LT(summary.duration_s, 1.1);
   ASSERT_TRUE(summary.failure);
   EXPECT_NE(summary.failure->find("simulation diverged"), std::string::npos) << *summary.failure;
+}
+
+TEST(Physics, AThinRodHeldByThePersonDoesNotSpinUp) {
+  // The workspace protocol's thinnest, heaviest, longest rod (radius 1.2 cm, 1 kg, 0.40 m, its
+  // centre of mass at 90 % of the length), held by a person who reaches out and keeps holding; the
+  // robot stays. Its inertia about its own axis (½ m r² = 7.2e-5 kg·m²) is 1/1300 of the
+  // transverse one about the grip: a rotational damper sized for the transverse axes is unstable
+  // about the rod's axis in the explicit step (c h / I = 5.4) and the rod spins up until the
+  // simulation diverges (docs/physics.md, "The person's grip").
+  Scenario s = quiet();
+  s.human.hold_forever = true;
+  s.rod.radius = 0.012;
+  s.rod.mass = 1.0;
+  s.rod.length = 0.40;
+  s.rod.grip_height = 0.03;
+  s.rod.grasp_height = 0.37;
+  s.rod.com_height = 0.36;
+  MujocoWorld world(panda(), s, kUrdf);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+  double spin = 0.0;
+  for (int k = 0; k < 3000 && world.status().diverged_time < 0.0; ++k) {
+    world.step(zero, HandCommand::open);
+    const mjData* d = world.mj_data();
+    const mjModel* m = world.mj_model();
+    const int body = mj_name2id(m, mjOBJ_BODY, "rod");
+    double vel[6];
+    mj_objectVelocity(m, d, mjOBJ_BODY, body, vel, 1);  // in the rod's frame
+    spin = std::max(spin, std::abs(vel[2]));
+  }
+  std::printf("[ physics  ] thin rod held 3 s: largest spin about its axis %.4f rad/s\n", spin);
+  EXPECT_LT(world.status().diverged_time, 0.0) << "diverged at " << world.status().diverged_time;
+  EXPECT_LT(spin, 1.0);
+  EXPECT_EQ(world.truth().holder, RodHolder::human);
 }
 
 // The skill in physics with a giver scenario; returns the summary and the time the passing
