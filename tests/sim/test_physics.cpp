@@ -94,11 +94,13 @@ TEST(Physics, TheRobotTracksAVelocityCommandWithAMeasuredLag) {
   }
   EXPECT_EQ(world.status().robot.velocity_violations, 0u);
   EXPECT_EQ(world.status().robot.acceleration_violations, 0u);
-  // Measured (docs/physics.md): the lag is real but small; at rest it settles within the joint
-  // friction's dead band, frictionloss / K_p = 0.2 / 50 = 0.004 rad on joint 7.
+  // Measured (docs/physics.md): the lag is real but small (0.54 mrad with the Panda's internal
+  // joint impedance; 11.5 mrad with libfranka's joint_impedance example gains); at rest it
+  // settles within the joint friction's dead band, frictionloss / K_p = 0.2 / 2000 = 0.1 mrad.
+  const PhysicsParams params;
   EXPECT_GT(max_error, 1e-4);
-  EXPECT_LT(max_error, 0.02) << "max joint tracking error " << max_error << " rad";
-  EXPECT_LT(max_error_late, 0.2 / 50.0 + 5e-4);
+  EXPECT_LT(max_error, 1e-3) << "max joint tracking error " << max_error << " rad";
+  EXPECT_LT(max_error_late, params.joint_friction / params.kp[6]);
   RecordProperty("max_tracking_error_rad", std::to_string(max_error));
   std::printf("[ physics  ] max joint tracking error %.5f rad, after settling %.5f rad\n",
               max_error, max_error_late);
@@ -379,9 +381,9 @@ TEST(Physics, PassingHasTheStiffnessOfEquation15PerAxis) {
     EXPECT_NEAR(k[i], k_eq[i], 0.1 * k_eq[i]) << "axis " << i;
 }
 
-TEST(Physics, TheDemoHandoverRunsToAnOutcome) {
-  // The skill in physics, not tuned for it: the outcome is reported, whatever it is; the test
-  // fails only if the trial does not end or ends in a simulation failure.
+TEST(Physics, TheDemoHandoverSucceedsWithNoViolationAndNoCollision) {
+  // The Fig. 7 sequence in physics (docs/physics.md, "The demo in physics"): the robot-to-human
+  // demo ends in success, the Panda's command checks see no violation and nothing collides.
   const TrialSpec spec = load_trial(kModels / "scenarios" / "demo_fig7.yaml");
   handover::Parameters params;
   params.robot_to_human = true;
@@ -413,7 +415,10 @@ TEST(Physics, TheDemoHandoverRunsToAnOutcome) {
       "inside, measured %.5f rad inside, |q_d - q| %.5f rad\n",
       worst_joint, worst_desired, worst_measured, worst_gap);
   EXPECT_TRUE(trial.done());
-  EXPECT_NE(summary.outcome.kind, FailureKind::diverged);
+  EXPECT_TRUE(summary.success) << summary.failure.value_or("");
+  EXPECT_EQ(summary.violations.total(), 0u);
+  EXPECT_TRUE(summary.collisions.empty());
+  EXPECT_GE(worst_desired, 0.0) << "the command ran past joint " << worst_joint << "'s limit";
   EXPECT_GT(summary.transitions.size(), 1u);
   std::printf("[ physics  ] demo in MuJoCo: %s after %.3f s (%zu transitions)\n",
               summary.success ? "success" : summary.failure->c_str(), summary.duration_s,

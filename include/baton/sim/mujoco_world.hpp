@@ -24,12 +24,14 @@ namespace baton::sim {
 /// The physics world's own parameters (docs/physics.md, "The joint-level tracking loop").
 struct PhysicsParams {
   int substeps = 2;  ///< physics steps per control step (timestep = dt / substeps)
-  /// Joint stiffness [N·m/rad] and damping [N·m·s/rad] of the tracking loop (libfranka's
-  /// joint_impedance example).
-  std::array<double, 7> kp{600, 600, 600, 600, 250, 150, 50};      ///< stiffness [N·m/rad]
-  std::array<double, 7> kd{50, 50, 50, 50, 30, 25, 15};            ///< damping [N·m·s/rad]
-  std::array<double, 7> torque_limit{87, 87, 87, 87, 12, 12, 12};  ///< [N·m]
-  double torque_rate_limit = 1000.0;                               ///< [N·m/s]
+  /// Joint stiffness [N·m/rad] and damping [N·m·s/rad] of the tracking loop: the joint
+  /// impedance of the Panda's internal controller that tracks a joint-velocity command (the
+  /// default libfranka's examples set, setJointImpedance), damping near critical at the ready
+  /// pose (docs/physics.md).
+  std::array<double, 7> kp{3000, 3000, 3000, 2500, 2500, 2000, 2000};  ///< stiffness [N·m/rad]
+  std::array<double, 7> kd{100, 100, 100, 80, 30, 25, 15};             ///< damping [N·m·s/rad]
+  std::array<double, 7> torque_limit{87, 87, 87, 87, 12, 12, 12};      ///< [N·m]
+  double torque_rate_limit = 1000.0;                                   ///< [N·m/s]
   double joint_damping = 0.5;      ///< viscous joint damping in the model [N·m·s/rad]
   double joint_friction = 0.2;     ///< Coulomb joint friction (frictionloss) [N·m]
   double joint_armature = 0.05;    ///< reflected rotor inertia [kg·m²]
