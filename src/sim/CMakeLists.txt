@@ -3,7 +3,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 baton_add_layer(sim
   SOURCES geometry.cpp scenario.cpp soft_hand.cpp robot.cpp human.cpp tracker.cpp
-    wrench_sensor.cpp sensor_variation.cpp world.cpp trial.cpp recorder.cpp output_file.cpp replay.cpp
+    wrench_sensor.cpp sensor_variation.cpp world_base.cpp world.cpp trial.cpp recorder.cpp output_file.cpp replay.cpp
     protocol.cpp campaign.cpp
   DEPENDS baton_model baton_handover yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 

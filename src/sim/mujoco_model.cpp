@@ -258,6 +258,12 @@ std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model
   for (std::size_t i = 0; i + 1 < links.size(); ++i) {
     o << "    <exclude body1=\"" << links[i] << "\" body2=\"" << links[i + 1] << "\"/>\n";
   }
+  // The Panda's link 1 and link 3, as in the kinematic world's self-collision pairs (docs/sim.md,
+  // "Self-collision"): their coarse capsules lie on joint axes and touch for |q2| ≥ 1.29 rad where
+  // the real links never do (MoveIt's Panda SRDF lists the pair as never colliding).
+  if (model.has_link("panda_link1") && model.has_link("panda_link3")) {
+    o << "    <exclude body1=\"panda_link1\" body2=\"panda_link3\"/>\n";
+  }
   for (const char* f : {kFingerA, kFingerB}) {
     o << "    <exclude body1=\"" << f << "\" body2=\"panda_hand\"/>\n";
     o << "    <exclude body1=\"" << f << "\" body2=\"panda_link7\"/>\n";

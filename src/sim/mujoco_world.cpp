@@ -18,13 +18,8 @@ namespace baton::sim {
 namespace {
 
 constexpr double kGravity = 9.81;
-constexpr std::size_t kEventCapacity = 256;
 constexpr double kHoldForce = 0.2;  // a finger presses the rod with more than this: touching [N]
 constexpr double kDivergedSpeed = 1e3;  // a joint or the rod faster than this: diverged [rad/s]
-
-std::uint64_t sub_seed(std::uint64_t seed, std::uint64_t stream) noexcept {
-  return seed * 0x9e3779b97f4a7c15ULL + stream * 0xd1b54a32d192ed03ULL + 1;
-}
 
 Eigen::VectorXd initial_q(const model::RobotModel& model, const Scenario& s) {
   if (s.q0.size() > 0) return s.q0;
@@ -87,23 +82,12 @@ struct DataDeleter {
 }  // namespace
 
 struct MujocoWorld::Impl {
-  std::shared_ptr<const model::RobotModel> model;
-  Scenario scenario;
+  MujocoWorld* self;  // the world whose shared part (WorldBase) this backend works on
   PhysicsParams params;
   std::unique_ptr<mjModel, ModelDeleter> m;
   std::unique_ptr<mjData, DataDeleter> d;
   Robot command;  // the command checks and the desired position q_d
   Robot actual;   // MuJoCo's joint state
-  SoftHand hand;
-  Human human;
-  Tracker tracker;
-  WrenchSensor wrench;
-  HandMotionEstimator hand_motion;
-  Measurements meas;
-  Truth truth;
-  WorldStatus status;
-  std::vector<CollisionEvent> events;
-  std::size_t event_count = 0;
 
   // Indices into MuJoCo's arrays.
   std::vector<int> qpos_adr, dof_adr;
@@ -119,7 +103,6 @@ struct MujocoWorld::Impl {
 
   // Per step.
   Eigen::VectorXd q, qd, q_d_prev, tau, tau_prev, qdot_c;
-  Body body{};
   Vector3 target_grip_prev = Vector3::Zero();
   Vector3 rod_p_prev = Vector3::Zero();
   Vector3 person_force = Vector3::Zero();
@@ -127,15 +110,12 @@ struct MujocoWorld::Impl {
   // transverse axes about the grip, z the rod's own): stiffness [N·m/rad], damping [N·m·s/rad].
   Eigen::Matrix<double, 3, 2> rotation_gain = Eigen::Matrix<double, 3, 2>::Zero();
   bool robot_holds = false;
-  bool human_held = false;
   bool finger_a_touch = false, finger_b_touch = false;
   double robot_rod_force = 0.0;  // normal force robot geoms exert on the rod [N]
-  double force_over_since = -1.0;
   // Touching now / before, per pair (robot capsule × {person part, rod, table, hand back, self}).
   std::vector<char> touch, touched;
 
-  Impl(std::shared_ptr<const model::RobotModel> model_ptr, const Scenario& s,
-       const std::filesystem::path& urdf, const PhysicsParams& p);
+  Impl(MujocoWorld* world, const std::filesystem::path& urdf, const PhysicsParams& p);
   void load(const std::string& xml, const std::filesystem::path& urdf);
   void index();
   void place_initial();
@@ -147,34 +127,25 @@ struct MujocoWorld::Impl {
   void control_torque(double alpha) noexcept;
   void read_contacts() noexcept;
   void read_wrench() noexcept;
-  void record(CollisionKind kind, int capsule, std::string_view other, double depth) noexcept;
-  void check_limits() noexcept;
   void fill_truth() noexcept;
   Frame rod_frame() const noexcept { return body_frame(d.get(), rod_body); }
   void rod_axis(const Frame& rod, Vector3& bottom, Vector3& top) const noexcept {
-    const RodParams& r = scenario.rod;
-    bottom = rod.p - r.grasp_height * rod.R.col(2);
-    top = rod.p + (r.length - r.grasp_height) * rod.R.col(2);
+    self->rod_axis(rod, bottom, top);
   }
   std::size_t pair(std::size_t capsule, std::size_t other) const noexcept {
     return capsule * (ncap + kBodyParts + 3) + other;
   }
 };
 
-MujocoWorld::Impl::Impl(std::shared_ptr<const model::RobotModel> model_ptr, const Scenario& s,
-                        const std::filesystem::path& urdf, const PhysicsParams& p)
-    : model(model_ptr ? std::move(model_ptr) : throw Error("sim::MujocoWorld: no robot model")),
-      scenario((validate(s, "scenario '" + s.name + "'"), s)),
+MujocoWorld::Impl::Impl(MujocoWorld* world, const std::filesystem::path& urdf,
+                        const PhysicsParams& p)
+    : self(world),
       params(p),
-      command(model, initial_q(*model, scenario)),
-      actual(model, initial_q(*model, scenario)),
-      hand(scenario.hand),
-      human(scenario.human, scenario.rod, scenario.world.table_height, sub_seed(scenario.seed, 1)),
-      tracker(scenario.tracker, scenario.dt, sub_seed(scenario.seed, 2)),
-      wrench(scenario.wrench, scenario.dt, sub_seed(scenario.seed, 3)) {
-  if (model->num_joints() != 7) {
+      command(self->model_, initial_q(*self->model_, self->scenario_)),
+      actual(self->model_, initial_q(*self->model_, self->scenario_)) {
+  if (self->model_->num_joints() != 7) {
     throw Error("sim::MujocoWorld: the physics world drives a 7-joint Panda; the model has " +
-                std::to_string(model->num_joints()) + " joints");
+                std::to_string(self->model_->num_joints()) + " joints");
   }
   if (params.substeps < 1 || params.substeps > 100) {
     throw Error("sim::MujocoWorld: substeps must be in [1, 100]");
@@ -186,11 +157,10 @@ MujocoWorld::Impl::Impl(std::shared_ptr<const model::RobotModel> model_ptr, cons
   if (!(params.wrist_stiffness >= 0.0)) {
     throw Error("sim::MujocoWorld: wrist_stiffness must be >= 0");
   }
-  load(mujoco_model_xml(urdf, *model, scenario, params), urdf);
+  load(mujoco_model_xml(urdf, *self->model_, self->scenario_, params), urdf);
   index();
   set_rotation_gain();
-  events.resize(kEventCapacity);
-  const int n = model->num_joints();
+  const int n = self->model_->num_joints();
   q = Eigen::VectorXd::Zero(n);
   qd = q;
   tau = q;
@@ -199,7 +169,6 @@ MujocoWorld::Impl::Impl(std::shared_ptr<const model::RobotModel> model_ptr, cons
   q_d_prev = command.q();
   touch.assign(ncap * (ncap + kBodyParts + 3), 0);
   touched = touch;
-  place_initial();
 }
 
 void MujocoWorld::Impl::load(const std::string& xml, const std::filesystem::path& urdf) {
@@ -237,7 +206,7 @@ void MujocoWorld::Impl::index() {
     if (k < 0) throw Error("sim::MujocoWorld: the model has no '" + name + "'");
     return k;
   };
-  for (const model::Joint& j : model->joints()) {
+  for (const model::Joint& j : self->model_->joints()) {
     const int k = id(mjOBJ_JOINT, j.name);
     qpos_adr.push_back(mm->jnt_qposadr[k]);
     dof_adr.push_back(mm->jnt_dofadr[k]);
@@ -252,8 +221,8 @@ void MujocoWorld::Impl::index() {
   force_adr = mm->sensor_adr[id(mjOBJ_SENSOR, "wrist_force")];
   torque_adr = mm->sensor_adr[id(mjOBJ_SENSOR, "wrist_torque")];
   tool_body = id(mjOBJ_BODY, "panda_grasp_centre");
-  if (model->has_link("panda_hand")) hand_link = model->link_index("panda_hand");
-  ncap = model->collision_capsules().size();
+  if (self->model_->has_link("panda_hand")) hand_link = self->model_->link_index("panda_hand");
+  ncap = self->model_->collision_capsules().size();
   role.assign(static_cast<std::size_t>(mm->ngeom), Role::other);
   geom_capsule.assign(static_cast<std::size_t>(mm->ngeom), -1);
   for (std::size_t i = 0; i < ncap; ++i) {
@@ -278,7 +247,7 @@ void MujocoWorld::Impl::index() {
 void MujocoWorld::Impl::set_rotation_gain() noexcept {
   // The transverse axes turn about the person's grip (the arm's spring holds it): their inertia
   // there; the rod's own axis passes through the grip.
-  const RodParams& r = scenario.rod;
+  const RodParams& r = self->scenario_.rod;
   const double lever = r.com() - r.grip_height;
   const double* inertia = m->body_inertia + 3 * rod_body;
   for (int i = 0; i < 3; ++i) {
@@ -296,20 +265,21 @@ void MujocoWorld::Impl::place_initial() {
     dd->qpos[qpos_adr[i]] = q0[static_cast<Eigen::Index>(i)];
   mj_kinematics(m.get(), dd);
   Frame rod;
-  if (scenario.human.role == HumanRole::receiver) {
+  if (self->scenario_.human.role == HumanRole::receiver) {
     // The rod in the closed hand: its axis along z_tf, against the palm, the fingers on it.
-    hand.set_closed();
+    self->hand_.set_closed();
     const Frame tf = body_frame(dd, tool_body);
-    const double x = palm_front(*model) + scenario.rod.radius + 1e-3;
+    const double x = palm_front(*self->model_) + self->scenario_.rod.radius + 1e-3;
     rod.R = tf.R;
     rod.p = tf.p + x * tf.R.col(0);
-    const double closed = FingerGeometry::travel - scenario.rod.radius - FingerGeometry::radius;
+    const double closed =
+        FingerGeometry::travel - self->scenario_.rod.radius - FingerGeometry::radius;
     dd->qpos[finger_qpos] = closed;
     dd->qpos[finger_b_qpos] = closed;
     dd->ctrl[hand_actuator] = FingerGeometry::travel;
     robot_holds = true;
   } else {
-    rod = human.target();
+    rod = self->human_.target();
   }
   Eigen::Map<Vector3>(dd->qpos + rod_qpos) = rod.p;
   const Eigen::Quaterniond qr(rod.R);
@@ -318,7 +288,7 @@ void MujocoWorld::Impl::place_initial() {
   dd->qpos[rod_qpos + 5] = qr.y();
   dd->qpos[rod_qpos + 6] = qr.z();
   rod_p_prev = rod.p;
-  target_grip_prev = human.grip_point(human.target());
+  target_grip_prev = self->human_.grip_point(self->human_.target());
   mj_kinematics(m.get(), dd);
   set_person_body();
   table_contact();
@@ -328,31 +298,21 @@ void MujocoWorld::Impl::place_initial() {
   mj_forward(m.get(), dd);
   for (std::size_t i = 0; i < qpos_adr.size(); ++i)
     q[static_cast<Eigen::Index>(i)] = dd->qpos[qpos_adr[i]];
-  actual.set_state(q, qd, scenario.dt);
-  hand_motion.reset(actual.tool());
-  human_held = human.holds();
-  meas.q = q;
-  meas.qdot = qd;
+  actual.set_state(q, qd, self->scenario_.dt);
+  self->hand_motion_.reset(actual.tool());
   read_contacts();
   read_wrench();
-  Vector3 bottom, top;
-  rod_axis(rod_frame(), bottom, top);
-  tracker.prime(rod_frame(),
-                !(scenario.tracker.occlusion &&
-                  line_of_sight_blocked(scenario.tracker.position, top, actual.capsules(), 0.01)));
-  meas.object = tracker.output();
-  meas.wrench = wrench.noiseless(truth.wrench, hand_motion.motion());
-  meas.hand = hand.state();
-  meas.hand_closure = hand.closure();
+  self->prime_sensors(rod_frame(), !self->rod_occluded(rod_frame(), actual.capsules()));
   fill_truth();
 }
 
 void MujocoWorld::Impl::set_person_body() noexcept {
   const Frame rod = rod_frame();
-  body = human.body(human.holds() ? human.grip_point(rod) : human.free_hand());
+  self->body_ = self->human_.body(self->human_.holds() ? self->human_.grip_point(rod)
+                                                       : self->human_.free_hand());
   mjData* dd = d.get();
   for (std::size_t b = 0; b < kBodyParts; ++b) {
-    const WorldCapsule& c = body[b];
+    const WorldCapsule& c = self->body_[b];
     const Vector3 axis = c.b - c.a;
     const double len = axis.norm();
     const Eigen::Quaterniond qb =
@@ -383,8 +343,8 @@ void MujocoWorld::Impl::table_contact() noexcept {
   // the robot's table may hold the rod lower than its top (a hand at rest). While the person holds
   // it below the plane, the rod does not touch the table (else it starts inside it and the
   // contact shoots it out); once it is above, or nobody holds it, it does.
-  const bool below = rod_lowest() < scenario.world.table_height - 1e-3;
-  const bool off = below && human.holds() && !robot_holds;
+  const bool below = rod_lowest() < self->scenario_.world.table_height - 1e-3;
+  const bool off = below && self->human_.holds() && !robot_holds;
   m->geom_contype[rod_geom] = off ? 8 : 9;
   m->geom_conaffinity[rod_geom] = off ? 0 : 1;
 }
@@ -397,23 +357,25 @@ void MujocoWorld::Impl::apply_person_force(double dt) noexcept {
   double* xf = dd->xfrc_applied + 6 * rod_body;
   std::fill(xf, xf + 6, 0.0);
   person_force.setZero();
-  if (!human.holds()) return;
+  if (!self->human_.holds()) return;
   const Frame rod = rod_frame();
-  const RodParams& r = scenario.rod;
-  const double grip = human.grip_strength();
+  const RodParams& r = self->scenario_.rod;
+  const double grip = self->human_.grip_strength();
   double vel[6];
   mj_objectVelocity(m.get(), dd, mjOBJ_BODY, rod_body, vel, 0);
   const Vector3 w(vel[0], vel[1], vel[2]);
   const Vector3 v(vel[3], vel[4], vel[5]);
-  const Vector3 grip_point = human.grip_point(rod);
+  const Vector3 grip_point = self->human_.grip_point(rod);
   const Vector3 v_grip = v + w.cross(grip_point - rod.p);
-  const Vector3 target_grip = human.grip_point(human.target());
+  const Vector3 target_grip = self->human_.grip_point(self->human_.target());
   const Vector3 v_target = (target_grip - target_grip_prev) / dt;
-  const double c = 2.0 * params.arm_damping_ratio * std::sqrt(scenario.human.stiffness * r.mass);
-  const Vector3 F = human.force_on_rod(rod, r.mass) - grip * c * (v_grip - v_target);
+  const double c =
+      2.0 * params.arm_damping_ratio * std::sqrt(self->scenario_.human.stiffness * r.mass);
+  const Vector3 F = self->human_.force_on_rod(rod, r.mass) - grip * c * (v_grip - v_target);
   // The rotational spring-damper per principal axis of the rod (rotation_gain, set_rotation_gain).
   const Matrix3 Ri = Eigen::Map<const RowMatrix3>(dd->ximat + 9 * rod_body);
-  const Vector3 error = Ri.transpose() * rotation_vector(human.target().R * rod.R.transpose());
+  const Vector3 error =
+      Ri.transpose() * rotation_vector(self->human_.target().R * rod.R.transpose());
   const Vector3 torque = grip * (Ri * (rotation_gain.col(0).cwiseProduct(error) -
                                        rotation_gain.col(1).cwiseProduct(Ri.transpose() * w)));
   const Vector3 com = Eigen::Map<const Vector3>(dd->xipos + 3 * rod_body);
@@ -445,31 +407,15 @@ void MujocoWorld::Impl::control_torque(double alpha) noexcept {
   }
 }
 
-void MujocoWorld::Impl::record(CollisionKind kind, int capsule, std::string_view other,
-                               double depth) noexcept {
-  status.failed = true;
-  if (event_count >= events.size()) {
-    ++status.events_dropped;
-    return;
-  }
-  CollisionEvent& e = events[event_count++];
-  e.time = meas.time;
-  e.kind = kind;
-  e.capsule = capsule;
-  e.link = model->collision_capsules()[static_cast<std::size_t>(capsule)].link;
-  e.other = other;
-  e.depth = depth;
-}
-
 void MujocoWorld::Impl::read_contacts() noexcept {
   const mjData* dd = d.get();
   std::fill(touch.begin(), touch.end(), 0);
   finger_a_touch = finger_b_touch = false;
   robot_rod_force = 0.0;
   bool rod_on_table = false;
-  const bool rod_held = robot_holds || human.holds();
+  const bool rod_held = robot_holds || self->human_.holds();
   const Frame tf = body_frame(dd, tool_body);
-  const double back = -scenario.contact.palm_depth;
+  const double back = -self->scenario_.contact.palm_depth;
   for (int i = 0; i < dd->ncon; ++i) {
     const mjContact& c = dd->contact[i];
     auto g1 = static_cast<std::size_t>(c.geom1), g2 = static_cast<std::size_t>(c.geom2);
@@ -497,16 +443,17 @@ void MujocoWorld::Impl::read_contacts() noexcept {
       // A finger is part of the hand: judged as the hand's capsule.
       if (hand_link < 0 || depth <= 0.0) continue;
       for (std::size_t k = 0; k < ncap; ++k) {
-        if (model->link_index(model->collision_capsules()[k].link) != hand_link) continue;
+        if (self->model_->link_index(self->model_->collision_capsules()[k].link) != hand_link)
+          continue;
         const std::size_t other =
             r2 == Role::person ? static_cast<std::size_t>(geom_capsule[g2]) : ncap + kBodyParts;
         touch[pair(k, other)] = 1;
         if (!touched[pair(k, other)]) {
           if (r2 == Role::person) {
-            record(CollisionKind::robot_person, static_cast<int>(k),
-                   to_string(static_cast<BodyPart>(geom_capsule[g2])), depth);
+            self->record(CollisionKind::robot_person, static_cast<int>(k),
+                         to_string(static_cast<BodyPart>(geom_capsule[g2])), depth);
           } else {
-            record(CollisionKind::robot_table, static_cast<int>(k), {}, depth);
+            self->record(CollisionKind::robot_table, static_cast<int>(k), {}, depth);
           }
         }
         break;
@@ -515,7 +462,8 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     }
     if (r1 != Role::robot) continue;
     const auto k = static_cast<std::size_t>(geom_capsule[g1]);
-    const bool is_hand = model->link_index(model->collision_capsules()[k].link) == hand_link;
+    const bool is_hand =
+        self->model_->link_index(self->model_->collision_capsules()[k].link) == hand_link;
     if (r2 == Role::rod) {
       robot_rod_force += normal;
       if (!rod_held || depth <= 0.0) continue;
@@ -523,49 +471,49 @@ void MujocoWorld::Impl::read_contacts() noexcept {
       // strike it.
       const Vector3 p = Eigen::Map<const Vector3>(c.pos);
       const Vector3 local = tf.R.transpose() * (p - tf.p);
-      const bool palm =
-          is_hand && local.x() >= back && std::abs(local.y()) <= scenario.contact.palm_half_width;
+      const bool palm = is_hand && local.x() >= back &&
+                        std::abs(local.y()) <= self->scenario_.contact.palm_half_width;
       if (palm) continue;
       const std::size_t other = ncap + kBodyParts + 1;
       touch[pair(k, other)] = 1;
       if (!touched[pair(k, other)]) {
-        record(is_hand ? CollisionKind::rod_hand_back : CollisionKind::rod_link,
-               static_cast<int>(k), {}, depth);
+        self->record(is_hand ? CollisionKind::rod_hand_back : CollisionKind::rod_link,
+                     static_cast<int>(k), {}, depth);
       }
     } else if (r2 == Role::person && depth > 0.0) {
       const auto part = static_cast<std::size_t>(geom_capsule[g2]);
       touch[pair(k, part)] = 1;
       if (!touched[pair(k, part)]) {
-        record(CollisionKind::robot_person, static_cast<int>(k),
-               to_string(static_cast<BodyPart>(part)), depth);
+        self->record(CollisionKind::robot_person, static_cast<int>(k),
+                     to_string(static_cast<BodyPart>(part)), depth);
       }
     } else if (r2 == Role::table && depth > 0.0) {
       touch[pair(k, ncap + kBodyParts)] = 1;
       if (!touched[pair(k, ncap + kBodyParts)]) {
-        record(CollisionKind::robot_table, static_cast<int>(k), {}, depth);
+        self->record(CollisionKind::robot_table, static_cast<int>(k), {}, depth);
       }
     } else if (r2 == Role::robot && depth > 0.0) {
       const auto k2 = static_cast<std::size_t>(geom_capsule[g2]);
       const std::size_t a = std::min(k, k2), b = std::max(k, k2);
       touch[pair(a, kBodyParts + 3 + b)] = 1;
       if (!touched[pair(a, kBodyParts + 3 + b)]) {
-        record(CollisionKind::self, static_cast<int>(a), model->collision_capsules()[b].link,
-               depth);
+        self->record(CollisionKind::self, static_cast<int>(a),
+                     self->model_->collision_capsules()[b].link, depth);
       }
     }
   }
   touched.swap(touch);
   // The robot holds the rod while both fingers press on it.
   const bool holds = finger_a_touch && finger_b_touch;
-  if (robot_holds && !holds && hand.state() == HandState::opening) {
-    status.robot_release_time = meas.time;
+  if (robot_holds && !holds && self->hand_.state() == HandState::opening) {
+    self->status_.robot_release_time = self->meas_.time;
   }
   robot_holds = holds;
   // A rod let go below the table's plane has landed where it was.
-  rod_on_table = rod_on_table || rod_lowest() < scenario.world.table_height;
-  if (rod_on_table && !robot_holds && !human.holds() && !status.rod_dropped) {
-    status.rod_dropped = true;
-    status.drop_time = meas.time;
+  rod_on_table = rod_on_table || rod_lowest() < self->scenario_.world.table_height;
+  if (rod_on_table && !robot_holds && !self->human_.holds() && !self->status_.rod_dropped) {
+    self->status_.rod_dropped = true;
+    self->status_.drop_time = self->meas_.time;
   }
 }
 
@@ -579,111 +527,79 @@ void MujocoWorld::Impl::read_wrench() noexcept {
   const Vector3 F = Rs * Eigen::Map<const Vector3>(dd->sensordata + force_adr);
   const Vector3 M = Rs * Eigen::Map<const Vector3>(dd->sensordata + torque_adr);
   const Frame tf = body_frame(dd, tool_body);
-  truth.wrench.force = F;
-  truth.wrench.moment = M + (ps - tf.p).cross(F);
-  truth.human_force = person_force;
-  truth.human_load = person_force.z();
+  self->truth_.wrench.force = F;
+  self->truth_.wrench.moment = M + (ps - tf.p).cross(F);
+  self->truth_.human_force = person_force;
+  self->truth_.human_load = person_force.z();
   // Force exchanged through the rod beyond the weight (as the kinematic world defines it).
-  if (robot_holds && human.holds()) {
-    truth.contact_force =
-        (person_force - human.weight_share() * scenario.rod.mass * kGravity * Vector3::UnitZ())
+  if (robot_holds && self->human_.holds()) {
+    self->truth_.contact_force =
+        (person_force -
+         self->human_.weight_share() * self->scenario_.rod.mass * kGravity * Vector3::UnitZ())
             .norm();
-  } else if (human.holds()) {
-    truth.contact_force = robot_rod_force;
+  } else if (self->human_.holds()) {
+    self->truth_.contact_force = robot_rod_force;
   } else {
-    truth.contact_force = 0.0;
-  }
-}
-
-void MujocoWorld::Impl::check_limits() noexcept {
-  const double f = truth.contact_force;
-  if (status.force_limit_time < 0.0) {
-    status.force_limit_peak = std::max(status.force_limit_peak, f);
-    if (f > WorldLimits::contact_force) {
-      if (force_over_since < 0.0) force_over_since = meas.time;
-      if (meas.time - force_over_since > WorldLimits::contact_force_time + 1e-12) {
-        status.force_limit_time = meas.time;
-      }
-    } else {
-      force_over_since = -1.0;
-    }
-  }
-  if (human_held && !human.holds() && !robot_holds && status.let_go_time < 0.0) {
-    status.let_go_time = meas.time;
-    status.let_go_unreached = truth.axis_distance > WorldLimits::reach_distance;
-  }
-  human_held = human.holds();
-  if (status.withdrew_time < 0.0 && human.withdrew_time() >= 0.0) {
-    status.withdrew_time = human.withdrew_time();
+    self->truth_.contact_force = 0.0;
   }
 }
 
 void MujocoWorld::Impl::fill_truth() noexcept {
-  const Frame rod = rod_frame();
-  const Frame& tf = actual.tool();
-  Vector3 bottom, top;
-  rod_axis(rod, bottom, top);
-  const double s = closest_on_segment(bottom, top, tf.p);
-  truth.object = rod;
-  truth.tool = tf;
-  truth.holder = robot_holds ? (human.holds() ? RodHolder::both : RodHolder::robot)
-                             : (human.holds() ? RodHolder::human : RodHolder::none);
-  truth.hand_object_distance = (tf.p - rod.p).norm();
-  truth.axis_distance = (bottom + s * (top - bottom) - tf.p).norm();
-  truth.axis_angle = std::acos(std::min(1.0, std::abs(rod.R.col(2).dot(tf.R.col(2)))));
-  truth.human_hand = human.holds() ? human.grip_point(rod) : human.free_hand();
-  truth.human_phase = human.phase();
-  truth.human_grip = human.holds() ? human.grip_strength() : 0.0;
-  truth.rod_falling = !robot_holds && !human.holds() && !status.rod_dropped;
-  truth.rod_dropped = status.rod_dropped;
+  self->fill_truth(rod_frame(), actual.tool(), robot_holds);
   double closest = std::numeric_limits<double>::infinity(), closest_hand = closest;
   for (const WorldCapsule& c : actual.capsules()) {
     for (std::size_t b = 0; b < kBodyParts; ++b) {
-      const double dist = capsule_distance(c, body[b]);
+      const double dist = capsule_distance(c, self->body_[b]);
       closest = std::min(closest, dist);
       if (b <= static_cast<std::size_t>(BodyPart::forearm)) {
         closest_hand = std::min(closest_hand, dist);
       }
     }
   }
-  truth.human_robot_distance = closest;
-  truth.hand_robot_distance = closest_hand;
+  self->truth_.human_robot_distance = closest;
+  self->truth_.hand_robot_distance = closest_hand;
 }
 
 MujocoWorld::MujocoWorld(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario,
                          const std::filesystem::path& urdf, const PhysicsParams& params)
-    : impl_(std::make_unique<Impl>(std::move(model), scenario, urdf, params)) {}
+    : WorldBase(std::move(model), scenario, "sim::MujocoWorld"),
+      impl_(std::make_unique<Impl>(this, urdf, params)) {
+  impl_->place_initial();
+}
 
 MujocoWorld::~MujocoWorld() = default;
-MujocoWorld::MujocoWorld(MujocoWorld&&) noexcept = default;
-MujocoWorld& MujocoWorld::operator=(MujocoWorld&&) noexcept = default;
+MujocoWorld::MujocoWorld(MujocoWorld&& other) noexcept
+    : WorldBase(std::move(other)), impl_(std::move(other.impl_)) {
+  impl_->self = this;
+}
+MujocoWorld& MujocoWorld::operator=(MujocoWorld&& other) noexcept {
+  WorldBase::operator=(std::move(other));
+  impl_ = std::move(other.impl_);
+  impl_->self = this;
+  return *this;
+}
 
 const Measurements& MujocoWorld::step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
                                       HandCommand hand_command) noexcept {
   Impl& w = *impl_;
   mjData* d = w.d.get();
-  const double dt = w.scenario.dt;
-  const std::uint64_t k = ++w.status.steps;
-  const double t = static_cast<double>(k) * dt;
-  w.meas.time = t;
-  if (w.status.diverged_time >= 0.0) return w.meas;  // the physics has failed: frozen
+  const double dt = scenario_.dt;
+  const std::uint64_t k = begin_step();
+  const double t = meas_.time;
+  if (status_.diverged_time >= 0.0) return meas_;  // the physics has failed: frozen
   // What the person perceives comes from the previous step.
-  HumanPerception in;
-  in.rod = w.rod_frame();
-  in.rod_velocity = (in.rod.p - w.rod_p_prev) / dt;
-  in.robot_holds = w.robot_holds;
-  in.load = w.truth.human_load;
-  in.robot_hand = w.actual.tool().p;
-  in.robot_hand_speed = w.actual.tool_velocity().norm();
-  w.rod_p_prev = in.rod.p;
+  const Frame rod_before = w.rod_frame();
+  const HumanPerception in =
+      perception(rod_before, (rod_before.p - w.rod_p_prev) / dt, w.robot_holds);
+  w.rod_p_prev = rod_before.p;
 
   // The command: checked like a Panda checks it, integrated into the desired position.
   w.q_d_prev = w.command.q();
   w.command.step(qdot, dt);
   w.qdot_c = w.command.qdot();
-  const bool finished_closing = w.hand.step(hand_command, dt);
-  d->ctrl[w.hand_actuator] = w.hand.closure() * FingerGeometry::travel;
-  w.human.step(t, dt, in);
+  const bool finished_closing = hand_.step(hand_command, dt);
+  d->ctrl[w.hand_actuator] = hand_.closure() * FingerGeometry::travel;
+  human_.step(t, dt, in);
   w.set_person_body();
 
   w.table_contact();
@@ -694,7 +610,7 @@ const Measurements& MujocoWorld::step(const Eigen::Ref<const Eigen::VectorXd>& q
     w.control_torque(static_cast<double>(s + 1) / n);
     mj_step2(w.m.get(), d);
   }
-  w.target_grip_prev = w.human.grip_point(w.human.target());
+  w.target_grip_prev = human_.grip_point(human_.target());
   // Contacts, body poses and sensors are those of the last substep's start (mj_step2 integrates
   // after computing them): half a millisecond old at the default two substeps.
 
@@ -704,74 +620,37 @@ const Measurements& MujocoWorld::step(const Eigen::Ref<const Eigen::VectorXd>& q
   for (int i = 0; i < w.m->nv && finite; ++i)
     finite = std::abs(d->qvel[i]) < kDivergedSpeed;
   if (!finite || d->warning[mjWARN_BADQACC].number > 0) {
-    w.status.diverged_time = t;
-    w.status.failed = true;
-    return w.meas;
+    status_.diverged_time = t;
+    status_.failed = true;
+    return meas_;
   }
   for (std::size_t i = 0; i < w.qpos_adr.size(); ++i) {
     w.q[static_cast<Eigen::Index>(i)] = d->qpos[w.qpos_adr[i]];
     w.qd[static_cast<Eigen::Index>(i)] = d->qvel[w.dof_adr[i]];
   }
   w.actual.set_state(w.q, w.qd, dt);
-  w.hand_motion.update(w.actual.tool(), dt);
+  hand_motion_.update(w.actual.tool(), dt);
 
   w.read_contacts();
   if (finished_closing) {
     // The grasp is decided when the hand has closed (as in the kinematic world): both fingers
     // press on the rod.
     if (w.robot_holds) {
-      ++w.status.grasps;
-      if (w.status.grasp_time < 0.0) w.status.grasp_time = t;
+      ++status_.grasps;
+      if (status_.grasp_time < 0.0) status_.grasp_time = t;
     } else {
-      ++w.status.failed_grasps;
+      ++status_.failed_grasps;
     }
   }
   w.read_wrench();
   w.fill_truth();
-  w.check_limits();
-  const Frame rod = w.rod_frame();
-  Vector3 bottom, top;
-  w.rod_axis(rod, bottom, top);
-  const bool occluded =
-      w.tracker.captures_at(k) && w.scenario.tracker.occlusion &&
-      line_of_sight_blocked(w.scenario.tracker.position, top, w.actual.capsules(), 0.01);
-  w.tracker.step(k, rod, !occluded);
-  w.wrench.step(w.truth.wrench, w.hand_motion.motion());
-
-  w.meas.q = w.q;
-  w.meas.qdot = w.qd;
-  w.meas.object = w.tracker.output();
-  w.meas.wrench = w.wrench.output();
-  w.meas.hand = w.hand.state();
-  w.meas.hand_closure = w.hand.closure();
-  w.status.robot = w.command.status();
-  w.status.time_up = t >= w.scenario.duration - 0.5 * dt;
-  return w.meas;
+  sense(k, w.rod_frame(), w.robot_holds, truth_.axis_distance <= WorldLimits::reach_distance,
+        w.actual, w.command);
+  return meas_;
 }
 
-const Measurements& MujocoWorld::measurements() const noexcept {
-  return impl_->meas;
-}
-const Truth& MujocoWorld::truth() const noexcept {
-  return impl_->truth;
-}
-const WorldStatus& MujocoWorld::status() const noexcept {
-  return impl_->status;
-}
-std::span<const CollisionEvent> MujocoWorld::collisions() const noexcept {
-  return {impl_->events.data(), impl_->event_count};
-}
-const Scenario& MujocoWorld::scenario() const noexcept {
-  return impl_->scenario;
-}
-const model::RobotModel& MujocoWorld::model() const noexcept {
-  return *impl_->model;
-}
 const Robot& MujocoWorld::robot() const noexcept {
   return impl_->actual;
-}
-const Human& MujocoWorld::human() const noexcept {
-  return impl_->human;
 }
 const Eigen::VectorXd& MujocoWorld::desired_q() const noexcept {
   return impl_->command.q();
@@ -812,21 +691,22 @@ void MujocoWorld::continue_from(const WorldBackend& previous) {
   w.q_d_prev = o.q_d_prev;
   w.tau_prev = o.tau_prev;
   w.qdot_c = o.qdot_c;
-  w.hand = o.hand;
-  w.wrench = o.wrench;
-  w.hand_motion = o.hand_motion;
+  hand_ = p->hand_;
+  wrench_ = p->wrench_;
+  hand_motion_ = p->hand_motion_;
   w.actual = o.actual;
   w.robot_holds = o.robot_holds;
   w.rod_p_prev = o.rod_p_prev;
   mj_forward(w.m.get(), d);
   w.read_contacts();
   w.read_wrench();
-  w.meas.q = o.meas.q;
-  w.meas.qdot = o.meas.qdot;
-  w.tracker.prime(w.rod_frame());
-  w.meas.object = w.tracker.output();
-  w.meas.hand = w.hand.state();
-  w.meas.hand_closure = w.hand.closure();
+  meas_.q = p->meas_.q;
+  meas_.qdot = p->meas_.qdot;
+  tracker_.prime(w.rod_frame());
+  meas_.object = tracker_.output();
+  body_ = p->body_;
+  meas_.hand = hand_.state();
+  meas_.hand_closure = hand_.closure();
   w.fill_truth();
 }
 

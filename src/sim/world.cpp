@@ -12,7 +12,6 @@ namespace baton::sim {
 
 namespace {
 constexpr double kGravity = 9.81;
-constexpr std::size_t kEventCapacity = 256;
 
 Eigen::VectorXd initial_q(const model::RobotModel& model, const Scenario& s) {
   if (s.q0.size() > 0) return s.q0;
@@ -33,10 +32,6 @@ bool never_collide(std::string_view a, std::string_view b) noexcept {
     if ((a == x && b == y) || (a == y && b == x)) return true;
   }
   return false;
-}
-
-std::uint64_t sub_seed(std::uint64_t seed, std::uint64_t stream) noexcept {
-  return seed * 0x9e3779b97f4a7c15ULL + stream * 0xd1b54a32d192ed03ULL + 1;
 }
 }  // namespace
 
@@ -74,17 +69,8 @@ World::World(const model::RobotModel& model, const Scenario& scenario)
     : World(std::make_shared<const model::RobotModel>(model), scenario) {}
 
 World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario)
-    : model_(model ? std::move(model) : throw Error("sim::World: no robot model")),
-      scenario_((validate(scenario, "scenario '" + scenario.name + "'"), scenario)),
-      robot_(model_, initial_q(*model_, scenario_)),
-      hand_(scenario_.hand),
-      human_(scenario_.human, scenario_.rod, scenario_.world.table_height,
-             sub_seed(scenario_.seed, 1)),
-      tracker_(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 2)),
-      arm_trackers_{Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 4)),
-                    Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 5)),
-                    Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 6))},
-      wrench_(scenario_.wrench, scenario_.dt, sub_seed(scenario_.seed, 3)) {
+    : WorldBase(std::move(model), scenario, "sim::World"),
+      robot_(model_, initial_q(*model_, scenario_)) {
   // The hand is the tool link itself or its nearest ancestor that carries a capsule.
   const std::vector<int> tool_chain = model_->chain_to(model_->link_name(robot_.tool_link()));
   for (auto l = tool_chain.rbegin(); l != tool_chain.rend() && hand_link_ < 0; ++l) {
@@ -92,7 +78,6 @@ World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& sce
       if (robot_.capsule_link(i) == *l) hand_link_ = *l;
     }
   }
-  events_.resize(kEventCapacity);
   const std::size_t n = robot_.capsules().size();
   // Links in chain order (parents before children) that carry capsules: consecutive ones are
   // adjacent (links without capsules, like panda_link8, are skipped); the first two stand on the
@@ -123,8 +108,6 @@ World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& sce
   touching_self_.assign(self_pairs_.size(), 0);
   cap_centre_.assign(n, Vector3::Zero());
   cap_bound_.assign(n, 0.0);
-  meas_.q = robot_.q();
-  meas_.qdot = robot_.qdot();
   if (scenario_.human.role == HumanRole::receiver) {
     hand_.set_closed();
     robot_holds_ = true;
@@ -135,18 +118,11 @@ World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& sce
   }
   resolve_rod();
   rod_velocity_ = Vector3::Zero();
-  human_held_ = human_.holds();
   hand_motion_.reset(robot_.tool());
-  tracker_.prime(rod_, !rod_occluded());
   compute_wrench();
   detect_collisions();
-  for (std::size_t i = 0; i < arm_trackers_.size(); ++i)
-    arm_trackers_[i].prime(Frame{Matrix3::Identity(), arm_point(i)});
-  track_arm();
-  meas_.wrench = wrench_.noiseless(truth_.wrench, hand_motion_.motion());
-  meas_.hand = hand_.state();
-  meas_.hand_closure = hand_.closure();
-  fill_truth();
+  prime_sensors(rod_, !rod_occluded(rod_, robot_.capsules()));
+  fill_truth(rod_, robot_.tool(), robot_holds_);
 }
 
 void World::continue_from(const WorldBackend& previous) {
@@ -167,25 +143,8 @@ WorldFactory kinematic_world_factory() {
   };
 }
 
-// The person's hand centre (0), wrist (1) and elbow (2) in {w}: the ends of the body's hand and
-// forearm capsules (detect_collisions computes the body).
-Vector3 World::arm_point(std::size_t i) const noexcept {
-  const WorldCapsule& hand = body_[static_cast<std::size_t>(BodyPart::hand)];
-  if (i == 0) return hand.a;
-  if (i == 1) return hand.b;
-  return body_[static_cast<std::size_t>(BodyPart::forearm)].b;
-}
-
-void World::track_arm() noexcept {
-  meas_.person_hand = arm_trackers_[0].output();
-  meas_.person_wrist = arm_trackers_[1].output();
-  meas_.person_elbow = arm_trackers_[2].output();
-}
-
 void World::rod_axis(Vector3& bottom, Vector3& top) const noexcept {
-  const RodParams& r = scenario_.rod;
-  bottom = rod_.p - r.grasp_height * rod_.R.col(2);
-  top = rod_.p + (r.length - r.grasp_height) * rod_.R.col(2);
+  WorldBase::rod_axis(rod_, bottom, top);
 }
 
 World::PalmContact World::palm_contact(const Frame& rod) const noexcept {
@@ -273,13 +232,6 @@ void World::resolve_rod() noexcept {
   rod_velocity_ = (rod_.p - previous) / dt;
 }
 
-bool World::rod_occluded() const noexcept {
-  if (!scenario_.tracker.occlusion) return false;
-  Vector3 bottom, top;
-  rod_axis(bottom, top);
-  return line_of_sight_blocked(scenario_.tracker.position, top, robot_.capsules(), 0.01);
-}
-
 void World::compute_wrench() noexcept {
   const Frame& tf = robot_.tool();
   const HandParams& hp = scenario_.hand;
@@ -314,21 +266,6 @@ void World::compute_wrench() noexcept {
   truth_.contact_force = contact;
   truth_.human_force = Fh;
   truth_.human_load = Fh.z();
-}
-
-void World::record(CollisionKind kind, int capsule, std::string_view other, double depth) noexcept {
-  status_.failed = true;
-  if (event_count_ >= events_.size()) {
-    ++status_.events_dropped;
-    return;
-  }
-  CollisionEvent& e = events_[event_count_++];
-  e.time = meas_.time;
-  e.kind = kind;
-  e.capsule = capsule;
-  e.link = model_->collision_capsules()[static_cast<std::size_t>(capsule)].link;
-  e.other = other;
-  e.depth = depth;
 }
 
 void World::detect_collisions() noexcept {
@@ -422,62 +359,13 @@ void World::detect_collisions() noexcept {
   truth_.hand_robot_distance = closest_hand;
 }
 
-void World::check_limits() noexcept {
-  // The true contact force above the limit for longer than the limit's time.
-  const double f = truth_.contact_force;
-  if (status_.force_limit_time < 0.0) {
-    status_.force_limit_peak = std::max(status_.force_limit_peak, f);
-    if (f > WorldLimits::contact_force) {
-      if (force_over_since_ < 0.0) force_over_since_ = meas_.time;
-      if (meas_.time - force_over_since_ > WorldLimits::contact_force_time + 1e-12) {
-        status_.force_limit_time = meas_.time;
-      }
-    } else {
-      force_over_since_ = -1.0;
-    }
-  }
-  // The person let go while the robot did not hold the rod: had the robot's hand reached it?
-  if (human_held_ && !human_.holds() && !robot_holds_ && status_.let_go_time < 0.0) {
-    const PalmContact pc = palm_contact(rod_);
-    status_.let_go_time = meas_.time;
-    status_.let_go_unreached = !(pc.in_region && pc.local.norm() <= WorldLimits::reach_distance);
-  }
-  human_held_ = human_.holds();
-  if (status_.withdrew_time < 0.0 && human_.withdrew_time() >= 0.0) {
-    status_.withdrew_time = human_.withdrew_time();
-  }
-}
-
-void World::fill_truth() noexcept {
-  const PalmContact pc = palm_contact(rod_);
-  truth_.object = rod_;
-  truth_.tool = robot_.tool();
-  truth_.holder = robot_holds_ ? (human_.holds() ? RodHolder::both : RodHolder::robot)
-                               : (human_.holds() ? RodHolder::human : RodHolder::none);
-  truth_.hand_object_distance = (robot_.tool().p - rod_.p).norm();
-  truth_.axis_distance = pc.local.norm();
-  truth_.axis_angle = std::acos(std::min(1.0, std::abs(rod_.R.col(2).dot(robot_.tool().R.col(2)))));
-  truth_.human_hand = human_.holds() ? human_.grip_point(rod_) : human_.free_hand();
-  truth_.human_phase = human_.phase();
-  truth_.human_grip = human_.holds() ? human_.grip_strength() : 0.0;
-  truth_.rod_falling = !robot_holds_ && !human_.holds() && !status_.rod_dropped;
-  truth_.rod_dropped = status_.rod_dropped;
-}
-
 const Measurements& World::step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
                                 HandCommand hand) noexcept {
   const double dt = scenario_.dt;
-  const std::uint64_t k = ++status_.steps;
-  const double t = static_cast<double>(k) * dt;
-  meas_.time = t;
+  const std::uint64_t k = begin_step();
+  const double t = meas_.time;
   // What the person feels comes from the previous step.
-  HumanPerception in;
-  in.rod = rod_;
-  in.rod_velocity = rod_velocity_;
-  in.robot_holds = robot_holds_;
-  in.load = truth_.human_load;
-  in.robot_hand = robot_.tool().p;
-  in.robot_hand_speed = robot_.tool_velocity().norm();
+  const HumanPerception in = perception(rod_, rod_velocity_, robot_holds_);
 
   robot_.step(qdot, dt);
   hand_motion_.update(robot_.tool(), dt);
@@ -510,23 +398,11 @@ const Measurements& World::step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
   }
   compute_wrench();
   detect_collisions();
-  check_limits();
-  tracker_.step(k, rod_, !(tracker_.captures_at(k) && rod_occluded()));
-  for (std::size_t i = 0; i < arm_trackers_.size(); ++i)
-    arm_trackers_[i].step(k, Frame{Matrix3::Identity(), arm_point(i)});
-  track_arm();
-  wrench_.step(truth_.wrench, hand_motion_.motion());
-
-  meas_.q = robot_.q();
-  meas_.qdot = robot_.qdot();
-  meas_.object = tracker_.output();
-  meas_.wrench = wrench_.output();
-  meas_.hand = hand_.state();
-  meas_.hand_closure = hand_.closure();
-
-  fill_truth();
-  status_.robot = robot_.status();
-  status_.time_up = t >= scenario_.duration - 0.5 * dt;
+  // Had the robot's hand reached the rod (if the person lets go now)?
+  const PalmContact pc = palm_contact(rod_);
+  const bool reached = pc.in_region && pc.local.norm() <= WorldLimits::reach_distance;
+  sense(k, rod_, robot_holds_, reached, robot_, robot_);
+  fill_truth(rod_, robot_.tool(), robot_holds_);
   return meas_;
 }
 

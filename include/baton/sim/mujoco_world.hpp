@@ -15,6 +15,7 @@
 #include <string>
 
 #include "baton/sim/world_backend.hpp"
+#include "baton/sim/world_base.hpp"
 
 struct mjModel_;
 struct mjData_;
@@ -50,7 +51,7 @@ std::string mujoco_model_xml(const std::filesystem::path& urdf, const model::Rob
 /// The physics world (docs/physics.md): MuJoCo simulates the Panda with its inertias under a
 /// joint-impedance tracking loop with gravity compensation and torque/rate limits, a two-finger
 /// friction hand, the rod as a free body and the person as spring-damper and mocap capsules.
-class MujocoWorld final : public WorldBackend {
+class MujocoWorld final : public WorldBase {
  public:
   /// Builds the model from `urdf` and the scenario, the robot at scenario.q0 (the Panda's ready
   /// pose if empty). Throws baton::Error (with MuJoCo's message) on bad input.
@@ -65,15 +66,8 @@ class MujocoWorld final : public WorldBackend {
   using WorldBackend::step;
   const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
                            HandCommand hand) noexcept override;
-  const Measurements& measurements() const noexcept override;
-  const Truth& truth() const noexcept override;
-  const WorldStatus& status() const noexcept override;
-  std::span<const CollisionEvent> collisions() const noexcept override;
-  const Scenario& scenario() const noexcept override;
-  const model::RobotModel& model() const noexcept override;
   /// The measured robot (MuJoCo's joint state).
   const Robot& robot() const noexcept override;
-  const Human& human() const noexcept override;
   std::string_view name() const noexcept override { return "mujoco"; }
   /// Copies the whole physical state (robot, fingers, rod), the tracking loop's desired state and
   /// last torque, the hand actuator and the wrench sensor of a MujocoWorld with the same model.

@@ -24,13 +24,14 @@
 #include "baton/sim/soft_hand.hpp"
 #include "baton/sim/tracker.hpp"
 #include "baton/sim/world_backend.hpp"
+#include "baton/sim/world_base.hpp"
 #include "baton/sim/wrench_sensor.hpp"
 
 namespace baton::sim {
 
 /// The kinematic world (docs/sim.md): the robot integrates its commands exactly, the soft hand,
 /// the rod and its palm contact, the person, the tracker and the wrench sensor, collisions.
-class World final : public WorldBackend {
+class World final : public WorldBase {
  public:
   /// Sets up the world: the robot at scenario.q0 (the Panda's ready pose if empty), the person
   /// and the rod per the scenario. Shares the model. Throws baton::Error on bad input.
@@ -47,34 +48,16 @@ class World final : public WorldBackend {
   const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
                            HandCommand hand) noexcept override;
 
-  const Measurements& measurements() const noexcept override { return meas_; }
-  const Truth& truth() const noexcept override { return truth_; }
-  const WorldStatus& status() const noexcept override { return status_; }
-  std::span<const CollisionEvent> collisions() const noexcept override {
-    return {events_.data(), event_count_};
-  }
-  const Scenario& scenario() const noexcept override { return scenario_; }
-  const model::RobotModel& model() const noexcept override { return *model_; }
   const Robot& robot() const noexcept override { return robot_; }
-  const Human& human() const noexcept override { return human_; }
   std::string_view name() const noexcept override { return "kinematic"; }
   /// The robot keeps its joint velocity and acceleration, so the limit checks of the first step
   /// see no jump, and the wrench sensor its drifted bias and noise stream, so the measured wrench
   /// does not jump back to the initial bias.
   void continue_from(const WorldBackend& previous) override;
-  const SoftHand& hand() const noexcept { return hand_; }                 ///< the soft hand
-  const Tracker& tracker() const noexcept { return tracker_; }            ///< the object tracker
-  const WrenchSensor& wrench_sensor() const noexcept { return wrench_; }  ///< the wrist's sensor
-  /// The hand's motion the wrench includes (backward differences of {tf}).
-  const HandMotion& hand_motion() const noexcept { return hand_motion_.motion(); }
   /// The rod's cylinder axis end points (bottom, top) in {w}.
   void rod_axis(Vector3& bottom, Vector3& top) const noexcept;
-  /// The person's body capsules in {w} (BodyPart order).
-  const Body& human_body() const noexcept { return body_; }
 
  private:
-  Vector3 arm_point(std::size_t i) const noexcept;
-  void track_arm() noexcept;
   struct PalmContact {
     bool in_region = false;           // the rod's axis is in front of / at the palm
     Vector3 point = Vector3::Zero();  // closest point of the axis to the {tf} origin, {w}
@@ -83,27 +66,10 @@ class World final : public WorldBackend {
   PalmContact palm_contact(const Frame& rod) const noexcept;
   void resolve_rod() noexcept;
   void compute_wrench() noexcept;
-  bool rod_occluded() const noexcept;  // a robot capsule blocks the tracker's line of sight
   void detect_collisions() noexcept;
-  void fill_truth() noexcept;
-  void record(CollisionKind kind, int capsule, std::string_view other, double depth) noexcept;
   void hand_side_contact(Frame& rod) noexcept;
-  void check_limits() noexcept;
 
-  std::shared_ptr<const model::RobotModel> model_;
-  Scenario scenario_;
   Robot robot_;
-  SoftHand hand_;
-  Human human_;
-  Tracker tracker_;
-  std::array<Tracker, 3> arm_trackers_;  // the person's hand centre, wrist, elbow
-  WrenchSensor wrench_;
-  HandMotionEstimator hand_motion_;
-  Measurements meas_;
-  Truth truth_;
-  WorldStatus status_;
-  std::vector<CollisionEvent> events_;
-  std::size_t event_count_ = 0;
   // Currently in contact, per pair: (capsule, body part), (rod kind, capsule), capsule (table),
   // self pair.
   std::vector<char> touching_person_, touching_rod_, touching_table_, touching_self_;
@@ -111,10 +77,8 @@ class World final : public WorldBackend {
   std::vector<char> on_table_;                   // capsules of the links standing on the table
   std::vector<Vector3> cap_centre_;              // per step: the capsules' bounding spheres
   std::vector<double> cap_bound_;
-  Body body_{};
   int hand_link_ = -1;
   int hand_capsule_ = -1;
-  double force_over_since_ = -1.0;
   // Rod state.
   Frame rod_;
   Frame rod_in_tool_;  // while the robot holds it
@@ -122,7 +86,6 @@ class World final : public WorldBackend {
   Vector3 rod_velocity_ = Vector3::Zero();
   Vector3 palm_force_ = Vector3::Zero();  // hand contact force the robot exerts on the rod
   Vector3 palm_point_ = Vector3::Zero();
-  bool human_held_ = false;  // the person held the rod after the previous step
 };
 
 }  // namespace baton::sim
