@@ -15,6 +15,7 @@
 #include <string>
 
 #include "baton/sim/world_backend.hpp"
+#include "baton/sim/world_base.hpp"
 
 struct mjModel_;
 struct mjData_;
@@ -24,12 +25,14 @@ namespace baton::sim {
 /// The physics world's own parameters (docs/physics.md, "The joint-level tracking loop").
 struct PhysicsParams {
   int substeps = 2;  ///< physics steps per control step (timestep = dt / substeps)
-  /// Joint stiffness [N·m/rad] and damping [N·m·s/rad] of the tracking loop (libfranka's
-  /// joint_impedance example).
-  std::array<double, 7> kp{600, 600, 600, 600, 250, 150, 50};      ///< stiffness [N·m/rad]
-  std::array<double, 7> kd{50, 50, 50, 50, 30, 25, 15};            ///< damping [N·m·s/rad]
-  std::array<double, 7> torque_limit{87, 87, 87, 87, 12, 12, 12};  ///< [N·m]
-  double torque_rate_limit = 1000.0;                               ///< [N·m/s]
+  /// Joint stiffness [N·m/rad] and damping [N·m·s/rad] of the tracking loop: the joint
+  /// impedance of the Panda's internal controller that tracks a joint-velocity command (the
+  /// default libfranka's examples set, setJointImpedance), damping near critical at the ready
+  /// pose (docs/physics.md).
+  std::array<double, 7> kp{3000, 3000, 3000, 2500, 2500, 2000, 2000};  ///< stiffness [N·m/rad]
+  std::array<double, 7> kd{100, 100, 100, 80, 30, 25, 15};             ///< damping [N·m·s/rad]
+  std::array<double, 7> torque_limit{87, 87, 87, 87, 12, 12, 12};      ///< [N·m]
+  double torque_rate_limit = 1000.0;                                   ///< [N·m/s]
   double joint_damping = 0.5;      ///< viscous joint damping in the model [N·m·s/rad]
   double joint_friction = 0.2;     ///< Coulomb joint friction (frictionloss) [N·m]
   double joint_armature = 0.05;    ///< reflected rotor inertia [kg·m²]
@@ -48,7 +51,7 @@ std::string mujoco_model_xml(const std::filesystem::path& urdf, const model::Rob
 /// The physics world (docs/physics.md): MuJoCo simulates the Panda with its inertias under a
 /// joint-impedance tracking loop with gravity compensation and torque/rate limits, a two-finger
 /// friction hand, the rod as a free body and the person as spring-damper and mocap capsules.
-class MujocoWorld final : public WorldBackend {
+class MujocoWorld final : public WorldBase {
  public:
   /// Builds the model from `urdf` and the scenario, the robot at scenario.q0 (the Panda's ready
   /// pose if empty). Throws baton::Error (with MuJoCo's message) on bad input.
@@ -63,15 +66,8 @@ class MujocoWorld final : public WorldBackend {
   using WorldBackend::step;
   const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
                            HandCommand hand) noexcept override;
-  const Measurements& measurements() const noexcept override;
-  const Truth& truth() const noexcept override;
-  const WorldStatus& status() const noexcept override;
-  std::span<const CollisionEvent> collisions() const noexcept override;
-  const Scenario& scenario() const noexcept override;
-  const model::RobotModel& model() const noexcept override;
   /// The measured robot (MuJoCo's joint state).
   const Robot& robot() const noexcept override;
-  const Human& human() const noexcept override;
   std::string_view name() const noexcept override { return "mujoco"; }
   /// Copies the whole physical state (robot, fingers, rod), the tracking loop's desired state and
   /// last torque, the hand actuator and the wrench sensor of a MujocoWorld with the same model.
