@@ -29,7 +29,7 @@ find_package(ZLIB REQUIRED)
 
 # The library: one static library per layer (include/baton/<layer>, src/<layer>), linked in the
 # one-way order of docs/architecture.md; baton::baton is all of them.
-set(BATON_LAYERS expr model task qp control handover sim)
+set(BATON_LAYERS expr model task qp control handover sim robot)
 foreach(layer IN LISTS BATON_LAYERS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
@@ -43,9 +43,11 @@ foreach(layer IN LISTS BATON_LAYERS)
     target_link_libraries(baton INTERFACE baton_${layer})
   endif()
 endforeach()
-if(TARGET baton_sim_mujoco)
-  target_link_libraries(baton INTERFACE baton_sim_mujoco)
-endif()
+foreach(adapter IN ITEMS sim_mujoco robot_sim robot_franka)
+  if(TARGET baton_${adapter})
+    target_link_libraries(baton INTERFACE baton_${adapter})
+  endif()
+endforeach()
 set_target_properties(baton PROPERTIES EXPORT_NAME baton)
 
 # The Python module `baton` (python/, docs/python.md). Debian's pybind11 is built for the system

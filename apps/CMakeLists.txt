@@ -3,6 +3,7 @@ add_executable(baton_cli
   baton/common.cpp
   baton/model_command.cpp
   baton/simulate_command.cpp
+  baton/run_command.cpp
   baton/campaign_command.cpp
   baton/bench_qp_command.cpp
   baton/bench_control_command.cpp
@@ -15,3 +16,11 @@ target_compile_definitions(baton_cli PRIVATE BATON_SOURCE_MODELS_DIR="${PROJECT_
   BATON_VERSION="${PROJECT_VERSION}")
 baton_set_compile_options(baton_cli)
 install(TARGETS baton_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The reference robot side of the UDP bridge (docs/realtime.md).
+add_executable(baton_udp_robot baton_udp_robot/main.cpp)
+set_target_properties(baton_udp_robot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(baton_udp_robot PRIVATE baton::baton CLI11::CLI11)
+target_compile_definitions(baton_udp_robot PRIVATE BATON_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+baton_set_compile_options(baton_udp_robot)
+install(TARGETS baton_udp_robot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -100,6 +100,26 @@ int simulate(const std::filesystem::path& scenario, const CommonOptions& common)
 int report_trial(const sim::TrialSummary& summary, const sim::Recorder& recorder,
                  const std::filesystem::path& out_dir, bool figures);
 
+/// Prints a trial's phase timeline and summary (simulate, demo, run).
+void print_trial(const sim::TrialSummary& summary);
+
+/// Options of `baton run` (docs/realtime.md).
+struct RunCommandOptions {
+  CommonOptions common;
+  std::string driver = "sim";             ///< sim, udp or franka
+  std::filesystem::path scenario;         ///< sim: the scenario or trial file
+  double duration = 0.0;                  ///< run time limit [s]; 0: until the handover ends
+  bool realtime = true;                   ///< ask for SCHED_FIFO and locked memory
+  std::string robot = "127.0.0.1:30201";  ///< udp: where commands go
+  std::string listen = "30200";           ///< udp: the state port
+  std::string tracker = "30202";          ///< udp: the object-pose port
+};
+
+/// `baton run`: the skill through the real-time runner and a driver; trial.csv and
+/// summary.json in the output folder. Exit status 0 if the run ended without a fault (and, with
+/// the sim driver, the trial succeeded), 2 otherwise, 1 for bad input.
+int run_robot(const RunCommandOptions& options);
+
 /// Options of `baton campaign` (docs/campaign.md).
 struct CampaignCommandOptions {
   CommonOptions common;

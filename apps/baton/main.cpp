@@ -198,6 +198,30 @@ int main(int argc, char** argv) {
   add_common(sim_cmd, sim_common, sim_text, kOut | kParams | kSeed | kNoFigures | kWorld | kRender,
              "out/simulate");
 
+  RunCommandOptions run_options;
+  CommonText run_text;
+  std::string run_duration;
+  auto* run_cmd = app.add_subcommand(
+      "run", "Run the skill on a robot at 1 kHz through the real-time runner (docs/realtime.md)");
+  run_cmd->add_option("--driver", run_options.driver, "The robot: sim (default), udp or franka")
+      ->check(CLI::IsMember({"sim", "udp", "franka"}));
+  run_cmd
+      ->add_option("--scenario", run_options.scenario,
+                   "sim: the scenario or trial file, YAML (models/scenarios/)")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--duration", run_duration,
+                      "Run time limit [s] (default: until the handover ends)");
+  run_cmd->add_flag_callback(
+      "--no-realtime", [&run_options] { run_options.realtime = false; },
+      "Do not ask for SCHED_FIFO priority and locked memory");
+  run_cmd->add_option("--robot", run_options.robot,
+                      "udp: the robot's command address HOST:PORT (default 127.0.0.1:30201)");
+  run_cmd->add_option("--listen", run_options.listen,
+                      "udp: the port state datagrams arrive on (default 30200)");
+  run_cmd->add_option("--tracker-port", run_options.tracker,
+                      "udp: the port object-pose datagrams arrive on (default 30202)");
+  add_common(run_cmd, run_options.common, run_text, kOut | kParams | kSeed | kWorld, "out/run");
+
   CampaignCommandOptions campaign_options;
   CommonText campaign_text;
   std::string campaign_n, campaign_jobs = "1", campaign_duration;
@@ -314,6 +338,16 @@ int main(int argc, char** argv) {
     if (sim_cmd->parsed()) {
       finish_common(sim_common, sim_text);
       return simulate(sim_scenario, sim_common);
+    }
+    if (run_cmd->parsed()) {
+      finish_common(run_options.common, run_text);
+      if (!run_duration.empty()) {
+        run_options.duration = parse_real("--duration", run_duration, 0.0, 86400.0, "[s]");
+      }
+      if (run_options.driver == "sim" && run_options.scenario.empty()) {
+        throw UsageError("run --driver sim: --scenario FILE is required");
+      }
+      return run_robot(run_options);
     }
     if (merge_cmd->parsed()) return campaign_merge(merge_dirs, merge_common);
     if (campaign_cmd->parsed()) {

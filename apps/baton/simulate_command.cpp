@@ -156,10 +156,14 @@ int run(sim::TrialSpec spec, const handover::Parameters& params,
 
 }  // namespace
 
-int report_trial(const sim::TrialSummary& s, const sim::Recorder& recorder,
-                 const std::filesystem::path& out_dir, bool figures) {
+void print_trial(const sim::TrialSummary& s) {
   print_timeline(s);
   print_summary(s);
+}
+
+int report_trial(const sim::TrialSummary& s, const sim::Recorder& recorder,
+                 const std::filesystem::path& out_dir, bool figures) {
+  print_trial(s);
   sim::write_summary(s, out_dir / "summary.json");
   fmt::print("\nwrote {} ({} rows)\nwrote {}\n", recorder.file().string(), recorder.rows(),
              (out_dir / "summary.json").string());

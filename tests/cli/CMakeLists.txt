@@ -20,7 +20,7 @@ function(baton_cli_test name status regex)
 endfunction()
 
 # Help of every subcommand.
-foreach(cmd demo simulate campaign "campaign merge" model "bench qp" "bench control")
+foreach(cmd demo simulate run campaign "campaign merge" model "bench qp" "bench control")
   string(REPLACE " " "_" id "${cmd}")
   separate_arguments(args UNIX_COMMAND "${cmd} --help")
   baton_cli_test(help.${id} 0 "Usage:.*${cmd}" COMMAND ${args})
@@ -32,6 +32,18 @@ baton_cli_test(demo 0 "wrote .*fig8.gp|wrote .*summary.json" IN ${work}/demo
   COMMAND demo --out out --no-figures)
 baton_cli_test(simulate_fails_with_2 2 "FAILURE" IN ${work}/hold
   COMMAND simulate ${models}/scenarios/giver_hold_forever.yaml --out out --no-figures)
+# baton run (docs/realtime.md): the sim driver paced by the wall clock for 0.5 s (a time limit:
+# the trial is not complete, exit 2), the udp driver without a robot, franka where not built.
+baton_cli_test(run_sim_duration 2 "stop +duration" IN ${work}/run
+  COMMAND run --driver sim --scenario ${models}/scenarios/giver_default.yaml --duration 0.5
+  --no-realtime --out out)
+baton_cli_test(run_udp_without_robot 1 "no state datagram from the robot"
+  COMMAND run --driver udp --listen 0 --tracker-port 0 --out ${work}/run_udp)
+if(NOT TARGET baton_robot_franka)
+  baton_cli_test(run_franka_not_built 1 "no Franka adapter"
+    COMMAND run --driver franka --out ${work}/run_franka)
+endif()
+baton_cli_test(run_sim_needs_a_scenario 1 "--scenario FILE is required" COMMAND run --driver sim)
 baton_cli_test(campaign_shard_1 0 "wrote .*shard1/summary.json"
   COMMAND campaign --protocol paper28 --n 2 --shard 1/2 --out ${work}/shard1 --no-figures)
 baton_cli_test(campaign_shard_2 0 "wrote .*shard2/summary.json"

@@ -16,8 +16,8 @@ namespace baton::handover {
 
 /// A wrench: force [N] and moment [N·m], both in {w}.
 struct Wrench {
-  expr::Vector3 force = expr::Vector3::Zero();
-  expr::Vector3 moment = expr::Vector3::Zero();
+  expr::Vector3 force = expr::Vector3::Zero();   ///< [N]
+  expr::Vector3 moment = expr::Vector3::Zero();  ///< [N·m]
 };
 
 /// One sample of the tracked object.
@@ -38,14 +38,14 @@ struct RobotState {
   /// wrench on the robot, −O_F_ext_hat_K on a Panda), in {w}; the moment is about the {tf}
   /// origin. Not filtered.
   Wrench wrench;
-  HandState hand = HandState::open;
-  double hand_closure = 0.0;  ///< 0 open … 1 closed (a hand that does not report it: 0)
+  HandState hand = HandState::open;  ///< the hand as it reports itself
+  double hand_closure = 0.0;         ///< 0 open … 1 closed (a hand that does not report it: 0)
 };
 
 /// What the robot is commanded, once per cycle.
 struct RobotCommand {
-  Eigen::VectorXd joint_velocity;  ///< [rad/s], dim 7
-  HandCommand hand = HandCommand::open;
+  Eigen::VectorXd joint_velocity;        ///< [rad/s], dim 7
+  HandCommand hand = HandCommand::open;  ///< open or close
 };
 
 }  // namespace baton::handover

@@ -1,0 +1,103 @@
+#pragma once
+// The reference robot side of the UDP bridge (docs/realtime.md): the simulated kinematic world
+// (one scenario: the person as a giver) played as a robot at 1 kHz by a clock, sending state
+// datagrams to baton, the tracked object as its own stream, and applying the commands it
+// receives. What a libfranka program or a ROS 2 node does on a real robot, in ~200 lines; the
+// program `baton_udp_robot` (apps/baton_udp_robot) and the loopback tests run it.
+//
+// Like a Panda: a cycle without a new command reuses the last one and counts as missed;
+// `max_missed` missed in a row stop the robot with an error (communication_constraints_violation).
+// Faults for the tests: dropped and reordered state datagrams, a silent robot, a silent tracker,
+// NaN in the state, the robot's error flag.
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "baton/model/robot_model.hpp"
+#include "baton/robot/clock.hpp"
+#include "baton/robot/udp_driver.hpp"
+#include "baton/sim/scenario.hpp"
+#include "baton/sim/world.hpp"
+
+namespace baton::robot {
+
+/// The reference robot's addresses, limits and faults.
+struct UdpSimRobotOptions {
+  UdpEndpoint baton{"127.0.0.1", 30200};    ///< where state datagrams go
+  UdpEndpoint tracker{"127.0.0.1", 30202};  ///< where object datagrams go
+  std::uint16_t command_port = 30201;       ///< where commands arrive (0: any free port)
+  double duration = 60.0;                   ///< robot time limit [s]
+  int max_missed = 20;                      ///< missed commands in a row ⇒ stop with an error
+  double first_command_timeout = 5.0;       ///< [s] to wait for baton's first command
+  bool realtime = true;  ///< run() asks for SCHED_FIFO priority 80 (as a robot's controller has)
+  // Faults.
+  std::uint64_t seed = 1;              ///< the faults' random stream
+  double drop = 0.0;                   ///< probability a state datagram is not sent
+  double reorder = 0.0;                ///< probability a state datagram is sent after the next
+  double silent_after = -1.0;          ///< [s] no more state datagrams (< 0: never)
+  double tracker_silent_after = -1.0;  ///< [s] no more object datagrams
+  double nan_after = -1.0;             ///< [s] q4 is sent as NaN
+  double error_after = -1.0;           ///< [s] the error flag is set
+};
+
+/// What the reference robot saw.
+struct UdpSimRobotReport {
+  std::uint64_t cycles = 0;               ///< robot cycles
+  std::uint64_t commands = 0;             ///< cycles with a new command
+  std::uint64_t missed = 0;               ///< cycles without one (after the first)
+  std::uint64_t max_missed_in_a_row = 0;  ///< the longest run of missed cycles
+  std::uint64_t states_sent = 0;          ///< state datagrams
+  std::uint64_t objects_sent = 0;         ///< object datagrams
+  UdpCounters command_stream;             ///< the commands received (lost, stale, rejected)
+  bool communication_error = false;       ///< max_missed reached: the robot stopped
+  bool final_command = false;             ///< baton's final command arrived
+  bool realtime = false;                  ///< SCHED_FIFO was granted
+  double time = 0.0;                      ///< robot time at the end [s]
+  std::string end;                        ///< why it ended
+  sim::WorldStatus status;                ///< the world's: limit violations, grasps, collisions
+};
+
+/// The simulated robot behind the UDP bridge.
+class UdpSimRobot {
+ public:
+  /// Setup: the world and the sockets. Without a q0 the robot starts at the skill's default rest
+  /// configuration, as in the simulator's trials. Throws baton::Error.
+  UdpSimRobot(const model::RobotModel& model, sim::Scenario scenario, UdpSimRobotOptions options);
+  ~UdpSimRobot();  ///< closes the sockets
+  /// The bound command port.
+  std::uint16_t command_port() const noexcept { return socket_.port(); }
+  /// Plays the robot until baton's final command, the duration, a communication error or
+  /// request_stop().
+  const UdpSimRobotReport& run(Clock& clock);
+  /// Ends run() at its next cycle (any thread).
+  void request_stop() noexcept { stop_ = true; }
+  /// The simulated world.
+  const sim::World& world() const noexcept { return *world_; }
+  /// What run() saw.
+  const UdpSimRobotReport& report() const noexcept { return report_; }
+
+ private:
+  void send_state(double t) noexcept;
+  void send_object(double t) noexcept;
+  bool receive_command() noexcept;
+
+  std::unique_ptr<sim::World> world_;
+  UdpSimRobotOptions options_;
+  UdpSocket socket_;
+  UdpSocket tracker_socket_;
+  udp::CommandMessage command_;
+  bool have_command_ = false;
+  std::uint32_t state_sequence_ = 0, object_sequence_ = 0;
+  std::uint64_t last_tracker_sequence_ = 0;
+  std::uint64_t rng_;
+  bool holding_back_ = false;
+  std::array<std::byte, udp::kStateSize> held_{};
+  std::atomic<bool> stop_{false};
+  UdpSimRobotReport report_;
+  Eigen::VectorXd qdot_;
+};
+
+}  // namespace baton::robot

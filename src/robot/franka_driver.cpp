@@ -1,0 +1,183 @@
+// The libfranka shell (built only with libfranka; see franka_driver.hpp).
+#include "baton/robot/franka_driver.hpp"
+
+#include <franka/exception.h>
+#include <franka/gripper.h>
+#include <franka/robot.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "baton/error.hpp"
+#include "baton/robot/franka_conversion.hpp"
+#include "baton/robot/ring_buffer.hpp"
+
+namespace baton::robot {
+
+namespace {
+
+struct CommandSlot {
+  std::array<double, 7> qdot{};
+  bool close = false;
+  bool final = false;
+};
+
+}  // namespace
+
+class FrankaDriver::Impl {
+ public:
+  explicit Impl(const std::string& ip) : robot(ip), gripper(ip), states(8), commands(8) {}
+
+  ::franka::Robot robot;
+  ::franka::Gripper gripper;
+  SpscRing<franka::StateFields> states;
+  SpscRing<CommandSlot> commands;
+  CommandSlot last;  // the callback's
+  double time = 0.0;
+  std::atomic<std::uint64_t> published{0};
+  std::uint64_t consumed = 0;
+  std::atomic<bool> failed{false}, running{false};
+  std::atomic<bool> hand_close{false}, hand_busy{false}, hand_grasped{false};
+  std::atomic<double> hand_width{0.0}, hand_max_width{0.08};
+  const char* error = "";
+  std::thread control, hand;
+  franka::StateFields latest;
+};
+
+FrankaDriver::FrankaDriver(const std::string& robot_ip) {
+  try {
+    impl_ = std::make_unique<Impl>(robot_ip);
+  } catch (const ::franka::Exception& e) {
+    throw Error("baton run --driver franka: cannot connect to " + robot_ip + ": " + e.what());
+  }
+}
+
+FrankaDriver::~FrankaDriver() {
+  stop();
+}
+
+void FrankaDriver::start(RobotState& state) {
+  Impl& m = *impl_;
+  m.running = true;
+  m.control = std::thread([&m] {
+    try {
+      m.robot.control(
+          [&m](const ::franka::RobotState& s,
+               ::franka::Duration period) -> ::franka::JointVelocities {
+            m.time += period.toSec();
+            franka::StateFields f;
+            f.time = m.time;
+            f.q = s.q;
+            f.dq = s.dq;
+            f.O_F_ext_hat_K = s.O_F_ext_hat_K;
+            m.states.push(f);
+            m.published.fetch_add(1, std::memory_order_release);
+            m.published.notify_one();
+            CommandSlot c;
+            while (m.commands.pop(c))
+              m.last = c;
+            const ::franka::JointVelocities v(m.last.qdot);
+            return m.last.final ? ::franka::MotionFinished(v) : v;
+          },
+          ::franka::ControllerMode::kJointImpedance, /*limit_rate=*/false);
+    } catch (const ::franka::Exception&) {
+      m.error = "libfranka stopped the control loop (a franka::Exception)";
+      m.failed = true;
+    }
+    m.running = false;
+  });
+  m.hand = std::thread([&m] {
+    bool done_close = false;
+    while (m.running) {
+      const bool want = m.hand_close.load();
+      if (want != done_close) {
+        m.hand_busy = true;
+        try {
+          if (want) {
+            m.gripper.grasp(0.0, 0.1, 20.0, 0.08, 0.08);
+          } else {
+            m.gripper.move(m.hand_max_width.load(), 0.1);
+          }
+          const ::franka::GripperState g = m.gripper.readOnce();
+          m.hand_width = g.width;
+          m.hand_max_width = g.max_width;
+          m.hand_grasped = g.is_grasped;
+        } catch (const ::franka::Exception&) {
+          // The grasp found nothing within epsilon: the hand is closed on nothing.
+        }
+        done_close = want;
+        m.hand_busy = false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  state.q = Eigen::VectorXd::Zero(7);
+  state.qdot = Eigen::VectorXd::Zero(7);
+  for (int i = 0; i < 5000 && m.published.load() == 0 && !m.failed; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  if (m.published.load() == 0) {
+    stop();
+    throw Error("baton run --driver franka: the robot sent no state (is it in FCI mode?)");
+  }
+  read(state);
+}
+
+DriverStatus FrankaDriver::read(RobotState& state) noexcept {
+  Impl& m = *impl_;
+  if (m.failed) return DriverStatus::error;
+  bool fresh = false;
+  franka::StateFields f;
+  while (m.states.pop(f)) {
+    m.latest = f;
+    fresh = true;
+  }
+  if (!fresh) return DriverStatus::no_new_state;
+  franka::to_robot_state(m.latest, state);
+  franka::GripperFields g;
+  g.commanded_close = m.hand_close;
+  g.busy = m.hand_busy;
+  g.is_grasped = m.hand_grasped;
+  g.width = m.hand_width;
+  g.max_width = m.hand_max_width;
+  state.hand = franka::hand_state(g);
+  state.hand_closure = franka::hand_closure(g);
+  return DriverStatus::ok;
+}
+
+DriverStatus FrankaDriver::write(const RobotCommand& command) noexcept {
+  Impl& m = *impl_;
+  if (m.failed) return DriverStatus::error;
+  CommandSlot c;
+  c.qdot = franka::joint_velocities(command);
+  c.close = command.hand == handover::HandCommand::close;
+  m.hand_close = c.close;
+  return m.commands.push(c) ? DriverStatus::ok : DriverStatus::error;
+}
+
+void FrankaDriver::wait_for_state(double timeout) noexcept {
+  Impl& m = *impl_;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  while (m.published.load(std::memory_order_acquire) == m.consumed &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::yield();
+  }
+  m.consumed = m.published.load(std::memory_order_acquire);
+}
+
+void FrankaDriver::stop() noexcept {
+  if (!impl_) return;
+  Impl& m = *impl_;
+  CommandSlot c;
+  c.final = true;  // zero velocity: the runner's stop has already ramped down
+  m.commands.push(c);
+  if (m.control.joinable()) m.control.join();
+  m.running = false;
+  if (m.hand.joinable()) m.hand.join();
+}
+
+std::string_view FrankaDriver::error() const noexcept {
+  return impl_->error;
+}
+
+}  // namespace baton::robot

@@ -1,0 +1,206 @@
+#include "baton/robot/udp_sim_robot.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "baton/handover/parameters.hpp"
+
+namespace baton::robot {
+
+namespace {
+
+// splitmix64: the faults' random stream (seeded, allocation-free).
+double uniform(std::uint64_t& s) noexcept {
+  std::uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+bool after(double t, double limit) noexcept {
+  return limit >= 0.0 && t >= limit;
+}
+
+std::uint8_t hand_code(handover::HandState h) noexcept {
+  return static_cast<std::uint8_t>(h);
+}
+
+}  // namespace
+
+namespace {
+
+sim::Scenario at_rest(sim::Scenario s) {
+  if (s.q0.size() == 0) s.q0 = handover::Parameters{}.rest_configuration;
+  return s;
+}
+
+}  // namespace
+
+UdpSimRobot::UdpSimRobot(const model::RobotModel& model, sim::Scenario scenario,
+                         UdpSimRobotOptions options)
+    : world_(std::make_unique<sim::World>(model, at_rest(std::move(scenario)))),
+      options_(std::move(options)),
+      socket_(options_.command_port),
+      tracker_socket_(0),
+      rng_(options_.seed) {
+  socket_.set_peer(options_.baton);
+  tracker_socket_.set_peer(options_.tracker);
+  qdot_ = Eigen::VectorXd::Zero(model.num_joints());
+}
+
+UdpSimRobot::~UdpSimRobot() = default;
+
+void UdpSimRobot::send_state(double t) noexcept {
+  const sim::Measurements& m = world_->measurements();
+  udp::StateMessage s;
+  s.sequence = ++state_sequence_;
+  s.time = m.time;
+  for (std::size_t i = 0; i < 7; ++i) {
+    s.q[i] = m.q[static_cast<Eigen::Index>(i)];
+    s.dq[i] = m.qdot[static_cast<Eigen::Index>(i)];
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    s.wrench[i] = m.wrench.force[static_cast<Eigen::Index>(i)];
+    s.wrench[i + 3] = m.wrench.moment[static_cast<Eigen::Index>(i)];
+  }
+  s.hand = hand_code(m.hand);
+  s.hand_closure = m.hand_closure;
+  if (after(t, options_.nan_after)) s.q[3] = std::numeric_limits<double>::quiet_NaN();
+  if (after(t, options_.error_after)) s.flags |= udp::kRobotError;
+  if (after(t, options_.silent_after)) return;
+  if (options_.drop > 0.0 && uniform(rng_) < options_.drop) return;
+  std::array<std::byte, udp::kStateSize> buffer;
+  udp::encode(s, buffer);
+  if (!holding_back_ && options_.reorder > 0.0 && uniform(rng_) < options_.reorder) {
+    held_ = buffer;  // sent after the next one
+    holding_back_ = true;
+    return;
+  }
+  if (socket_.send(buffer)) ++report_.states_sent;
+  if (holding_back_) {
+    if (socket_.send(held_)) ++report_.states_sent;
+    holding_back_ = false;
+  }
+}
+
+void UdpSimRobot::send_object(double t) noexcept {
+  const sim::TrackedPose& o = world_->measurements().object;
+  // Every new sample, and every 10 cycles while the object is not seen (the stream's heartbeat).
+  const bool fresh = o.sequence != last_tracker_sequence_;
+  if (!fresh && !(report_.cycles % 10 == 0 && !o.valid)) return;
+  last_tracker_sequence_ = o.sequence;
+  if (after(t, options_.tracker_silent_after)) return;
+  udp::ObjectMessage m;
+  m.sequence = ++object_sequence_;
+  m.stamp = o.stamp;
+  m.valid = o.valid ? 1 : 0;
+  m.p = {o.pose.p.x(), o.pose.p.y(), o.pose.p.z()};
+  const Eigen::Quaterniond q(o.pose.R);
+  m.rotation = {q.w(), q.x(), q.y(), q.z()};
+  std::array<std::byte, udp::kObjectSize> buffer;
+  udp::encode(m, buffer);
+  if (tracker_socket_.send(buffer)) ++report_.objects_sent;
+}
+
+bool UdpSimRobot::receive_command() noexcept {
+  std::array<std::byte, udp::kMaxDatagram> buffer;
+  udp::CommandMessage m;
+  bool fresh = false;
+  for (int i = 0; i < 256; ++i) {
+    const long n = socket_.receive(buffer);
+    if (n <= 0) break;
+    UdpCounters& c = report_.command_stream;
+    if (udp::decode(std::span<const std::byte>(buffer.data(), static_cast<std::size_t>(n)), m) !=
+        udp::Decode::ok) {
+      ++c.rejected;
+      continue;
+    }
+    if (have_command_ && !udp::newer(m.sequence, command_.sequence)) {
+      ++c.stale;
+      continue;
+    }
+    if (have_command_) c.lost += m.sequence - command_.sequence - 1;
+    ++c.received;
+    command_ = m;
+    have_command_ = true;
+    fresh = true;
+  }
+  return fresh;
+}
+
+const UdpSimRobotReport& UdpSimRobot::run(Clock& clock) {
+  if (options_.realtime) {
+    sched_param param{};
+    param.sched_priority = 80;
+    report_.realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+  }
+  const double dt = world_->dt();
+  std::uint64_t in_a_row = 0;
+  double first_wait = 0.0;
+  double deadline = clock.now();
+  handover::HandCommand hand = handover::HandCommand::open;
+  for (;;) {
+    const double t = world_->time();
+    send_state(t);
+    send_object(t);
+    deadline += dt;
+    // The command answering this state: wait for it until the cycle's end.
+    bool fresh = false;
+    for (double now = clock.now(); !fresh && now < deadline; now = clock.now()) {
+      if (socket_.wait(deadline - now)) fresh = receive_command();
+    }
+    clock.sleep_until(deadline);
+    fresh = receive_command() || fresh;
+    ++report_.cycles;
+    if (fresh) {
+      ++report_.commands;
+      in_a_row = 0;
+      for (std::size_t i = 0; i < 7; ++i)
+        qdot_[static_cast<Eigen::Index>(i)] = command_.qdot[i];
+      hand = command_.hand ? handover::HandCommand::close : handover::HandCommand::open;
+      if (command_.flags & udp::kFinal) {
+        report_.final_command = true;
+        report_.end = "baton's final command";
+        break;
+      }
+    } else if (have_command_) {
+      ++report_.missed;
+      ++in_a_row;
+      report_.max_missed_in_a_row = std::max(report_.max_missed_in_a_row, in_a_row);
+      if (in_a_row >= static_cast<std::uint64_t>(options_.max_missed)) {
+        report_.communication_error = true;
+        report_.end = "no command for " + std::to_string(in_a_row) +
+                      " cycles (communication_constraints_violation)";
+        break;
+      }
+    } else {
+      // Waiting for baton to start: the robot holds still (qdot_ is zero), time goes on.
+      first_wait += dt;
+      if (first_wait > options_.first_command_timeout) {
+        report_.end = "no command from baton";
+        break;
+      }
+    }
+    world_->step(qdot_, hand);
+    if (world_->time() >= options_.duration - 1e-9) {
+      report_.end = "duration";
+      break;
+    }
+    if (stop_) {
+      report_.end = "stop requested";
+      break;
+    }
+  }
+  report_.time = world_->time();
+  report_.status = world_->status();
+  return report_;
+}
+
+}  // namespace baton::robot

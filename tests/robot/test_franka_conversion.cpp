@@ -1,0 +1,62 @@
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "baton/robot/franka_conversion.hpp"
+
+namespace baton::robot::franka {
+namespace {
+
+TEST(FrankaConversion, StateIsCopiedAndTheWrenchNegated) {
+  StateFields f;
+  f.time = 2.5;
+  for (std::size_t i = 0; i < 7; ++i) {
+    f.q[i] = 0.1 * static_cast<double>(i);
+    f.dq[i] = -0.01 * static_cast<double>(i);
+  }
+  f.O_F_ext_hat_K = {1.0, 2.0, 3.0, 0.1, 0.2, 0.3};
+  handover::RobotState s;
+  s.q = Eigen::VectorXd::Zero(7);
+  s.qdot = Eigen::VectorXd::Zero(7);
+  to_robot_state(f, s);
+  EXPECT_EQ(s.time, 2.5);
+  EXPECT_DOUBLE_EQ(s.q[6], 0.6);
+  EXPECT_DOUBLE_EQ(s.qdot[3], -0.03);
+  EXPECT_EQ(s.wrench.force, expr::Vector3(-1.0, -2.0, -3.0));
+  EXPECT_EQ(s.wrench.moment, expr::Vector3(-0.1, -0.2, -0.3));
+}
+
+TEST(FrankaConversion, GripperStates) {
+  GripperFields g;
+  EXPECT_EQ(hand_state(g), handover::HandState::open);
+  g.commanded_close = true;
+  g.busy = true;
+  EXPECT_EQ(hand_state(g), handover::HandState::closing);
+  g.busy = false;
+  EXPECT_EQ(hand_state(g), handover::HandState::closed);
+  g.commanded_close = false;
+  g.busy = true;
+  EXPECT_EQ(hand_state(g), handover::HandState::opening);
+  g.width = 0.02;
+  g.max_width = 0.08;
+  EXPECT_DOUBLE_EQ(hand_closure(g), 0.75);
+  g.max_width = 0.0;
+  EXPECT_EQ(hand_closure(g), 0.0);
+}
+
+TEST(FrankaConversion, CommandsAreFiniteAndSevenLong) {
+  handover::RobotCommand c;
+  c.joint_velocity = Eigen::VectorXd::Constant(7, 0.5);
+  c.joint_velocity[2] = std::numeric_limits<double>::quiet_NaN();
+  const auto v = joint_velocities(c);
+  EXPECT_EQ(v[0], 0.5);
+  EXPECT_EQ(v[2], 0.0);
+  c.joint_velocity.resize(3);
+  c.joint_velocity.setOnes();
+  const auto w = joint_velocities(c);
+  EXPECT_EQ(w[2], 1.0);
+  EXPECT_EQ(w[5], 0.0);
+}
+
+}  // namespace
+}  // namespace baton::robot::franka

@@ -1,0 +1,313 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include "baton/error.hpp"
+#include "baton/handover/parameters.hpp"
+#include "baton/model/robot_model.hpp"
+#include "baton/robot/clock.hpp"
+#include "baton/robot/runner.hpp"
+#include "baton/robot/sim_driver.hpp"
+#include "baton/sim/trial.hpp"
+#include "support/allocation_counter.hpp"
+#include "support/panda_checker.hpp"
+
+namespace baton::robot {
+namespace {
+
+const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
+constexpr double kDt = 1e-3;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const model::RobotModel& panda() {
+  static const model::RobotModel model = model::RobotModel::panda(kModels);
+  return model;
+}
+
+handover::Parameters parameters(bool robot_to_human) {
+  handover::Parameters p;
+  p.robot_to_human = robot_to_human;
+  return p;
+}
+
+sim::TrialSpec scenario(const std::string& file) {
+  return sim::load_trial(kModels / "scenarios" / file);
+}
+
+RunnerOptions manual_options() {
+  RunnerOptions o;
+  o.realtime = false;  // unit tests: no priority, no locked memory (deterministic anyway)
+  o.lock_memory = false;
+  o.until_done = false;  // the simulated trial decides when it is over
+  return o;
+}
+
+enum class Fault {
+  none,
+  nan_q,
+  read_error,
+  write_error,
+  silent_robot,
+  overrun,
+  silent_tracker,
+  nan_object,
+  flaky,  // every 4th state missing
+};
+
+// The sim driver with a fault injected `after` seconds into the first reach, and the Panda's
+// checks on every command it is sent (the robot's backward differences, the next position).
+class FaultyDriver final : public RobotDriver, public ObjectPoseSource {
+ public:
+  FaultyDriver(SimDriver& inner, ManualClock& clock, Fault fault, double after)
+      : inner_(inner), clock_(clock), fault_(fault), after_(after), checker_(panda(), kDt) {}
+
+  using ObjectPoseSource::start;
+  void start(RobotState& state) override { inner_.start(state); }
+  DriverStatus read(RobotState& state) noexcept override {
+    const double t = inner_.trial().time();
+    if (fault_at_ < 0.0 && inner_.skill().state() == handover::State::reaching) {
+      fault_at_ = t + after_;
+    }
+    if (faulted(t) && fault_ == Fault::silent_robot) return DriverStatus::no_new_state;
+    if (faulted(t) && fault_ == Fault::flaky && ++reads_ % 4 == 0) {
+      return DriverStatus::no_new_state;
+    }
+    if (faulted(t) && fault_ == Fault::read_error) return DriverStatus::error;
+    const DriverStatus s = inner_.read(state);
+    if (s == DriverStatus::ok && faulted(t) && fault_ == Fault::nan_q) state.q[3] = kNaN;
+    if (s == DriverStatus::ok && faulted(t) && fault_ == Fault::overrun && !overran_) {
+      clock_.advance(0.025);  // this cycle takes 25 ms: the next one starts 25 ms late
+      overran_ = true;
+    }
+    return s;
+  }
+  DriverStatus write(const RobotCommand& command) noexcept override {
+    const Eigen::VectorXd& q = inner_.trial().world().measurements().q;
+    const std::string what =
+        checker_.check(q + kDt * command.joint_velocity, command.joint_velocity);
+    if (!what.empty() && violations_.empty()) violations_ = what;
+    last_ = command.joint_velocity;
+    const DriverStatus s = inner_.write(command);
+    if (fault_ == Fault::write_error && faulted(inner_.trial().time())) return DriverStatus::error;
+    return s;
+  }
+  std::string_view name() const noexcept override { return "faulty sim"; }
+  std::string_view error() const noexcept override { return "injected"; }
+
+  // The object as its own stream.
+  SourceStatus read(ObjectPose& pose) noexcept override {
+    const double t = inner_.trial().time();
+    if (faulted(t) && fault_ == Fault::silent_tracker) return SourceStatus::no_news;
+    pose = inner_.trial().robot_state().object;
+    if (faulted(t) && fault_ == Fault::nan_object) {
+      pose.valid = true;
+      pose.pose.p.x() = kNaN;
+    }
+    return SourceStatus::fresh;
+  }
+
+  bool faulted(double t) const noexcept { return fault_at_ >= 0.0 && t >= fault_at_; }
+  double fault_at() const noexcept { return fault_at_; }
+  const std::string& violations() const noexcept { return violations_; }
+  const Eigen::VectorXd& last() const noexcept { return last_; }
+
+ private:
+  SimDriver& inner_;
+  ManualClock& clock_;
+  Fault fault_;
+  double after_;
+  double fault_at_ = -1.0;
+  bool overran_ = false;
+  std::uint64_t reads_ = 0;
+  testing::PandaChecker checker_;
+  std::string violations_;
+  Eigen::VectorXd last_;
+};
+
+TEST(Runner, RunsTheDemoLikeTheSimulatorOnAManualClock) {
+  const sim::TrialSummary expected =
+      sim::run_trial(panda(), scenario("demo_fig7.yaml"), parameters(true));
+  ASSERT_TRUE(expected.success) << expected.failure.value_or("");
+  SimDriver driver(panda(), scenario("demo_fig7.yaml"), parameters(true));
+  ManualClock clock;
+  Runner runner(panda(), driver.skill(), driver, nullptr, clock, manual_options());
+  const RunReport& report = runner.run();
+  EXPECT_EQ(report.cause, StopCause::finished) << report.detail;
+  const sim::TrialSummary& s = driver.finish();
+  ASSERT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_EQ(s.cycles, expected.cycles);
+  ASSERT_EQ(s.transitions.size(), expected.transitions.size());
+  for (std::size_t i = 0; i < s.transitions.size(); ++i) {
+    EXPECT_EQ(s.transitions[i].t, expected.transitions[i].t);
+    EXPECT_EQ(s.transitions[i].to, expected.transitions[i].to);
+  }
+  EXPECT_EQ(s.violations.total(), 0u);
+  // One record per cycle (the last cycle reads "finished" and records nothing).
+  EXPECT_EQ(report.records_written + 1, report.cycles.cycles);
+  EXPECT_EQ(report.records_dropped, 0u);
+  EXPECT_EQ(report.cycles.overruns, 0u);  // the manual clock does not move while computing
+  EXPECT_NEAR(report.wall_time, s.duration_s, 2 * kDt);
+}
+
+TEST(Runner, NoAllocationOnTheCycleThreadAfterStart) {
+  SimDriver driver(panda(), scenario("giver_default.yaml"), parameters(false));
+  ManualClock clock;
+  std::uint64_t at_start = 0, at_end = 0;
+  RunnerOptions o = manual_options();
+  o.on_cycle_thread_start = [&] { at_start = testing::allocations_on_this_thread(); };
+  o.on_cycle_thread_end = [&] { at_end = testing::allocations_on_this_thread(); };
+  Runner runner(panda(), driver.skill(), driver, nullptr, clock, o);
+  std::FILE* csv = std::tmpfile();
+  ASSERT_NE(csv, nullptr);
+  const RunReport& report = runner.run(csv);
+  std::fclose(csv);
+  ASSERT_EQ(report.cause, StopCause::finished);
+  const sim::TrialSummary& s = driver.finish();
+  EXPECT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_GT(report.cycles.cycles, 2000u);
+  EXPECT_EQ(at_end - at_start, 0u);
+}
+
+TEST(Runner, WritesOneCsvRowPerCycle) {
+  SimDriver driver(panda(), scenario("giver_default.yaml"), parameters(false));
+  ManualClock clock;
+  RunnerOptions o = manual_options();
+  o.duration = 0.5;
+  Runner runner(panda(), driver.skill(), driver, nullptr, clock, o);
+  std::FILE* csv = std::tmpfile();
+  ASSERT_NE(csv, nullptr);
+  const RunReport& report = runner.run(csv);
+  EXPECT_EQ(report.cause, StopCause::duration);
+  std::rewind(csv);
+  int lines = 0, c = 0, commas = 0;
+  while ((c = std::fgetc(csv)) != EOF) {
+    if (c == '\n') ++lines;
+    if (c == ',' && lines == 0) ++commas;
+  }
+  std::fclose(csv);
+  EXPECT_EQ(static_cast<std::size_t>(commas + 1), run_csv_columns().size());
+  EXPECT_EQ(static_cast<std::uint64_t>(lines), report.records_written + 1);  // + the header
+  EXPECT_GE(report.records_written, 500u);
+}
+
+struct FaultCase {
+  Fault fault;
+  StopCause cause;
+  bool with_source;
+};
+
+class RunnerFault : public ::testing::TestWithParam<FaultCase> {};
+
+// Each fault during the first reach (the robot moving fast) ends in a controlled stop: the cause
+// reported, the command continuous within the Panda's velocity, acceleration, jerk and position
+// limits (no jump), zero at the end, and the simulated robot saw no limit violation.
+TEST_P(RunnerFault, EndsInAControlledStopWithinTheLimits) {
+  const FaultCase& c = GetParam();
+  SimDriver sim(panda(), scenario("demo_fig7.yaml"), parameters(true));
+  ManualClock clock;
+  FaultyDriver driver(sim, clock, c.fault, 0.4);
+  Runner runner(panda(), sim.skill(), driver, c.with_source ? &driver : nullptr, clock,
+                manual_options());
+  const RunReport& report = runner.run();
+  EXPECT_EQ(report.cause, c.cause) << report.detail;
+  EXPECT_TRUE(is_fault(report.cause));
+  ASSERT_GE(driver.fault_at(), 0.0);
+  ASSERT_GE(report.stop_time, driver.fault_at() - 1.5 * kDt);
+  const double delay = c.fault == Fault::silent_robot     ? 0.011
+                       : c.fault == Fault::silent_tracker ? 0.501
+                                                          : 0.0021;
+  EXPECT_LE(report.stop_time, driver.fault_at() + delay);
+  if (c.fault != Fault::silent_tracker) {
+    EXPECT_EQ(report.stop_state, handover::State::reaching);
+  }
+  EXPECT_GT(report.stop_duration, 0.0);
+  EXPECT_EQ(driver.violations(), "");
+  ASSERT_EQ(driver.last().size(), 7);
+  EXPECT_TRUE(driver.last().isZero(0.0)) << driver.last().transpose();
+  const sim::TrialSummary& s = sim.finish();
+  EXPECT_EQ(s.violations.total(), 0u);
+  EXPECT_TRUE(s.collisions.empty());
+  // The robot was moving when the fault came (the stop had work to do).
+  EXPECT_GT(report.stop_duration, 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Faults, RunnerFault,
+    ::testing::Values(FaultCase{Fault::nan_q, StopCause::nan_state, false},
+                      FaultCase{Fault::read_error, StopCause::driver_error, false},
+                      FaultCase{Fault::write_error, StopCause::driver_error, false},
+                      FaultCase{Fault::silent_robot, StopCause::stale_state, false},
+                      FaultCase{Fault::overrun, StopCause::overrun, false},
+                      FaultCase{Fault::silent_tracker, StopCause::silent_tracker, true},
+                      FaultCase{Fault::nan_object, StopCause::nan_state, true}));
+
+// Missing states (every 4th from the first reach on) are predicted: the handover completes, no
+// fault, no limit violation.
+TEST(Runner, MissingStatesArePredictedAndTheTrialStillSucceeds) {
+  SimDriver sim(panda(), scenario("demo_fig7.yaml"), parameters(true));
+  ManualClock clock;
+  FaultyDriver driver(sim, clock, Fault::flaky, 0.0);
+  Runner runner(panda(), sim.skill(), driver, nullptr, clock, manual_options());
+  const RunReport& report = runner.run();
+  EXPECT_EQ(report.cause, StopCause::finished) << report.detail;
+  EXPECT_GT(report.stale_cycles, 1000u);
+  EXPECT_EQ(driver.violations(), "");
+  const sim::TrialSummary& s = sim.finish();
+  EXPECT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_EQ(s.violations.total(), 0u);
+}
+
+TEST(Runner, RequestedStopAndDurationAreControlledStops) {
+  SimDriver driver(panda(), scenario("demo_fig7.yaml"), parameters(true));
+  ManualClock clock;
+  RunnerOptions o = manual_options();
+  o.duration = 1.2;
+  Runner runner(panda(), driver.skill(), driver, nullptr, clock, o);
+  const RunReport& report = runner.run();
+  EXPECT_EQ(report.cause, StopCause::duration);
+  EXPECT_FALSE(is_fault(report.cause));
+  EXPECT_NEAR(report.stop_time, 1.2, 1.5 * kDt);
+  EXPECT_NEAR(report.end_time, report.stop_time + report.stop_duration, 2 * kDt);
+  EXPECT_EQ(driver.finish().violations.total(), 0u);
+}
+
+TEST(Runner, ADriverWithAnotherJointCountIsRefused) {
+  class Bad final : public RobotDriver {
+   public:
+    void start(RobotState& s) override { s.q = Eigen::VectorXd::Zero(6); }
+    DriverStatus read(RobotState&) noexcept override { return DriverStatus::ok; }
+    DriverStatus write(const RobotCommand&) noexcept override { return DriverStatus::ok; }
+    std::string_view name() const noexcept override { return "bad"; }
+  } bad;
+  handover::HandoverSkill skill(panda(), handover::Parameters{});
+  ManualClock clock;
+  Runner runner(panda(), skill, bad, nullptr, clock, manual_options());
+  EXPECT_THROW(runner.run(), Error);
+}
+
+// The wall clock (short, tolerant): the sim driver paced at 1 kHz for 0.3 s.
+TEST(Runner, PacesTheSimulationByTheWallClock) {
+  SimDriver driver(panda(), scenario("demo_fig7.yaml"), parameters(true));
+  SteadyClock clock;
+  RunnerOptions o;
+  o.duration = 0.3;
+  o.overrun_limit = 1.0;  // a shared test machine: no stop on a late cycle here
+  Runner runner(panda(), driver.skill(), driver, nullptr, clock, o);
+  const RunReport& report = runner.run();
+  EXPECT_EQ(report.cause, StopCause::duration) << report.detail;
+  EXPECT_GE(report.wall_time, 0.3);
+  EXPECT_LT(report.wall_time, 3.0);
+  if (!report.realtime) {
+    bool warned = false;
+    for (const std::string& w : report.warnings)
+      warned = warned || w.find("SCHED_FIFO") != std::string::npos;
+    EXPECT_TRUE(warned);
+  }
+}
+
+}  // namespace
+}  // namespace baton::robot
