@@ -74,6 +74,8 @@ std::string_view to_string(Reason reason) noexcept {
       return "the object fell";
     case Reason::missed_grasp:
       return "the hand closed without the object in it";
+    case Reason::grasped:
+      return "the hand closed on the object before the contact force rose";
   }
   return "unknown";
 }
@@ -83,6 +85,21 @@ constexpr std::size_t kTransitionCapacity = 1024;
 constexpr double kRetractTolerance = 2e-3;  // [rad] joint error at which a retraction is done
 constexpr double kBackOffTime = 1.5;        // [s] backing away from the rod after a timeout
 constexpr double kNoPreference = std::numbers::pi;  // approach cone of a present [rad]
+// Low-pass cut-off of the tracked obstacles' velocities (the avoidance rows' feed-forward) [Hz].
+constexpr double kObstacleVelocityCutoff = 5.0;
+constexpr double kPredictionStep = 0.005;           // [s] of the time-to-contact prediction
+
+// s(x) of the trajectory's time profile and ds/dx, x the share of a segment's time.
+double profile_value(Profile profile, double x) noexcept {
+  x = std::clamp(x, 0.0, 1.0);
+  if (profile == Profile::linear) return x;
+  return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+}
+double profile_slope(Profile profile, double x) noexcept {
+  if (x <= 0.0 || x >= 1.0) return 0.0;
+  if (profile == Profile::linear) return 1.0;
+  return 30.0 * x * x * (1.0 - x) * (1.0 - x);
+}
 }  // namespace
 
 class HandoverSkill::Impl {
@@ -108,6 +125,19 @@ class HandoverSkill::Impl {
   expr::Input<expr::Matrix3> pass_rotation;
   std::vector<expr::Input<double>> retract_start, retract_goal;
   expr::Input<double> retract_t0, retract_duration;
+  // Collision avoidance (absent with avoidance.enabled = false).
+  bool avoiding = false;
+  expr::Input<expr::Vector3> avoid_hand_a, avoid_hand_b, avoid_forearm_a, avoid_forearm_b;
+  expr::Input<expr::Vector3> avoid_rod_a, avoid_rod_b;
+  // The points' velocities (the same order: hand a, b, forearm a, b, rod a, b) and the time of
+  // the positions; the velocities from the tracked points, differenced and low-passed.
+  std::array<expr::Input<expr::Vector3>, 6> avoid_velocity;
+  expr::Input<double> avoid_t0;
+  std::array<LowPass, 4> arm_velocity;  // the arm's hand, wrist, elbow; the rod
+  std::array<expr::Vector3, 4> arm_previous{};
+  bool arm_primed = false, rod_primed = false;
+  std::vector<int> person_hand_rows, person_forearm_rows, rod_rows;  // constraint indices
+  bool person_hand_on = true, person_forearm_on = true, rod_on = true;
 
   // Perception.
   LowPass force_filter, moment_filter;
@@ -152,6 +182,11 @@ class HandoverSkill::Impl {
   bool has_retract_turned = false;
   bool retract_is_turned = false;
   expr::Matrix3 reach_start_rotation = expr::Matrix3::Identity();
+  // The reaching trajectory as the skill drives it (the shaped approach): its start and goal, the
+  // progress τ ∈ [0, 1] along it and its rate [1/s], the nominal duration [s].
+  expr::Frame reach_from, reach_to;
+  double reach_tau = 0.0, reach_rate = 1.0, reach_nominal = 1.0;
+  bool reach_shaped = false;
   expr::Vector3 reach_direction = expr::Vector3::Zero();  // preferred approach [m], in {w}
   double reach_cone = 0.0;                                // [rad]
   // The sensor's bias, fixed in {tf} (it turns with the flange), from the last tare [N], [N·m].
@@ -168,15 +203,25 @@ class HandoverSkill::Impl {
   void enter(State to, Reason reason, double t) noexcept;
   void activate(int group) noexcept;
   void plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
-                  const expr::Matrix3& R_obj, double depth, double cone) noexcept;
+                  const expr::Matrix3& R_obj, double depth, double cone, bool shaped) noexcept;
   expr::Frame reach_goal_for(const expr::Frame& object, double depth) const noexcept;
   double approach_time(double standoff) const noexcept;
+  expr::Vector3 setpoint(double tau) const noexcept;
+  double path_speed(double tau) const noexcept;
+  double progress_rate(double tau, double distance) const noexcept;
+  void shape_reach(double t, double dt, const expr::Vector3& object,
+                   const expr::Vector3& tool) noexcept;
+  double time_to_contact(const expr::Vector3& object, const expr::Vector3& tool,
+                         double horizon) const noexcept;
+  void start_passing(const expr::Frame& tool, Reason reason, double t) noexcept;
   void plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::VectorXd& goal) noexcept;
   void capture_passing_target(const expr::Frame& tool) noexcept;
   void update_lift(double t, double dt, const expr::Vector3& load,
                    const expr::Vector3& tool_position) noexcept;
   void go_idle(Reason reason, double t, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+  void update_avoidance(double t, double dt, const TrackedArm& arm, const expr::Frame& aim,
+                        bool tracked) noexcept;
   void free_wrench(const expr::Frame& tool, double mass_held, expr::Vector3& force,
                    expr::Vector3& moment) const noexcept;
   void tare(const expr::Frame& tool, double mass_held, const expr::Vector3& force,
@@ -227,7 +272,32 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   add_reaching(spec, tool, params.reaching, "reach");
   add_passing(spec, tool, params.passing, "pass");
   add_retracting(spec, params.retracting, "retract");
+  AvoidanceConstraints avoidance;
+  if (params.avoidance.enabled) avoidance = add_avoidance(spec, params.avoidance);
   controller = std::make_unique<control::Controller>(spec, control::ControllerSettings{.dt = dt});
+  if (params.avoidance.enabled) {
+    avoiding = true;
+    avoid_hand_a = controller->input_vector(AvoidanceInputs::hand_a);
+    avoid_hand_b = controller->input_vector(AvoidanceInputs::hand_b);
+    avoid_forearm_a = controller->input_vector(AvoidanceInputs::forearm_a);
+    avoid_forearm_b = controller->input_vector(AvoidanceInputs::forearm_b);
+    for (const std::string& name : avoidance.person_hand)
+      person_hand_rows.push_back(controller->constraint(name));
+    for (const std::string& name : avoidance.person_forearm)
+      person_forearm_rows.push_back(controller->constraint(name));
+    avoid_rod_a = controller->input_vector(AvoidanceInputs::rod_a);
+    avoid_rod_b = controller->input_vector(AvoidanceInputs::rod_b);
+    const char* points[] = {AvoidanceInputs::hand_a,    AvoidanceInputs::hand_b,
+                            AvoidanceInputs::forearm_a, AvoidanceInputs::forearm_b,
+                            AvoidanceInputs::rod_a,     AvoidanceInputs::rod_b};
+    for (std::size_t i = 0; i < avoid_velocity.size(); ++i)
+      avoid_velocity[i] = controller->input_vector(AvoidanceInputs::velocity(points[i]));
+    avoid_t0 = controller->input_scalar(AvoidanceInputs::t0);
+    for (LowPass& f : arm_velocity)
+      f = LowPass(kObstacleVelocityCutoff);
+    for (const std::string& name : avoidance.rod)
+      rod_rows.push_back(controller->constraint(name));
+  }
   reach_group = controller->group("reach");
   if (params.reaching.weight_axis_rotation > 0.0) axis_group = controller->group("reach.axis");
   pass_group = controller->group("pass");
@@ -265,6 +335,79 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   output.joint_velocity = Eigen::VectorXd::Zero(r.num_joints());
   controller->set_input(reach_duration, 1.0);
   controller->set_input(retract_duration, 1.0);
+  update_avoidance(0.0, 0.0, TrackedArm{}, expr::Frame{}, false);
+}
+
+// The person as the avoidance rows see them: the tracked arm's hand (hand centre → wrist) and
+// forearm (wrist → elbow); without a tracked arm, the hand on the tracked rod's axis between
+// grip_near and grip_far below the grasp, and no forearm; with neither, no person rows. The rod:
+// its axis from grip_far below to rod_top above the tracked grasp, while it is tracked.
+void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm& arm,
+                                           const expr::Frame& aim, bool tracked) noexcept {
+  if (!avoiding) return;
+  const bool arm_seen =
+      arm.valid && arm.hand.allFinite() && arm.wrist.allFinite() && arm.elbow.allFinite();
+  // The rod's held end stands for the person's hand only while the robot does not hold the rod
+  // (held, it moves with the robot's hand).
+  const bool hand_on = arm_seen || (tracked && !holding);
+  // Velocities: backward differences of the tracked points, low-passed (zero until primed).
+  const auto velocity = [&](std::size_t i, const expr::Vector3& p, bool primed) {
+    if (primed && dt > 0.0) arm_velocity[i].update((p - arm_previous[i]) / dt, dt);
+    if (!primed) arm_velocity[i].reset(expr::Vector3::Zero());
+    arm_previous[i] = p;
+    return arm_velocity[i].value();
+  };
+  controller->set_input(avoid_t0, t);
+  if (arm_seen) {
+    const expr::Vector3 v_hand = velocity(0, arm.hand, arm_primed);
+    const expr::Vector3 v_wrist = velocity(1, arm.wrist, arm_primed);
+    const expr::Vector3 v_elbow = velocity(2, arm.elbow, arm_primed);
+    arm_primed = true;
+    controller->set_input(avoid_hand_a, arm.hand);
+    controller->set_input(avoid_hand_b, arm.wrist);
+    controller->set_input(avoid_forearm_a, arm.wrist);
+    controller->set_input(avoid_forearm_b, arm.elbow);
+    controller->set_input(avoid_velocity[0], v_hand);
+    controller->set_input(avoid_velocity[1], v_wrist);
+    controller->set_input(avoid_velocity[2], v_wrist);
+    controller->set_input(avoid_velocity[3], v_elbow);
+  } else {
+    arm_primed = false;
+  }
+  const expr::Vector3 axis = aim.R.col(2);
+  const AvoidanceParameters& a = params.avoidance;
+  const expr::Vector3 v_rod = tracked ? velocity(3, aim.p, rod_primed) : expr::Vector3::Zero();
+  rod_primed = tracked;
+  if (!arm_seen && tracked) {
+    controller->set_input(avoid_hand_a, expr::Vector3(aim.p - a.grip_near * axis));
+    controller->set_input(avoid_hand_b, expr::Vector3(aim.p - a.grip_far * axis));
+    for (std::size_t i = 0; i < 2; ++i)
+      controller->set_input(avoid_velocity[i], v_rod);
+  }
+  if (tracked) {
+    controller->set_input(avoid_rod_a, expr::Vector3(aim.p - a.grip_far * axis));
+    controller->set_input(avoid_rod_b, expr::Vector3(aim.p + a.rod_top * axis));
+    controller->set_input(avoid_velocity[4], v_rod);
+    controller->set_input(avoid_velocity[5], v_rod);
+  }
+  // A held rod moves with the hand; its true length is not known, and the rows would hold the
+  // retraction back on the longest rod's.
+  const bool rod = tracked && !holding;
+  if (rod != rod_on) {
+    for (const int c : rod_rows)
+      controller->set_constraint_active(c, rod);
+    rod_on = rod;
+  }
+  if (hand_on != person_hand_on) {
+    for (const int c : person_hand_rows)
+      controller->set_constraint_active(c, hand_on);
+    person_hand_on = hand_on;
+  }
+  if (arm_seen != person_forearm_on) {
+    for (const int c : person_forearm_rows)
+      controller->set_constraint_active(c, arm_seen);
+    person_forearm_on = arm_seen;
+  }
 }
 
 void HandoverSkill::Impl::activate(int group) noexcept {
@@ -299,6 +442,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   entering.reset();
   leaving.reset();
   withdrawn.reset();
+  arm_primed = rod_primed = false;
   t_previous = t;
   phase_start = t;
   passing_since = t;
@@ -344,21 +488,107 @@ double HandoverSkill::Impl::approach_time(double standoff) const noexcept {
 }
 
 void HandoverSkill::Impl::plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
-                                     const expr::Matrix3& R_obj, double depth,
-                                     double cone) noexcept {
+                                     const expr::Matrix3& R_obj, double depth, double cone,
+                                     bool shaped) noexcept {
   reach_start_rotation = tool.R;
   reach_direction = target.p - tool.p;
   reach_cone = cone;
   const expr::Frame goal = reach_goal_for(expr::Frame{R_obj, target.p}, depth);
   const double standoff = params.reaching.standoff;
   const double distance = (goal.p - standoff * goal.R.col(0) - tool.p).norm() + standoff;
+  reach_from = tool;
+  reach_to = goal;
+  reach_shaped = shaped;
+  reach_tau = 0.0;
+  // Shaped, the proximity limit replaces the standoff's approach time (shape_reach()).
+  reach_nominal =
+      shaped ? std::max(params.approach.min_duration, distance / params.approach.mean_speed)
+             : std::max({params.reach_min_duration, distance / params.reach_speed,
+                         approach_time(standoff)});
+  reach_rate = 1.0 / reach_nominal;
   controller->set_input(reach_start, tool);
   controller->set_input(reach_goal, goal);
   controller->set_input(reach_object, R_obj);
   controller->set_input(reach_t0, t);
-  controller->set_input(reach_duration,
-                        std::max({params.reach_min_duration, distance / params.reach_speed,
-                                  approach_time(standoff)}));
+  controller->set_input(reach_duration, reach_nominal);
+}
+
+// The set point of add_reaching's trajectory at progress τ (phases.cpp: with a standoff, to the
+// pre-grasp point in the first 1 − approach_share, then along the goal's approach direction) [m].
+expr::Vector3 HandoverSkill::Impl::setpoint(double tau) const noexcept {
+  const ReachingParameters& r = params.reaching;
+  if (r.standoff > 0.0) {
+    const double share = r.approach_share;
+    const expr::Vector3 approach = r.standoff * reach_to.R.col(0);
+    const double s1 = profile_value(r.profile, tau / (1.0 - share));
+    const double s2 = profile_value(r.profile, (tau - (1.0 - share)) / share);
+    return reach_from.p + s1 * (reach_to.p - approach - reach_from.p) + s2 * approach;
+  }
+  return reach_from.p + profile_value(r.profile, tau) * (reach_to.p - reach_from.p);
+}
+
+// |dp/dτ| of the set point [m].
+double HandoverSkill::Impl::path_speed(double tau) const noexcept {
+  const ReachingParameters& r = params.reaching;
+  if (r.standoff > 0.0) {
+    const double share = r.approach_share;
+    const expr::Vector3 approach = r.standoff * reach_to.R.col(0);
+    const double d1 = profile_slope(r.profile, tau / (1.0 - share)) / (1.0 - share);
+    const double d2 = profile_slope(r.profile, (tau - (1.0 - share)) / share) / share;
+    return (d1 * (reach_to.p - approach - reach_from.p) + d2 * approach).norm();
+  }
+  return profile_slope(r.profile, tau) * (reach_to.p - reach_from.p).norm();
+}
+
+// dτ/dt: the nominal 1/duration, or slower where the set point would move faster than the
+// proximity limit at `distance` [m] from the object [1/s].
+double HandoverSkill::Impl::progress_rate(double tau, double distance) const noexcept {
+  const double nominal = 1.0 / reach_nominal;
+  if (!reach_shaped) return nominal;
+  const double g = path_speed(tau);
+  const double v = params.approach.limit(distance);
+  return g * nominal > v ? v / g : nominal;
+}
+
+// The shaped approach (a bound on the reaching dynamics, docs/handover.md): the progress τ
+// advances at progress_rate(), and the trajectory's t0 and duration inputs are set so that the
+// spec's set point is at τ now and moves at dτ/dt = rate (its velocity feed-forward ∂p/∂t is the
+// slowed one).
+void HandoverSkill::Impl::shape_reach(double t, double dt, const expr::Vector3& object,
+                                      const expr::Vector3& tool) noexcept {
+  if (!reach_shaped) return;
+  if (dt > 0.0) reach_tau = std::min(reach_tau + reach_rate * dt, 1.0);
+  const double distance = std::min((setpoint(reach_tau) - object).norm(), (tool - object).norm());
+  reach_rate = std::max(progress_rate(reach_tau, distance), 1e-6);
+  const double duration = 1.0 / reach_rate;
+  controller->set_input(reach_t0, t - reach_tau * duration);
+  controller->set_input(reach_duration, duration);
+}
+
+// The predicted time until the tool reaches the object [s] (at most a little beyond `horizon`):
+// its distance covered at the proximity limit (near the person the limit binds: the tool moves at
+// it), in steps of kPredictionStep · limit.
+double HandoverSkill::Impl::time_to_contact(const expr::Vector3& object, const expr::Vector3& tool,
+                                            double horizon) const noexcept {
+  double d = (tool - object).norm(), elapsed = 0.0;
+  while (d > 0.0 && elapsed <= horizon) {
+    d -= params.approach.limit(d) * kPredictionStep;
+    elapsed += kPredictionStep;
+  }
+  return elapsed;
+}
+
+// Contact (or a grasp closed ahead of it): passing(receive) holds the tool where it is.
+void HandoverSkill::Impl::start_passing(const expr::Frame& tool, Reason reason, double t) noexcept {
+  enter(State::passing_receive, reason, t);
+  passing_since = t;
+  transferred = false;
+  mass = params.object_mass;
+  withdrawn.reset();
+  missed.reset();
+  capture_passing_target(tool);
+  activate(pass_group);
+  output.hand = HandCommand::close;
 }
 
 void HandoverSkill::Impl::plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -407,7 +637,8 @@ void HandoverSkill::Impl::update_lift(double t, double dt, const expr::Vector3& 
   // admittance yields to the person's pull or the wrench model's error).
   const double rise = (tool_position - closed_position).norm();
   const double ceiling = r.probe_load / params.gravity;
-  if (steady.update(load_monitor.steady(), t, r.probe_time)) {
+  const bool probe = r.probe_when_still ? load_monitor.still() : load_monitor.steady();
+  if (steady.update(probe, t, r.probe_time)) {
     mass = std::max(mass - r.probe_drop / params.gravity, 0.0);
     steady.reset();
   } else if (rise + std::max(rise_rate, 0.0) * r.lift_lead < r.lift_rise &&
@@ -517,7 +748,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         enter(State::reaching, Reason::object_entered_workspace, t);
         leaving.reset();
         drop_detector.reset();
-        plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone);
+        plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone,
+                   params.approach.shaped);
         activate(reach_group);
       }
       break;
@@ -525,24 +757,40 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       if (seen) {
         // Re-planned whenever the object moves: the trajectory's end follows the measured pose;
         // its start and timing stay, so the set point moves continuously.
-        controller->set_input(reach_goal, reach_goal_for(aim, params.reach_contact_depth));
+        reach_to = reach_goal_for(aim, params.reach_contact_depth);
+        controller->set_input(reach_goal, reach_to);
         controller->set_input(reach_object, aim.R);
+      }
+      shape_reach(t, dt, aim.p, tool.p);
+      // Anticipating the contact, the hand starts closing when the predicted time to contact is
+      // its closing time less after_contact (the prediction only within that horizon).
+      if (params.grasp.anticipate && output.hand == HandCommand::open &&
+          in.hand == HandState::open && tracked) {
+        const double lead = params.grasp.closing_time - params.grasp.after_contact;
+        const double reach = params.approach.far_speed * lead + params.reaching.standoff;
+        if ((tool.p - aim.p).norm() < reach && time_to_contact(aim.p, tool.p, lead) <= lead) {
+          output.hand = HandCommand::close;
+        }
       }
       if (contact_norm > params.contact_threshold && tracked &&
           (tool.p - aim.p).norm() <= params.contact_distance) {
-        enter(State::passing_receive, Reason::contact, t);
-        passing_since = t;
-        transferred = false;
-        mass = params.object_mass;
-        withdrawn.reset();
-        missed.reset();
-        capture_passing_target(tool);
-        activate(pass_group);
-        output.hand = HandCommand::close;
+        start_passing(tool, Reason::contact, t);
+      } else if (output.hand == HandCommand::close && in.hand == HandState::closed) {
+        // Closed ahead of the contact force: on the object if it is within the capture distance
+        // of the grasp centre (passing then holds it), else missed: open, and reach again.
+        if (tracked && (tool.p - aim.p).norm() <= params.grasp.capture_distance) {
+          start_passing(tool, Reason::grasped, t);
+        } else {
+          go_idle(Reason::missed_grasp, t, in.q);
+          seen_outside = true;
+        }
       } else if (leaving.update(outside, t, params.intent_leave_time)) {
         go_idle(Reason::object_left_workspace, t, in.q);
       } else if (!in.object.valid && t - last_seen > params.object_lost_timeout) {
+        // Lost while reaching (occluded by the robot itself, a dropout): still an offer once seen
+        // again, as it was before the loss, not a rod merely held within reach.
         go_idle(Reason::object_lost, t, in.q);
+        seen_outside = true;
       }
       break;
     case State::passing_receive:
@@ -627,7 +875,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
                 present.R *
                 Eigen::AngleAxisd(std::numbers::pi, expr::Vector3::UnitX()).toRotationMatrix();
           }
-          plan_reach(t, tool, present, present.R, 0.0, kNoPreference);
+          plan_reach(t, tool, present, present.R, 0.0, kNoPreference, false);
           activate(reach_group);
         } else {
           enter(State::idle, Reason::retracted, t);
@@ -695,6 +943,9 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   controller->set_input(pass_share, share);
   controller->set_input(pass_force, contact);
   controller->set_input(pass_moment, contact_moment);
+  const TrackedArm arm{in.person_hand.pose.p, in.person_wrist.pose.p, in.person_elbow.pose.p,
+                       in.person_hand.valid && in.person_wrist.valid && in.person_elbow.valid};
+  update_avoidance(t, dt, arm, aim, tracked);
   output.control_status = controller->update(in.q, t);
   output.joint_velocity = controller->command();
   output.state = state;
