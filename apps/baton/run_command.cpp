@@ -123,10 +123,12 @@ nlohmann::ordered_json counters_json(const robot::UdpCounters& c) {
 }
 
 // A robot (udp, franka) with the tracker as its own UDP stream.
+// `robot_to_human`: the default of the skill's parameter of that name.
 int run_with_tracker(const RunCommandOptions& o, robot::RobotDriver& driver,
-                     robot::UdpObjectSource& source, const robot::UdpCounters* state_counters) {
+                     robot::UdpObjectSource& source, const robot::UdpCounters* state_counters,
+                     bool robot_to_human) {
   const model::RobotModel panda = model::RobotModel::panda(models_dir());
-  const handover::Parameters params = skill_parameters(o.common, true);
+  const handover::Parameters params = skill_parameters(o.common, robot_to_human);
   const std::filesystem::path out = output_folder(o.common, "out/run");
   handover::HandoverSkill skill(panda, params);
   robot::SteadyClock clock;
@@ -185,7 +187,9 @@ int run_udp(const RunCommandOptions& o) {
       "waiting for the robot ...\n",
       driver.port(), source.port(), robot_address.host, robot_address.port);
   std::fflush(stdout);
-  return run_with_tracker(o, driver, source, &driver.counters());
+  // The reference robot (baton_udp_robot) plays a giver only: the skill does not hand the rod
+  // back unless the parameters file says robot_to_human: true.
+  return run_with_tracker(o, driver, source, &driver.counters(), false);
 }
 
 }  // namespace
@@ -198,7 +202,7 @@ int run_robot(const RunCommandOptions& options) {
     const robot::UdpEndpoint tracker = robot::parse_endpoint(options.tracker, "--tracker-port");
     robot::FrankaDriver driver(options.robot.substr(0, options.robot.rfind(':')));  // the IP
     robot::UdpObjectSource source(tracker.port);
-    return run_with_tracker(options, driver, source, nullptr);
+    return run_with_tracker(options, driver, source, nullptr, true);
 #else
     throw Error(
         "baton run --driver franka: this build has no Franka adapter (libfranka was not found "

@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <string>
 
 #include "baton/error.hpp"
 #include "baton/model/robot_model.hpp"
@@ -72,15 +73,17 @@ int main(int argc, char** argv) {
     std::printf(
         "end: %s at %.3f s\ncycles %llu, commands %llu, missed %llu (at most %llu in a row), "
         "commands lost %llu, stale %llu\nstate datagrams sent %llu, object datagrams %llu\n"
+        "stalls (a cycle more than 1 ms late) %llu, the longest %.1f ms, SCHED_FIFO %s\n"
         "limit violations: position %llu, velocity %llu, acceleration %llu, jerk %llu, "
         "rejected %llu\ngrasps %llu, collisions %s, rod dropped %s\n",
-        r.end.c_str(), r.time, static_cast<unsigned long long>(r.cycles),
+        std::string(r.end).c_str(), r.time, static_cast<unsigned long long>(r.cycles),
         static_cast<unsigned long long>(r.commands), static_cast<unsigned long long>(r.missed),
         static_cast<unsigned long long>(r.max_missed_in_a_row),
         static_cast<unsigned long long>(r.command_stream.lost),
         static_cast<unsigned long long>(r.command_stream.stale),
         static_cast<unsigned long long>(r.states_sent),
-        static_cast<unsigned long long>(r.objects_sent),
+        static_cast<unsigned long long>(r.objects_sent), static_cast<unsigned long long>(r.stalls),
+        r.max_stall * 1e3, r.realtime ? "yes" : "no",
         static_cast<unsigned long long>(rs.position_violations),
         static_cast<unsigned long long>(rs.velocity_violations),
         static_cast<unsigned long long>(rs.acceleration_violations),

@@ -198,7 +198,12 @@ Runner::Runner(const model::RobotModel& robot, handover::HandoverSkill& skill, R
   previous_acceleration_ = Eigen::VectorXd::Zero(n);
 }
 
-Runner::~Runner() = default;
+Runner::~Runner() {
+  if (writer_.joinable()) {  // a stepped run without end()
+    cycles_over_.store(true, std::memory_order_release);
+    writer_.join();
+  }
+}
 
 bool Runner::state_finite() const noexcept {
   const RobotState& s = state_;
@@ -398,7 +403,7 @@ void Runner::writer_thread(std::FILE* csv) {
   }
 }
 
-const RunReport& Runner::run(std::FILE* csv) {
+void Runner::start_run() {
   report_ = RunReport{};
   driver_.start(state_);
   if (state_.q.size() != command_.joint_velocity.size()) {
@@ -415,9 +420,12 @@ const RunReport& Runner::run(std::FILE* csv) {
   skill_.reset(state_.q, state_.time);
   seen_transitions_ = skill_.transitions().size();
   stopping_ = false;
+  ended_ = false;
   cause_ = StopCause::none;
   detail_ = "";
   overruns_ = stale_cycles_ = tracker_messages_ = dropped_ = written_ = 0;
+  steps_ = 0;
+  compute_last_ = 0.0;
   previous_velocity_.setZero();
   previous_acceleration_.setZero();
   command_.joint_velocity.setZero();
@@ -426,33 +434,14 @@ const RunReport& Runner::run(std::FILE* csv) {
   stop_requested_.store(false);
   period_error_ = Histogram();
   compute_ = Histogram();
+}
 
-  bool locked = false;
-  if (options_.lock_memory) {
-    locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
-    if (!locked) {
-      report_.warnings.push_back(std::string("mlockall failed (") + std::strerror(errno) +
-                                 "): memory is not locked");
-    }
-  }
-  std::thread writer([this, csv] { writer_thread(csv); });
-  std::thread cycles([this] { cycle_thread(); });
-  cycles.join();
-  writer.join();
-  if (locked) munlockall();
+void Runner::finish_run() {
   driver_.stop();
-
   report_.cause = cause_;
   report_.detail = detail_;
   if (cause_ == StopCause::driver_error && !driver_.error().empty()) {
     report_.detail += ": " + std::string(driver_.error());
-  }
-  report_.memory_locked = locked;
-  report_.realtime = realtime_error_ == 0;
-  if (options_.realtime && realtime_error_ != 0) {
-    report_.warnings.push_back("SCHED_FIFO priority " + std::to_string(options_.priority) +
-                               " was refused (" + std::strerror(realtime_error_) +
-                               "): the cycle thread ran at normal priority");
   }
   CycleStatistics& c = report_.cycles;
   c.cycles = period_error_.count();
@@ -467,6 +456,66 @@ const RunReport& Runner::run(std::FILE* csv) {
   report_.tracker_messages = tracker_messages_;
   report_.records_written = written_;
   report_.records_dropped = dropped_;
+}
+
+const RunReport& Runner::run(std::FILE* csv) {
+  start_run();
+  bool locked = false;
+  if (options_.lock_memory) {
+    locked = mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+    if (!locked) {
+      report_.warnings.push_back(std::string("mlockall failed (") + std::strerror(errno) +
+                                 "): memory is not locked");
+    }
+  }
+  std::thread writer([this, csv] { writer_thread(csv); });
+  std::thread cycles([this] { cycle_thread(); });
+  cycles.join();
+  writer.join();
+  if (locked) munlockall();
+  report_.memory_locked = locked;
+  report_.realtime = realtime_error_ == 0;
+  if (options_.realtime && realtime_error_ != 0) {
+    report_.warnings.push_back("SCHED_FIFO priority " + std::to_string(options_.priority) +
+                               " was refused (" + std::strerror(realtime_error_) +
+                               "): the cycle thread ran at normal priority");
+  }
+  finish_run();
+  return report_;
+}
+
+void Runner::begin(std::FILE* csv) {
+  if (writer_.joinable()) throw Error("robot::Runner::begin: the stepped run has not ended");
+  start_run();
+  t0_ = clock_.now();
+  last_state_ = t0_;
+  last_tracker_ = t0_;
+  previous_step_ = t0_;
+  writer_ = std::thread([this, csv] { writer_thread(csv); });
+}
+
+bool Runner::step(double now) noexcept {
+  if (ended_ || !writer_.joinable()) return false;
+  const double dt = options_.period;
+  const double late = steps_ == 0 ? 0.0 : std::max(0.0, now - previous_step_ - dt);
+  previous_step_ = now;
+  ++steps_;
+  // As a driver-paced cycle: the overrun watchdog watches the previous cycle's compute time.
+  const bool go_on = cycle(now, late, compute_last_);
+  compute_last_ = clock_.now() - now;
+  period_error_.add(late);
+  compute_.add(compute_last_);
+  if (compute_last_ > dt) ++overruns_;
+  ended_ = !go_on;
+  return go_on;
+}
+
+const RunReport& Runner::end() {
+  if (!writer_.joinable()) throw Error("robot::Runner::end: begin() was not called");
+  report_.wall_time = clock_.now() - t0_;
+  cycles_over_.store(true, std::memory_order_release);
+  writer_.join();
+  finish_run();
   return report_;
 }
 

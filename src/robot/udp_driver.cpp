@@ -141,6 +141,7 @@ bool UdpDriver::drain() noexcept {
     fresh = true;
     ++counters_.received;
   }
+  fresh_ = fresh_ || fresh;
   return fresh;
 }
 
@@ -156,6 +157,7 @@ void UdpDriver::start(RobotState& state) {
   state.q = Eigen::VectorXd::Zero(7);
   state.qdot = Eigen::VectorXd::Zero(7);
   fill(state);
+  fresh_ = false;
 }
 
 void UdpDriver::fill(RobotState& state) const noexcept {
@@ -173,7 +175,9 @@ void UdpDriver::fill(RobotState& state) const noexcept {
 }
 
 DriverStatus UdpDriver::read(RobotState& state) noexcept {
-  const bool fresh = drain();
+  drain();
+  const bool fresh = fresh_;
+  fresh_ = false;
   if (latest_.flags & udp::kRobotError) {
     error_ = "the robot reported an error (state flag)";
     return DriverStatus::error;
@@ -215,43 +219,50 @@ void UdpDriver::stop() noexcept {
 
 UdpObjectSource::UdpObjectSource(std::uint16_t listen_port) : socket_(listen_port) {}
 
-SourceStatus UdpObjectSource::read(ObjectPose& pose) noexcept {
+bool UdpObjectSource::drain() noexcept {
   std::array<std::byte, udp::kMaxDatagram> buffer;
   udp::ObjectMessage m;
-  bool fresh = false;
   for (int i = 0; i < 256; ++i) {
     const long n = socket_.receive(buffer);
-    if (n < 0) return SourceStatus::error;
+    if (n < 0) return false;
     if (n == 0) break;
     if (udp::decode(std::span<const std::byte>(buffer.data(), static_cast<std::size_t>(n)), m) !=
         udp::Decode::ok) {
       ++counters_.rejected;
       continue;
     }
-    if (have_ && !udp::newer(m.sequence, last_)) {
+    if (have_ && !udp::newer(m.sequence, latest_.sequence)) {
       ++counters_.stale;
       continue;
     }
-    if (have_) counters_.lost += m.sequence - last_ - 1;
+    if (have_) counters_.lost += m.sequence - latest_.sequence - 1;
     have_ = true;
-    last_ = m.sequence;
+    latest_ = m;
     ++counters_.received;
-    fresh = true;
-    pose.stamp = m.stamp;
-    pose.valid = m.valid != 0;
-    pose.sequence = m.sequence;
-    pose.pose.p = expr::Vector3(m.p[0], m.p[1], m.p[2]);
-    const Eigen::Quaterniond q(m.rotation[0], m.rotation[1], m.rotation[2], m.rotation[3]);
-    if (!q.coeffs().allFinite()) {
-      pose.pose.R.setConstant(std::nan(""));  // a valid pose with NaN: the runner stops
-    } else if (std::abs(q.norm() - 1.0) > 0.1) {
-      pose.valid = false;  // not a rotation: the sample is not used
-      ++counters_.rejected;
-    } else {
-      pose.pose.R = q.normalized().toRotationMatrix();
-    }
+    fresh_ = true;
   }
-  return fresh ? SourceStatus::fresh : SourceStatus::no_news;
+  return true;
+}
+
+SourceStatus UdpObjectSource::read(ObjectPose& pose) noexcept {
+  failed_ = !drain() || failed_;
+  if (failed_) return SourceStatus::error;
+  if (!fresh_) return SourceStatus::no_news;
+  fresh_ = false;
+  const udp::ObjectMessage& m = latest_;
+  pose.stamp = m.stamp;
+  pose.valid = m.valid != 0;
+  pose.sequence = m.sequence;
+  pose.pose.p = expr::Vector3(m.p[0], m.p[1], m.p[2]);
+  const Eigen::Quaterniond q(m.rotation[0], m.rotation[1], m.rotation[2], m.rotation[3]);
+  if (!q.coeffs().allFinite()) {
+    pose.pose.R.setConstant(std::nan(""));  // a valid pose with NaN: the runner stops
+  } else if (std::abs(q.norm() - 1.0) > 0.1) {
+    pose.valid = false;  // not a rotation: the sample is not used
+  } else {
+    pose.pose.R = q.normalized().toRotationMatrix();
+  }
+  return SourceStatus::fresh;
 }
 
 }  // namespace baton::robot

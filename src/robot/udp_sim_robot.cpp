@@ -135,22 +135,80 @@ bool UdpSimRobot::receive_command() noexcept {
   return fresh;
 }
 
+void UdpSimRobot::send_cycle() noexcept {
+  const double t = world_->time();
+  send_state(t);
+  send_object(t);
+}
+
+bool UdpSimRobot::wait_command(double timeout) noexcept {
+  SteadyClock clock;
+  const double until = clock.now() + timeout;
+  for (double now = clock.now(); now < until; now = clock.now()) {
+    if (socket_.wait(until - now) && receive_command()) return true;
+  }
+  return receive_command();
+}
+
+bool UdpSimRobot::apply_cycle(bool fresh) noexcept {
+  const double dt = world_->dt();
+  ++report_.cycles;
+  if (fresh) {
+    ++report_.commands;
+    in_a_row_ = 0;
+    for (std::size_t i = 0; i < 7; ++i)
+      qdot_[static_cast<Eigen::Index>(i)] = command_.qdot[i];
+    hand_ = command_.hand ? handover::HandCommand::close : handover::HandCommand::open;
+    if (command_.flags & udp::kFinal) {
+      report_.final_command = true;
+      return end("baton's final command");
+    }
+  } else if (have_command_) {
+    ++report_.missed;
+    ++in_a_row_;
+    report_.max_missed_in_a_row = std::max(report_.max_missed_in_a_row, in_a_row_);
+    if (in_a_row_ >= static_cast<std::uint64_t>(options_.max_missed)) {
+      report_.communication_error = true;
+      return end("too many missed commands in a row (communication_constraints_violation)");
+    }
+  } else {
+    // Waiting for baton to start: the robot holds still (qdot_ is zero), time goes on.
+    first_wait_ += dt;
+    if (first_wait_ > options_.first_command_timeout) return end("no command from baton");
+  }
+  world_->step(qdot_, hand_);
+  if (world_->time() >= options_.duration - 1e-9) return end("duration");
+  if (stop_) return end("stop requested");
+  return true;
+}
+
+bool UdpSimRobot::end(const char* why) noexcept {
+  report_.end = why;
+  report_.time = world_->time();
+  report_.status = world_->status();
+  return false;
+}
+
 const UdpSimRobotReport& UdpSimRobot::run(Clock& clock) {
   if (options_.realtime) {
     sched_param param{};
-    param.sched_priority = 80;
+    param.sched_priority = options_.priority;
     report_.realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
   }
   const double dt = world_->dt();
-  std::uint64_t in_a_row = 0;
-  double first_wait = 0.0;
   double deadline = clock.now();
-  handover::HandCommand hand = handover::HandCommand::open;
   for (;;) {
-    const double t = world_->time();
-    send_state(t);
-    send_object(t);
+    send_cycle();
     deadline += dt;
+    // A stall of this thread (the machine did not run it for more than a cycle) pauses the
+    // simulated robot: the cycles are not caught up in a burst, which would send states
+    // without waiting for their commands and count baton as silent.
+    const double late = clock.now() - deadline;
+    if (late > 0.0) {
+      ++report_.stalls;
+      report_.max_stall = std::max(report_.max_stall, late + dt);
+      deadline = clock.now() + dt;
+    }
     // The command answering this state: wait for it until the cycle's end.
     bool fresh = false;
     for (double now = clock.now(); !fresh && now < deadline; now = clock.now()) {
@@ -158,48 +216,8 @@ const UdpSimRobotReport& UdpSimRobot::run(Clock& clock) {
     }
     clock.sleep_until(deadline);
     fresh = receive_command() || fresh;
-    ++report_.cycles;
-    if (fresh) {
-      ++report_.commands;
-      in_a_row = 0;
-      for (std::size_t i = 0; i < 7; ++i)
-        qdot_[static_cast<Eigen::Index>(i)] = command_.qdot[i];
-      hand = command_.hand ? handover::HandCommand::close : handover::HandCommand::open;
-      if (command_.flags & udp::kFinal) {
-        report_.final_command = true;
-        report_.end = "baton's final command";
-        break;
-      }
-    } else if (have_command_) {
-      ++report_.missed;
-      ++in_a_row;
-      report_.max_missed_in_a_row = std::max(report_.max_missed_in_a_row, in_a_row);
-      if (in_a_row >= static_cast<std::uint64_t>(options_.max_missed)) {
-        report_.communication_error = true;
-        report_.end = "no command for " + std::to_string(in_a_row) +
-                      " cycles (communication_constraints_violation)";
-        break;
-      }
-    } else {
-      // Waiting for baton to start: the robot holds still (qdot_ is zero), time goes on.
-      first_wait += dt;
-      if (first_wait > options_.first_command_timeout) {
-        report_.end = "no command from baton";
-        break;
-      }
-    }
-    world_->step(qdot_, hand);
-    if (world_->time() >= options_.duration - 1e-9) {
-      report_.end = "duration";
-      break;
-    }
-    if (stop_) {
-      report_.end = "stop requested";
-      break;
-    }
+    if (!apply_cycle(fresh)) break;
   }
-  report_.time = world_->time();
-  report_.status = world_->status();
   return report_;
 }
 

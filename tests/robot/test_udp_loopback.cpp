@@ -1,118 +1,198 @@
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cmath>
+#include <cstdint>
 #include <filesystem>
-#include <limits>
-#include <thread>
+#include <sstream>
+#include <string>
+#include <vector>
 
-#include "baton/error.hpp"
 #include "baton/handover/parameters.hpp"
 #include "baton/handover/skill.hpp"
 #include "baton/model/robot_model.hpp"
 #include "baton/robot/clock.hpp"
 #include "baton/robot/runner.hpp"
 #include "baton/robot/udp_driver.hpp"
-#include "baton/robot/udp_protocol.hpp"
 #include "baton/robot/udp_sim_robot.hpp"
 #include "baton/sim/trial.hpp"
+#include "support/allocation_counter.hpp"
 
 namespace baton::robot {
 namespace {
 
 const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
+constexpr double kDt = 1e-3;
+// [s, wall clock] how long the lockstep waits for a datagram it knows was sent. Loopback
+// delivers in microseconds; only a datagram the kernel lost (never on loopback with these
+// rates) or a broken socket path waits this long, and the test then fails on `undelivered`.
+constexpr double kWait = 5.0;
 
 const model::RobotModel& panda() {
   static const model::RobotModel model = model::RobotModel::panda(kModels);
   return model;
 }
 
-// The reference robot and baton on loopback at 1 kHz (wall clock: short, and tolerant of this
-// machine's noise where it must be).
-struct Loopback {
+// The reference robot and baton's UDP driver, object source and runner on loopback, in lockstep
+// on one thread and a virtual 1 kHz clock: each cycle the robot sends its datagrams (with the
+// faults it injects), the test waits until every datagram sent has arrived, baton runs one
+// cycle at the virtual time, the robot waits for baton's command and steps its world. The
+// datagrams, their order, the faults and the virtual times are the same on every run, however
+// loaded the machine is: these tests check the protocol and the watchdogs, not the machine's
+// timing (the 1 kHz wall-clock run is measured with baton_udp_robot and baton run: README,
+// docs/realtime.md).
+struct Lockstep {
   RunReport report;
   UdpSimRobotReport robot;
   UdpCounters state, object;
   std::vector<handover::Transition> transitions;
+  std::uint64_t undelivered = 0;       // cycles where a datagram sent did not arrive within kWait
+  std::uint64_t step_allocations = 0;  // allocations inside Runner::step, summed
 };
 
-Loopback loopback(UdpSimRobotOptions faults, RunnerOptions options) {
-  UdpDriver driver(0, UdpEndpoint{"127.0.0.1", 1});
+Lockstep lockstep(UdpSimRobotOptions faults, RunnerOptions options) {
+  UdpDriver driver(0, UdpEndpoint{"127.0.0.1", 1}, kWait);
   UdpObjectSource source(0);
   faults.baton = {"127.0.0.1", driver.port()};
   faults.tracker = {"127.0.0.1", source.port()};
   faults.command_port = 0;
+  faults.realtime = false;
   const sim::TrialSpec spec = sim::load_trial(kModels / "scenarios" / "demo_fig7.yaml");
-  UdpSimRobot sim_robot(panda(), spec.stages.front(), faults);
-  driver.set_robot({"127.0.0.1", sim_robot.command_port()});
-  handover::HandoverSkill skill(panda(), handover::Parameters{});
-  SteadyClock clock;
-  std::thread robot_thread([&] {
-    SteadyClock robot_clock;
-    sim_robot.run(robot_clock);
-  });
+  UdpSimRobot robot(panda(), spec.stages.front(), faults);
+  driver.set_robot({"127.0.0.1", robot.command_port()});
+  handover::Parameters parameters;
+  parameters.robot_to_human = false;  // the reference robot plays the giver stage only
+  handover::HandoverSkill skill(panda(), parameters);
+  ManualClock clock;
+  options.realtime = false;
+  options.lock_memory = false;
   Runner runner(panda(), skill, driver, &source, clock, options);
-  Loopback out;
-  try {
-    out.report = runner.run();
-  } catch (...) {
-    sim_robot.request_stop();
-    robot_thread.join();
-    throw;
+  Lockstep out;
+
+  SteadyClock wall;
+  const auto delivered = [&] {
+    const double until = wall.now() + kWait;
+    const auto all = [&] {
+      return driver.datagrams() == robot.report().states_sent &&
+             source.datagrams() == robot.report().objects_sent;
+    };
+    for (driver.receive(), source.receive(); !all() && wall.now() < until;) {
+      driver.wait_for_state(1e-3);
+      driver.receive();
+      source.receive();
+    }
+    return all();
+  };
+
+  robot.send_cycle();
+  runner.begin();  // takes the first state
+  bool robot_on = robot.apply_cycle(false);
+  bool baton_on = true, ended = false;
+  while (robot_on) {
+    robot.send_cycle();
+    if (!delivered()) ++out.undelivered;
+    if (baton_on) {
+      clock.advance(kDt);
+      const std::uint64_t before = testing::allocations_on_this_thread();
+      baton_on = runner.step(clock.now());
+      out.step_allocations += testing::allocations_on_this_thread() - before;
+    } else {
+      out.report = runner.end();  // sends the final command
+      ended = true;
+    }
+    const bool fresh = robot.wait_command(kWait);
+    if (!fresh) ++out.undelivered;  // baton answers every cycle: a missing answer is a failure
+    robot_on = robot.apply_cycle(fresh);
   }
-  robot_thread.join();
-  out.robot = sim_robot.report();
+  if (!ended) out.report = runner.end();
+  out.robot = robot.report();
   out.state = driver.counters();
   out.object = source.counters();
   out.transitions.assign(skill.transitions().begin(), skill.transitions().end());
   return out;
 }
 
-RunnerOptions tolerant(double duration) {
+RunnerOptions options(double duration) {
   RunnerOptions o;
   o.duration = duration;
-  o.until_done = false;
-  o.stale_state_limit = 0.2;  // a shared 2-core machine: a late robot thread is not a fault here
   return o;
 }
 
-void expect_within_limits(const Loopback& l) {
+std::string describe(const Lockstep& l) {
+  std::ostringstream o;
+  o << "robot: cycles " << l.robot.cycles << ", commands " << l.robot.commands << ", missed "
+    << l.robot.missed << ", end '" << l.robot.end << "'; baton: " << to_string(l.report.cause)
+    << " (" << l.report.detail << "), states " << l.state.received << ", lost " << l.state.lost
+    << ", stale " << l.state.stale << ", stale cycles " << l.report.stale_cycles
+    << "; transitions:";
+  for (const handover::Transition& tr : l.transitions)
+    o << " " << tr.t << " " << handover::to_string(tr.to) << " (" << handover::to_string(tr.reason)
+      << ")";
+  return o.str();
+}
+
+// The simulated robot's own limit checks (those of `baton simulate`) saw every command baton sent:
+// no jump in the command, whatever the fault.
+void expect_within_limits(const Lockstep& l) {
+  SCOPED_TRACE(describe(l));
   const sim::RobotStatus& r = l.robot.status.robot;
-  SCOPED_TRACE(::testing::Message()
-               << "robot: cycles " << l.robot.cycles << ", commands " << l.robot.commands
-               << ", missed " << l.robot.missed << ", commands superseded "
-               << l.robot.command_stream.lost << ", stale " << l.robot.command_stream.stale
-               << "; baton: states " << l.state.received << ", lost " << l.state.lost << ", stale "
-               << l.state.stale << ", stale cycles " << l.report.stale_cycles << ", overruns "
-               << l.report.cycles.overruns << ", robot realtime " << l.robot.realtime
-               << ", baton realtime " << l.report.realtime);
   EXPECT_EQ(r.position_violations, 0u);
   EXPECT_EQ(r.velocity_violations, 0u);
   EXPECT_EQ(r.acceleration_violations, 0u);
   EXPECT_EQ(r.jerk_violations, 0u);
   EXPECT_EQ(r.rejected_commands, 0u);
-  EXPECT_FALSE(l.robot.communication_error) << l.robot.end;
+  EXPECT_FALSE(l.robot.status.failed);
+  EXPECT_FALSE(l.robot.communication_error);
   EXPECT_TRUE(l.robot.final_command) << l.robot.end;
+  EXPECT_EQ(l.robot.missed, 0u);  // in lockstep baton answers every state
+  EXPECT_EQ(l.undelivered, 0u);
+  EXPECT_EQ(l.step_allocations, 0u);
 }
 
-TEST(UdpLoopback, RunsTheSkillAgainstTheReferenceRobot) {
-  const Loopback l = loopback({}, tolerant(2.0));
-  EXPECT_EQ(l.report.cause, StopCause::duration) << l.report.detail;
+bool grasped(const Lockstep& l) {
+  for (const handover::Transition& tr : l.transitions) {
+    if (tr.to == handover::State::retracting_full) return true;
+  }
+  return false;
+}
+
+TEST(UdpLockstep, TheHandoverCompletesOverTheBridge) {
+  const Lockstep l = lockstep({}, options(30.0));
+  EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
   expect_within_limits(l);
-  EXPECT_GT(l.state.received, 1500u);
-  EXPECT_GT(l.object.received, 50u);
-  // The skill saw the offer and reached for it.
-  bool reached = false;
-  for (const handover::Transition& tr : l.transitions)
-    reached = reached || tr.to == handover::State::reaching;
-  EXPECT_TRUE(reached);
+  EXPECT_TRUE(grasped(l));
+  EXPECT_EQ(l.robot.status.grasps, 1u);
+  EXPECT_EQ(l.state.lost, 0u);
+  EXPECT_EQ(l.state.stale, 0u);
+  EXPECT_EQ(l.report.stale_cycles, 0u);
+  // One command per state: the robot's cycles are baton's cycles and its first and last.
+  EXPECT_EQ(l.robot.commands, l.report.cycles.cycles + 1);  // + the final command
+  EXPECT_GT(l.object.received, 100u);
+}
+
+TEST(UdpLockstep, IsDeterministic) {
+  UdpSimRobotOptions loss;
+  loss.drop = 0.05;
+  const Lockstep a = lockstep(loss, options(3.0));
+  const Lockstep b = lockstep(loss, options(3.0));
+  EXPECT_EQ(a.report.cycles.cycles, b.report.cycles.cycles);
+  EXPECT_EQ(a.state.lost, b.state.lost);
+  EXPECT_EQ(a.report.stale_cycles, b.report.stale_cycles);
+  ASSERT_EQ(a.transitions.size(), b.transitions.size());
+  for (std::size_t i = 0; i < a.transitions.size(); ++i) {
+    EXPECT_EQ(a.transitions[i].t, b.transitions[i].t);
+    EXPECT_EQ(a.transitions[i].to, b.transitions[i].to);
+  }
 }
 
 struct UdpFault {
   const char* name;
   UdpSimRobotOptions robot;
-  StopCause cause;  // none: a degraded mode, the run goes on to its duration
+  StopCause cause;  // none: a degraded mode, the handover completes
+  double delay;     // [s] the stop's latest start after the fault (virtual time)
 };
+
+void PrintTo(const UdpFault& f, std::ostream* os) {
+  *os << f.name;
+}
 
 UdpSimRobotOptions fault(double UdpSimRobotOptions::*member, double value) {
   UdpSimRobotOptions o;
@@ -120,35 +200,42 @@ UdpSimRobotOptions fault(double UdpSimRobotOptions::*member, double value) {
   return o;
 }
 
-class UdpLoopbackFault : public ::testing::TestWithParam<UdpFault> {};
+constexpr double kFaultAt = 1.2;  // [s] robot time: the robot reaches for the first offer
 
-TEST_P(UdpLoopbackFault, EndsInAControlledStopOrRunsDegradedWithinTheLimits) {
+class UdpLockstepFault : public ::testing::TestWithParam<UdpFault> {};
+
+TEST_P(UdpLockstepFault, EndsInAControlledStopOrCompletesDegradedWithinTheLimits) {
   const UdpFault& f = GetParam();
-  RunnerOptions o = tolerant(2.5);
-  o.stale_state_limit = 0.05;
-  const Loopback l = loopback(f.robot, o);
-  if (f.cause == StopCause::none) {
-    EXPECT_EQ(l.report.cause, StopCause::duration) << l.report.detail;
-  } else {
-    EXPECT_EQ(l.report.cause, f.cause) << l.report.detail;
-    EXPECT_GT(l.report.stop_time, 1.0);
-    EXPECT_LT(l.report.stop_time, 2.3);
-  }
+  RunnerOptions o = options(f.cause == StopCause::none ? 30.0 : 3.0);
+  o.stale_state_limit = 0.02;
+  const Lockstep l = lockstep(f.robot, o);
   expect_within_limits(l);
+  if (f.cause == StopCause::none) {
+    EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
+    EXPECT_TRUE(grasped(l));
+    EXPECT_GT(l.report.stale_cycles, 100u);  // the degraded mode did run
+    return;
+  }
+  EXPECT_EQ(l.report.cause, f.cause) << describe(l);
+  EXPECT_GE(l.report.stop_time, kFaultAt - kDt);
+  EXPECT_LE(l.report.stop_time, kFaultAt + f.delay);
+  EXPECT_EQ(l.report.stop_state, handover::State::reaching);
+  EXPECT_GT(l.report.stop_duration, 0.05);  // the robot was moving: the stop had work to do
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    Faults, UdpLoopbackFault,
+    Faults, UdpLockstepFault,
     ::testing::Values(
-        UdpFault{"loss", fault(&UdpSimRobotOptions::drop, 0.05), StopCause::none},
-        UdpFault{"reorder", fault(&UdpSimRobotOptions::reorder, 0.05), StopCause::none},
-        UdpFault{"silent_robot", fault(&UdpSimRobotOptions::silent_after, 1.2),
-                 StopCause::stale_state},
-        UdpFault{"silent_tracker", fault(&UdpSimRobotOptions::tracker_silent_after, 1.2),
-                 StopCause::silent_tracker},
-        UdpFault{"nan", fault(&UdpSimRobotOptions::nan_after, 1.2), StopCause::nan_state},
-        UdpFault{"robot_error", fault(&UdpSimRobotOptions::error_after, 1.2),
-                 StopCause::driver_error}),
+        UdpFault{"loss", fault(&UdpSimRobotOptions::drop, 0.2), StopCause::none, 0.0},
+        UdpFault{"reorder", fault(&UdpSimRobotOptions::reorder, 0.2), StopCause::none, 0.0},
+        UdpFault{"silent_robot", fault(&UdpSimRobotOptions::silent_after, kFaultAt),
+                 StopCause::stale_state, 0.02 + 2 * kDt},
+        UdpFault{"silent_tracker", fault(&UdpSimRobotOptions::tracker_silent_after, kFaultAt),
+                 StopCause::silent_tracker, 0.5 + 0.02},
+        UdpFault{"nan", fault(&UdpSimRobotOptions::nan_after, kFaultAt), StopCause::nan_state,
+                 2 * kDt},
+        UdpFault{"robot_error", fault(&UdpSimRobotOptions::error_after, kFaultAt),
+                 StopCause::driver_error, 2 * kDt}),
     [](const auto& test) { return std::string(test.param.name); });
 
 }  // namespace

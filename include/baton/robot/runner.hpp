@@ -21,6 +21,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 #include "baton/handover/skill.hpp"
@@ -124,14 +125,24 @@ class Runner {
   /// be null (the driver carries the object). Throws baton::Error on bad options.
   Runner(const model::RobotModel& robot, handover::HandoverSkill& skill, RobotDriver& driver,
          ObjectPoseSource* source, Clock& clock, RunnerOptions options = {});
-  ~Runner();                                  ///< joins nothing: run() has returned
-  Runner(const Runner&) = delete;             ///< not copyable
+  ~Runner();                       ///< joins the writer of a stepped run that end() did not end
+  Runner(const Runner&) = delete;  ///< not copyable
   Runner& operator=(const Runner&) = delete;  ///< not copyable
 
   /// Starts the driver and the source, resets the skill at the first state, runs the cycle
   /// thread and the writer thread (rows to `csv` if not null) until the run ends, and reports.
   /// Throws baton::Error if the driver cannot start.
   const RunReport& run(std::FILE* csv = nullptr);
+
+  /// The same run stepped by the caller instead of the cycle thread (a robot's own callback,
+  /// a lockstep test on a ManualClock): begin() starts the driver, the source and the writer
+  /// thread (setup: allocates, throws baton::Error like run()), step(now) is one cycle at clock
+  /// time `now` [s] (noexcept, allocation-free; false: the run is over, later calls do nothing),
+  /// end() joins the writer, stops the driver and reports. No priority or memory lock is asked
+  /// for: the calling thread is the caller's.
+  void begin(std::FILE* csv = nullptr);
+  bool step(double now) noexcept;
+  const RunReport& end();
 
   /// Asks for a controlled stop (any thread, a signal handler).
   void request_stop() noexcept { stop_requested_.store(true, std::memory_order_relaxed); }
@@ -144,6 +155,8 @@ class Runner {
   const RunReport& report() const noexcept { return report_; }
 
  private:
+  void start_run();
+  void finish_run();
   void cycle_thread();
   void writer_thread(std::FILE* csv);
   /// One cycle at clock time `now`, `late` [s] after its deadline (the period error), with
@@ -172,6 +185,9 @@ class Runner {
   const char* detail_ = "";
   bool stopping_ = false;
   bool ended_ = false;
+  std::uint64_t steps_ = 0;
+  double previous_step_ = 0.0;
+  std::thread writer_;
   double t0_ = 0.0;
   double last_state_ = 0.0, last_tracker_ = 0.0;  // clock times [s]
   double compute_last_ = 0.0;

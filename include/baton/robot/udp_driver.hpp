@@ -86,6 +86,13 @@ class UdpDriver final : public RobotDriver {
   const UdpCounters& counters() const noexcept { return counters_; }
   /// Setup: sends commands to `robot` from now on.
   void set_robot(const UdpEndpoint& robot) { socket_.set_peer(robot); }
+  /// Takes the datagrams waiting now (the next read() reports them), without a cycle: a lockstep
+  /// test waits with it until every datagram sent has arrived. Noexcept, allocation-free.
+  void receive() noexcept { drain(); }
+  /// The state datagrams taken so far (accepted, stale and rejected).
+  std::uint64_t datagrams() const noexcept {
+    return counters_.received + counters_.stale + counters_.rejected;
+  }
 
  private:
   bool drain() noexcept;  // true if a newer state arrived
@@ -94,6 +101,7 @@ class UdpDriver final : public RobotDriver {
   double start_timeout_;
   udp::StateMessage latest_;
   bool have_state_ = false;
+  bool fresh_ = false;  // a newer state taken since the last read()
   std::uint32_t command_sequence_ = 0;
   bool stopping_sent_ = false;
   UdpCounters counters_;
@@ -110,11 +118,22 @@ class UdpObjectSource final : public ObjectPoseSource {
   std::uint16_t port() const noexcept { return socket_.port(); }
   /// The object stream's counters.
   const UdpCounters& counters() const noexcept { return counters_; }
+  /// Takes the datagrams waiting now (the next read() reports the newest), as UdpDriver::receive.
+  void receive() noexcept { drain(); }
+  /// Waits up to `timeout` [s] for a datagram; true if one is waiting.
+  bool wait(double timeout) noexcept { return socket_.wait(timeout); }
+  /// The object datagrams taken so far (accepted, stale and rejected).
+  std::uint64_t datagrams() const noexcept {
+    return counters_.received + counters_.stale + counters_.rejected;
+  }
 
  private:
+  bool drain() noexcept;  // false on a socket error
   UdpSocket socket_;
   bool have_ = false;
-  std::uint32_t last_ = 0;
+  bool fresh_ = false;  // a newer message taken since the last read()
+  bool failed_ = false;
+  udp::ObjectMessage latest_;
   UdpCounters counters_;
 };
 

@@ -14,7 +14,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <string>
+#include <string_view>
 
 #include "baton/model/robot_model.hpp"
 #include "baton/robot/clock.hpp"
@@ -32,7 +32,8 @@ struct UdpSimRobotOptions {
   double duration = 60.0;                   ///< robot time limit [s]
   int max_missed = 20;                      ///< missed commands in a row ⇒ stop with an error
   double first_command_timeout = 5.0;       ///< [s] to wait for baton's first command
-  bool realtime = true;  ///< run() asks for SCHED_FIFO priority 80 (as a robot's controller has)
+  bool realtime = true;  ///< run() asks for SCHED_FIFO (as a robot's controller has)
+  int priority = 80;     ///< its priority
   // Faults.
   std::uint64_t seed = 1;              ///< the faults' random stream
   double drop = 0.0;                   ///< probability a state datagram is not sent
@@ -55,9 +56,13 @@ struct UdpSimRobotReport {
   bool communication_error = false;       ///< max_missed reached: the robot stopped
   bool final_command = false;             ///< baton's final command arrived
   bool realtime = false;                  ///< SCHED_FIFO was granted
-  double time = 0.0;                      ///< robot time at the end [s]
-  std::string end;                        ///< why it ended
-  sim::WorldStatus status;                ///< the world's: limit violations, grasps, collisions
+  /// run(): cycles that began more than a cycle late (the thread was not run: a machine stall);
+  /// the robot resumes from where it was, without catching up.
+  std::uint64_t stalls = 0;
+  double max_stall = 0.0;   ///< [s] the longest time between two cycles' starts
+  double time = 0.0;        ///< robot time at the end [s]
+  std::string_view end;     ///< why it ended (a static string)
+  sim::WorldStatus status;  ///< the world's: limit violations, grasps, collisions
 };
 
 /// The simulated robot behind the UDP bridge.
@@ -70,8 +75,19 @@ class UdpSimRobot {
   /// The bound command port.
   std::uint16_t command_port() const noexcept { return socket_.port(); }
   /// Plays the robot until baton's final command, the duration, a communication error or
-  /// request_stop().
+  /// request_stop(), paced by `clock` (1 kHz): send_cycle(), the command awaited until the
+  /// cycle's deadline, apply_cycle().
   const UdpSimRobotReport& run(Clock& clock);
+
+  /// One cycle in the caller's hands (a lockstep test): the state and object datagrams of the
+  /// world's present time, with the faults applied (noexcept, allocation-free).
+  void send_cycle() noexcept;
+  /// Waits up to `timeout` [s, the wall clock] for a command newer than the last; true if one
+  /// arrived (kept for apply_cycle).
+  bool wait_command(double timeout) noexcept;
+  /// Ends the cycle: the newest command if `fresh`, else the last one again (a missed command),
+  /// and one world step. False: the robot has ended (report().end says why).
+  bool apply_cycle(bool fresh) noexcept;
   /// Ends run() at its next cycle (any thread).
   void request_stop() noexcept { stop_ = true; }
   /// The simulated world.
@@ -83,6 +99,7 @@ class UdpSimRobot {
   void send_state(double t) noexcept;
   void send_object(double t) noexcept;
   bool receive_command() noexcept;
+  bool end(const char* why) noexcept;  // false
 
   std::unique_ptr<sim::World> world_;
   UdpSimRobotOptions options_;
@@ -96,6 +113,9 @@ class UdpSimRobot {
   bool holding_back_ = false;
   std::array<std::byte, udp::kStateSize> held_{};
   std::atomic<bool> stop_{false};
+  std::uint64_t in_a_row_ = 0;  // missed commands in a row
+  double first_wait_ = 0.0;     // [s] robot time waited for baton's first command
+  handover::HandCommand hand_ = handover::HandCommand::open;
   UdpSimRobotReport report_;
   Eigen::VectorXd qdot_;
 };
