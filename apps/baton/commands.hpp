@@ -113,6 +113,9 @@ struct RunCommandOptions {
   std::string robot = "127.0.0.1:30201";  ///< udp: where commands go
   std::string listen = "30200";           ///< udp: the state port
   std::string tracker = "30202";          ///< udp: the object-pose port
+  double overrun_limit = 0.010;           ///< [s] the overrun watchdog (RunnerOptions)
+  double stale_state_limit = 0.010;       ///< [s] the stale-state watchdog
+  double tracker_silence_limit = 0.5;     ///< [s] the silent-tracker watchdog
 };
 
 /// `baton run`: the skill through the real-time runner and a driver; trial.csv and

@@ -214,6 +214,18 @@ int main(int argc, char** argv) {
   run_cmd->add_flag_callback(
       "--no-realtime", [&run_options] { run_options.realtime = false; },
       "Do not ask for SCHED_FIFO priority and locked memory");
+  run_cmd
+      ->add_option("--overrun-limit", run_options.overrun_limit,
+                   "Watchdog: a cycle this late [s] stops the robot (default 0.010)")
+      ->check(CLI::PositiveNumber);
+  run_cmd
+      ->add_option("--stale-limit", run_options.stale_state_limit,
+                   "Watchdog: no new robot state for this long [s] stops it (default 0.010)")
+      ->check(CLI::PositiveNumber);
+  run_cmd
+      ->add_option("--tracker-silence-limit", run_options.tracker_silence_limit,
+                   "Watchdog: no tracker message for this long [s] stops it (default 0.5)")
+      ->check(CLI::PositiveNumber);
   run_cmd->add_option("--robot", run_options.robot,
                       "udp: the robot's command address HOST:PORT (default 127.0.0.1:30201)");
   run_cmd->add_option("--listen", run_options.listen,

@@ -63,8 +63,8 @@ void print_report(const robot::RunReport& r) {
   fmt::print("  priority                {}, memory {}\n",
              r.realtime ? "SCHED_FIFO" : "normal (SCHED_OTHER)",
              r.memory_locked ? "locked" : "not locked");
-  fmt::print("  cycles                  {}, overruns {}, stale {}\n", c.cycles, c.overruns,
-             r.stale_cycles);
+  fmt::print("  cycles                  {}, overruns {}, stale {}, late states {}\n", c.cycles,
+             c.overruns, r.stale_cycles, r.late_states);
   fmt::print("  period error            median {:.1f} µs, p99 {:.1f} µs, max {:.1f} µs\n",
              c.period_error_median * 1e6, c.period_error_p99 * 1e6, c.period_error_max * 1e6);
   fmt::print("  compute                 median {:.1f} µs, p99 {:.1f} µs, max {:.1f} µs\n",
@@ -80,6 +80,9 @@ robot::RunnerOptions runner_options(const RunCommandOptions& o) {
   r.until_done = o.duration <= 0.0;
   r.realtime = o.realtime;
   r.lock_memory = o.realtime;
+  r.overrun_limit = o.overrun_limit;
+  r.stale_state_limit = o.stale_state_limit;
+  r.tracker_silence_limit = o.tracker_silence_limit;
   return r;
 }
 

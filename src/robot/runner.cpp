@@ -171,6 +171,7 @@ std::string report_json(const RunReport& r, std::string_view driver) {
                      {"p99", c.compute_p99 * 1e6},
                      {"max", c.compute_max * 1e6}};
   j["stale_cycles"] = r.stale_cycles;
+  j["late_states"] = r.late_states;
   j["tracker_messages"] = r.tracker_messages;
   j["records_written"] = r.records_written;
   j["records_dropped"] = r.records_dropped;
@@ -227,12 +228,26 @@ void Runner::trigger(StopCause cause, const char* detail) noexcept {
 }
 
 bool Runner::cycle(double now, double late, double overrun) noexcept {
+  const double previous_time = state_.time;
   const DriverStatus read = driver_.read(state_);
   if (read == DriverStatus::finished) {
     if (!stopping_) cause_ = StopCause::finished;
     return false;
   }
+  absorbed_ = false;
+  if (read == DriverStatus::ok && predicted_ &&
+      state_.time <= previous_time + 0.5 * options_.period) {
+    // A late state, for a robot cycle already run on a prediction: the measurement replaces the
+    // prediction, and the skill is not stepped a second time for that cycle (the robot already
+    // has its command; two steps per robot cycle would skip one of them at the robot).
+    state_.time = previous_time;
+    last_state_ = now;
+    absorbed_ = true;
+    ++absorbed_states_;
+    return true;
+  }
   record_.new_state = read == DriverStatus::ok;
+  predicted_ = read != DriverStatus::ok;
   if (read == DriverStatus::ok) {
     last_state_ = now;
   } else {
@@ -362,8 +377,9 @@ void Runner::cycle_thread() {
     const double start = clock_.now();
     const double late =
         paced ? (k == 0 ? 0.0 : std::max(0.0, start - previous - dt)) : start - deadline;
-    previous = start;
     const bool go_on = cycle(start, late, paced ? compute_last_ : late);
+    if (absorbed_) continue;  // no cycle: wait on for the next robot cycle's state
+    previous = start;
     // (After a stall the next wait starts half a period on, not in the past: no burst of
     // commands.)
     wait_until =
@@ -423,8 +439,9 @@ void Runner::start_run() {
   ended_ = false;
   cause_ = StopCause::none;
   detail_ = "";
-  overruns_ = stale_cycles_ = tracker_messages_ = dropped_ = written_ = 0;
+  overruns_ = stale_cycles_ = tracker_messages_ = dropped_ = written_ = absorbed_states_ = 0;
   steps_ = 0;
+  predicted_ = false;
   compute_last_ = 0.0;
   previous_velocity_.setZero();
   previous_acceleration_.setZero();
@@ -453,6 +470,7 @@ void Runner::finish_run() {
   c.compute_p99 = compute_.quantile(0.99);
   c.compute_max = compute_.max();
   report_.stale_cycles = stale_cycles_;
+  report_.late_states = absorbed_states_;
   report_.tracker_messages = tracker_messages_;
   report_.records_written = written_;
   report_.records_dropped = dropped_;
@@ -502,6 +520,7 @@ bool Runner::step(double now) noexcept {
   ++steps_;
   // As a driver-paced cycle: the overrun watchdog watches the previous cycle's compute time.
   const bool go_on = cycle(now, late, compute_last_);
+  if (absorbed_) return true;
   compute_last_ = clock_.now() - now;
   period_error_.add(late);
   compute_.add(compute_last_);

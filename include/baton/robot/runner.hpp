@@ -77,9 +77,11 @@ struct RunReport {
   double stop_duration = 0.0;                          ///< the ramp's duration [s]
   double start_time = 0.0;                             ///< robot time of the first state [s]
   double end_time = 0.0;                               ///< robot time of the last state [s]
-  double wall_time = 0.0;              ///< the run's length by the runner's clock [s]
-  CycleStatistics cycles;              ///< period error, compute time, overruns
-  std::uint64_t stale_cycles = 0;      ///< cycles without a new robot state
+  double wall_time = 0.0;          ///< the run's length by the runner's clock [s]
+  CycleStatistics cycles;          ///< period error, compute time, overruns
+  std::uint64_t stale_cycles = 0;  ///< cycles without a new robot state
+  /// States that came after their cycle had run on a prediction (taken, no second cycle).
+  std::uint64_t late_states = 0;
   std::uint64_t tracker_messages = 0;  ///< messages from the object-pose source
   std::uint64_t records_written = 0;   ///< trial.csv rows
   std::uint64_t records_dropped = 0;   ///< records lost to a full ring
@@ -185,6 +187,9 @@ class Runner {
   const char* detail_ = "";
   bool stopping_ = false;
   bool ended_ = false;
+  bool absorbed_ = false;   // the last cycle() took a late state and ran no cycle
+  bool predicted_ = false;  // the last cycle ran on a predicted state
+  std::uint64_t absorbed_states_ = 0;
   std::uint64_t steps_ = 0;
   double previous_step_ = 0.0;
   std::thread writer_;
