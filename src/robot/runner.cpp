@@ -378,7 +378,12 @@ void Runner::cycle_thread() {
     const double late =
         paced ? (k == 0 ? 0.0 : std::max(0.0, start - previous - dt)) : start - deadline;
     const bool go_on = cycle(start, late, paced ? compute_last_ : late);
-    if (absorbed_) continue;  // no cycle: wait on for the next robot cycle's state
+    if (absorbed_) {
+      // No cycle: wait for the next robot cycle's state, in phase with the stream again (else
+      // every later cycle would run on a prediction just before its state arrives).
+      wait_until = start + 1.25 * dt;
+      continue;
+    }
     previous = start;
     // (After a stall the next wait starts half a period on, not in the past: no burst of
     // commands.)

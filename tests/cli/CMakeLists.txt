@@ -34,10 +34,11 @@ baton_cli_test(demo 0 "wrote .*fig8.gp|wrote .*summary.json" IN ${work}/demo
 baton_cli_test(simulate_fails_with_2 2 "FAILURE" IN ${work}/hold
   COMMAND simulate ${models}/scenarios/giver_hold_forever.yaml --out out --no-figures)
 # baton run (docs/realtime.md): the sim driver paced by the wall clock for 0.5 s (a time limit:
-# the trial is not complete, exit 2), the udp driver without a robot, franka where not built.
+# the trial is not complete, exit 2; the overrun watchdog at 1 s, as this shared machine stalls
+# for 100 ms at times), the udp driver without a robot, franka where not built.
 baton_cli_test(run_sim_duration 2 "stop +duration" IN ${work}/run
   COMMAND run --driver sim --scenario ${models}/scenarios/giver_default.yaml --duration 0.5
-  --no-realtime --out out)
+  --no-realtime --overrun-limit 1 --out out)
 baton_cli_test(run_udp_without_robot 1 "no state datagram from the robot"
   COMMAND run --driver udp --listen 0 --tracker-port 0 --out ${work}/run_udp)
 if(NOT TARGET baton_robot_franka)

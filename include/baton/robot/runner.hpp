@@ -48,10 +48,12 @@ enum class StopCause : std::uint8_t {
   nan_command,     ///< the skill returned a non-finite command
   driver_error,    ///< the driver or the object source reported an error
 };
+/// "none", "finished", "duration", ... (the enumerator's name).
 std::string_view to_string(StopCause cause) noexcept;
 /// Whether the cause is a fault (a watchdog), not a normal end.
 bool is_fault(StopCause cause) noexcept;
 
+/// The runner's period, limits, watchdogs and priorities (docs/realtime.md).
 struct RunnerOptions {
   double period = 1e-3;              ///< cycle period dt [s] (the skill's dt)
   double duration = 0.0;             ///< run time limit [s], robot time (0: none)
@@ -65,14 +67,15 @@ struct RunnerOptions {
   std::size_t ring_capacity = std::size_t{1} << 15;  ///< records (32768: 32 s at 1 kHz)
   /// Called on the cycle thread before the first and after the last cycle (tests count the
   /// thread's allocations in between).
-  std::function<void()> on_cycle_thread_start, on_cycle_thread_end;
+  std::function<void()> on_cycle_thread_start;
+  std::function<void()> on_cycle_thread_end;  ///< see on_cycle_thread_start
 };
 
 /// What a run did.
 struct RunReport {
-  StopCause cause = StopCause::none;
-  std::string detail;       ///< what the watchdog saw, or the driver's error
-  double stop_time = -1.0;  ///< robot time [s] the controlled stop began (< 0: none)
+  StopCause cause = StopCause::none;  ///< why the run ended
+  std::string detail;                 ///< what the watchdog saw, or the driver's error
+  double stop_time = -1.0;            ///< robot time [s] the controlled stop began (< 0: none)
   handover::State stop_state = handover::State::idle;  ///< the skill's state then
   double stop_duration = 0.0;                          ///< the ramp's duration [s]
   double start_time = 0.0;                             ///< robot time of the first state [s]
@@ -143,7 +146,9 @@ class Runner {
   /// end() joins the writer, stops the driver and reports. No priority or memory lock is asked
   /// for: the calling thread is the caller's.
   void begin(std::FILE* csv = nullptr);
+  /// One cycle of a stepped run at clock time `now` [s] (see begin()).
   bool step(double now) noexcept;
+  /// Ends a stepped run (see begin()); throws baton::Error without begin().
   const RunReport& end();
 
   /// Asks for a controlled stop (any thread, a signal handler).

@@ -77,11 +77,15 @@ std::string_view to_string(Decode d) noexcept;
 
 /// Encode into `out` (at least the message's size); returns the number of bytes.
 std::size_t encode(const StateMessage& m, std::span<std::byte> out) noexcept;
+/// Encode a command datagram (as the state's).
 std::size_t encode(const CommandMessage& m, std::span<std::byte> out) noexcept;
+/// Encode an object datagram (as the state's).
 std::size_t encode(const ObjectMessage& m, std::span<std::byte> out) noexcept;
 /// Decode a whole datagram (its exact size).
 Decode decode(std::span<const std::byte> in, StateMessage& m) noexcept;
+/// Decode a command datagram (as the state's).
 Decode decode(std::span<const std::byte> in, CommandMessage& m) noexcept;
+/// Decode an object datagram (as the state's).
 Decode decode(std::span<const std::byte> in, ObjectMessage& m) noexcept;
 
 /// Whether sequence `a` is after `b` (wrapping at 2³²).
