@@ -70,20 +70,20 @@ class WorldBase : public WorldBackend {
   /// The rod's top end is hidden from the tracker by a robot capsule (if occlusion is on).
   bool rod_occluded(const Frame& rod, std::span<const WorldCapsule> capsules) const noexcept;
 
-  std::shared_ptr<const model::RobotModel> model_;
-  Scenario scenario_;
-  SoftHand hand_;
-  Human human_;
-  Tracker tracker_;
-  std::array<Tracker, 3> arm_trackers_;  // the person's hand centre, wrist, elbow
-  WrenchSensor wrench_;
-  HandMotionEstimator hand_motion_;
-  Measurements meas_;
-  Truth truth_;
-  WorldStatus status_;
-  std::vector<CollisionEvent> events_;
-  std::size_t event_count_ = 0;
-  Body body_{};  // the person's body capsules, set by the backend every step
+  std::shared_ptr<const model::RobotModel> model_;  ///< the robot both backends simulate
+  Scenario scenario_;                               ///< the stage's scenario, as given
+  SoftHand hand_;                                   ///< the robot's hand (closing, grip)
+  Human human_;                                     ///< the person
+  Tracker tracker_;                                 ///< the rod's tracker
+  std::array<Tracker, 3> arm_trackers_;             ///< the person's hand centre, wrist, elbow
+  WrenchSensor wrench_;                             ///< the wrist's force/torque sensor
+  HandMotionEstimator hand_motion_;     ///< the flange's motion, for the sensor's inertial load
+  Measurements meas_;                   ///< what the skill receives this step
+  Truth truth_;                         ///< the judge's ground truth this step
+  WorldStatus status_;                  ///< the trial's status (time limit, failures)
+  std::vector<CollisionEvent> events_;  ///< the collision events (fixed capacity)
+  std::size_t event_count_ = 0;         ///< collision events recorded, dropped ones included
+  Body body_{};  ///< the person's body capsules in {w}, set by the backend every step
 
  private:
   Vector3 arm_point(std::size_t i) const noexcept;
