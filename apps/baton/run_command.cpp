@@ -74,6 +74,21 @@ void print_report(const robot::RunReport& r) {
     fmt::print("  warning: {}\n", w);
 }
 
+// Runs `runner` to its end (Ctrl-C stops it in a controlled stop), its records written to `csv`
+// (whole or absent: sim::OutputFile).
+const robot::RunReport& run_logged(robot::Runner& runner, const std::filesystem::path& csv_file) {
+  std::vector<char> buffer(std::size_t{1} << 20);  // outlives the stream, also on an error
+  sim::OutputFile csv(csv_file);
+  std::setvbuf(csv.stream(), buffer.data(), _IOFBF, buffer.size());
+  const robot::RunReport* report = nullptr;
+  {
+    InterruptGuard guard(runner);
+    report = &runner.run(csv.stream());
+  }
+  csv.commit();
+  return *report;
+}
+
 robot::RunnerOptions runner_options(const RunCommandOptions& o) {
   robot::RunnerOptions r;
   r.duration = o.duration;
@@ -100,15 +115,7 @@ int run_sim(const RunCommandOptions& o) {
   robot::Runner runner(panda, driver.skill(), driver, nullptr, clock, options);
   fmt::print("baton run --driver sim: {} in the {} world, paced by the wall clock at 1 kHz\n\n",
              o.scenario.string(), driver.trial().world().name());
-  sim::OutputFile csv(out / "trial.csv");
-  std::vector<char> buffer(std::size_t{1} << 20);
-  std::setvbuf(csv.stream(), buffer.data(), _IOFBF, buffer.size());
-  const robot::RunReport* report = nullptr;
-  {
-    InterruptGuard guard(runner);
-    report = &runner.run(csv.stream());
-  }
-  csv.commit();
+  const robot::RunReport* report = &run_logged(runner, out / "trial.csv");
   const sim::TrialSummary& s = driver.finish();
   print_trial(s);
   print_report(*report);
@@ -136,15 +143,7 @@ int run_with_tracker(const RunCommandOptions& o, robot::RobotDriver& driver,
   handover::HandoverSkill skill(panda, params);
   robot::SteadyClock clock;
   robot::Runner runner(panda, skill, driver, &source, clock, runner_options(o));
-  sim::OutputFile csv(out / "trial.csv");
-  std::vector<char> buffer(std::size_t{1} << 20);
-  std::setvbuf(csv.stream(), buffer.data(), _IOFBF, buffer.size());
-  const robot::RunReport* report = nullptr;
-  {
-    InterruptGuard guard(runner);
-    report = &runner.run(csv.stream());
-  }
-  csv.commit();
+  const robot::RunReport* report = &run_logged(runner, out / "trial.csv");
   fmt::print("\nphase transitions:\n");
   for (const handover::Transition& tr : skill.transitions()) {
     fmt::print("  {:>8.3f}  {} -> {}  {}\n", tr.t, handover::to_string(tr.from),
