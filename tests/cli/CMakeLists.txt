@@ -54,6 +54,17 @@ set_tests_properties(cli.campaign_shard_1 cli.campaign_shard_2 PROPERTIES FIXTUR
 baton_cli_test(campaign_merge 0 "2 trials from 2 folder"
   COMMAND campaign merge ${work}/shard1 ${work}/shard2 --out ${work}/merged --no-figures)
 set_tests_properties(cli.campaign_merge PROPERTIES FIXTURES_REQUIRED shards)
+# The robot_to_human policy (README, "The command line"): `campaign` runs human-to-robot unless
+# the parameter file sets robot_to_human itself (or --bidirectional); a file without the key
+# keeps the campaign's default.
+baton_cli_test(campaign_human_to_robot_by_default 0 "human-to-robot"
+  COMMAND campaign --protocol paper28 --n 1 --out ${work}/r2h_default --no-figures)
+baton_cli_test(campaign_keeps_a_files_robot_to_human 0 "minimum_jerk, bidirectional, parameters"
+  COMMAND campaign --protocol paper28 --n 1 --params ${CMAKE_CURRENT_SOURCE_DIR}/params/robot_to_human.yaml
+  --out ${work}/r2h_file --no-figures)
+baton_cli_test(campaign_file_without_robot_to_human 0 "minimum_jerk, human-to-robot, parameters"
+  COMMAND campaign --protocol paper28 --n 1 --params ${models}/parameters/rest_palm_forward.yaml
+  --out ${work}/r2h_other --no-figures)
 # examples/slurm: the job array's scripts run as Slurm runs its tasks; merged = the whole campaign.
 add_test(NAME cli.slurm_array
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_local.sh $<TARGET_FILE:baton_cli> ${work}/slurm)
