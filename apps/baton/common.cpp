@@ -10,6 +10,7 @@
 #include "baton/error.hpp"
 #include "baton/sim/output_file.hpp"
 #include "baton/sim/trial.hpp"
+#include "baton/sim/world_factory.hpp"
 #include "commands.hpp"
 #ifdef BATON_HAVE_MUJOCO
 #include "baton/sim/mujoco_render.hpp"
@@ -40,14 +41,7 @@ sim::WorldKind world_kind(const CommonOptions& common, sim::WorldKind input) {
 }
 
 sim::WorldFactory world_factory(sim::WorldKind kind) {
-  if (kind == sim::WorldKind::kinematic) return sim::kinematic_world_factory();
-#ifdef BATON_HAVE_MUJOCO
-  return sim::mujoco_world_factory(models_dir() / "panda" / "panda.urdf");
-#else
-  throw Error(
-      "the mujoco world: this baton was built without MuJoCo (install libmujoco-dev with "
-      "scripts/install-deps, then rebuild)");
-#endif
+  return sim::world_factory(kind, models_dir());
 }
 
 const sim::TrialSummary& run_filmed(sim::Trial& trial, sim::Recorder* recorder,

@@ -4,14 +4,11 @@
 #include <memory>
 #include <optional>
 
-#include "baton/error.hpp"
 #include "baton/sim/campaign.hpp"
 #include "baton/sim/recorder.hpp"
 #include "baton/sim/trial.hpp"
+#include "baton/sim/world_factory.hpp"
 #include "common.hpp"
-#ifdef BATON_HAVE_MUJOCO
-#include "baton/sim/mujoco_world.hpp"
-#endif
 
 namespace baton::python {
 
@@ -42,16 +39,8 @@ const TrialSummary& run(Trial& trial, const std::optional<std::filesystem::path>
 /// The factory of `kind`'s world, as the CLI builds it: the MuJoCo world from the Panda of the
 /// models folder this copy of baton was built or installed with.
 sim::WorldFactory world_factory(sim::WorldKind kind) {
-  if (kind == sim::WorldKind::kinematic) return sim::kinematic_world_factory();
-#ifdef BATON_HAVE_MUJOCO
-  const auto models =
-      py::module_::import("baton._config").attr("MODELS_DIR").cast<std::filesystem::path>();
-  return sim::mujoco_world_factory(models / "panda" / "panda.urdf");
-#else
-  throw Error(
-      "the mujoco world: this baton was built without MuJoCo (install libmujoco-dev with "
-      "scripts/install-deps, then rebuild)");
-#endif
+  return sim::world_factory(
+      kind, py::module_::import("baton._config").attr("MODELS_DIR").cast<std::filesystem::path>());
 }
 
 /// `world` (None, a WorldKind or its name) as a kind; None gives `fallback`.
