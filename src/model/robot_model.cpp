@@ -372,18 +372,46 @@ RobotModel RobotModel::load(const std::filesystem::path& urdf_file,
   const std::string xml = read_file(urdf_file, "URDF file");
   const std::string yaml = read_file(limits_file, "limits file");
   const auto urdf = parse_urdf(xml, urdf_file.string());
-  return ModelBuilder::build(*urdf, yaml, options, urdf_file.string(), limits_file.string());
+  RobotModel model =
+      ModelBuilder::build(*urdf, yaml, options, urdf_file.string(), limits_file.string());
+  if (!options.description.empty()) {
+    model.description_ = RobotDescription::load(options.description, model);
+  }
+  return model;
 }
 
 RobotModel RobotModel::from_strings(std::string_view urdf_xml, std::string_view limits_yaml,
-                                    const LoadOptions& options, std::string_view source) {
+                                    const LoadOptions& options, std::string_view source,
+                                    std::string_view description_yaml) {
   const auto urdf = parse_urdf(urdf_xml, source);
-  return ModelBuilder::build(*urdf, limits_yaml, options, source,
-                             std::string(source) + " (limits)");
+  RobotModel model =
+      ModelBuilder::build(*urdf, limits_yaml, options, source, std::string(source) + " (limits)");
+  if (!description_yaml.empty()) {
+    model.description_ =
+        RobotDescription::parse(description_yaml, model, std::string(source) + " (description)");
+  }
+  return model;
 }
 
 RobotModel RobotModel::panda(const std::filesystem::path& models_dir) {
-  return load(models_dir / "panda" / "panda.urdf", models_dir / "panda" / "panda_limits.yaml");
+  const std::filesystem::path dir = models_dir / "panda";
+  LoadOptions options;
+  options.description = dir / "panda_description.yaml";
+  return load(dir / "panda.urdf", dir / "panda_limits.yaml", options);
+}
+
+const RobotDescription& RobotModel::description() const {
+  if (!description_) {
+    throw Error("robot '" + name_ +
+                "' has no robot description (its flange, hand and tool links, collision pairs "
+                "and ready configuration: LoadOptions::description, docs/model.md)");
+  }
+  return *description_;
+}
+
+void RobotModel::set_description(RobotDescription description) {
+  description.validate(*this, "robot description");
+  description_ = std::move(description);
 }
 
 const Joint& RobotModel::joint(std::string_view name) const {

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -12,6 +13,7 @@
 
 #include "baton/expr/expression.hpp"
 #include "baton/expr/types.hpp"
+#include "baton/model/robot_description.hpp"
 
 namespace baton::model {
 
@@ -61,6 +63,9 @@ struct LoadOptions {
   /// If set, only the joints on the path from `base` to `tip` are actuated; every other joint
   /// below the base is locked at its zero position.
   std::string tip;
+  /// If set, the robot description file (YAML, docs/model.md "Robot description") the model
+  /// carries; the simulated worlds and the handover skill need one.
+  std::filesystem::path description;
 };
 
 /// The kinematic model of a robot. Setup-time object: loading allocates and throws baton::Error
@@ -71,17 +76,27 @@ struct LoadOptions {
 class RobotModel {
  public:
   /// Loads a URDF and its limits file (YAML: `joints: {<name>: {acceleration: A, jerk: J}}`,
-  /// required for every actuated joint; see docs/model.md).
+  /// required for every actuated joint; see docs/model.md), and `options.description` if set.
   static RobotModel load(const std::filesystem::path& urdf_file,
                          const std::filesystem::path& limits_file, const LoadOptions& options = {});
 
-  /// The same from in-memory texts; `source` names them in error messages.
+  /// The same from in-memory texts; `source` names them in error messages. A non-empty
+  /// `description_yaml` is the robot description (`options.description` is not read).
   static RobotModel from_strings(std::string_view urdf_xml, std::string_view limits_yaml,
                                  const LoadOptions& options = {},
-                                 std::string_view source = "<string>");
+                                 std::string_view source = "<string>",
+                                 std::string_view description_yaml = {});
 
-  /// The Panda shipped in models/panda (URDF and limits file).
+  /// The Panda shipped in models/panda (URDF, limits file and robot description).
   static RobotModel panda(const std::filesystem::path& models_dir);
+
+  /// Whether the model carries a robot description.
+  bool has_description() const noexcept { return description_.has_value(); }
+  /// The robot description; throws baton::Error naming the robot if it has none.
+  const RobotDescription& description() const;
+  /// Sets the robot description after checking it against the model
+  /// (RobotDescription::validate; throws baton::Error).
+  void set_description(RobotDescription description);
 
   /// The URDF robot name.
   const std::string& name() const { return name_; }
@@ -160,12 +175,15 @@ class RobotModel {
   std::vector<Capsule> capsules_;
   std::vector<expr::ScalarExpr> variables_;
   std::vector<expr::FrameExpr> link_poses_;
+  std::optional<RobotDescription> description_;
 
   friend class ModelBuilder;
 };
 
 /// The shipped Panda's tool link: the grasp centre between the soft hand's fingers, {tf}
-/// (docs/conventions.md). The one place the CLI, the world and the skill take its name from.
+/// (docs/conventions.md), as its description (models/panda/panda_description.yaml) names it.
+/// The simulated worlds and the skill take the tool from the model's description; this name is
+/// for code written against the shipped Panda (its benchmarks, its examples).
 inline constexpr std::string_view kPandaToolLink = "panda_grasp_centre";
 
 /// The Panda's "ready" configuration q = [0, −π/4, 0, −3π/4, 0, π/2, π/4] [rad] (docs/panda.md):
