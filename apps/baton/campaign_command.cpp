@@ -130,11 +130,11 @@ void print_table(const sim::CampaignSummary& s, const sim::Shard& shard) {
 // The robot at its start configuration as link-origin polylines in {w}, for the figure.
 std::string robot_polyline(const Eigen::VectorXd& q) {
   const model::RobotModel robot = model::RobotModel::panda(models_dir());
-  const Eigen::VectorXd config = q.size() ? q : model::panda_ready_configuration();
+  const Eigen::VectorXd config = q.size() ? q : robot.description().ready;
   std::string out;
   std::vector<expr::Frame> poses(static_cast<std::size_t>(robot.num_links()));
   robot.forward_kinematics(config, poses);
-  for (const int link : robot.chain_to(model::kPandaToolLink)) {
+  for (const int link : robot.chain_to(robot.description().tool)) {
     const expr::Vector3& p = poses[static_cast<std::size_t>(link)].p;
     out += fmt::format("{} {} {}\n", p.x(), p.y(), p.z());
   }

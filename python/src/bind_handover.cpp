@@ -237,9 +237,8 @@ void bind_handover(py::module_& m) {
                                       "The handover state machine over one compiled controller.")
       // The skill points into the robot model: keep it alive.
       .def(py::init<const model::RobotModel&, const Parameters&, std::string_view, double>(),
-           py::arg("robot"), py::arg("parameters") = Parameters{},
-           py::arg("tool_link") = "panda_grasp_centre", py::arg("dt") = 1e-3,
-           py::keep_alive<1, 2>())
+           py::arg("robot"), py::arg("parameters") = Parameters{}, py::arg("tool_link") = "",
+           py::arg("dt") = 1e-3, py::keep_alive<1, 2>())
       .def(
           "reset",
           [](handover::HandoverSkill& s, const py::object& q, double t) {

@@ -61,20 +61,21 @@ void bind_model(py::module_& m) {
       .def_static(
           "load",
           [](const std::filesystem::path& urdf, const std::filesystem::path& limits,
-             std::string base, std::string tip) {
-            return RobotModel::load(urdf, limits, {std::move(base), std::move(tip)});
+             std::string base, std::string tip, const std::filesystem::path& description) {
+            return RobotModel::load(urdf, limits, {std::move(base), std::move(tip), description});
           },
           py::arg("urdf_file"), py::arg("limits_file"), py::arg("base") = "", py::arg("tip") = "",
-          "Loads a URDF and its limits file (YAML).")
+          py::arg("description") = "",
+          "Loads a URDF and its limits file (YAML), and the robot description (YAML) if given.")
       .def_static(
           "from_strings",
           [](std::string_view urdf, std::string_view limits, std::string base, std::string tip,
-             std::string_view source) {
-            return RobotModel::from_strings(urdf, limits, {std::move(base), std::move(tip)},
-                                            source);
+             std::string_view source, std::string_view description) {
+            return RobotModel::from_strings(urdf, limits, {std::move(base), std::move(tip)}, source,
+                                            description);
           },
           py::arg("urdf_xml"), py::arg("limits_yaml"), py::arg("base") = "", py::arg("tip") = "",
-          py::arg("source") = "<string>")
+          py::arg("source") = "<string>", py::arg("description_yaml") = "")
       .def_static(
           "panda", [](const py::object& dir) { return RobotModel::panda(models_dir(dir)); },
           py::arg("models_dir") = py::none(),

@@ -69,8 +69,8 @@ void AvoidanceParameters::validate(const std::string& source) const {
   in_range(source, "rod_radius", rod_radius, 0.0, 0.5, "m");
 }
 
-std::vector<std::pair<std::string, std::string>> panda_self_pairs() {
-  return {{"panda_link5", "panda_hand"}, {"panda_link2", "panda_link5"}};
+AvoidanceConstraints add_avoidance(task::TaskSpec& spec, const AvoidanceParameters& p) {
+  return add_avoidance(spec, p, spec.robot().description().avoid_self);
 }
 
 AvoidanceConstraints add_avoidance(

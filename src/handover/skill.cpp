@@ -264,8 +264,10 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
                 " joints, the parameters' configurations " +
                 std::to_string(params.rest_configuration.size()));
   }
-  tool_link = r.link_index(tool_link_name);
-  const expr::FrameExpr tool = r.pose(tool_link_name);
+  const std::string_view tool_name =
+      tool_link_name.empty() ? std::string_view(r.description().tool) : tool_link_name;
+  tool_link = r.link_index(tool_name);
+  const expr::FrameExpr tool = r.pose(tool_name);
   spec.add_group("reach", false);
   spec.add_group("pass", false);
   spec.add_group("retract", true);

@@ -47,6 +47,7 @@ struct Writer {
   const model::RobotModel& model;
   const Scenario& scenario;
   const PhysicsParams& params;
+  std::string hand_link;  // the description's hand and tool
   std::string tool_link;
   Frame tool_in_hand;
   double finger_x = 0.0;  // the fingers' line in {tf} [m]
@@ -80,7 +81,7 @@ void emit_fingers(Writer& w, const std::string& indent) {
 void emit_link(Writer& w, const urdf::LinkConstSharedPtr& link, const std::string& indent) {
   const std::string& name = link->name;
   const HandParams& hand = w.scenario.hand;
-  if (name == "panda_hand") {
+  if (name == w.hand_link) {
     // The simulated soft hand's mass (the scenario's, fingers included), at its centre of mass.
     const double palm_mass = std::max(0.05, hand.mass - 2.0 * FingerGeometry::mass);
     const Vector3 com = w.tool_in_hand.R * hand.com + w.tool_in_hand.p;
@@ -112,7 +113,7 @@ void emit_link(Writer& w, const urdf::LinkConstSharedPtr& link, const std::strin
       w.out << "type=\"capsule\" fromto=\"" << vec(caps[i].a) << " " << vec(caps[i].b) << "\"";
     }
     // The Panda's white links, its dark joints' links (every other one) and hand.
-    const bool dark = name == "panda_hand" || w.model.link_index(name) % 2 == 1;
+    const bool dark = name == w.hand_link || w.model.link_index(name) % 2 == 1;
     w.out << " size=\"" << num(caps[i].radius) << "\" contype=\"1\" conaffinity=\"11\" rgba=\""
           << (dark ? "0.35 0.36 0.4 1" : "0.92 0.92 0.94 1") << "\"/>\n";
   }
@@ -153,11 +154,12 @@ void emit_link(Writer& w, const urdf::LinkConstSharedPtr& link, const std::strin
 
 double palm_front(const model::RobotModel& model) {
   const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.num_joints());
-  const Frame hand = model.link_pose("panda_hand", q0);
-  const Frame tf = model.link_pose("panda_grasp_centre", q0);
+  const model::RobotDescription& description = model.description();
+  const Frame hand = model.link_pose(description.hand, q0);
+  const Frame tf = model.link_pose(description.tool, q0);
   double front = -std::numeric_limits<double>::infinity();
   for (const auto& c : model.collision_capsules()) {
-    if (c.link != "panda_hand") continue;
+    if (c.link != description.hand) continue;
     for (const Vector3& e : {c.a, c.b}) {
       const Vector3 local = tf.R.transpose() * (hand.R * e + hand.p - tf.p);
       front = std::max(front, local.x() + c.radius);
@@ -178,15 +180,13 @@ std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model
     throw Error(urdf_file.string() + ": its root link '" + u->getRoot()->name +
                 "' is not the model's base '" + model.base_link() + "'");
   }
-  for (const char* required : {"panda_hand", "panda_grasp_centre"}) {
-    if (!model.has_link(required)) {
-      throw Error(urdf_file.string() + ": the physics world needs the link '" + required + "'");
-    }
-  }
-  Writer w{model, scenario, params, "panda_grasp_centre", {}, {}};
+  // The hand and the tool, the table's links and the pairs that never collide: the robot
+  // description (docs/model.md), checked against the model when it was loaded.
+  const model::RobotDescription& description = model.description();
+  Writer w{model, scenario, params, description.hand, description.tool, {}, 0.0, {}};
   const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.num_joints());
-  w.tool_in_hand = compose(inverse(model.link_pose("panda_hand", q0)),
-                           model.link_pose("panda_grasp_centre", q0));
+  w.tool_in_hand = compose(inverse(model.link_pose(description.hand, q0)),
+                           model.link_pose(description.tool, q0));
   w.finger_x = palm_front(model) + scenario.rod.radius + FingerGeometry::wrap;
 
   const RodParams& rod = scenario.rod;
@@ -243,30 +243,31 @@ std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model
     o << "    </body>\n";
   }
   o << "  </worldbody>\n";
-  // Contacts: the base and the first link stand on the table; adjacent links (in the chain of
-  // links with capsules) and the hand's parts do not collide with each other.
+  // Contacts: the base and the description's on_table links stand on the table; its
+  // never_collide pairs (adjacent links, and pairs whose coarse capsules overlap where the real
+  // links never touch) do not collide, and the fingers touch neither the hand nor the links that
+  // never collide with it.
   o << "  <contact>\n";
-  o << "    <exclude body1=\"world\" body2=\"" << model.base_link() << "\"/>\n";
-  std::vector<std::string> links;
-  for (const auto& c : model.collision_capsules()) {
-    if (std::find(links.begin(), links.end(), c.link) == links.end()) links.push_back(c.link);
+  std::vector<std::string> on_world{model.base_link()};
+  for (const std::string& link : description.on_table) {
+    if (std::find(on_world.begin(), on_world.end(), link) == on_world.end()) {
+      on_world.push_back(link);
+    }
   }
-  std::sort(links.begin(), links.end(), [&](const std::string& a, const std::string& b) {
-    return model.link_index(a) < model.link_index(b);
-  });
-  if (links.size() > 1) o << "    <exclude body1=\"world\" body2=\"" << links[1] << "\"/>\n";
-  for (std::size_t i = 0; i + 1 < links.size(); ++i) {
-    o << "    <exclude body1=\"" << links[i] << "\" body2=\"" << links[i + 1] << "\"/>\n";
+  for (const std::string& link : on_world) {
+    o << "    <exclude body1=\"world\" body2=\"" << link << "\"/>\n";
   }
-  // The Panda's link 1 and link 3, as in the kinematic world's self-collision pairs (docs/sim.md,
-  // "Self-collision"): their coarse capsules lie on joint axes and touch for |q2| ≥ 1.29 rad where
-  // the real links never do (MoveIt's Panda SRDF lists the pair as never colliding).
-  if (model.has_link("panda_link1") && model.has_link("panda_link3")) {
-    o << "    <exclude body1=\"panda_link1\" body2=\"panda_link3\"/>\n";
+  for (const auto& [a, b] : description.never_collide) {
+    o << "    <exclude body1=\"" << a << "\" body2=\"" << b << "\"/>\n";
   }
   for (const char* f : {kFingerA, kFingerB}) {
-    o << "    <exclude body1=\"" << f << "\" body2=\"panda_hand\"/>\n";
-    o << "    <exclude body1=\"" << f << "\" body2=\"panda_link7\"/>\n";
+    o << "    <exclude body1=\"" << f << "\" body2=\"" << description.hand << "\"/>\n";
+    for (const auto& [a, b] : description.never_collide) {
+      if (a == description.hand || b == description.hand) {
+        o << "    <exclude body1=\"" << f << "\" body2=\"" << (a == description.hand ? b : a)
+          << "\"/>\n";
+      }
+    }
   }
   o << "    <exclude body1=\"" << kFingerA << "\" body2=\"" << kFingerB << "\"/>\n";
   o << "  </contact>\n";

@@ -22,9 +22,7 @@ constexpr double kHoldForce = 0.2;  // a finger presses the rod with more than t
 constexpr double kDivergedSpeed = 1e3;  // a joint or the rod faster than this: diverged [rad/s]
 
 Eigen::VectorXd initial_q(const model::RobotModel& model, const Scenario& s) {
-  if (s.q0.size() > 0) return s.q0;
-  if (model.num_joints() == 7) return model::panda_ready_configuration();
-  return Eigen::VectorXd::Zero(model.num_joints());
+  return s.q0.size() > 0 ? s.q0 : model.description().ready;
 }
 
 using RowMatrix3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
@@ -220,8 +218,9 @@ void MujocoWorld::Impl::index() {
   wrist_site = id(mjOBJ_SITE, kWristSite);
   force_adr = mm->sensor_adr[id(mjOBJ_SENSOR, "wrist_force")];
   torque_adr = mm->sensor_adr[id(mjOBJ_SENSOR, "wrist_torque")];
-  tool_body = id(mjOBJ_BODY, "panda_grasp_centre");
-  if (self->model_->has_link("panda_hand")) hand_link = self->model_->link_index("panda_hand");
+  const model::RobotDescription& description = self->model_->description();
+  tool_body = id(mjOBJ_BODY, description.tool);
+  hand_link = self->model_->link_index(description.hand);
   ncap = self->model_->collision_capsules().size();
   role.assign(static_cast<std::size_t>(mm->ngeom), Role::other);
   geom_capsule.assign(static_cast<std::size_t>(mm->ngeom), -1);

@@ -9,7 +9,8 @@ namespace baton::sim {
 Robot::Robot(std::shared_ptr<const model::RobotModel> model_ptr, const Eigen::VectorXd& q0,
              std::string_view tool_link)
     : model_(model_ptr ? std::move(model_ptr) : throw Error("sim::Robot: no robot model")),
-      tool_index_(model_->link_index(tool_link)) {
+      tool_index_(model_->link_index(
+          tool_link.empty() ? std::string_view(model_->description().tool) : tool_link)) {
   const model::RobotModel& model = *model_;
   const int n = model.num_joints();
   if (q0.size() != n) {

@@ -389,7 +389,7 @@ Trial::Trial(const model::RobotModel& model, TrialSpec spec, const handover::Par
       throw Error("trial '" + spec_.name + "': every stage must have the first stage's dt");
     }
   }
-  skill_ = std::make_unique<handover::HandoverSkill>(model_, params_, model::kPandaToolLink,
+  skill_ = std::make_unique<handover::HandoverSkill>(model_, params_, model_.description().tool,
                                                      spec_.stages.front().dt);
   collisions_.reserve(kCollisionCapacity);
   const Scenario& first = spec_.stages.front();

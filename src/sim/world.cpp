@@ -14,24 +14,7 @@ namespace {
 constexpr double kGravity = 9.81;
 
 Eigen::VectorXd initial_q(const model::RobotModel& model, const Scenario& s) {
-  if (s.q0.size() > 0) return s.q0;
-  if (model.num_joints() == 7) return model::panda_ready_configuration();
-  return Eigen::VectorXd::Zero(model.num_joints());
-}
-
-// Non-adjacent link pairs whose coarse capsules overlap where the real links never touch, left
-// out of the self-collision check. The Panda's link 1 (the column below the shoulder) and link 3
-// (the upper arm): both capsules lie on joint axes (joint 1's, joint 3's), so their distance
-// depends on q2 alone, and the capsules touch for |q2| ≥ 1.29 rad of the ±1.7628 rad that the
-// Panda's joint 2 may travel with no other joint involved; MoveIt's Panda SRDF lists the pair as
-// never colliding (docs/sim.md, "Self-collision"; test World.PandaLink1AndLink3NeverCollide).
-bool never_collide(std::string_view a, std::string_view b) noexcept {
-  constexpr std::pair<std::string_view, std::string_view> kPairs[] = {
-      {"panda_link1", "panda_link3"}};
-  for (const auto& [x, y] : kPairs) {
-    if ((a == x && b == y) || (a == y && b == x)) return true;
-  }
-  return false;
+  return s.q0.size() > 0 ? s.q0 : model.description().ready;
 }
 }  // namespace
 
@@ -71,33 +54,22 @@ World::World(const model::RobotModel& model, const Scenario& scenario)
 World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario)
     : WorldBase(std::move(model), scenario, "sim::World"),
       robot_(model_, initial_q(*model_, scenario_)) {
-  // The hand is the tool link itself or its nearest ancestor that carries a capsule.
-  const std::vector<int> tool_chain = model_->chain_to(model_->link_name(robot_.tool_link()));
-  for (auto l = tool_chain.rbegin(); l != tool_chain.rend() && hand_link_ < 0; ++l) {
-    for (std::size_t i = 0; i < robot_.capsules().size(); ++i) {
-      if (robot_.capsule_link(i) == *l) hand_link_ = *l;
-    }
-  }
-  const std::size_t n = robot_.capsules().size();
-  // Links in chain order (parents before children) that carry capsules: consecutive ones are
-  // adjacent (links without capsules, like panda_link8, are skipped); the first two stand on the
-  // table (the base and the first link, whose capsule reaches down to the mounting flange).
-  std::vector<int> links;
-  for (std::size_t i = 0; i < n; ++i) {
-    const int l = robot_.capsule_link(i);
-    if (std::find(links.begin(), links.end(), l) == links.end()) links.push_back(l);
-    if (l == hand_link_ && hand_capsule_ < 0) hand_capsule_ = static_cast<int>(i);
-  }
-  std::sort(links.begin(), links.end());
-  const auto rank = [&](std::size_t i) {
-    return std::find(links.begin(), links.end(), robot_.capsule_link(i)) - links.begin();
-  };
+  // The robot description (docs/model.md) names the hand (its first capsule is the palm), the
+  // links standing on the table, and the link pairs the self-collision check leaves out.
+  const model::RobotDescription& description = model_->description();
+  hand_link_ = model_->link_index(description.hand);
+  const std::vector<model::Capsule>& capsules = model_->collision_capsules();
+  const std::size_t n = capsules.size();
   on_table_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    on_table_[i] = rank(i) < 2;
+    if (robot_.capsule_link(i) == hand_link_ && hand_capsule_ < 0) {
+      hand_capsule_ = static_cast<int>(i);
+    }
+    const auto& table = description.on_table;
+    on_table_[i] = std::find(table.begin(), table.end(), capsules[i].link) != table.end();
     for (std::size_t j = i + 1; j < n; ++j) {
-      if (std::abs(rank(i) - rank(j)) > 1 && !never_collide(model_->collision_capsules()[i].link,
-                                                            model_->collision_capsules()[j].link)) {
+      if (capsules[i].link != capsules[j].link &&
+          !description.never_collides(capsules[i].link, capsules[j].link)) {
         self_pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
       }
     }

@@ -15,6 +15,7 @@
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/trial.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/renamed_panda.hpp"
 
 #ifdef BATON_HAVE_MUJOCO
 #include <mujoco/mujoco.h>
@@ -450,6 +451,34 @@ TEST(Physics, TheDemoHandoverSucceedsWithNoViolationAndNoCollision) {
   std::printf("[ physics  ] demo in MuJoCo: %s after %.3f s (%zu transitions)\n",
               summary.success ? "success" : summary.failure->c_str(), summary.duration_s,
               summary.transitions.size());
+}
+
+// The physics model takes the hand, the tool, the table's links and the pairs that never collide
+// from the robot description: a Panda with every name changed (tests/support/renamed_panda.hpp)
+// gives the Panda's MJCF with the same names changed, and its world stands still at rest.
+TEST(Physics, ARenamedPandaGivesThePandasModelUnderItsNames) {
+  const test::RenamedPanda f = test::write_renamed_panda(
+      kModels, std::filesystem::path(BATON_BINARY_DIR) / "tests" / "renamed_panda_physics");
+  model::LoadOptions options;
+  options.description = f.description;
+  const auto arm =
+      std::make_shared<const model::RobotModel>(model::RobotModel::load(f.urdf, f.limits, options));
+  const Scenario s = quiet();
+  const std::string xml = mujoco_model_xml(f.urdf, *arm, s, {});
+  EXPECT_EQ(xml, test::rename_panda(mujoco_model_xml(kUrdf, *panda(), s, {})));
+  EXPECT_NE(xml.find("<exclude body1=\"arm_segment1\" body2=\"arm_segment3\"/>"),
+            std::string::npos);
+  EXPECT_NE(xml.find("<exclude body1=\"finger_a\" body2=\"arm_segment7\"/>"), std::string::npos);
+  Scenario rest = s;
+  rest.human.start_time = 100.0;
+  MujocoWorld world(arm, rest, f.urdf);
+  const Eigen::VectorXd q0 = world.measurements().q;
+  EXPECT_TRUE(q0.isApprox(arm->description().ready, 1e-9));
+  for (int k = 0; k < 500; ++k)
+    world.step(Eigen::VectorXd::Zero(7), HandCommand::open);
+  EXPECT_LT((world.measurements().q - q0).cwiseAbs().maxCoeff(), 2e-3);
+  EXPECT_TRUE(world.collisions().empty());
+  EXPECT_FALSE(world.status().failed);
 }
 
 #endif

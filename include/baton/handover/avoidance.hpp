@@ -97,17 +97,18 @@ struct AvoidanceConstraints {
   std::vector<std::string> self;            ///< the self-collision pairs
 };
 
-/// The self-collision pairs the skill guards (link names): the Panda's wrist folding onto the
-/// forearm (link 5 – hand) and the folded elbow bringing the forearm to the shoulder (link 2 –
-/// link 5), the pairs a reach brought together in the `workspace` protocol.
-std::vector<std::pair<std::string, std::string>> panda_self_pairs();
-
 /// Adds the avoidance rows for the robot of `spec` (its collision capsules) to `spec`, always
 /// active (no group). `self_pairs`: pairs of link names; a pair whose link has no capsule is an
 /// error. Throws baton::Error for bad parameters.
 AvoidanceConstraints add_avoidance(
     task::TaskSpec& spec, const AvoidanceParameters& parameters,
-    const std::vector<std::pair<std::string, std::string>>& self_pairs = panda_self_pairs());
+    const std::vector<std::pair<std::string, std::string>>& self_pairs);
+
+/// The same with the self-collision pairs of the robot's description (`avoid_self`, docs/model.md;
+/// the Panda's: its wrist folding onto the forearm, link 5 – hand, and the folded elbow bringing
+/// the forearm to the shoulder, link 2 – link 5). Throws baton::Error if the robot has no
+/// description.
+AvoidanceConstraints add_avoidance(task::TaskSpec& spec, const AvoidanceParameters& parameters);
 
 /// "panda_link5" → "link5": the link's name after its first '_' (the whole name without one).
 std::string short_link_name(const std::string& link);

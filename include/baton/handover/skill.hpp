@@ -85,9 +85,10 @@ struct SkillOutput : RobotCommand {
 class HandoverSkill {
  public:
   /// Builds the phase specs (one group each) and compiles them; `robot` must outlive the skill.
+  /// `tool_link`: the link whose frame is {tf}; empty: the robot description's tool.
   /// `dt` [s] is the period at which step() is called (the controller's limit box uses it).
   HandoverSkill(const model::RobotModel& robot, const Parameters& parameters,
-                std::string_view tool_link = model::kPandaToolLink, double dt = 1e-3);
+                std::string_view tool_link = {}, double dt = 1e-3);
   ~HandoverSkill();
 
   /// Starts in idle at q (at rest) and time t.

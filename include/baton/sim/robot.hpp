@@ -26,9 +26,10 @@ struct RobotStatus {
 /// them against the model's limits (RobotStatus) and keeps the link poses and capsules in {w}.
 class Robot {
  public:
-  /// `tool_link`: the link whose frame is {tf} (the Panda's: model::kPandaToolLink). Allocates.
+  /// `tool_link`: the link whose frame is {tf}; empty: the model's description's tool (which
+  /// the model must then have). Allocates.
   Robot(std::shared_ptr<const model::RobotModel> model, const Eigen::VectorXd& q0,
-        std::string_view tool_link = model::kPandaToolLink);
+        std::string_view tool_link = {});
 
   /// Integrates q̇ over dt and updates all poses. noexcept, allocation-free.
   void step(const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept;
