@@ -77,8 +77,10 @@ bool run_gnuplot(const std::filesystem::path& dir, const char* script, const cha
 struct ModelOptions {
   std::filesystem::path urdf;    ///< empty: the shipped Panda
   std::filesystem::path limits;  ///< empty: the shipped Panda's, or <urdf stem>_limits.yaml
-  std::string link;              ///< empty: the last link of the model
-  std::vector<double> q;         ///< joint configuration [rad, m]; empty: the Panda's ready pose
+  /// Robot description; empty: the shipped Panda's, or <urdf stem>_description.yaml if present.
+  std::filesystem::path description;
+  std::string link;       ///< empty: the last link of the model
+  std::vector<double> q;  ///< joint configuration [rad, m]; empty: the Panda's ready pose
   bool json = false;
 };
 

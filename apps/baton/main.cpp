@@ -298,6 +298,13 @@ int main(int argc, char** argv) {
                    "the URDF)")
       ->check(CLI::ExistingFile)
       ->needs(urdf_opt);
+  model_cmd
+      ->add_option("--description", model_options.description,
+                   "Robot description (YAML: flange, hand, tool, collision pairs, ready "
+                   "configuration; default: <urdf name>_description.yaml beside the URDF if there "
+                   "is one)")
+      ->check(CLI::ExistingFile)
+      ->needs(urdf_opt);
   model_cmd->add_option("--link", model_options.link, "Link whose pose to show");
   model_cmd->add_option("--q", model_options.q, "Joint configuration [rad, m]")->expected(1, -1);
   add_common(model_cmd, model_common, model_text, kJson);

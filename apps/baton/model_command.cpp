@@ -51,6 +51,21 @@ void print_text(const model::RobotModel& robot, const std::string& link, const E
                j.limits.velocity, j.limits.acceleration, j.limits.jerk, q[j.index]);
   }
   fmt::print("  (vel/s, acc/s², jerk/s³: the joint's unit per s, s², s³)\n");
+  if (robot.has_description()) {
+    const model::RobotDescription& d = robot.description();
+    const auto pairs = [](const std::vector<model::LinkPair>& list) {
+      std::vector<std::string> out;
+      for (const auto& [a, b] : list)
+        out.push_back(a + "–" + b);
+      return list.empty() ? std::string("-") : fmt::format("{}", fmt::join(out, ", "));
+    };
+    fmt::print("\ndescription: flange '{}', hand '{}', tool '{}'\n", d.flange, d.hand, d.tool);
+    fmt::print("  on the table    {}\n", d.on_table.empty()
+                                             ? std::string("-")
+                                             : fmt::format("{}", fmt::join(d.on_table, ", ")));
+    fmt::print("  never collide   {}\n", pairs(d.never_collide));
+    fmt::print("  avoided (skill) {}\n", pairs(d.avoid_self));
+  }
   fmt::print("\npose of '{}' in {{{}}}:\n", link, robot.base_link());
   fmt::print("  position [m]      {: .4f} {: .4f} {: .4f}\n", report.pose.p.x(), report.pose.p.y(),
              report.pose.p.z());
@@ -91,6 +106,23 @@ nlohmann::json report_json(const model::RobotModel& robot, const std::string& li
     jacobian.push_back(row);
   }
   out["jacobian"] = jacobian;
+  if (robot.has_description()) {
+    const model::RobotDescription& d = robot.description();
+    const auto pairs = [](const std::vector<model::LinkPair>& list) {
+      nlohmann::json array = nlohmann::json::array();
+      for (const auto& [a, b] : list)
+        array.push_back({a, b});
+      return array;
+    };
+    out["description"] = {{"flange", d.flange},
+                          {"hand", d.hand},
+                          {"tool", d.tool},
+                          {"on_table", d.on_table},
+                          {"never_collide", pairs(d.never_collide)},
+                          {"avoid_self", pairs(d.avoid_self)},
+                          {"ready_configuration",
+                           std::vector<double>(d.ready.data(), d.ready.data() + d.ready.size())}};
+  }
   return out;
 }
 
@@ -117,12 +149,27 @@ std::filesystem::path limits_beside(const std::filesystem::path& urdf) {
       urdf.string(), named.string(), plain.string()));
 }
 
+// The robot description of a URDF given without --description: <stem>_description.yaml beside
+// it (as the shipped panda.urdf and panda_description.yaml) if there is one, else none.
+std::filesystem::path description_beside(const std::filesystem::path& urdf) {
+  const std::filesystem::path named =
+      urdf.parent_path() / (urdf.stem().string() + std::string("_description.yaml"));
+  std::error_code ec;
+  return std::filesystem::exists(named, ec) ? named : std::filesystem::path();
+}
+
 Evaluated evaluate(const ModelOptions& options) {
+  model::LoadOptions load;
+  if (!options.urdf.empty()) {
+    load.description =
+        options.description.empty() ? description_beside(options.urdf) : options.description;
+  }
   model::RobotModel robot =
-      options.urdf.empty() ? model::RobotModel::panda(models_dir())
-                           : model::RobotModel::load(options.urdf, options.limits.empty()
-                                                                       ? limits_beside(options.urdf)
-                                                                       : options.limits);
+      options.urdf.empty()
+          ? model::RobotModel::panda(models_dir())
+          : model::RobotModel::load(
+                options.urdf, options.limits.empty() ? limits_beside(options.urdf) : options.limits,
+                load);
   std::string link = options.link.empty() ? robot.link_name(robot.num_links() - 1) : options.link;
   robot.link_index(link);  // throws with the link's name if there is none
   Eigen::VectorXd q = Eigen::VectorXd::Zero(robot.num_joints());

@@ -70,6 +70,11 @@ add_test(NAME cli.slurm_array
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_local.sh $<TARGET_FILE:baton_cli> ${work}/slurm)
 set_tests_properties(cli.slurm_array PROPERTIES LABELS cli TIMEOUT 300)
 baton_cli_test(model 0 "panda_joint7 .*rev. \\[rad\\]" COMMAND model)
+baton_cli_test(model_description 0 "description: flange 'panda_link8', hand 'panda_hand', tool 'panda_grasp_centre'"
+  COMMAND model --urdf ${models}/panda/panda.urdf)
+baton_cli_test(model_description_of_another_robot 1
+  "panda_description.yaml: key 'flange': 'panda_link8' is not a link of robot 'ur5e'"
+  COMMAND model --urdf ${models}/ur5e/ur5e.urdf --description ${models}/panda/panda_description.yaml)
 baton_cli_test(model_json 0 "\"jacobian\"" COMMAND model --json)
 baton_cli_test(bench_qp 0 "reach_seq .* 0$" COMMAND bench qp ${models}/qp/reach_seq.txt.gz
   --repeats 1)
