@@ -33,6 +33,11 @@ baton_cli_test(demo 0 "wrote .*fig8.gp|wrote .*summary.json" IN ${work}/demo
   COMMAND demo --out out --no-figures)
 baton_cli_test(simulate_fails_with_2 2 "FAILURE" IN ${work}/hold
   COMMAND simulate ${models}/scenarios/giver_hold_forever.yaml --out out --no-figures)
+# The Fig. 8 figure (gnuplot) of a successful and a failing trial: a valid PNG with its curves,
+# and its labels (fig8.sh; skipped without gnuplot, ffmpeg or python3).
+add_test(NAME cli.fig8 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fig8.sh $<TARGET_FILE:baton_cli>
+  ${work}/fig8 ${models})
+set_tests_properties(cli.fig8 PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
 # baton run (docs/realtime.md): the sim driver paced by the wall clock for 0.5 s (a time limit:
 # the trial is not complete, exit 2; the overrun watchdog at 1 s, as this shared machine stalls
 # for 100 ms at times), the udp driver without a robot, franka where not built.
