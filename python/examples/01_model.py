@@ -18,9 +18,10 @@ for j in panda.joints():
           f"  {lim.acceleration:12.1f}  {lim.jerk:13.0f}")
 
 q = baton.model.panda_ready_configuration()
-flange = panda.link_pose("panda_link8", q)
+flange_link = panda.description().flange  # panda_link8 (models/panda/panda_description.yaml)
+flange = panda.link_pose(flange_link, q)
 print(f"\nat the ready configuration q = {np.round(q, 4)}:")
-print(f"  flange (panda_link8) position in {{base}}: {np.round(flange.p, 4)} [m]")
+print(f"  flange ({flange_link}) position in {{base}}: {np.round(flange.p, 4)} [m]")
 print(f"  its z axis (the tool's direction):       {np.round(flange.R[:, 2], 4)}")
 
 J = panda.jacobian("panda_grasp_centre", q)  # 6×7: rows 0–2 linear [m/rad], 3–5 angular

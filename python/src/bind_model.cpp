@@ -56,6 +56,18 @@ void bind_model(py::module_& m) {
       .def_property_readonly("b", [](const model::Capsule& c) { return expr::Vector3(c.b); })
       .def_readonly("radius", &model::Capsule::radius);
 
+  py::class_<model::RobotDescription>(
+      m, "RobotDescription",
+      "What the worlds and the skill need beyond the URDF (docs/model.md, 'Robot description').")
+      .def_readonly("flange", &model::RobotDescription::flange)
+      .def_readonly("hand", &model::RobotDescription::hand)
+      .def_readonly("tool", &model::RobotDescription::tool)
+      .def_readonly("on_table", &model::RobotDescription::on_table)
+      .def_readonly("never_collide", &model::RobotDescription::never_collide)
+      .def_readonly("avoid_self", &model::RobotDescription::avoid_self)
+      .def_readonly("ready", &model::RobotDescription::ready)
+      .def("never_collides", &model::RobotDescription::never_collides, py::arg("a"), py::arg("b"));
+
   py::class_<RobotModel, std::shared_ptr<RobotModel>>(m, "RobotModel",
                                                       "A robot's kinematic tree with its limits.")
       .def_static(
@@ -97,6 +109,9 @@ void bind_model(py::module_& m) {
       .def("has_link", &RobotModel::has_link, py::arg("name"))
       .def("link_index", &RobotModel::link_index, py::arg("name"))
       .def("collision_capsules", &RobotModel::collision_capsules, py::return_value_policy::copy)
+      .def("has_description", &RobotModel::has_description)
+      .def("description", &RobotModel::description, py::return_value_policy::copy,
+           "The robot description (raises if the model has none).")
       .def("position_lower", &RobotModel::position_lower)
       .def("position_upper", &RobotModel::position_upper)
       .def("velocity_limits", &RobotModel::velocity_limits)

@@ -93,3 +93,16 @@ def test_inputs_time_and_constants():
         E.rot_axis([0, 0, 0], t)
     assert isinstance(E.constant(np.eye(3)), E.RotationExpr)
     assert isinstance(E.constant(E.Frame()), E.FrameExpr)
+
+
+def test_the_panda_carries_its_robot_description(panda):
+    d = panda.description()
+    assert (d.flange, d.hand, d.tool) == ("panda_link8", "panda_hand", "panda_grasp_centre")
+    assert d.never_collides("panda_link3", "panda_link1")
+    assert ("panda_link5", "panda_hand") in d.avoid_self
+    assert np.allclose(d.ready, baton.model.panda_ready_configuration())
+    bare = baton.model.RobotModel.from_strings("<robot name='r'><link name='a'/></robot>",
+                                               "joints: {}\n")
+    assert not bare.has_description()
+    with pytest.raises(Exception, match="has no robot description"):
+        bare.description()
