@@ -145,7 +145,8 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "release.confirm_time", release.confirm_time, 0.0, true, 2.0, "s");
   in_range(source, "release.pivot_lever", release.pivot_lever, 0.0, true, 1.0, "m");
   in_range(source, "release.probe_time", release.probe_time, 0.0, true, 10.0, "s");
-  in_range(source, "release.probe_drop", release.probe_drop, 0.0, true, 20.0, "N");
+  in_range(source, "release.probe_lift", release.probe_lift, 0.0, true, 0.02, "m");
+  in_range(source, "release.probe_duration", release.probe_duration, 0.0, false, 10.0, "s");
   in_range(source, "release.probe_load", release.probe_load, 0.0, true, 50.0, "N");
   in_range(source, "release.lift_rate", release.lift_rate, 0.0, true, 10.0, "kg/s");
   in_range(source, "release.lift_lead", release.lift_lead, 0.0, true, 5.0, "s");
@@ -320,8 +321,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"max_mass", d(p.release.max_mass)},
         {"confirm_time", d(p.release.confirm_time)},
         {"probe_time", d(p.release.probe_time)},
-        {"probe_when_still", flag(p.release.probe_when_still)},
-        {"probe_drop", d(p.release.probe_drop)},
+        {"probe_lift", d(p.release.probe_lift)},
+        {"probe_duration", d(p.release.probe_duration)},
         {"probe_load", d(p.release.probe_load)},
         {"lift_rate", d(p.release.lift_rate)},
         {"lift_lead", d(p.release.lift_lead)},

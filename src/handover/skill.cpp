@@ -87,7 +87,7 @@ constexpr double kBackOffTime = 1.5;        // [s] backing away from the rod aft
 constexpr double kNoPreference = std::numbers::pi;  // approach cone of a present [rad]
 // Low-pass cut-off of the tracked obstacles' velocities (the avoidance rows' feed-forward) [Hz].
 constexpr double kObstacleVelocityCutoff = 5.0;
-constexpr double kPredictionStep = 0.005;           // [s] of the time-to-contact prediction
+constexpr double kPredictionStep = 0.005;  // [s] of the time-to-contact prediction
 
 // s(x) of the trajectory's time profile and ds/dx, x the share of a segment's time.
 double profile_value(Profile profile, double x) noexcept {
@@ -175,6 +175,8 @@ class HandoverSkill::Impl {
   double rise_rate = 0.0;                                 // its rate, low-passed [m/s]
   expr::Frame release_pose;     // the tool where the retraction with the object started
   double capture_height = 0.0;  // the passing target's height [m] in {w}
+  expr::Vector3 capture_position = expr::Vector3::Zero();  // the passing target [m] in {w}
+  double probe_t0 = -1.0;  // when the lift's probe started [s] (< 0: none under way)
   Eigen::VectorXd retract_target;
   // The retract configuration with the last joint turned by π (the rod upside down: the same
   // hold of a symmetric rod), when within the joint's limits; used when it is the shorter turn.
@@ -608,6 +610,8 @@ void HandoverSkill::Impl::plan_joint(double t, const Eigen::Ref<const Eigen::Vec
 
 void HandoverSkill::Impl::capture_passing_target(const expr::Frame& tool) noexcept {
   capture_height = tool.p.z();
+  capture_position = tool.p;
+  probe_t0 = -1.0;
   controller->set_input(pass_position, tool.p);
   controller->set_input(pass_rotation, tool.R);
 }
@@ -618,11 +622,13 @@ void HandoverSkill::Impl::capture_passing_target(const expr::Frame& tool) noexce
 // from where it closed, predicted `lift_lead` ahead, stays below `lift_rise`: a person holding
 // on is a spring, and the robot never lifts their hand farther than that. Above it the expected
 // weight shrinks again. A free object under a growing expected weight rises with a steady load:
-// the load has transferred, and its weight is the estimate. A load that neither moves nor
-// changes for `probe_time` (at the rise limit, or a free object that balances the expected weight)
-// tells nothing about who holds it: the expected weight drops by `probe_drop`, the hand sinks
-// — a free object with a steady load, a held one with the person's spring — never away from
-// the person.
+// the load has transferred, and its weight is the estimate. A hand that has not moved for
+// `probe_time` (at the rise limit, or a free object that balances the expected weight) tells
+// nothing about who holds it: the probe lowers the passing target by `probe_lift` and raises it
+// back over `probe_duration` (towards where the hand closed, never away from the person). A free
+// object follows with a steady load (transferred); a person holding on is a spring that keeps the
+// hand back and whose load changes with it (held), and their hand moves by less than probe_lift
+// and back.
 void HandoverSkill::Impl::update_lift(double t, double dt, const expr::Vector3& load,
                                       const expr::Vector3& tool_position) noexcept {
   const double tool_height = tool_position.z();
@@ -637,12 +643,20 @@ void HandoverSkill::Impl::update_lift(double t, double dt, const expr::Vector3& 
   // admittance yields to the person's pull or the wrench model's error).
   const double rise = (tool_position - closed_position).norm();
   const double ceiling = r.probe_load / params.gravity;
-  const bool probe = r.probe_when_still ? load_monitor.still() : load_monitor.steady();
-  if (steady.update(probe, t, r.probe_time)) {
-    mass = std::max(mass - r.probe_drop / params.gravity, 0.0);
+  if (probe_t0 >= 0.0 && t - probe_t0 >= r.probe_duration) {
+    probe_t0 = -1.0;
     steady.reset();
-  } else if (rise + std::max(rise_rate, 0.0) * r.lift_lead < r.lift_rise &&
-             load.z() < r.probe_load) {
+  }
+  if (probe_t0 < 0.0 && r.probe_lift > 0.0 &&
+      steady.update(load_monitor.still(), t, r.probe_time)) {
+    probe_t0 = t;
+  }
+  const double s =
+      probe_t0 >= 0.0 ? std::sin(std::numbers::pi * (t - probe_t0) / r.probe_duration) : 0.0;
+  controller->set_input(
+      pass_position,
+      expr::Vector3(capture_position - r.probe_lift * s * s * expr::Vector3::UnitZ()));
+  if (rise + std::max(rise_rate, 0.0) * r.lift_lead < r.lift_rise && load.z() < r.probe_load) {
     mass = std::min(mass + r.lift_rate * dt, ceiling);
   } else if (rise > r.lift_rise) {
     mass = std::max(mass - r.lift_rate * dt, 0.0);

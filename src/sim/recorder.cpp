@@ -37,7 +37,7 @@ std::vector<std::string> make_columns() {
   for (const char* n :
        {"contact_norm", "true_contact_force", "hand_state", "hand_command", "hand_closure",
         "holder", "human_phase", "hand_object_distance", "base_object_distance",
-        "human_hand_distance", "human_robot_distance", "event"}) {
+        "human_hand_distance", "human_robot_distance", "expected_mass", "person_force", "event"}) {
     add(n, "");
   }
   return c;
@@ -156,6 +156,8 @@ void Recorder::record(const Trial& trial, const char* events) noexcept {
   row.number(tr.object.p.norm(), 5);
   row.number((tr.tool.p - tr.human_hand).norm(), 5);
   row.number(tr.human_robot_distance, 5);
+  row.number(trial.skill().object_mass(), 4);
+  row.number(tr.human_force.norm(), 4);
   row.text(events ? events : "");
   row.text("\n", false);
   const std::size_t bytes = row.finish();

@@ -361,7 +361,9 @@ TEST(HandoverSkill, APersonWhoHoldsOnForThreeSecondsIsWaitedFor) {
   const double let_go = h.t_;
   ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::released);
-  EXPECT_LT(h.t_ - let_go, 0.5);
+  // The still hand's probe (release.probe_time, then the lowering of probe_duration / 2 through
+  // the window) and the confirm time (0.15 s).
+  EXPECT_LT(h.t_ - let_go, 0.7);
 }
 
 TEST(HandoverSkill, TheMassIsEstimatedAfterTheLoadTransfers) {

@@ -65,13 +65,6 @@ TEST(SkillSafety, PeopleWhoNeverLetGoEndInThePassingTimeoutNeverPulled) {
     Trial trial(panda(), spec, parameters());
     const TrialSummary& s = trial.run();
     SCOPED_TRACE("offer " + std::to_string(i) + ": " + s.failure.value_or("success"));
-    if (i == 2) {
-      // Known failure (issue 13), with the protocol's wrench model error: the load monitor takes
-      // this person for a released one and the retraction pulls the rod (3.0 N at 7.34 s with the
-      // avoidance rows; 3.6 N at 7.2 s before them).
-      EXPECT_EQ(s.outcome.kind, FailureKind::pulled_from_person);
-      continue;
-    }
     EXPECT_EQ(s.outcome.kind, FailureKind::passing_timeout);
     EXPECT_TRUE(has(s, State::passing_receive, State::retracting_empty, Reason::timeout));
     EXPECT_TRUE(has(s, State::retracting_empty, State::idle, Reason::retracted));

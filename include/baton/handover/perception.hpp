@@ -103,19 +103,20 @@ struct ReleaseParameters {
   /// The robot carries an object of plausible mass (load_z / g within these) [kg].
   double min_mass = 0.05;
   double max_mass = 3.0;  ///< [kg]: see min_mass
-  /// All of the above held without a break this long [s].
-  double confirm_time = 0.05;
-  /// A load that neither moves nor changes for `probe_time` tells nothing: the weight expected
-  /// drops by `probe_drop`, so the hand sinks (skill.cpp, the lift) [s], [N]. The lift never
-  /// expects more than `probe_load` [N].
-  double probe_time = 0.2;
-  /// Probe also when the hand is still but the load is noisy (it changed by more than
-  /// max_stiffness · min_motion): a held rod whose hand rests between the lift's rise limits,
-  /// with the wrench's noise, otherwise never probes and the passing timeout drops a rod the
-  /// person let go of (docs/handover.md, "Lift and release").
-  bool probe_when_still = false;
-  double probe_drop = 2.0;   ///< [N]: see probe_time
-  double probe_load = 12.0;  ///< [N]: see probe_time
+  /// All of the above held without a break this long [s]: longer than a person's drift can
+  /// keep their load steady while the lift moves the hand (0.05 s let 14 of 1000 `workspace`
+  /// retractions start against a person still holding on).
+  double confirm_time = 0.15;
+  /// A hand that has not moved (less than min_motion over the window) for `probe_time` tells
+  /// nothing about who holds the object: the passing target is lowered by `probe_lift` and
+  /// raised back over `probe_duration` (sin² profile; skill.cpp, the lift). A free object
+  /// follows it with an unchanged load (transferred); a person's spring holds the hand back and
+  /// the load changes with it (held), moving their hand by less than probe_lift [s], [m], [s].
+  /// The lift never expects more than `probe_load` [N].
+  double probe_time = 0.3;
+  double probe_lift = 0.01;     ///< [m]: see probe_time
+  double probe_duration = 1.2;  ///< [s]: see probe_time
+  double probe_load = 12.0;     ///< [N]: see probe_time
   /// The lift (skill.cpp): until the load has transferred, the weight the robot expects grows
   /// at `lift_rate` while the hand's distance from where it closed, predicted `lift_lead` ahead
   /// at its current rate of rise, is below `lift_rise`. A person holding on is a spring of

@@ -91,9 +91,14 @@ struct PassingParameters {
   double gain_force = 1.5;          ///< k_f [1/s]
   double gain_moment = 1.0;         ///< k_m [1/s]
   double weight_translation = 1.0;  ///< w_t, slack weight of the position rows (Table 1)
-  double weight_rotation = 1.0;     ///< w_r, of the orientation rows
-  double weight_force = 1.0;        ///< w_f, of the force rows
-  double weight_moment = 1.0;       ///< w_m, of the moment rows
+  /// w_r, of the orientation rows, and w_m, of the moment rows: 0.05 (Table 1: 1). K_eq,m
+  /// (eq. 15) depends only on their ratio, so the impedance is the paper's; but when the rows
+  /// conflict (the wrist at a joint limit, the person turning the rod) the orientation gives way
+  /// and the position — the person's hand — holds. With the paper's 1 the position drifted up to
+  /// 8 cm in such trials, pulling the rod from the person (docs/handover.md).
+  double weight_rotation = 0.05;
+  double weight_force = 1.0;    ///< w_f, of the force rows
+  double weight_moment = 0.05;  ///< w_m, of the moment rows: see weight_rotation
   expr::Vector3 stiffness_force = {200.0, 70.0, 170.0};  ///< C_f⁻¹ diagonal [N/m]
   expr::Vector3 stiffness_moment = {3.0, 3.0, 3.0};      ///< C_m⁻¹ diagonal [N·m/rad]
   /// F_des [N] in {w}. The paper's 10 N lifts a rod held by a person of 200–400 N/m by
