@@ -89,6 +89,11 @@ class Controller::Impl {
   std::vector<std::uint8_t> taking_part;  // this cycle (valid for the rows switched on)
   std::vector<int> on_list, on_pos;
   int num_on = 0;
+  // The selection (taking_part, needed) is kept from cycle to cycle until a row or group switch
+  // changes it; a guarded row taking part makes every cycle select anew (its guard's value moves).
+  bool selection_stale = true;
+  bool selection_guarded = false;
+  bool needed_all = false;  // needed holds every output: the plain sweep
   // The rows that took part in the last cycle (their diagnostics are cleared by the next).
   std::vector<int> cycle_rows;
   int num_cycle_rows = 0;
@@ -347,6 +352,7 @@ void Controller::Impl::set_row(int row, bool on) noexcept {
   const auto r = static_cast<std::size_t>(row);
   if ((row_switch[r] != 0) == on) return;
   row_switch[r] = on ? 1 : 0;
+  selection_stale = true;
   auto& list_size = num_on;
   if (on) {
     on_pos[r] = list_size;
@@ -364,6 +370,7 @@ void Controller::Impl::reset_state() noexcept {
   for (std::size_t g = 0; g < group_active.size(); ++g) {
     group_active[g] = spec.groups()[g].initially_active ? 1 : 0;
   }
+  selection_stale = true;
   std::fill(row_state.begin(), row_state.end(), qp::Activity::inactive);
   std::fill(bound_state.begin(), bound_state.end(), qp::Activity::inactive);
   for (int i = 0; i < nf; ++i)
@@ -411,8 +418,18 @@ void Controller::Impl::brake() noexcept {
 // switched on, then the values and Jacobians of the rows taking part — switched on, group active,
 // guard at or below its threshold — and of the active monitors (Plan::evaluate(OutputSet): only
 // the instructions they depend on). A row that is off, in an inactive group or guarded away costs
-// no expression work beyond its guard.
+// no expression work beyond its guard. Without switches since the last cycle and without guards,
+// the last cycle's selection is reused.
 void Controller::Impl::evaluate() noexcept {
+  if (!selection_stale && !selection_guarded) {
+    if (needed_all) {
+      plan.evaluate();
+    } else {
+      plan.evaluate(needed);
+    }
+    return;
+  }
+  selection_stale = false;
   guards.clear();
   bool any_guard = false;
   for (int k = 0; k < num_on; ++k) {
@@ -423,6 +440,7 @@ void Controller::Impl::evaluate() noexcept {
     guards.insert(r.guard);
     any_guard = true;
   }
+  selection_guarded = any_guard;
   if (any_guard) plan.evaluate_values(guards);
   needed.clear();
   for (int k = 0; k < num_on; ++k) {
@@ -446,7 +464,8 @@ void Controller::Impl::evaluate() noexcept {
   }
   // Everything needed (a spec with nothing switched off): the plain sweep, without the subset's
   // selection (bitwise the same values and Jacobians).
-  if (needed.count() == plan.num_outputs()) {
+  needed_all = needed.count() == plan.num_outputs();
+  if (needed_all) {
     plan.evaluate();
   } else {
     plan.evaluate(needed);
@@ -953,7 +972,10 @@ void Controller::set_input(expr::Input<expr::Frame> input, const expr::Frame& va
 
 void Controller::set_group_active(int group, bool active) noexcept {
   if (group < 0 || static_cast<std::size_t>(group) >= impl_->group_active.size()) return;
-  impl_->group_active[static_cast<std::size_t>(group)] = active ? 1 : 0;
+  auto& flag = impl_->group_active[static_cast<std::size_t>(group)];
+  if ((flag != 0) == active) return;
+  flag = active ? 1 : 0;
+  impl_->selection_stale = true;
 }
 bool Controller::group_active(int group) const noexcept {
   if (group < 0 || static_cast<std::size_t>(group) >= impl_->group_active.size()) return false;

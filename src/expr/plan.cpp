@@ -480,23 +480,39 @@ void Plan::set_variables(const Eigen::Ref<const Eigen::VectorXd>& values) noexce
   }
 }
 
+// (Callers skip an output whose Jacobian is the node's own block: o.ncols == num_variables().)
 void Plan::copy_jacobian(const detail::OutputSlot& o) noexcept {
-  if (o.ncols == num_variables()) return;  // Jacobian is the node's own block
   double* d = d_.data();
   const int* cols = columns_.data() + o.cols;
-  for (int k = 0; k < o.ncols; ++k) {
-    const double* src = d + o.dnode + k * o.rows;
-    double* dst = d + o.jac + cols[k] * o.rows;
-    for (int r = 0; r < o.rows; ++r)
-      dst[r] = src[r];
+  // The block's rows as a compile-time constant (1, 3 or 6), so that a column is one move.
+  const auto copy = [&]<int R>() {
+    const double* src = d + o.dnode;
+    double* dst = d + o.jac;
+    for (int k = 0; k < o.ncols; ++k) {
+      for (int r = 0; r < R; ++r)
+        dst[cols[k] * R + r] = src[k * R + r];
+    }
+  };
+  switch (o.rows) {
+    case 1:
+      copy.template operator()<1>();
+      return;
+    case 3:
+      copy.template operator()<3>();
+      return;
+    default:
+      copy.template operator()<6>();
+      return;
   }
 }
 
 void Plan::evaluate() noexcept {
   run(all_.data(), true);
   executed_ += cycle_.size();
-  for (const auto& o : outs_)
-    copy_jacobian(o);
+  const int n = num_variables();
+  for (const auto& o : outs_) {
+    if (o.ncols != n) copy_jacobian(o);
+  }
 }
 
 int Plan::select(const OutputSet& set) noexcept {
@@ -521,12 +537,13 @@ int Plan::select(const OutputSet& set) noexcept {
 void Plan::evaluate(const OutputSet& set) noexcept {
   executed_ += static_cast<std::uint64_t>(select(set));
   run(need_.data(), true);
+  const int n = num_variables();
   for (std::size_t w = 0; w < set.bits_.size(); ++w) {
     std::uint64_t bits = set.bits_[w];
     while (bits != 0) {
       const std::size_t o = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
       bits &= bits - 1;
-      copy_jacobian(outs_[o]);
+      if (outs_[o].ncols != n) copy_jacobian(outs_[o]);
     }
   }
 }
