@@ -244,6 +244,66 @@ TEST_F(ControllerRowsTest, RowsThatTakeNoPartAreNotEvaluated) {
   EXPECT_LT(guarded_far, one);
 }
 
+// The cycle's selection is kept while nothing is switched and follows every switch at the next
+// cycle: a group switched off and on, a row switched off, each after cycles without switches.
+TEST_F(ControllerRowsTest, TheSelectionFollowsSwitchesAfterSteadyCycles) {
+  task::TaskSpec with(panda);
+  with.add_group("walls", true);
+  add_reach(with);
+  for (int k = 0; k < 10; ++k) {
+    const Vector3 n = Vector3(0.1 * std::cos(k), 0.1 * std::sin(k), 1.0).normalized();
+    with.add_bounds("wall" + std::to_string(k), expr::dot(expr::constant(n), p), -0.5,
+                    task::kUnbounded, {.gain = 8.0, .weight = 50.0, .group = "walls"});
+  }
+  task::TaskSpec without(panda);
+  add_reach(without);
+  Controller a(with);
+  Controller b(without);
+  const Eigen::VectorXd q = model::panda_ready_configuration();
+  double t = 0.0;
+  const auto cycle = [&](Controller& c) {
+    const std::uint64_t before = c.instructions_evaluated();
+    EXPECT_EQ(c.update(q, t), Status::ok);
+    t += kDt;
+    return c.instructions_evaluated() - before;
+  };
+  const auto taking_part = [&] {
+    int n = 0;
+    for (std::uint8_t on : a.diagnostics().row_active)
+      n += on;
+    return n;
+  };
+  const std::uint64_t plain = cycle(b);
+  const std::uint64_t all_on = cycle(a);
+  EXPECT_GT(all_on, plain);
+  const int walls = a.group("walls");
+  for (int round = 0; round < 2; ++round) {
+    EXPECT_EQ(cycle(a), all_on);
+    EXPECT_EQ(taking_part(), 13);
+    a.set_group_active(walls, false);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(cycle(a), plain);
+      EXPECT_EQ(taking_part(), 3);
+    }
+    a.set_group_active(walls, true);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(cycle(a), all_on);
+      EXPECT_EQ(taking_part(), 13);
+    }
+  }
+  a.set_row_active(a.row("wall0"), false);
+  a.set_group_active(walls, true);  // no change
+  for (int k = 0; k < 3; ++k) {
+    const std::uint64_t n = cycle(a);
+    EXPECT_LT(n, all_on);
+    EXPECT_GT(n, plain);
+    EXPECT_EQ(taking_part(), 12);
+  }
+  a.set_row_active(a.row("wall0"), true);
+  EXPECT_EQ(cycle(a), all_on);
+  EXPECT_EQ(taking_part(), 13);
+}
+
 // A soft bounds row is an elastic row of the QP: the problem keeps the 7 joint variables whatever
 // the number of soft inequalities, and the reported slack is the amount by which the velocity
 // bound is missed.
