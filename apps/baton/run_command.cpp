@@ -63,8 +63,9 @@ void print_report(const robot::RunReport& r) {
   fmt::print("  priority                {}, memory {}\n",
              r.realtime ? "SCHED_FIFO" : "normal (SCHED_OTHER)",
              r.memory_locked ? "locked" : "not locked");
-  fmt::print("  cycles                  {}, overruns {}, stale {}, late states {}\n", c.cycles,
-             c.overruns, r.stale_cycles, r.late_states);
+  fmt::print(
+      "  cycles                  {}, overruns {}, stale {}, late states {}, command gaps {}\n",
+      c.cycles, c.overruns, r.stale_cycles, r.late_states, r.command_gaps);
   fmt::print("  period error            median {:.1f} µs, p99 {:.1f} µs, max {:.1f} µs\n",
              c.period_error_median * 1e6, c.period_error_p99 * 1e6, c.period_error_max * 1e6);
   fmt::print("  compute                 median {:.1f} µs, p99 {:.1f} µs, max {:.1f} µs\n",

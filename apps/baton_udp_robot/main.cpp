@@ -1,6 +1,7 @@
 // baton_udp_robot: the reference robot side of baton's UDP bridge (docs/realtime.md). Plays the
 // simulated robot of a scenario at 1 kHz: sends state datagrams to baton, the tracked object as
-// its own stream, applies the commands; ends on baton's final command, the duration or 20 missed
+// its own stream, applies each cycle's command (a missed one: the motion carried on at constant
+// acceleration, as a Panda does); ends on baton's final command, the duration or 20 missed
 // commands in a row. Faults (--drop, --reorder, --silent-after, ...) for testing the bridge.
 //
 //   baton_udp_robot --scenario models/scenarios/giver_default.yaml &
@@ -72,7 +73,8 @@ int main(int argc, char** argv) {
     const sim::RobotStatus& rs = r.status.robot;
     std::printf(
         "end: %s at %.3f s\ncycles %llu, commands %llu, missed %llu (at most %llu in a row), "
-        "commands lost %llu, stale %llu\nstate datagrams sent %llu, object datagrams %llu\n"
+        "commands lost %llu, stale %llu, late %llu\nstate datagrams sent %llu, object datagrams "
+        "%llu\n"
         "stalls (a cycle more than 1 ms late) %llu, the longest %.1f ms, SCHED_FIFO %s\n"
         "limit violations: position %llu, velocity %llu, acceleration %llu, jerk %llu, "
         "rejected %llu\ngrasps %llu, collisions %s, rod dropped %s\n",
@@ -81,6 +83,7 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(r.max_missed_in_a_row),
         static_cast<unsigned long long>(r.command_stream.lost),
         static_cast<unsigned long long>(r.command_stream.stale),
+        static_cast<unsigned long long>(r.late_commands),
         static_cast<unsigned long long>(r.states_sent),
         static_cast<unsigned long long>(r.objects_sent), static_cast<unsigned long long>(r.stalls),
         r.max_stall * 1e3, r.realtime ? "yes" : "no",

@@ -20,6 +20,9 @@ namespace baton::robot {
 namespace {
 
 constexpr std::size_t kStackPrefault = 64 * 1024;
+// [rad/s] the robot's commanded velocity differs from the runner's last command by more than
+// this: the robot did not apply it (the datagrams carry the doubles exactly).
+constexpr double kGapTolerance = 1e-9;
 
 bool finite(const Eigen::VectorXd& v) noexcept {
   return v.allFinite();
@@ -109,6 +112,8 @@ std::string_view to_string(StopCause cause) noexcept {
       return "nan_command";
     case StopCause::driver_error:
       return "driver_error";
+    case StopCause::command_gap:
+      return "command_gap";
   }
   return "none";
 }
@@ -121,6 +126,7 @@ bool is_fault(StopCause cause) noexcept {
     case StopCause::nan_state:
     case StopCause::nan_command:
     case StopCause::driver_error:
+    case StopCause::command_gap:
       return true;
     default:
       return false;
@@ -172,6 +178,7 @@ std::string report_json(const RunReport& r, std::string_view driver) {
                      {"max", c.compute_max * 1e6}};
   j["stale_cycles"] = r.stale_cycles;
   j["late_states"] = r.late_states;
+  j["command_gaps"] = r.command_gaps;
   j["tracker_messages"] = r.tracker_messages;
   j["records_written"] = r.records_written;
   j["records_dropped"] = r.records_dropped;
@@ -197,6 +204,8 @@ Runner::Runner(const model::RobotModel& robot, handover::HandoverSkill& skill, R
   command_.joint_velocity = Eigen::VectorXd::Zero(n);
   previous_velocity_ = Eigen::VectorXd::Zero(n);
   previous_acceleration_ = Eigen::VectorXd::Zero(n);
+  robot_velocity_ = Eigen::VectorXd::Zero(n);
+  robot_acceleration_ = Eigen::VectorXd::Zero(n);
 }
 
 Runner::~Runner() {
@@ -214,6 +223,29 @@ bool Runner::state_finite() const noexcept {
     return false;
   }
   return true;
+}
+
+void Runner::check_commanded() noexcept {
+  // The robot's commanded state of its previous cycle is the runner's last command unless that
+  // command did not reach the robot in time (the robot then carried on by itself). The next
+  // command must continue from what the robot has, not from what the runner sent: the stream
+  // then goes on from there in a controlled stop (the skill's own command continues from its
+  // last one, which the robot did not apply).
+  if (!driver_.commanded(robot_velocity_, robot_acceleration_)) return;
+  if (!robot_velocity_.allFinite() || !robot_acceleration_.allFinite()) {
+    trigger(StopCause::nan_state, "a non-finite commanded state from the robot");
+    return;
+  }
+  if ((robot_velocity_ - previous_velocity_).cwiseAbs().maxCoeff() <= kGapTolerance) return;
+  previous_velocity_ = robot_velocity_;
+  previous_acceleration_ = robot_acceleration_;
+  ++command_gaps_;
+  if (stopping_) {
+    ramp_.start(previous_velocity_, previous_acceleration_);
+  } else {
+    trigger(StopCause::command_gap,
+            "the robot did not apply the last command (it came too late) and carried on by itself");
+  }
 }
 
 void Runner::trigger(StopCause cause, const char* detail) noexcept {
@@ -250,6 +282,7 @@ bool Runner::cycle(double now, double late, double overrun) noexcept {
   predicted_ = read != DriverStatus::ok;
   if (read == DriverStatus::ok) {
     last_state_ = now;
+    check_commanded();
   } else {
     // Degraded mode (until stale_state_limit): the missing state is predicted from the last one
     // and the command sent, so the skill keeps its period and the command stream stays smooth.
@@ -445,6 +478,7 @@ void Runner::start_run() {
   cause_ = StopCause::none;
   detail_ = "";
   overruns_ = stale_cycles_ = tracker_messages_ = dropped_ = written_ = absorbed_states_ = 0;
+  command_gaps_ = 0;
   steps_ = 0;
   predicted_ = false;
   compute_last_ = 0.0;
@@ -476,6 +510,7 @@ void Runner::finish_run() {
   c.compute_max = compute_.max();
   report_.stale_cycles = stale_cycles_;
   report_.late_states = absorbed_states_;
+  report_.command_gaps = command_gaps_;
   report_.tracker_messages = tracker_messages_;
   report_.records_written = written_;
   report_.records_dropped = dropped_;

@@ -158,6 +158,17 @@ void UdpDriver::start(RobotState& state) {
   state.qdot = Eigen::VectorXd::Zero(7);
   fill(state);
   fresh_ = false;
+  answer_ = latest_.sequence;
+}
+
+bool UdpDriver::commanded(Eigen::Ref<Eigen::VectorXd> velocity,
+                          Eigen::Ref<Eigen::VectorXd> acceleration) const noexcept {
+  if (!have_state_ || velocity.size() != 7 || acceleration.size() != 7) return false;
+  for (Eigen::Index i = 0; i < 7; ++i) {
+    velocity[i] = latest_.dq_c[static_cast<std::size_t>(i)];
+    acceleration[i] = latest_.ddq_c[static_cast<std::size_t>(i)];
+  }
+  return true;
 }
 
 void UdpDriver::fill(RobotState& state) const noexcept {
@@ -176,13 +187,18 @@ void UdpDriver::fill(RobotState& state) const noexcept {
 
 DriverStatus UdpDriver::read(RobotState& state) noexcept {
   drain();
-  const bool fresh = fresh_;
+  const bool fresh = fresh_ && state.q.size() == 7 && state.qdot.size() == 7;
   fresh_ = false;
+  if (!fresh) {
+    ++answer_;  // the runner predicts this cycle's state: its command is for the next robot cycle
+  } else if (udp::newer(latest_.sequence, answer_)) {
+    answer_ = latest_.sequence;
+  }
   if (latest_.flags & udp::kRobotError) {
     error_ = "the robot reported an error (state flag)";
     return DriverStatus::error;
   }
-  if (!fresh || state.q.size() != 7 || state.qdot.size() != 7) return DriverStatus::no_new_state;
+  if (!fresh) return DriverStatus::no_new_state;
   fill(state);
   return DriverStatus::ok;
 }
@@ -190,7 +206,7 @@ DriverStatus UdpDriver::read(RobotState& state) noexcept {
 DriverStatus UdpDriver::write(const RobotCommand& command) noexcept {
   udp::CommandMessage m;
   m.sequence = ++command_sequence_;
-  m.state_sequence = latest_.sequence;
+  m.state_sequence = answer_;
   m.state_time = latest_.time;
   for (Eigen::Index i = 0; i < 7 && i < command.joint_velocity.size(); ++i)
     m.qdot[static_cast<std::size_t>(i)] = command.joint_velocity[i];
@@ -209,7 +225,7 @@ DriverStatus UdpDriver::write(const RobotCommand& command) noexcept {
 void UdpDriver::stop() noexcept {
   udp::CommandMessage m;
   m.sequence = ++command_sequence_;
-  m.state_sequence = latest_.sequence;
+  m.state_sequence = answer_ + 1;  // after the last command: the robot ends there
   m.state_time = latest_.time;
   m.flags = udp::kFinal;
   std::array<std::byte, udp::kCommandSize> buffer;

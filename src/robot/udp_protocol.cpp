@@ -96,6 +96,8 @@ std::size_t encode(const StateMessage& m, std::span<std::byte> out) noexcept {
   w.put(m.hand);
   w.put(m.hand_closure);
   w.put(m.flags);
+  w.put(m.dq_c);
+  w.put(m.ddq_c);
   return w.size();
 }
 
@@ -131,6 +133,8 @@ Decode decode(std::span<const std::byte> in, StateMessage& m) noexcept {
   r.get(m.hand);
   r.get(m.hand_closure);
   r.get(m.flags);
+  r.get(m.dq_c);
+  r.get(m.ddq_c);
   return Decode::ok;
 }
 

@@ -16,6 +16,9 @@ namespace baton::robot {
 namespace {
 
 // splitmix64: the faults' random stream (seeded, allocation-free).
+// Commands kept for later cycles (a robot stalled while baton ran on: 4 s at 1 kHz).
+constexpr std::size_t kCommandBuffer = 4096;
+
 double uniform(std::uint64_t& s) noexcept {
   std::uint64_t z = (s += 0x9E3779B97F4A7C15ULL);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -53,6 +56,9 @@ UdpSimRobot::UdpSimRobot(const model::RobotModel& model, sim::Scenario scenario,
   socket_.set_peer(options_.baton);
   tracker_socket_.set_peer(options_.tracker);
   qdot_ = Eigen::VectorXd::Zero(model.num_joints());
+  qddot_ = qdot_;
+  buffer_.resize(kCommandBuffer);
+  buffered_.assign(kCommandBuffer, false);
 }
 
 UdpSimRobot::~UdpSimRobot() = default;
@@ -72,6 +78,10 @@ void UdpSimRobot::send_state(double t) noexcept {
   }
   s.hand = hand_code(m.hand);
   s.hand_closure = m.hand_closure;
+  for (std::size_t i = 0; i < 7; ++i) {
+    s.dq_c[i] = qdot_[static_cast<Eigen::Index>(i)];
+    s.ddq_c[i] = qddot_[static_cast<Eigen::Index>(i)];
+  }
   if (after(t, options_.nan_after)) s.q[3] = std::numeric_limits<double>::quiet_NaN();
   if (after(t, options_.error_after)) s.flags |= udp::kRobotError;
   if (after(t, options_.silent_after)) return;
@@ -109,10 +119,9 @@ void UdpSimRobot::send_object(double t) noexcept {
   if (tracker_socket_.send(buffer)) ++report_.objects_sent;
 }
 
-bool UdpSimRobot::receive_command() noexcept {
+void UdpSimRobot::receive_commands() noexcept {
   std::array<std::byte, udp::kMaxDatagram> buffer;
   udp::CommandMessage m;
-  bool fresh = false;
   for (int i = 0; i < 256; ++i) {
     const long n = socket_.receive(buffer);
     if (n <= 0) break;
@@ -130,9 +139,23 @@ bool UdpSimRobot::receive_command() noexcept {
     ++c.received;
     command_ = m;
     have_command_ = true;
-    fresh = true;
+    if (m.flags & udp::kFinal) {
+      have_final_ = true;
+      final_at_ = m.state_sequence;
+    } else if (udp::newer(state_sequence_, m.state_sequence)) {
+      ++report_.late_commands;  // its cycle has passed
+    } else {
+      const std::size_t slot = m.state_sequence % kCommandBuffer;
+      buffer_[slot] = m;
+      buffered_[slot] = true;
+    }
   }
-  return fresh;
+}
+
+bool UdpSimRobot::answered() const noexcept {
+  if (have_final_ && !udp::newer(final_at_, state_sequence_)) return true;
+  const std::size_t slot = state_sequence_ % kCommandBuffer;
+  return buffered_[slot] && buffer_[slot].state_sequence == state_sequence_;
 }
 
 void UdpSimRobot::send_cycle() noexcept {
@@ -144,26 +167,37 @@ void UdpSimRobot::send_cycle() noexcept {
 bool UdpSimRobot::wait_command(double timeout) noexcept {
   SteadyClock clock;
   const double until = clock.now() + timeout;
-  for (double now = clock.now(); now < until; now = clock.now()) {
-    if (socket_.wait(until - now) && receive_command()) return true;
+  receive_commands();
+  for (double now = clock.now(); !answered() && now < until; now = clock.now()) {
+    if (socket_.wait(until - now)) receive_commands();
   }
-  return receive_command();
+  return answered();
 }
 
 bool UdpSimRobot::apply_cycle(bool fresh) noexcept {
   const double dt = world_->dt();
   ++report_.cycles;
-  if (fresh) {
+  if (have_final_ && !udp::newer(final_at_, state_sequence_)) {
+    if (fresh) ++report_.commands;
+    report_.final_command = true;
+    return end("baton's final command");
+  }
+  const std::size_t slot = state_sequence_ % kCommandBuffer;
+  if (fresh && answered()) {
+    const udp::CommandMessage& m = buffer_[slot];
+    buffered_[slot] = false;
     ++report_.commands;
     in_a_row_ = 0;
-    for (std::size_t i = 0; i < 7; ++i)
-      qdot_[static_cast<Eigen::Index>(i)] = command_.qdot[i];
-    hand_ = command_.hand ? handover::HandCommand::close : handover::HandCommand::open;
-    if (command_.flags & udp::kFinal) {
-      report_.final_command = true;
-      return end("baton's final command");
+    applied_any_ = true;
+    for (std::size_t i = 0; i < 7; ++i) {
+      const auto k = static_cast<Eigen::Index>(i);
+      qddot_[k] = (m.qdot[i] - qdot_[k]) / dt;
+      qdot_[k] = m.qdot[i];
     }
-  } else if (have_command_) {
+    hand_ = m.hand ? handover::HandCommand::close : handover::HandCommand::open;
+  } else if (applied_any_) {
+    // A missed cycle: the motion goes on at constant acceleration (a Panda's FCI on a lost
+    // command), the hand command is held.
     ++report_.missed;
     ++in_a_row_;
     report_.max_missed_in_a_row = std::max(report_.max_missed_in_a_row, in_a_row_);
@@ -171,6 +205,7 @@ bool UdpSimRobot::apply_cycle(bool fresh) noexcept {
       report_.communication_error = true;
       return end("too many missed commands in a row (communication_constraints_violation)");
     }
+    qdot_ += dt * qddot_;
   } else {
     // Waiting for baton to start: the robot holds still (qdot_ is zero), time goes on.
     first_wait_ += dt;
@@ -209,13 +244,10 @@ const UdpSimRobotReport& UdpSimRobot::run(Clock& clock) {
       report_.max_stall = std::max(report_.max_stall, late + dt);
       deadline = clock.now() + dt;
     }
-    // The command answering this state: wait for it until the cycle's end.
-    bool fresh = false;
-    for (double now = clock.now(); !fresh && now < deadline; now = clock.now()) {
-      if (socket_.wait(deadline - now)) fresh = receive_command();
-    }
+    // The command for this cycle: wait for it until the cycle's end (it may have come before).
+    const bool fresh = wait_command(std::max(0.0, deadline - clock.now()));
     clock.sleep_until(deadline);
-    fresh = receive_command() || fresh;
+    receive_commands();  // (what came after the deadline waits for its cycle, or is late)
     if (!apply_cycle(fresh)) break;
   }
   return report_;

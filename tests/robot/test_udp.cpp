@@ -30,9 +30,11 @@ TEST(UdpProtocol, RoundTripsEveryMessage) {
   s.hand = 2;
   s.hand_closure = 0.75;
   s.flags = udp::kRobotError;
+  s.dq_c[1] = -0.5;
+  s.ddq_c[6] = 3.5;
   std::array<std::byte, udp::kMaxDatagram> buffer{};
   ASSERT_EQ(udp::encode(s, buffer), udp::kStateSize);
-  EXPECT_EQ(udp::kStateSize, 190u);
+  EXPECT_EQ(udp::kStateSize, 302u);
   udp::StateMessage s2;
   ASSERT_EQ(udp::decode(std::span(buffer.data(), udp::kStateSize), s2), udp::Decode::ok);
   EXPECT_EQ(s2.sequence, 41u);
@@ -43,6 +45,8 @@ TEST(UdpProtocol, RoundTripsEveryMessage) {
   EXPECT_EQ(s2.hand, 2);
   EXPECT_EQ(s2.hand_closure, 0.75);
   EXPECT_EQ(s2.flags, udp::kRobotError);
+  EXPECT_EQ(s2.dq_c[1], -0.5);
+  EXPECT_EQ(s2.ddq_c[6], 3.5);
 
   udp::CommandMessage c;
   c.sequence = 7;
@@ -79,7 +83,7 @@ TEST(UdpProtocol, RejectsWhatIsNotItsOwn) {
   EXPECT_EQ(udp::decode(std::span(buffer.data(), udp::kStateSize), c), udp::Decode::wrong_type);
   EXPECT_EQ(udp::decode(std::span(buffer.data(), udp::kStateSize - 1), s), udp::Decode::wrong_size);
   EXPECT_EQ(udp::decode(std::span(buffer.data(), 5), s), udp::Decode::wrong_size);
-  buffer[4] = std::byte{2};  // version 2
+  buffer[4] = std::byte{1};  // version 1, the one before
   EXPECT_EQ(udp::decode(std::span(buffer.data(), udp::kStateSize), s), udp::Decode::bad_version);
   buffer[0] = std::byte{'X'};
   EXPECT_EQ(udp::decode(std::span(buffer.data(), udp::kStateSize), s), udp::Decode::bad_magic);

@@ -48,7 +48,18 @@ struct Lockstep {
   std::uint64_t step_allocations = 0;  // allocations inside Runner::step, summed
 };
 
-Lockstep lockstep(UdpSimRobotOptions faults, RunnerOptions options) {
+// A machine stall injected into the lockstep (the 100 ms vCPU stops of docs/realtime.md): from
+// the first cycle at robot time `at` on, for `cycles` cycles of the virtual clock, only one side
+// runs. `robot`: the reference robot's thread is not run (it sends nothing, applies nothing; its
+// clock pauses, as baton_udp_robot's does) while baton's cycles go on; else baton is not run while
+// the robot goes on sending states and, without commands, misses its cycles.
+struct Stall {
+  double at = -1.0;  // [s] robot time (< 0: no stall)
+  int cycles = 0;
+  bool robot = true;
+};
+
+Lockstep lockstep(UdpSimRobotOptions faults, RunnerOptions options, Stall stall = {}) {
   UdpDriver driver(0, UdpEndpoint{"127.0.0.1", 1}, kWait);
   UdpObjectSource source(0);
   faults.baton = {"127.0.0.1", driver.port()};
@@ -86,20 +97,41 @@ Lockstep lockstep(UdpSimRobotOptions faults, RunnerOptions options) {
   runner.begin();  // takes the first state
   bool robot_on = robot.apply_cycle(false);
   bool baton_on = true, ended = false;
+  const auto step_baton = [&] {
+    clock.advance(kDt);
+    const std::uint64_t before = testing::allocations_on_this_thread();
+    baton_on = runner.step(clock.now());
+    out.step_allocations += testing::allocations_on_this_thread() - before;
+  };
+  bool stalled = false;
   while (robot_on) {
+    if (!stalled && stall.at >= 0.0 && robot.world().time() >= stall.at - 1e-9) {
+      stalled = true;
+      for (int i = 0; i < stall.cycles && baton_on && robot_on; ++i) {
+        if (stall.robot) {
+          step_baton();
+        } else {
+          robot.send_cycle();
+          clock.advance(kDt);  // baton's clock goes on while it is not run
+          robot_on = robot.apply_cycle(robot.wait_command(0.0));
+        }
+      }
+      if (!robot_on) break;
+    }
     robot.send_cycle();
     if (!delivered()) ++out.undelivered;
+    const std::uint64_t sent = driver.counters().sent;
     if (baton_on) {
-      clock.advance(kDt);
-      const std::uint64_t before = testing::allocations_on_this_thread();
-      baton_on = runner.step(clock.now());
-      out.step_allocations += testing::allocations_on_this_thread() - before;
-    } else {
+      step_baton();
+    } else if (!ended) {
       out.report = runner.end();  // sends the final command
       ended = true;
     }
-    const bool fresh = robot.wait_command(kWait);
-    if (!fresh) ++out.undelivered;  // baton answers every cycle: a missing answer is a failure
+    // Baton answers every state it has not answered before (a state it had already answered on
+    // a prediction gets no second command): a missing answer then is a failure.
+    const bool answered = driver.counters().sent > sent;
+    const bool fresh = robot.wait_command(answered ? kWait : 0.0);
+    if (answered && !fresh) ++out.undelivered;
     robot_on = robot.apply_cycle(fresh);
   }
   if (!ended) out.report = runner.end();
@@ -237,6 +269,64 @@ INSTANTIATE_TEST_SUITE_P(
         UdpFault{"robot_error", fault(&UdpSimRobotOptions::error_after, kFaultAt),
                  StopCause::driver_error, 2 * kDt}),
     [](const auto& test) { return std::string(test.param.name); });
+
+// The robot's own limit checks, across an injected stall.
+void expect_no_violation(const Lockstep& l) {
+  SCOPED_TRACE(describe(l));
+  const sim::RobotStatus& r = l.robot.status.robot;
+  EXPECT_EQ(r.position_violations, 0u);
+  EXPECT_EQ(r.velocity_violations, 0u);
+  EXPECT_EQ(r.acceleration_violations, 0u);
+  EXPECT_EQ(r.jerk_violations, 0u);
+  EXPECT_EQ(r.rejected_commands, 0u);
+  EXPECT_FALSE(l.robot.status.failed);
+  EXPECT_FALSE(l.robot.communication_error);
+  EXPECT_TRUE(l.robot.final_command) << l.robot.end;
+  EXPECT_EQ(l.undelivered, 0u);
+  EXPECT_EQ(l.step_allocations, 0u);
+}
+
+// The robot side stops for 100 ms while it reaches (its clock pauses; baton's runs on and
+// predicts): with the stale-state limit above the stall, the robot then applies baton's
+// commands in the order of its own cycles and the handover goes on.
+TEST(UdpLockstepStall, ARobotStallIsCaughtUpWithinTheLimits) {
+  RunnerOptions o = options(30.0);
+  o.stale_state_limit = 1.0;
+  const Lockstep l = lockstep({}, o, Stall{kFaultAt, 100, true});
+  expect_no_violation(l);
+  EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
+  EXPECT_TRUE(grasped(l));
+  EXPECT_EQ(l.robot.missed, 0u);
+  EXPECT_GE(l.report.stale_cycles, 100u);
+  EXPECT_GE(l.report.late_states, 99u);
+}
+
+// The same stall with the default stale-state limit (10 ms): a controlled stop, which the robot
+// receives in the order of its cycles, within its limits.
+TEST(UdpLockstepStall, ARobotStallPastTheStaleLimitEndsInAControlledStop) {
+  RunnerOptions o = options(3.0);
+  const Lockstep l = lockstep({}, o, Stall{kFaultAt, 100, true});
+  expect_no_violation(l);
+  EXPECT_EQ(l.report.cause, StopCause::stale_state) << describe(l);
+  EXPECT_GE(l.report.stop_time, kFaultAt);
+  EXPECT_LE(l.report.stop_time, kFaultAt + o.stale_state_limit + 2 * kDt);
+  EXPECT_GT(l.report.stop_duration, 0.05);
+  EXPECT_EQ(l.robot.missed, 0u);
+}
+
+// Baton stops for 10 ms while the robot reaches: the robot misses 10 commands (and carries its
+// motion on at constant acceleration, as a Panda's FCI does on a lost command); baton then finds
+// that the robot did not apply its commands and stops from the robot's own commanded state.
+TEST(UdpLockstepStall, ABatonStallEndsInAControlledStopFromTheRobotsState) {
+  RunnerOptions o = options(3.0);
+  const Lockstep l = lockstep({}, o, Stall{kFaultAt, 10, false});
+  expect_no_violation(l);
+  EXPECT_EQ(l.report.cause, StopCause::command_gap) << describe(l);
+  EXPECT_GE(l.report.command_gaps, 1u);
+  EXPECT_GE(l.report.stop_time, kFaultAt);
+  EXPECT_LE(l.report.stop_time, kFaultAt + 12 * kDt);
+  EXPECT_EQ(l.robot.missed, 10u);
+}
 
 }  // namespace
 }  // namespace baton::robot

@@ -41,6 +41,15 @@ class RobotDriver {
   /// The command for this cycle: joint velocities [rad/s] (within the robot's limits: the runner
   /// and the skill guarantee it) and the hand command.
   virtual DriverStatus write(const RobotCommand& command) noexcept = 0;
+  /// The joint velocity [rad/s] and acceleration [rad/s²] the robot commanded itself in the
+  /// cycle before the state last read (a Panda's dq_d, ddq_d): the runner's last command as the
+  /// robot applied it, or the robot's own extrapolation when that command did not come in time.
+  /// False (nothing written) if the driver does not know them; the runner then takes its own
+  /// last command for the robot's.
+  virtual bool commanded(Eigen::Ref<Eigen::VectorXd> /*velocity*/,
+                         Eigen::Ref<Eigen::VectorXd> /*acceleration*/) const noexcept {
+    return false;
+  }
   /// Whether the robot's state stream paces the cycles (the UDP bridge, libfranka): the runner
   /// then calls wait_for_state() instead of sleeping until the next deadline.
   virtual bool paces() const noexcept { return false; }

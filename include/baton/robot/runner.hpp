@@ -47,6 +47,10 @@ enum class StopCause : std::uint8_t {
   nan_state,       ///< a non-finite number in the robot state or a valid object pose
   nan_command,     ///< the skill returned a non-finite command
   driver_error,    ///< the driver or the object source reported an error
+  /// the robot did not apply the runner's last command (it came too late: a stall of this side
+  /// or the network) and carried on by itself: a controlled stop from the robot's own commanded
+  /// state (RobotDriver::commanded)
+  command_gap,
 };
 /// "none", "finished", "duration", ... (the enumerator's name).
 std::string_view to_string(StopCause cause) noexcept;
@@ -85,6 +89,9 @@ struct RunReport {
   std::uint64_t stale_cycles = 0;  ///< cycles without a new robot state
   /// States that came after their cycle had run on a prediction (taken, no second cycle).
   std::uint64_t late_states = 0;
+  /// States showing that the robot had not applied the last command (RobotDriver::commanded): the
+  /// first stops the run (command_gap), a later one restarts the stop from the robot's state.
+  std::uint64_t command_gaps = 0;
   std::uint64_t tracker_messages = 0;  ///< messages from the object-pose source
   std::uint64_t records_written = 0;   ///< trial.csv rows
   std::uint64_t records_dropped = 0;   ///< records lost to a full ring
@@ -170,6 +177,7 @@ class Runner {
   /// `overrun` [s] what the overrun watchdog compares with its limit. False: the run is over.
   bool cycle(double now, double late, double overrun) noexcept;
   void trigger(StopCause cause, const char* detail) noexcept;
+  void check_commanded() noexcept;
   bool state_finite() const noexcept;
 
   handover::HandoverSkill& skill_;
@@ -184,6 +192,7 @@ class Runner {
   ObjectPose object_;
   RobotCommand command_;
   Eigen::VectorXd previous_velocity_, previous_acceleration_;
+  Eigen::VectorXd robot_velocity_, robot_acceleration_;  // RobotDriver::commanded
   CycleRecord record_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> cycles_over_{false};
@@ -195,6 +204,7 @@ class Runner {
   bool absorbed_ = false;   // the last cycle() took a late state and ran no cycle
   bool predicted_ = false;  // the last cycle ran on a predicted state
   std::uint64_t absorbed_states_ = 0;
+  std::uint64_t command_gaps_ = 0;
   std::uint64_t steps_ = 0;
   double previous_step_ = 0.0;
   std::thread writer_;

@@ -75,6 +75,9 @@ class UdpDriver final : public RobotDriver {
   DriverStatus write(const RobotCommand& command) noexcept override;
   /// Sends a final zero command (flag kFinal): the robot side ends.
   void stop() noexcept override;
+  /// The state's dq_c and ddq_c.
+  bool commanded(Eigen::Ref<Eigen::VectorXd> velocity,
+                 Eigen::Ref<Eigen::VectorXd> acceleration) const noexcept override;
   bool paces() const noexcept override { return true; }
   void wait_for_state(double timeout) noexcept override { socket_.wait(timeout); }
   std::string_view error() const noexcept override { return error_; }
@@ -103,7 +106,10 @@ class UdpDriver final : public RobotDriver {
   bool have_state_ = false;
   bool fresh_ = false;  // a newer state taken since the last read()
   std::uint32_t command_sequence_ = 0;
-  bool stopping_sent_ = false;
+  // The robot cycle the next command is for (CommandMessage::state_sequence): the newest state's
+  // sequence, +1 per cycle without a new state; a state not newer than it was already answered on
+  // a prediction (the runner takes it without a second command).
+  std::uint32_t answer_ = 0;
   UdpCounters counters_;
   const char* error_ = "";
 };

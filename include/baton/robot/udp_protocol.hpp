@@ -1,8 +1,8 @@
 #pragma once
-// The UDP bridge's datagram protocol, version 1 (docs/realtime.md, "The UDP protocol"): three
+// The UDP bridge's datagram protocol, version 2 (docs/realtime.md, "The UDP protocol"): three
 // streams, each its own datagram type —
 //   state   robot → baton    every robot cycle (1 kHz)
-//   command baton → robot    one per state received
+//   command baton → robot    one per robot cycle: it answers one state (received or predicted)
 //   object  tracker → baton  every tracker sample, and every 10 ms while the object is not seen
 // Every datagram starts with a 12-byte header: magic "BATN", version (u16), type (u16), the
 // sender's sequence number (u32, +1 per datagram of that stream). Fields follow in order, packed,
@@ -22,7 +22,7 @@ static_assert(std::endian::native == std::endian::little,
 
 /// The first four bytes of every datagram.
 inline constexpr std::uint32_t kMagic = 0x4E544142;  ///< the bytes 'B' 'A' 'T' 'N'
-inline constexpr std::uint16_t kVersion = 1;         ///< this protocol's version
+inline constexpr std::uint16_t kVersion = 2;         ///< this protocol's version
 inline constexpr std::size_t kHeaderSize = 12;       ///< magic, version, type, sequence [bytes]
 
 /// The datagram types.
@@ -38,19 +38,28 @@ struct StateMessage {
   std::uint8_t hand = 0;           ///< handover::HandState (0 open, 1 closing, 2 closed, 3 opening)
   double hand_closure = 0.0;       ///< 0 open … 1 closed
   std::uint8_t flags = 0;          ///< bit 0: the robot stopped with an error
+  /// The joint velocity [rad/s] the robot commanded itself in its previous cycle: baton's
+  /// command for that cycle as applied, or the robot's own extrapolation when none came in time
+  /// (a Panda's dq_d).
+  std::array<double, 7> dq_c{};
+  std::array<double, 7> ddq_c{};  ///< its backward difference [rad/s²] (a Panda's ddq_d)
 };
 /// A state datagram's size [bytes].
-inline constexpr std::size_t kStateSize = kHeaderSize + 8 + 56 + 56 + 48 + 1 + 8 + 1;  // 190
+inline constexpr std::size_t kStateSize =
+    kHeaderSize + 8 + 56 + 56 + 48 + 1 + 8 + 1 + 56 + 56;  // 302
 inline constexpr std::uint8_t kRobotError = 1;  ///< state flag: the robot stopped with an error
 
 /// Baton → robot.
 struct CommandMessage {
-  std::uint32_t sequence = 0;        ///< +1 per datagram
-  std::uint32_t state_sequence = 0;  ///< the state it answers
-  double state_time = 0.0;           ///< that state's time [s]
-  std::array<double, 7> qdot{};      ///< joint velocities [rad/s]
-  std::uint8_t hand = 0;             ///< handover::HandCommand (0 open, 1 close)
-  std::uint8_t flags = 0;            ///< bit 0: a controlled stop is running; bit 1: the last one
+  std::uint32_t sequence = 0;  ///< +1 per datagram
+  /// The robot cycle it is for: the sequence number of the state it answers — the one received,
+  /// or, when that state did not arrive, the one it predicts (the last received + the cycles
+  /// since).
+  std::uint32_t state_sequence = 0;
+  double state_time = 0.0;       ///< the last received state's time [s]
+  std::array<double, 7> qdot{};  ///< joint velocities [rad/s]
+  std::uint8_t hand = 0;         ///< handover::HandCommand (0 open, 1 close)
+  std::uint8_t flags = 0;        ///< bit 0: a controlled stop is running; bit 1: the last one
 };
 /// A command datagram's size [bytes].
 inline constexpr std::size_t kCommandSize = kHeaderSize + 4 + 8 + 56 + 1 + 1;  // 82
@@ -68,7 +77,7 @@ struct ObjectMessage {
 /// An object datagram's size [bytes].
 inline constexpr std::size_t kObjectSize = kHeaderSize + 8 + 1 + 24 + 32;  // 77
 
-inline constexpr std::size_t kMaxDatagram = 256;  ///< the receive buffers' size [bytes]
+inline constexpr std::size_t kMaxDatagram = 512;  ///< the receive buffers' size [bytes]
 
 /// What decoding a datagram found.
 enum class Decode : std::uint8_t { ok, wrong_size, bad_magic, bad_version, wrong_type };

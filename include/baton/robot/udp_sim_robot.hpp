@@ -5,8 +5,12 @@
 // receives. What a libfranka program or a ROS 2 node does on a real robot, in ~200 lines; the
 // program `baton_udp_robot` (apps/baton_udp_robot) and the loopback tests run it.
 //
-// Like a Panda: a cycle without a new command reuses the last one and counts as missed;
-// `max_missed` missed in a row stop the robot with an error (communication_constraints_violation).
+// Like a Panda: each cycle applies the command for that cycle (the one answering its state,
+// CommandMessage::state_sequence; commands for later cycles wait in a buffer, for earlier ones
+// are late and dropped); a cycle without one counts as missed and carries the motion on at
+// constant acceleration (what a Panda's FCI assumes for a lost command); `max_missed` missed in a
+// row stop the robot with an error (communication_constraints_violation). Each state reports the
+// velocity and acceleration the robot commanded itself in the cycle before (dq_c, ddq_c).
 // Faults for the tests: dropped and reordered state datagrams, a silent robot, a silent tracker,
 // NaN in the state, the robot's error flag.
 
@@ -15,6 +19,7 @@
 #include <cstdint>
 #include <memory>
 #include <string_view>
+#include <vector>
 
 #include "baton/model/robot_model.hpp"
 #include "baton/robot/clock.hpp"
@@ -49,6 +54,7 @@ struct UdpSimRobotReport {
   std::uint64_t cycles = 0;               ///< robot cycles
   std::uint64_t commands = 0;             ///< cycles with a new command
   std::uint64_t missed = 0;               ///< cycles without one (after the first)
+  std::uint64_t late_commands = 0;        ///< commands that came after their cycle (dropped)
   std::uint64_t max_missed_in_a_row = 0;  ///< the longest run of missed cycles
   std::uint64_t states_sent = 0;          ///< state datagrams
   std::uint64_t objects_sent = 0;         ///< object datagrams
@@ -82,11 +88,12 @@ class UdpSimRobot {
   /// One cycle in the caller's hands (a lockstep test): the state and object datagrams of the
   /// world's present time, with the faults applied (noexcept, allocation-free).
   void send_cycle() noexcept;
-  /// Waits up to `timeout` [s, the wall clock] for a command newer than the last; true if one
-  /// arrived (kept for apply_cycle).
+  /// Waits up to `timeout` [s, the wall clock] for the command of this cycle (the one answering
+  /// the state send_cycle() sent); true if it is there (it may have come before).
   bool wait_command(double timeout) noexcept;
-  /// Ends the cycle: the newest command if `fresh`, else the last one again (a missed command),
-  /// and one world step. False: the robot has ended (report().end says why).
+  /// Ends the cycle: this cycle's command if `fresh` (it came in time), else a missed cycle (the
+  /// motion carried on at constant acceleration), and one world step. False: the robot has ended
+  /// (report().end says why).
   bool apply_cycle(bool fresh) noexcept;
   /// Ends run() at its next cycle (any thread).
   void request_stop() noexcept { stop_ = true; }
@@ -98,15 +105,22 @@ class UdpSimRobot {
  private:
   void send_state(double t) noexcept;
   void send_object(double t) noexcept;
-  bool receive_command() noexcept;
+  void receive_commands() noexcept;
+  bool answered() const noexcept;      // this cycle's command is in the buffer
   bool end(const char* why) noexcept;  // false
 
   std::unique_ptr<sim::World> world_;
   UdpSimRobotOptions options_;
   UdpSocket socket_;
   UdpSocket tracker_socket_;
-  udp::CommandMessage command_;
-  bool have_command_ = false;
+  udp::CommandMessage command_;  // the newest command received (its sequence: stale detection)
+  bool have_command_ = false;    // a command was received
+  bool applied_any_ = false;     // a command was applied
+  // Commands by the cycle they are for (state_sequence modulo the size).
+  std::vector<udp::CommandMessage> buffer_;
+  std::vector<bool> buffered_;
+  bool have_final_ = false;
+  std::uint32_t final_at_ = 0;  // the cycle of baton's final command
   std::uint32_t state_sequence_ = 0, object_sequence_ = 0;
   std::uint64_t last_tracker_sequence_ = 0;
   std::uint64_t rng_;
@@ -117,7 +131,7 @@ class UdpSimRobot {
   double first_wait_ = 0.0;     // [s] robot time waited for baton's first command
   handover::HandCommand hand_ = handover::HandCommand::open;
   UdpSimRobotReport report_;
-  Eigen::VectorXd qdot_;
+  Eigen::VectorXd qdot_, qddot_;  // the commanded velocity and its backward difference
 };
 
 }  // namespace baton::robot
