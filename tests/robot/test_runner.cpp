@@ -261,6 +261,171 @@ TEST(Runner, MissingStatesArePredictedAndTheTrialStillSucceeds) {
   EXPECT_EQ(s.violations.total(), 0u);
 }
 
+// The sim driver with the robot's states held back for a while 0.4 s into the first reach, then
+// delivered late: while held, the runner reads nothing new and runs its cycles on predictions
+// (the commands still reach the simulated robot, as over a network where only the state
+// datagrams are delayed); then the newest held state arrives, after the cycle it belongs to has
+// run. Counts the commands, and checks each with the Panda's backward differences.
+class LateDriver final : public RobotDriver {
+ public:
+  LateDriver(SimDriver& inner, int hold_cycles)
+      : inner_(inner), hold_(hold_cycles), checker_(panda(), kDt) {}
+  void start(RobotState& state) override {
+    inner_.start(state);
+    held_ = state;
+  }
+  DriverStatus read(RobotState& state) noexcept override {
+    // 0.4 s into the first reach (the robot moving fast).
+    const double t = inner_.trial().time();
+    if (reach_at_ < 0.0 && inner_.skill().state() == handover::State::reaching) reach_at_ = t;
+    if (!armed_ && reach_at_ >= 0.0 && t >= reach_at_ + 0.4) armed_ = true;
+    if (armed_ && held_cycles_ < hold_) {
+      const DriverStatus s = inner_.read(held_);  // the robot's state of this cycle, held back
+      if (s != DriverStatus::ok) return s;
+      if (held_cycles_++ == 0) held_from_ = held_.time;
+      return DriverStatus::no_new_state;
+    }
+    return inner_.read(state);
+  }
+  /// The newest held state arrives now (after its cycle ran on a prediction).
+  bool deliver_late(RobotState& state) noexcept {
+    if (!armed_ || delivered_ || held_cycles_ < hold_) return false;
+    delivered_ = true;
+    state = held_;
+    return true;
+  }
+  DriverStatus write(const RobotCommand& command) noexcept override {
+    const Eigen::VectorXd& q = inner_.trial().world().measurements().q;
+    const std::string what =
+        checker_.check(q + kDt * command.joint_velocity, command.joint_velocity);
+    if (!what.empty() && violations_.empty()) violations_ = what;
+    ++writes_;
+    return inner_.write(command);
+  }
+  std::string_view name() const noexcept override { return "late sim"; }
+
+  bool late_pending() const noexcept { return armed_ && !delivered_ && held_cycles_ >= hold_; }
+  double held_from() const noexcept { return held_from_; }
+  std::uint64_t writes() const noexcept { return writes_; }
+  const std::string& violations() const noexcept { return violations_; }
+
+ private:
+  SimDriver& inner_;
+  int hold_;
+  int held_cycles_ = 0;
+  bool armed_ = false, delivered_ = false;
+  double held_from_ = -1.0, reach_at_ = -1.0;
+  RobotState held_;
+  std::uint64_t writes_ = 0;
+  testing::PandaChecker checker_;
+  std::string violations_;
+};
+
+// The late state reaches the runner as a read between two robot cycles.
+class LateStateDriver final : public RobotDriver {
+ public:
+  explicit LateStateDriver(LateDriver& inner) : inner_(inner) {}
+  void start(RobotState& state) override { inner_.start(state); }
+  DriverStatus read(RobotState& state) noexcept override {
+    if (late_now_) {
+      late_now_ = false;
+      return inner_.deliver_late(state) ? DriverStatus::ok : DriverStatus::no_new_state;
+    }
+    return inner_.read(state);
+  }
+  DriverStatus write(const RobotCommand& command) noexcept override {
+    return inner_.write(command);
+  }
+  std::string_view name() const noexcept override { return "late sim"; }
+  void late_now() noexcept { late_now_ = true; }
+
+ private:
+  LateDriver& inner_;
+  bool late_now_ = false;
+};
+
+struct LateRun {
+  RunReport report;
+  std::uint64_t robot_cycles = 0;  // steps that were robot cycles (not the late state's read)
+  std::uint64_t writes = 0;
+  std::uint64_t allocations = 0;
+  double held_from = -1.0;
+  std::string violations;
+  sim::TrialSummary summary;
+};
+
+// A stepped run on a manual clock: one step per robot cycle, and the late state read 0.3 ms
+// after the cycle that ran on its prediction.
+LateRun run_late(int hold_cycles, double stale_limit) {
+  SimDriver sim(panda(), scenario("giver_default.yaml"), parameters(false));
+  LateDriver held(sim, hold_cycles);
+  LateStateDriver driver(held);
+  ManualClock clock;
+  RunnerOptions o = manual_options();
+  o.stale_state_limit = stale_limit;
+  Runner runner(panda(), sim.skill(), driver, nullptr, clock, o);
+  LateRun out;
+  runner.begin();
+  for (double t = clock.now();;) {
+    t += kDt;
+    clock.sleep_until(t);
+    const std::uint64_t before = testing::allocations_on_this_thread();
+    const bool on = runner.step(t);
+    ++out.robot_cycles;
+    if (on && held.late_pending()) {
+      clock.sleep_until(t + 0.3 * kDt);
+      driver.late_now();
+      runner.step(t + 0.3 * kDt);
+    }
+    out.allocations += testing::allocations_on_this_thread() - before;
+    if (!on) break;
+  }
+  out.report = runner.end();
+  out.writes = held.writes();
+  out.held_from = held.held_from();
+  out.violations = held.violations();
+  out.summary = sim.finish();
+  return out;
+}
+
+// A state 5 ms late (below the 10 ms stale-state limit): counted once as late, taken without a
+// second command for its cycle, and the trial goes on to its end within the limits.
+TEST(RunnerLateState, AStateLateByLessThanTheLimitIsCountedAndTheRunGoesOn) {
+  const LateRun r = run_late(5, 0.010);
+  EXPECT_EQ(r.report.cause, StopCause::finished) << r.report.detail;
+  EXPECT_GE(r.held_from, 0.0);
+  EXPECT_EQ(r.report.late_states, 1u);
+  EXPECT_EQ(r.report.stale_cycles, 5u);
+  // One command per robot cycle: the late state's read wrote none (the last cycle reads
+  // "finished" and writes nothing).
+  EXPECT_EQ(r.writes + 1, r.robot_cycles);
+  EXPECT_EQ(r.report.cycles.cycles, r.robot_cycles);
+  EXPECT_EQ(r.violations, "");
+  EXPECT_TRUE(r.summary.success) << r.summary.failure.value_or("");
+  EXPECT_EQ(r.summary.violations.total(), 0u);
+  EXPECT_EQ(r.allocations, 0u);
+}
+
+// States held back 30 ms (past the 10 ms limit): a controlled stop, `stale_state`, that starts
+// at the limit and stays within the Panda's limits; the state that then comes late
+// is counted and does not restart the skill.
+TEST(RunnerLateState, PastTheLimitTheRunStopsInAControlledStop) {
+  const LateRun r = run_late(30, 0.010);
+  EXPECT_EQ(r.report.cause, StopCause::stale_state) << r.report.detail;
+  ASSERT_GE(r.held_from, 0.0);
+  // held_from: the first held state's time, one cycle after the last state the runner had; the
+  // stop begins on the prediction 10 ms after that one.
+  EXPECT_GE(r.report.stop_time, r.held_from + 0.010 - kDt - 1e-9);
+  EXPECT_LE(r.report.stop_time, r.held_from + 0.010 + kDt);
+  EXPECT_EQ(r.report.stop_state, handover::State::reaching);
+  EXPECT_GT(r.report.stop_duration, 0.05);  // the robot was moving
+  EXPECT_EQ(r.report.late_states, 1u);
+  EXPECT_EQ(r.writes, r.report.cycles.cycles);
+  EXPECT_EQ(r.violations, "");
+  EXPECT_EQ(r.summary.violations.total(), 0u);
+  EXPECT_EQ(r.allocations, 0u);
+}
+
 TEST(Runner, RequestedStopAndDurationAreControlledStops) {
   SimDriver driver(panda(), scenario("demo_fig7.yaml"), parameters(true));
   ManualClock clock;
