@@ -206,6 +206,9 @@ Runner::Runner(const model::RobotModel& robot, handover::HandoverSkill& skill, R
   previous_acceleration_ = Eigen::VectorXd::Zero(n);
   robot_velocity_ = Eigen::VectorXd::Zero(n);
   robot_acceleration_ = Eigen::VectorXd::Zero(n);
+  vmax_ = robot.velocity_limits();
+  amax_ = robot.acceleration_limits();
+  jmax_ = robot.jerk_limits();
 }
 
 Runner::~Runner() {
@@ -240,12 +243,21 @@ void Runner::check_commanded() noexcept {
   previous_velocity_ = robot_velocity_;
   previous_acceleration_ = robot_acceleration_;
   ++command_gaps_;
-  if (stopping_) {
-    ramp_.start(previous_velocity_, previous_acceleration_);
-  } else {
-    trigger(StopCause::command_gap,
-            "the robot did not apply the last command (it came too late) and carried on by itself");
+  if (stopping_) ramp_.start(previous_velocity_, previous_acceleration_);
+}
+
+bool Runner::within_limits(const Eigen::VectorXd& v) const noexcept {
+  // What the robot checks on the command after (previous_velocity_, previous_acceleration_),
+  // its own commanded state: backward differences at dt.
+  const double dt = options_.period;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    const double a = (v[i] - previous_velocity_[i]) / dt;
+    const double j = (a - previous_acceleration_[i]) / dt;
+    if (!(std::abs(v[i]) <= vmax_[i] && std::abs(a) <= amax_[i] && std::abs(j) <= jmax_[i])) {
+      return false;
+    }
   }
+  return true;
 }
 
 void Runner::trigger(StopCause cause, const char* detail) noexcept {
@@ -336,6 +348,12 @@ bool Runner::cycle(double now, double late, double overrun) noexcept {
     if (!out.joint_velocity.allFinite() ||
         out.joint_velocity.size() != command_.joint_velocity.size()) {
       trigger(StopCause::nan_command, "the skill's command is not finite");
+    } else if (!stopping_ && command_gaps_ > 0 && !within_limits(out.joint_velocity)) {
+      // After a gap the skill continues from its own last command, which the robot did not
+      // apply: where that is not within the robot's limits from what it has, the run stops.
+      trigger(StopCause::command_gap,
+              "the robot did not apply a command (it came too late) and the next one would "
+              "exceed its limits from where it is");
     } else if (!stopping_) {
       command_.joint_velocity = out.joint_velocity;
       command_.hand = out.hand;

@@ -316,7 +316,8 @@ TEST(UdpLockstepStall, ARobotStallPastTheStaleLimitEndsInAControlledStop) {
 
 // Baton stops for 10 ms while the robot reaches: the robot misses 10 commands (and carries its
 // motion on at constant acceleration, as a Panda's FCI does on a lost command); baton then finds
-// that the robot did not apply its commands and stops from the robot's own commanded state.
+// that the robot did not apply its commands, and as the skill's next command would exceed the
+// robot's limits from there, stops from the robot's own commanded state.
 TEST(UdpLockstepStall, ABatonStallEndsInAControlledStopFromTheRobotsState) {
   RunnerOptions o = options(3.0);
   const Lockstep l = lockstep({}, o, Stall{kFaultAt, 10, false});
@@ -326,6 +327,20 @@ TEST(UdpLockstepStall, ABatonStallEndsInAControlledStopFromTheRobotsState) {
   EXPECT_GE(l.report.stop_time, kFaultAt);
   EXPECT_LE(l.report.stop_time, kFaultAt + 12 * kDt);
   EXPECT_EQ(l.robot.missed, 10u);
+}
+
+// Baton misses one cycle 10 ms into the first reach (the robot still accelerating gently): the
+// robot goes on at constant acceleration for that cycle; baton's next command, checked against
+// the robot's limits from the robot's own commanded state, is within them, so the run goes on
+// from there and the handover completes. (The same one-cycle stall at 2.0 s, the robot moving
+// fast, ends in command_gap: tried.)
+TEST(UdpLockstepStall, AOneCycleBatonStallIsRidden) {
+  const Lockstep l = lockstep({}, options(30.0), Stall{0.95, 1, false});
+  expect_no_violation(l);
+  EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
+  EXPECT_TRUE(grasped(l));
+  EXPECT_EQ(l.report.command_gaps, 1u);
+  EXPECT_EQ(l.robot.missed, 1u);
 }
 
 }  // namespace

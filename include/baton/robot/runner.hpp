@@ -47,9 +47,10 @@ enum class StopCause : std::uint8_t {
   nan_state,       ///< a non-finite number in the robot state or a valid object pose
   nan_command,     ///< the skill returned a non-finite command
   driver_error,    ///< the driver or the object source reported an error
-  /// the robot did not apply the runner's last command (it came too late: a stall of this side
-  /// or the network) and carried on by itself: a controlled stop from the robot's own commanded
-  /// state (RobotDriver::commanded)
+  /// the robot did not apply a command of the runner (it came too late: a stall of this side or
+  /// the network) and carried on by itself, and the skill's next command would exceed the robot's
+  /// limits from there: a controlled stop from the robot's own commanded state
+  /// (RobotDriver::commanded)
   command_gap,
 };
 /// "none", "finished", "duration", ... (the enumerator's name).
@@ -90,7 +91,9 @@ struct RunReport {
   /// States that came after their cycle had run on a prediction (taken, no second cycle).
   std::uint64_t late_states = 0;
   /// States showing that the robot had not applied the last command (RobotDriver::commanded): the
-  /// first stops the run (command_gap), a later one restarts the stop from the robot's state.
+  /// runner goes on from the robot's commanded state (the skill's commands checked against the
+  /// robot's limits from there, command_gap if one is not within), and a gap during the stop
+  /// restarts it from the robot's state.
   std::uint64_t command_gaps = 0;
   std::uint64_t tracker_messages = 0;  ///< messages from the object-pose source
   std::uint64_t records_written = 0;   ///< trial.csv rows
@@ -178,6 +181,7 @@ class Runner {
   bool cycle(double now, double late, double overrun) noexcept;
   void trigger(StopCause cause, const char* detail) noexcept;
   void check_commanded() noexcept;
+  bool within_limits(const Eigen::VectorXd& v) const noexcept;
   bool state_finite() const noexcept;
 
   handover::HandoverSkill& skill_;
@@ -193,6 +197,7 @@ class Runner {
   RobotCommand command_;
   Eigen::VectorXd previous_velocity_, previous_acceleration_;
   Eigen::VectorXd robot_velocity_, robot_acceleration_;  // RobotDriver::commanded
+  Eigen::VectorXd vmax_, amax_, jmax_;                   // the robot's limits
   CycleRecord record_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> cycles_over_{false};
