@@ -244,11 +244,12 @@ const UdpSimRobotReport& UdpSimRobot::run(Clock& clock) {
       report_.max_stall = std::max(report_.max_stall, late + dt);
       deadline = clock.now() + dt;
     }
-    // The command for this cycle: wait for it until the cycle's end (it may have come before).
-    const bool fresh = wait_command(std::max(0.0, deadline - clock.now()));
+    // The command for this cycle: wait for it until the cycle's end (it may have come before);
+    // what has come by then counts.
+    wait_command(std::max(0.0, deadline - clock.now()));
     clock.sleep_until(deadline);
-    receive_commands();  // (what came after the deadline waits for its cycle, or is late)
-    if (!apply_cycle(fresh)) break;
+    receive_commands();
+    if (!apply_cycle(answered())) break;
   }
   return report_;
 }
