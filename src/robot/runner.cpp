@@ -20,6 +20,9 @@ namespace baton::robot {
 namespace {
 
 constexpr std::size_t kStackPrefault = 64 * 1024;
+// [rad/s] the robot's commanded velocity differs from the runner's last command by more than
+// this: the robot did not apply it (the datagrams carry the doubles exactly).
+constexpr double kGapTolerance = 1e-9;
 
 bool finite(const Eigen::VectorXd& v) noexcept {
   return v.allFinite();
@@ -109,6 +112,8 @@ std::string_view to_string(StopCause cause) noexcept {
       return "nan_command";
     case StopCause::driver_error:
       return "driver_error";
+    case StopCause::command_gap:
+      return "command_gap";
   }
   return "none";
 }
@@ -121,6 +126,7 @@ bool is_fault(StopCause cause) noexcept {
     case StopCause::nan_state:
     case StopCause::nan_command:
     case StopCause::driver_error:
+    case StopCause::command_gap:
       return true;
     default:
       return false;
@@ -172,6 +178,7 @@ std::string report_json(const RunReport& r, std::string_view driver) {
                      {"max", c.compute_max * 1e6}};
   j["stale_cycles"] = r.stale_cycles;
   j["late_states"] = r.late_states;
+  j["command_gaps"] = r.command_gaps;
   j["tracker_messages"] = r.tracker_messages;
   j["records_written"] = r.records_written;
   j["records_dropped"] = r.records_dropped;
@@ -197,6 +204,11 @@ Runner::Runner(const model::RobotModel& robot, handover::HandoverSkill& skill, R
   command_.joint_velocity = Eigen::VectorXd::Zero(n);
   previous_velocity_ = Eigen::VectorXd::Zero(n);
   previous_acceleration_ = Eigen::VectorXd::Zero(n);
+  robot_velocity_ = Eigen::VectorXd::Zero(n);
+  robot_acceleration_ = Eigen::VectorXd::Zero(n);
+  vmax_ = robot.velocity_limits();
+  amax_ = robot.acceleration_limits();
+  jmax_ = robot.jerk_limits();
 }
 
 Runner::~Runner() {
@@ -212,6 +224,38 @@ bool Runner::state_finite() const noexcept {
   if (!s.wrench.force.allFinite() || !s.wrench.moment.allFinite()) return false;
   if (s.object.valid && (!s.object.pose.p.allFinite() || !s.object.pose.R.allFinite())) {
     return false;
+  }
+  return true;
+}
+
+void Runner::check_commanded() noexcept {
+  // The robot's commanded state of its previous cycle is the runner's last command unless that
+  // command did not reach the robot in time (the robot then carried on by itself). The next
+  // command must continue from what the robot has, not from what the runner sent: the stream
+  // then goes on from there in a controlled stop (the skill's own command continues from its
+  // last one, which the robot did not apply).
+  if (!driver_.commanded(robot_velocity_, robot_acceleration_)) return;
+  if (!robot_velocity_.allFinite() || !robot_acceleration_.allFinite()) {
+    trigger(StopCause::nan_state, "a non-finite commanded state from the robot");
+    return;
+  }
+  if ((robot_velocity_ - previous_velocity_).cwiseAbs().maxCoeff() <= kGapTolerance) return;
+  previous_velocity_ = robot_velocity_;
+  previous_acceleration_ = robot_acceleration_;
+  ++command_gaps_;
+  if (stopping_) ramp_.start(previous_velocity_, previous_acceleration_);
+}
+
+bool Runner::within_limits(const Eigen::VectorXd& v) const noexcept {
+  // What the robot checks on the command after (previous_velocity_, previous_acceleration_),
+  // its own commanded state: backward differences at dt.
+  const double dt = options_.period;
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    const double a = (v[i] - previous_velocity_[i]) / dt;
+    const double j = (a - previous_acceleration_[i]) / dt;
+    if (!(std::abs(v[i]) <= vmax_[i] && std::abs(a) <= amax_[i] && std::abs(j) <= jmax_[i])) {
+      return false;
+    }
   }
   return true;
 }
@@ -250,6 +294,7 @@ bool Runner::cycle(double now, double late, double overrun) noexcept {
   predicted_ = read != DriverStatus::ok;
   if (read == DriverStatus::ok) {
     last_state_ = now;
+    check_commanded();
   } else {
     // Degraded mode (until stale_state_limit): the missing state is predicted from the last one
     // and the command sent, so the skill keeps its period and the command stream stays smooth.
@@ -303,6 +348,12 @@ bool Runner::cycle(double now, double late, double overrun) noexcept {
     if (!out.joint_velocity.allFinite() ||
         out.joint_velocity.size() != command_.joint_velocity.size()) {
       trigger(StopCause::nan_command, "the skill's command is not finite");
+    } else if (!stopping_ && command_gaps_ > 0 && !within_limits(out.joint_velocity)) {
+      // After a gap the skill continues from its own last command, which the robot did not
+      // apply: where that is not within the robot's limits from what it has, the run stops.
+      trigger(StopCause::command_gap,
+              "the robot did not apply a command (it came too late) and the next one would "
+              "exceed its limits from where it is");
     } else if (!stopping_) {
       command_.joint_velocity = out.joint_velocity;
       command_.hand = out.hand;
@@ -445,6 +496,7 @@ void Runner::start_run() {
   cause_ = StopCause::none;
   detail_ = "";
   overruns_ = stale_cycles_ = tracker_messages_ = dropped_ = written_ = absorbed_states_ = 0;
+  command_gaps_ = 0;
   steps_ = 0;
   predicted_ = false;
   compute_last_ = 0.0;
@@ -476,6 +528,7 @@ void Runner::finish_run() {
   c.compute_max = compute_.max();
   report_.stale_cycles = stale_cycles_;
   report_.late_states = absorbed_states_;
+  report_.command_gaps = command_gaps_;
   report_.tracker_messages = tracker_messages_;
   report_.records_written = written_;
   report_.records_dropped = dropped_;
