@@ -10,7 +10,6 @@
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -72,34 +71,13 @@ struct ScalingPoint {
   CycleStats stats;
 };
 
-// The reaching spec plus `registered` soft inequality rows — clearance planes n·p ≥ level on the
-// tool, the wrist (link 7) and the elbow (link 4) origins, their planes 2–8 cm from the points at
-// the ready pose (the reach moves towards many of them, so the rows that take part bind or come
-// close) — of which `active` are switched on each cycle: a different set every cycle (a window
-// moving by active/2 + 1 rows), the rest off, as a collision-avoidance layer would switch the
-// pairs that are near. Only update() is timed.
+// The reaching spec plus `registered` soft inequality rows (PhaseBenchmark::clearance_rows) of
+// which `active` are switched on each cycle: a different set every cycle (a window moving by
+// active/2 + 1 rows), the rest off, as a collision-avoidance layer would switch the pairs that
+// are near. Only update() is timed.
 ScalingPoint measure_scaling(int registered, int active, long cycles) {
-  const auto extend = [&](task::TaskSpec& spec, const expr::FrameExpr& tool) {
-    const model::RobotModel& robot = spec.robot();
-    const expr::VectorExpr points[3] = {expr::origin(tool), expr::origin(robot.pose("panda_link7")),
-                                        expr::origin(robot.pose("panda_link4"))};
-    const Eigen::VectorXd ready = model::panda_ready_configuration();
-    const expr::Vector3 at_ready[3] = {robot.link_pose("panda_grasp_centre", ready).p,
-                                       robot.link_pose("panda_link7", ready).p,
-                                       robot.link_pose("panda_link4", ready).p};
-    std::mt19937 rng(7);
-    std::normal_distribution<double> gauss(0.0, 1.0);
-    std::uniform_real_distribution<double> unif(0.02, 0.08);
-    for (int k = 0; k < registered; ++k) {
-      const expr::Vector3 n = expr::Vector3(gauss(rng), gauss(rng), gauss(rng)).normalized();
-      const int which = k % 3;
-      const double level = n.dot(at_ready[which]) - unif(rng);
-      spec.add_bounds("clearance" + std::to_string(k), expr::dot(expr::constant(n), points[which]),
-                      level, task::kUnbounded, {.gain = 10.0, .weight = 100.0});
-    }
-  };
   handover::PhaseBenchmark workload(models_dir(), handover::PhaseBenchmark::Phase::reaching,
-                                    extend);
+                                    handover::PhaseBenchmark::clearance_rows(registered));
   control::Controller& controller = workload.controller();
   std::vector<int> rows;
   for (int k = 0; k < registered; ++k)

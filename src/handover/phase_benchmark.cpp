@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 namespace baton::handover {
 namespace {
@@ -109,6 +110,28 @@ control::Status PhaseBenchmark::update() noexcept {
   q_ += controller_->command() * kDt;
   ++step_;
   return status;
+}
+
+PhaseBenchmark::Extend PhaseBenchmark::clearance_rows(int registered) {
+  return [registered](task::TaskSpec& spec, const expr::FrameExpr& tool) {
+    const model::RobotModel& robot = spec.robot();
+    const expr::VectorExpr points[3] = {expr::origin(tool), expr::origin(robot.pose("panda_link7")),
+                                        expr::origin(robot.pose("panda_link4"))};
+    const Eigen::VectorXd ready = model::panda_ready_configuration();
+    const expr::Vector3 at_ready[3] = {robot.link_pose("panda_grasp_centre", ready).p,
+                                       robot.link_pose("panda_link7", ready).p,
+                                       robot.link_pose("panda_link4", ready).p};
+    std::mt19937 rng(7);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    std::uniform_real_distribution<double> unif(0.02, 0.08);
+    for (int k = 0; k < registered; ++k) {
+      const expr::Vector3 n = expr::Vector3(gauss(rng), gauss(rng), gauss(rng)).normalized();
+      const int which = k % 3;
+      const double level = n.dot(at_ready[which]) - unif(rng);
+      spec.add_bounds("clearance" + std::to_string(k), expr::dot(expr::constant(n), points[which]),
+                      level, task::kUnbounded, {.gain = 10.0, .weight = 100.0});
+    }
+  };
 }
 
 }  // namespace baton::handover

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "baton/control/controller.hpp"
 #include "baton/handover/phases.hpp"
@@ -22,6 +23,11 @@ class PhaseBenchmark {
   using Extend = std::function<void(task::TaskSpec& spec, const expr::FrameExpr& tool)>;
 
   PhaseBenchmark(const std::filesystem::path& models_dir, Phase phase, const Extend& extend = {});
+  /// The scaling workload's extra rows: `registered` soft inequality rows "clearance<k>", planes
+  /// n·p ≥ level on the tool, the wrist (link 7) and the elbow (link 4) origins, each plane
+  /// 2–8 cm from its point at the ready pose (seed 7; gain 10 1/s, weight 100), so that the reach
+  /// moves towards many of them and the rows that take part bind or come close.
+  static Extend clearance_rows(int registered);
   ~PhaseBenchmark();
 
   /// Restarts the motion at the ready pose.
