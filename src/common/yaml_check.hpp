@@ -85,4 +85,17 @@ inline void check_yaml(const YAML::Node& root, std::string_view source) {
   }
 }
 
+/// Parses `yaml` and checks it (check_yaml); throws baton::Error "SOURCE: not valid YAML: ..."
+/// for text yaml-cpp cannot parse.
+inline YAML::Node load_yaml(std::string_view yaml, std::string_view source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml));
+  } catch (const YAML::Exception& e) {
+    throw Error(std::string(source) + ": not valid YAML: " + e.what());
+  }
+  check_yaml(root, source);
+  return root;
+}
+
 }  // namespace baton::common

@@ -425,13 +425,7 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
 }  // namespace
 
 Parameters parse_parameters(std::string_view yaml, std::string_view source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw Error(std::string(source) + ": not valid YAML: " + e.what());
-  }
-  common::check_yaml(root, source);
+  const YAML::Node root = common::load_yaml(yaml, source);
   Parameters p;
   apply(root, p, source);
   p.validate(source);

@@ -154,13 +154,7 @@ void RobotDescription::validate(const RobotModel& model, std::string_view source
 
 RobotDescription RobotDescription::parse(std::string_view yaml, const RobotModel& model,
                                          std::string_view source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw Error(std::string(source) + ": not valid YAML: " + e.what());
-  }
-  common::check_yaml(root, source);
+  const YAML::Node root = common::load_yaml(yaml, source);
   if (!root.IsMap()) {
     throw Error(std::string(source) + ": expected a mapping with keys 'flange', 'hand', 'tool', " +
                 "'ready_configuration'");

@@ -523,13 +523,7 @@ void validate(const Scenario& s, std::string_view source) {
 }
 
 Scenario scenario_from_string(std::string_view yaml, std::string_view source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw Error(std::string(source) + ": not valid YAML: " + e.what());
-  }
-  common::check_yaml(root, source);
+  const YAML::Node root = common::load_yaml(yaml, source);
   Scenario s;
   Reader reader{std::string(source)};
   try {

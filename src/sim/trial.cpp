@@ -257,13 +257,7 @@ std::string message(const Outcome& o) {
 
 TrialSpec trial_from_string(std::string_view yaml, std::string_view source) {
   const std::string src(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml));
-  } catch (const YAML::Exception& e) {
-    throw Error(src + ": not valid YAML: " + e.what());
-  }
-  common::check_yaml(root, source);
+  const YAML::Node root = common::load_yaml(yaml, source);
   TrialSpec spec;
   if (!root.IsMap() || !root["stages"]) {
     Scenario s = scenario_from_string(yaml, source);
