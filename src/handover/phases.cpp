@@ -115,6 +115,10 @@ expr::Vector3 PassingParameters::equivalent_stiffness_moment() const {
   return stiffness_moment * (weight_rotation * gain_rotation) / (weight_moment * gain_moment);
 }
 
+expr::Vector3 PassingParameters::equivalent_damping_force() const {
+  return stiffness_force * (weight_translation + weight_force) / (weight_force * gain_force);
+}
+
 void add_passing(task::TaskSpec& spec, const expr::FrameExpr& tool,
                  const PassingParameters& parameters, const std::string& group) {
   for (int i = 0; i < 3; ++i) {

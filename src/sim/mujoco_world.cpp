@@ -109,7 +109,9 @@ struct MujocoWorld::Impl {
   Eigen::Matrix<double, 3, 2> rotation_gain = Eigen::Matrix<double, 3, 2>::Zero();
   bool robot_holds = false;
   bool finger_a_touch = false, finger_b_touch = false;
-  double robot_rod_force = 0.0;  // normal force robot geoms exert on the rod [N]
+  // The net force robot geoms (links, fingers) exert on the rod, |Σ f| over their contacts [N]:
+  // the fingers' squeeze cancels in the sum, a push on the rod does not.
+  double robot_rod_force = 0.0;
   // Touching now / before, per pair (robot capsule × {person part, rod, table, hand back, self}).
   std::vector<char> touch, touched;
 
@@ -410,7 +412,7 @@ void MujocoWorld::Impl::read_contacts() noexcept {
   const mjData* dd = d.get();
   std::fill(touch.begin(), touch.end(), 0);
   finger_a_touch = finger_b_touch = false;
-  robot_rod_force = 0.0;
+  Vector3 on_rod = Vector3::Zero();
   bool rod_on_table = false;
   const bool rod_held = robot_holds || self->human_.holds();
   const Frame tf = body_frame(dd, tool_body);
@@ -420,17 +422,23 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     auto g1 = static_cast<std::size_t>(c.geom1), g2 = static_cast<std::size_t>(c.geom2);
     Role r1 = role[g1], r2 = role[g2];
     // Ordered: robot, then fingers, then the rod, then the rest.
-    if (rank(r2) < rank(r1)) {
+    const bool swapped = rank(r2) < rank(r1);
+    if (swapped) {
       std::swap(g1, g2);
       std::swap(r1, r2);
     }
     double f[6];
     mj_contactForce(m.get(), dd, i, f);
+    // The force on MuJoCo's geom2 in {w} (the contact frame's rows are its axes in {w}), then on
+    // the ordered second geom.
+    const Vector3 force =
+        (swapped ? -1.0 : 1.0) *
+        (Eigen::Map<const RowMatrix3>(c.frame).transpose() * Vector3(f[0], f[1], f[2]));
     const double normal = f[0];
     const double depth = -c.dist;
     const bool fingers = r1 == Role::finger_a || r1 == Role::finger_b;
     if (fingers && r2 == Role::rod) {
-      robot_rod_force += normal;
+      on_rod += force;
       if (normal > kHoldForce) (r1 == Role::finger_a ? finger_a_touch : finger_b_touch) = true;
       continue;
     }
@@ -464,7 +472,7 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     const bool is_hand =
         self->model_->link_index(self->model_->collision_capsules()[k].link) == hand_link;
     if (r2 == Role::rod) {
-      robot_rod_force += normal;
+      on_rod += force;
       if (!rod_held || depth <= 0.0) continue;
       // The palm (the hand capsule's front) holds the rod; its back, sides and other links
       // strike it.
@@ -502,6 +510,7 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     }
   }
   touched.swap(touch);
+  robot_rod_force = on_rod.norm();
   // The robot holds the rod while both fingers press on it.
   const bool holds = finger_a_touch && finger_b_touch;
   if (robot_holds && !holds && self->hand_.state() == HandState::opening) {

@@ -14,6 +14,7 @@
 #include "baton/handover/parameters.hpp"
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/trial.hpp"
+#include "passing_impedance.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/renamed_panda.hpp"
 
@@ -334,78 +335,20 @@ TEST(Physics, APersonWhoLetsGoWhileTheHandIsStillOpenDropsTheRod) {
   EXPECT_EQ(trial.world().truth().holder, RodHolder::none);
 }
 
-// A person who holds on and whose hand drifts slowly (a few cm, periods of seconds): the
-// admittance of eq. 11 yields to the pull, F − F_des = K_eq,f (p_target − p_tf) (eq. 13–15). Per
-// axis, the least-squares slope of the skill's contact force estimate (less F_des) against the
-// true tool deflection over the passing phase's last 5 s; the lift and its probes are off (they
-// change F_des while the person holds on). Returns the slopes [N/m] and the deflections' standard
-// deviations [m].
-std::pair<Vector3, Vector3> passing_stiffness(const WorldFactory& factory,
-                                              const handover::Parameters& params) {
-  TrialSpec spec = load_trial(kModels / "scenarios" / "giver_hold_forever.yaml");
-  Scenario& s = spec.stages.front();
-  s.human.drift_amplitude = 0.04;
-  s.human.drift_period = 3.0;
-  s.human.tremor_amplitude = 0.0;
-  Trial trial(*panda(), spec, params, factory);
-  double contact = -1.0;
-  Vector3 p_target = Vector3::Zero();
-  std::array<std::vector<double>, 3> force, deflection;
-  while (trial.step()) {
-    const double t = trial.time();
-    if (trial.skill().state() != handover::State::passing_receive) continue;
-    if (contact < 0.0) contact = t;
-    if (t - contact < 0.5) p_target = trial.world().truth().tool.p;  // the passing target
-    if (t < contact + params.passing_timeout - 5.0) continue;
-    const Vector3 d = p_target - trial.world().truth().tool.p;
-    for (int i = 0; i < 3; ++i) {
-      force[i].push_back(trial.output().contact_force[i] - trial.output().desired_force[i]);
-      deflection[i].push_back(d[i]);
-    }
-  }
-  const TrialSummary& summary = trial.finish();
-  std::printf("[ physics  ] passing-stiffness trial: %s after %.3f s, %zu samples\n",
-              summary.success ? "success" : summary.failure->c_str(), summary.duration_s,
-              force[0].size());
-  Vector3 k = Vector3::Zero(), spread = Vector3::Zero();
-  for (int i = 0; i < 3 && !force[i].empty(); ++i) {
-    const auto n = static_cast<double>(force[i].size());
-    double mf = 0, md = 0;
-    for (std::size_t j = 0; j < force[i].size(); ++j) {
-      mf += force[i][j] / n;
-      md += deflection[i][j] / n;
-    }
-    double sdf = 0, sdd = 0;
-    for (std::size_t j = 0; j < force[i].size(); ++j) {
-      sdf += (deflection[i][j] - md) * (force[i][j] - mf);
-      sdd += (deflection[i][j] - md) * (deflection[i][j] - md);
-    }
-    k[i] = sdf / sdd;
-    spread[i] = std::sqrt(sdd / n);
-  }
-  return {k, spread};
-}
-
-TEST(Physics, PassingHasTheStiffnessOfEquation15PerAxis) {
+TEST(Physics, PassingIsTheImpedanceOfEquation15PerAxis) {
+  // A person who holds on and whose hand drifts slowly (passing_impedance.hpp): per axis, the
+  // stiffness of eq. 15 and the damping D_eq,f of the same weighted least squares, within 10 %.
   handover::Parameters params;
-  params.robot_to_human = false;
-  params.release.lift_rate = 0.0;
-  params.release.probe_time = 10.0;  // longer than the passing timeout: no probe
-  const Vector3 k_eq = params.passing.equivalent_stiffness_force();
-  const auto [k, spread] = passing_stiffness(mujoco_world_factory(kUrdf), params);
+  const PassingImpedance fit =
+      passing_impedance(*panda(), kModels, params, mujoco_world_factory(kUrdf));
+  print_impedance("physics  ", fit, params.passing);
+  ASSERT_GT(fit.samples, 30000u) << fit.outcome;
+  const Vector3 k = params.passing.equivalent_stiffness_force();
+  const Vector3 d = params.passing.equivalent_damping_force();
   for (int i = 0; i < 3; ++i) {
-    std::printf(
-        "[ physics  ] passing stiffness axis %d: %.1f N/m, eq. 15 %.1f N/m (deflection "
-        "std %.4f m)\n",
-        i, k[i], k_eq[i], spread[i]);
-  }
-  GTEST_SKIP() << "known failure (docs/physics.md): with the person's arm tracked (the skill's "
-                  "avoidance rows on) this trial ends as 'contact force above 20 N' before the "
-                  "window; before that, 243 / 88 / 205 N/m against eq. 15's 200 / 70 / 170 N/m "
-                  "(x, y, z), 1.2-1.25 times stiffer; not explained yet";
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_GT(spread[i], 0.002) << "axis " << i << ": the drift did not move the hand";
-    EXPECT_NEAR(k[i], k_eq[i], 0.1 * k_eq[i]) << "axis " << i;
+    EXPECT_GT(fit.spread[i], 0.002) << "axis " << i << ": the drift did not move the hand";
+    EXPECT_NEAR(fit.stiffness[i], k[i], 0.1 * k[i]) << "axis " << i;
+    EXPECT_NEAR(fit.damping[i], d[i], 0.1 * d[i]) << "axis " << i;
   }
 }
 

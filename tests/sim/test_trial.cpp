@@ -11,6 +11,7 @@
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/recorder.hpp"
 #include "baton/sim/trial.hpp"
+#include "passing_impedance.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/expect_error.hpp"
 
@@ -356,13 +357,7 @@ TEST(Trial, PassingHasTheStiffnessOfEquation15InTheWorld) {
   // bias-tared wrench estimate against the true tool pose, averaged over the last second before the
   // timeout. The lift's ramp and its probes (docs/handover.md) change the weight expected while
   // the person holds on, so the pose never settles: they are off here, to measure the passing
-  // phase's stiffness itself (before, a probe's lower share of F_des, left out of the ratio, gave
-  // 236 N/m).
-  GTEST_SKIP() << "known failure (issue 13): the 236 N/m measured before came from a load probe's "
-                  "lower share of F_des left out of the ratio (the test now reads s·F_des from "
-                  "SkillOutput::desired_force); with the lift and its probes off the settled ratio "
-                  "is still 184.6 N/m against 170, and F_x has the opposite sign of eq. 13 — not "
-                  "explained yet";
+  // phase's stiffness itself.
   handover::Parameters params = parameters();
   params.release.lift_rate = 0.0;
   params.release.probe_time = 10.0;  // longer than the passing timeout
@@ -396,6 +391,23 @@ TEST(Trial, PassingHasTheStiffnessOfEquation15InTheWorld) {
   ASSERT_LT(deflection.z(), -0.005) << deflection.transpose();
   EXPECT_NEAR((force.z() - lifted) / deflection.z(), k_eq.z(), 0.05 * k_eq.z())
       << "F " << force.transpose() << " N, deflection " << deflection.transpose() << " m";
+}
+
+TEST(Trial, PassingIsTheImpedanceOfEquation15PerAxis) {
+  // A person who holds on and whose hand drifts slowly (passing_impedance.hpp): per axis, the
+  // stiffness of eq. 15 and the damping D_eq,f of the same weighted least squares, within 10 %.
+  handover::Parameters params;
+  const PassingImpedance fit =
+      passing_impedance(panda(), kModels, params, kinematic_world_factory());
+  print_impedance("kinematic", fit, params.passing);
+  ASSERT_GT(fit.samples, 30000u) << fit.outcome;
+  const Vector3 k = params.passing.equivalent_stiffness_force();
+  const Vector3 d = params.passing.equivalent_damping_force();
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(fit.spread[i], 0.002) << "axis " << i << ": the drift did not move the hand";
+    EXPECT_NEAR(fit.stiffness[i], k[i], 0.1 * k[i]) << "axis " << i;
+    EXPECT_NEAR(fit.damping[i], d[i], 0.1 * d[i]) << "axis " << i;
+  }
 }
 
 TEST(Trial, GivingHoldsTheHandWhereTheReceiverTookIt) {

@@ -111,6 +111,11 @@ struct PassingParameters {
   expr::Vector3 equivalent_stiffness_force() const;
   /// K_eq,m = C_m⁻¹ (w_r k_r)/(w_m k_m) (eq. 15) [N·m/rad].
   expr::Vector3 equivalent_stiffness_moment() const;
+  /// D_eq,f = C_f⁻¹ (w_t + w_f)/(w_f k_f) [N·s/m]: the damping of the same impedance, which eq.
+  /// 13–15 leave out because they hold the hand still. While it moves at v, the QP's weighted
+  /// least-squares velocity v = −(w_t k_t e_p + w_f k_f C_f (F − F_des))/(w_t + w_f) gives
+  /// F − F_des = K_eq,f (p_target − p_tf) − D_eq,f v (docs/conventions.md §3).
+  expr::Vector3 equivalent_damping_force() const;
 };
 
 /// Passing (eq. 9–12): the pose held at the captured target plus force and moment admittance,
