@@ -111,6 +111,8 @@ void Parameters::validate(std::string_view source) const {
            "s (and at most grasp.closing_time)");
   in_range(source, "grasp.capture_distance", grasp.capture_distance, 0.0, false, 0.2, "m");
   in_range(source, "reaching.lost_timeout", object_lost_timeout, 0.0, false, 60.0, "s");
+  in_range(source, "reaching.lost_near_distance", object_lost_near_distance, 0.0, true, 2.0, "m");
+  in_range(source, "reaching.lost_near_timeout", object_lost_near_timeout, 0.0, false, 60.0, "s");
   gain("passing.gain_translation", passing.gain_translation);
   gain("passing.gain_rotation", passing.gain_rotation);
   gain("passing.gain_force", passing.gain_force);
@@ -280,7 +282,9 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"min_duration", d(p.reach_min_duration)},
         {"approach_speed", d(p.reach_approach_speed)},
         {"contact_depth", d(p.reach_contact_depth)},
-        {"lost_timeout", d(p.object_lost_timeout)}}},
+        {"lost_timeout", d(p.object_lost_timeout)},
+        {"lost_near_distance", d(p.object_lost_near_distance)},
+        {"lost_near_timeout", d(p.object_lost_near_timeout)}}},
       {"approach",
        {{"shaped", flag(p.approach.shaped)},
         {"far_speed", d(p.approach.far_speed)},

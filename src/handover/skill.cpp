@@ -756,11 +756,13 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         intent_anchor = object_at;
         anchored = true;
       }
-      if (entering.update(
-              inside && !holding && !dropped && !awaiting_new_offer && in.hand == HandState::open &&
-                  (seen_outside ||
-                   (anchored && (object_at - intent_anchor).norm() >= params.intent_motion)),
-              t, params.intent_enter_time)) {
+      // The object seen lately (not the filter's last value of a rod lost from view: reaching
+      // for it would give up again at once, object_lost_timeout being already past).
+      if (entering.update(inside && t - last_seen <= params.object_lost_timeout && !holding &&
+                              !dropped && !awaiting_new_offer && in.hand == HandState::open &&
+                              (seen_outside || (anchored && (object_at - intent_anchor).norm() >=
+                                                                params.intent_motion)),
+                          t, params.intent_enter_time)) {
         enter(State::reaching, Reason::object_entered_workspace, t);
         leaving.reset();
         drop_detector.reset();
@@ -802,7 +804,10 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         }
       } else if (leaving.update(outside, t, params.intent_leave_time)) {
         go_idle(Reason::object_left_workspace, t, in.q);
-      } else if (!in.object.valid && t - last_seen > params.object_lost_timeout) {
+      } else if (!in.object.valid &&
+                 t - last_seen > ((tool.p - aim.p).norm() < params.object_lost_near_distance
+                                      ? params.object_lost_near_timeout
+                                      : params.object_lost_timeout)) {
         // Lost while reaching (occluded by the robot itself, a dropout): still an offer once seen
         // again, as it was before the loss, not a rod merely held within reach.
         go_idle(Reason::object_lost, t, in.q);

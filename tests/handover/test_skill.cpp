@@ -242,6 +242,47 @@ TEST(HandoverSkill, LostTrackerReturnsToIdle) {
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::object_lost);
 }
 
+TEST(HandoverSkill, AnObjectHiddenByTheHandClosingInIsStillReachedAndTouched) {
+  // The robot's own arm hides the rod from the tracker in the last 20 cm: the reach goes on
+  // towards where it was last seen (reaching.lost_near_timeout), and touching it starts passing.
+  Harness h;
+  h.offer();
+  ASSERT_TRUE(h.run_until(0.1, State::reaching));
+  const double near = h.skill_.parameters().object_lost_near_distance;
+  ASSERT_TRUE(
+      h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.2; }));
+  ASSERT_LT(0.2, near);
+  h.visible = false;
+  bool idle = false;
+  ASSERT_TRUE(h.run(4.0, [&](const SkillOutput& o) {
+    idle = idle || o.state == State::idle;
+    return (h.tool().p - h.object_.p).norm() < 0.015;
+  }));
+  EXPECT_FALSE(idle);
+  h.contact = Vector3(-2.0, 0.0, 0.5);
+  EXPECT_TRUE(h.run_until(0.5, State::passing_receive));
+}
+
+TEST(HandoverSkill, AnObjectHiddenForTooLongIsGivenUpOnceAndReachedWhenSeenAgain) {
+  // Hidden near the hand beyond reaching.lost_near_timeout: the skill goes idle and stays there
+  // (the filter's last value of an unseen object is no offer) until the object is seen again.
+  Harness h;
+  h.offer();
+  ASSERT_TRUE(h.run_until(0.1, State::reaching));
+  ASSERT_TRUE(
+      h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.2; }));
+  h.visible = false;
+  const double timeout = h.skill_.parameters().object_lost_near_timeout;
+  ASSERT_FALSE(h.run_until(timeout - 0.1, State::idle));
+  ASSERT_TRUE(h.run_until(0.2, State::idle));
+  EXPECT_EQ(h.skill_.transitions().back().reason, Reason::object_lost);
+  const std::size_t transitions = h.skill_.transitions().size();
+  EXPECT_FALSE(h.run_until(2.0, State::reaching));
+  EXPECT_EQ(h.skill_.transitions().size(), transitions);  // no idle ↔ reaching chatter
+  h.visible = true;
+  EXPECT_TRUE(h.run_until(0.5, State::reaching));
+}
+
 // Reaches the offered object and touches it: passing(receive) starts, the hand closes.
 void reach_and_touch(Harness& h) {
   h.offer();
