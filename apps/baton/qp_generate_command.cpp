@@ -43,17 +43,25 @@ double gauss(Rng& rng, double sigma) {
   return std::normal_distribution<double>(0.0, sigma)(rng);
 }
 
-// The Panda's tool and elbow (link 4) poses with their geometric Jacobians (base frame; linear
-// rows first), from one compiled plan.
-class PandaKinematics {
+// The arm's tool and elbow poses with their geometric Jacobians (base frame; linear rows first),
+// from one compiled plan. The links come from the robot's description: its tool, and as the elbow
+// the child link of the middle actuated joint (the Panda's link 4); the sequences start from its
+// ready configuration. The families are written for a 7-joint arm.
+class ArmKinematics {
  public:
-  explicit PandaKinematics(const model::RobotModel& robot)
+  explicit ArmKinematics(const model::RobotModel& robot)
       : lower_(robot.position_lower()),
         upper_(robot.position_upper()),
-        speed_(robot.velocity_limits()) {
+        speed_(robot.velocity_limits()),
+        ready_(robot.description().ready) {
+    if (robot.num_joints() != 7) {
+      throw Error("robot '" + robot.name() +
+                  "': the instance families are for a 7-joint arm, it has " +
+                  std::to_string(robot.num_joints()));
+    }
     expr::PlanBuilder builder(robot.joint_variables());
-    tool_ = builder.add(robot.pose(model::kPandaToolLink));
-    elbow_ = builder.add(robot.pose("panda_link4"));
+    tool_ = builder.add(robot.pose(robot.description().tool));
+    elbow_ = builder.add(robot.pose(robot.joints()[robot.joints().size() / 2].child_link));
     plan_ = builder.compile();
   }
   void at(const Eigen::VectorXd& q) {
@@ -65,6 +73,7 @@ class PandaKinematics {
   Eigen::Matrix<double, 6, 7> elbow_jacobian() const { return plan_.jacobian(elbow_); }
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
+  const Eigen::VectorXd& ready() const { return ready_; }
   // The velocity box of the files (FORMAT: lb = max(−q̇_max, K(q_min − q)), …).
   void box(const Eigen::VectorXd& q, qp::Problem& p) const {
     p.lb.resize(7);
@@ -79,7 +88,7 @@ class PandaKinematics {
  private:
   expr::Plan plan_;
   expr::Output<expr::Frame> tool_, elbow_;
-  Eigen::VectorXd lower_, upper_, speed_;
+  Eigen::VectorXd lower_, upper_, speed_, ready_;
 };
 
 void add_row(qp::Problem& p, const Eigen::Matrix<double, 1, 7>& row, double b, double w) {
@@ -133,7 +142,7 @@ const char* name_of(Family f) {
 //   limit: tool position (1), rotation (0.5);
 //   mixed: as limit, plus hard rows — no spin about the tool's z axis (equality), tool
 //          z-velocity ≤ 0.3 m/s, elbow z-velocity ≥ −0.2 m/s.
-qp::Problem family_problem(Family family, const PandaKinematics& k, const Eigen::VectorXd& q,
+qp::Problem family_problem(Family family, const ArmKinematics& k, const Eigen::VectorXd& q,
                            const std::vector<double>& b) {
   qp::Problem p = panda_problem();
   const Eigen::Matrix<double, 6, 7> J = k.tool_jacobian();
@@ -244,7 +253,7 @@ qp::Settings dual_only() {
 }
 
 // A configuration drawn inside the joint limits (a margin of 5 % of each range).
-Eigen::VectorXd random_configuration(Rng& rng, const PandaKinematics& k) {
+Eigen::VectorXd random_configuration(Rng& rng, const ArmKinematics& k) {
   Eigen::VectorXd q(7);
   for (int i = 0; i < 7; ++i) {
     const double margin = 0.05 * (k.upper()[i] - k.lower()[i]);
@@ -253,7 +262,7 @@ Eigen::VectorXd random_configuration(Rng& rng, const PandaKinematics& k) {
   return q;
 }
 
-qp::InstanceFile cold_family(Family family, PandaKinematics& k, int count, Rng& rng) {
+qp::InstanceFile cold_family(Family family, ArmKinematics& k, int count, Rng& rng) {
   qp::InstanceFile file{name_of(family), "cold", 0.0, {}};
   const int m = rows_of(family);
   qp::Solver fast(qp::Dimensions{7, m, 3}), dual(qp::Dimensions{7, m, 3}, dual_only());
@@ -294,11 +303,11 @@ Eigen::Vector3d orientation_error(const Eigen::Matrix3d& R, const Eigen::Matrix3
 // (0.5 Hz) and an orientation swinging by ±0.3 rad about the base z axis, q integrated with each
 // solution. limit_seq starts near the limits of joints 2, 4 and 6 and its target pulls across
 // them; pass_seq's admittance rows follow a smooth "force" signal.
-qp::InstanceFile sequence_family(Family family, PandaKinematics& k, int count, Rng& rng) {
+qp::InstanceFile sequence_family(Family family, ArmKinematics& k, int count, Rng& rng) {
   qp::InstanceFile file{std::string(name_of(family)) + "_seq", "seq", kDt, {}};
   const int m = rows_of(family);
   qp::Solver fast(qp::Dimensions{7, m, 3}), dual(qp::Dimensions{7, m, 3}, dual_only());
-  Eigen::VectorXd q = model::panda_ready_configuration();
+  Eigen::VectorXd q = k.ready();
   for (int i = 0; i < 7; ++i)
     q[i] += gauss(rng, 0.1);
   if (family == Family::limit) {
@@ -397,7 +406,7 @@ int bench_qp_generate(const std::filesystem::path& out, int count, int sequence_
   std::filesystem::create_directories(out, ec);
   if (ec) throw Error(out.string() + ": cannot create the output folder (" + ec.message() + ")");
   const model::RobotModel robot = model::RobotModel::panda(models_dir());
-  PandaKinematics kinematics(robot);
+  ArmKinematics kinematics(robot);
   const std::vector<std::string> comment = {
       "generated by `baton bench qp-generate` from the shipped Panda (models/panda), seed " +
           std::to_string(seed),

@@ -4,12 +4,22 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
+#include <utility>
 
 namespace baton::handover {
 namespace {
 
 constexpr double kDt = 1e-3;
-constexpr std::string_view kTool = model::kPandaToolLink;
+
+// The wrist and the elbow of PhaseBenchmark::clearance_rows: the child links of the last and of
+// the middle actuated joint.
+std::string wrist_link(const model::RobotModel& robot) {
+  return robot.joints().back().child_link;
+}
+std::string elbow_link(const model::RobotModel& robot) {
+  return robot.joints()[robot.joints().size() / 2].child_link;
+}
 
 }  // namespace
 
@@ -23,9 +33,14 @@ struct PhaseBenchmark::Inputs {
 
 PhaseBenchmark::PhaseBenchmark(const std::filesystem::path& models_dir, Phase phase,
                                const Extend& extend)
-    : phase_(phase), robot_(model::RobotModel::panda(models_dir)) {
+    : PhaseBenchmark(model::RobotModel::panda(models_dir), phase, extend) {}
+
+PhaseBenchmark::PhaseBenchmark(model::RobotModel robot, Phase phase, const Extend& extend)
+    : phase_(phase), robot_(std::move(robot)) {
+  const model::RobotDescription& description = robot_.description();
+  ready_ = description.ready;
   spec_ = std::make_unique<task::TaskSpec>(robot_);
-  const expr::FrameExpr tool = robot_.pose(kTool);
+  const expr::FrameExpr tool = robot_.pose(description.tool);
   spec_->add_group("phase");
   if (phase == Phase::reaching) {
     add_reaching(*spec_, tool, ReachingParameters{}, "phase");
@@ -49,14 +64,14 @@ PhaseBenchmark::PhaseBenchmark(const std::filesystem::path& models_dir, Phase ph
     controller_->set_input(controller_->input_scalar(PassingInputs::desired_share), 1.0);
   }
   poses_.resize(static_cast<std::size_t>(robot_.num_links()));
-  tool_link_ = robot_.link_index(kTool);
+  tool_link_ = robot_.link_index(description.tool);
   reset();
 }
 
 PhaseBenchmark::~PhaseBenchmark() = default;
 
 void PhaseBenchmark::reset() noexcept {
-  q_ = model::panda_ready_configuration();
+  q_ = ready_;
   step_ = 0;
   controller_->reset();
   robot_.forward_kinematics(q_, poses_);
@@ -74,7 +89,7 @@ void PhaseBenchmark::prepare() noexcept {
     // trajectory is re-planned from the current tool pose at the tracker's 25 Hz; every 3 s the
     // motion starts over at the ready pose.
     if (step_ % 3000 == 0 && step_ > 0) {
-      q_ = model::panda_ready_configuration();
+      q_ = ready_;
       controller_->reset();
     }
     if (step_ % 40 == 0) {
@@ -115,12 +130,13 @@ control::Status PhaseBenchmark::update() noexcept {
 PhaseBenchmark::Extend PhaseBenchmark::clearance_rows(int registered) {
   return [registered](task::TaskSpec& spec, const expr::FrameExpr& tool) {
     const model::RobotModel& robot = spec.robot();
-    const expr::VectorExpr points[3] = {expr::origin(tool), expr::origin(robot.pose("panda_link7")),
-                                        expr::origin(robot.pose("panda_link4"))};
-    const Eigen::VectorXd ready = model::panda_ready_configuration();
-    const expr::Vector3 at_ready[3] = {robot.link_pose("panda_grasp_centre", ready).p,
-                                       robot.link_pose("panda_link7", ready).p,
-                                       robot.link_pose("panda_link4", ready).p};
+    const model::RobotDescription& description = robot.description();
+    const std::string links[3] = {description.tool, wrist_link(robot), elbow_link(robot)};
+    const expr::VectorExpr points[3] = {expr::origin(tool), expr::origin(robot.pose(links[1])),
+                                        expr::origin(robot.pose(links[2]))};
+    const expr::Vector3 at_ready[3] = {robot.link_pose(links[0], description.ready).p,
+                                       robot.link_pose(links[1], description.ready).p,
+                                       robot.link_pose(links[2], description.ready).p};
     std::mt19937 rng(7);
     std::normal_distribution<double> gauss(0.0, 1.0);
     std::uniform_real_distribution<double> unif(0.02, 0.08);

@@ -1,8 +1,10 @@
 #pragma once
 // Private to the library (src/, not installed). Reference workloads for timing one control cycle:
 // the paper's reaching spec (eq. 5–8) and passing spec (eq. 9–12), each with the joint-limit box,
-// on the Panda, driven along a realistic closed-loop motion (q += q̇·dt). Used by
-// bench/bench_handover_phases.cpp and `baton bench control`.
+// on a robot with a description (the shipped Panda by default), driven along a realistic
+// closed-loop motion (q += q̇·dt). Every link and the start configuration come from the robot's
+// description, none by name. Used by bench/bench_handover_phases.cpp, bench_handover_scaling.cpp
+// and `baton bench control`.
 
 #include <filesystem>
 #include <functional>
@@ -22,11 +24,17 @@ class PhaseBenchmark {
   /// Adds rows to the phase's spec before it is compiled (the scaling benchmark's extra rows).
   using Extend = std::function<void(task::TaskSpec& spec, const expr::FrameExpr& tool)>;
 
+  /// On the shipped Panda (models_dir/panda).
   PhaseBenchmark(const std::filesystem::path& models_dir, Phase phase, const Extend& extend = {});
+  /// On `robot`, which must carry a robot description (its tool controlled, its ready
+  /// configuration the start); throws baton::Error if it has none.
+  PhaseBenchmark(model::RobotModel robot, Phase phase, const Extend& extend = {});
   /// The scaling workload's extra rows: `registered` soft inequality rows "clearance<k>", planes
-  /// n·p ≥ level on the tool, the wrist (link 7) and the elbow (link 4) origins, each plane
-  /// 2–8 cm from its point at the ready pose (seed 7; gain 10 1/s, weight 100), so that the reach
-  /// moves towards many of them and the rows that take part bind or come close.
+  /// n·p ≥ level on the origins of the tool, the wrist (the child link of the last actuated joint;
+  /// the Panda's link 7) and the elbow (the child link of actuated joint ⌊n/2⌋ + 1 of n; the
+  /// Panda's link 4), each plane 2–8 cm from its point at the ready configuration (seed 7; gain
+  /// 10 1/s, weight 100), so that the reach moves towards many of them and the rows that take
+  /// part bind or come close.
   static Extend clearance_rows(int registered);
   ~PhaseBenchmark();
 
@@ -55,6 +63,7 @@ class PhaseBenchmark {
   std::unique_ptr<task::TaskSpec> spec_;
   std::unique_ptr<control::Controller> controller_;
   std::unique_ptr<Inputs> inputs_;
+  Eigen::VectorXd ready_;  // the description's ready configuration, where the motion starts
   Eigen::VectorXd q_;
   std::vector<expr::Frame> poses_;
   int tool_link_ = 0;

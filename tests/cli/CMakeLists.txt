@@ -2,7 +2,7 @@ if(NOT TARGET baton_cli)
   return()
 endif()
 # CLI smoke tests: every subcommand's help, a demo, a tiny campaign and its merge, each exit
-# status of the README ("The command line"), and the reproducers of bad input of issue 16.
+# status of the README ("The command line"), and bad input of every kind the CLI refuses.
 # baton_cli_test(<name> <status> <regex> [IN <dir>] COMMAND <args...>): `baton <args>` must exit
 # with <status> and print something matching <regex>.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect.sh)
@@ -157,3 +157,8 @@ baton_cli_test(qp_generated_solve 0 "mixed_seq" COMMAND bench qp ${work}/qp/reac
   ${work}/qp/mixed_seq.txt.gz ${work}/qp/rand_n25_m20.txt.gz)
 set_tests_properties(cli.qp_generate PROPERTIES FIXTURES_SETUP qp_generated)
 set_tests_properties(cli.qp_generated_solve PROPERTIES FIXTURES_REQUIRED qp_generated)
+# The benchmark workloads on a renamed copy of the Panda (renamed_robot.sh): the same instances,
+# no failed cycle.
+add_test(NAME cli.renamed_robot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/renamed_robot.sh
+  $<TARGET_FILE:baton_cli> ${work}/renamed_robot ${models})
+set_tests_properties(cli.renamed_robot PROPERTIES LABELS cli TIMEOUT 300)

@@ -5,9 +5,11 @@
 #include <numbers>
 #include <random>
 
-#include "handover/phase_benchmark.hpp"
+#include "baton/error.hpp"
 #include "baton/handover/phases.hpp"
+#include "handover/phase_benchmark.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/renamed_panda.hpp"
 
 namespace baton::handover {
 namespace {
@@ -200,6 +202,39 @@ TEST(PhaseBenchmarkWorkloads, RunWithoutAllocationOrFailure) {
     }
     EXPECT_EQ(allocations, 0u);
   }
+}
+
+// The workloads take the tool, the wrist, the elbow and the start from the robot's description,
+// no link by name: a copy of the Panda with every name changed (tests/support/renamed_panda.hpp)
+// runs the same motion as the Panda, also with the scaling workload's clearance rows.
+TEST(PhaseBenchmarkWorkloads, ARenamedPandaRunsThePandasMotion) {
+  const test::RenamedPanda files = test::write_renamed_panda(
+      kModels, std::filesystem::path(BATON_BINARY_DIR) / "tests" / "renamed_panda_handover");
+  model::LoadOptions options;
+  options.description = files.description;
+  const model::RobotModel renamed = model::RobotModel::load(files.urdf, files.limits, options);
+  ASSERT_EQ(renamed.description().tool, "gripper_tcp");
+  const auto clearance = PhaseBenchmark::clearance_rows(30);
+  for (const auto phase : {PhaseBenchmark::Phase::reaching, PhaseBenchmark::Phase::passing}) {
+    for (const bool extended : {false, true}) {
+      const PhaseBenchmark::Extend extend = extended ? clearance : PhaseBenchmark::Extend{};
+      PhaseBenchmark panda(kModels, phase, extend);
+      PhaseBenchmark arm(renamed, phase, extend);
+      ASSERT_EQ(arm.controller().num_rows(), panda.controller().num_rows());
+      for (int i = 0; i < 3500; ++i) {
+        ASSERT_EQ(panda.step(), control::Status::ok) << "cycle " << i;
+        ASSERT_EQ(arm.step(), control::Status::ok) << "cycle " << i;
+      }
+      EXPECT_GT((panda.q() - model::panda_ready_configuration()).norm(), 0.05);
+      EXPECT_LT((arm.q() - panda.q()).norm(), 1e-9) << "extended " << extended;
+    }
+  }
+}
+
+TEST(PhaseBenchmarkWorkloads, NeedARobotDescription) {
+  const model::RobotModel bare = model::RobotModel::load(kModels / "panda" / "panda.urdf",
+                                                         kModels / "panda" / "panda_limits.yaml");
+  EXPECT_THROW(PhaseBenchmark(bare, PhaseBenchmark::Phase::reaching), Error);
 }
 
 }  // namespace
