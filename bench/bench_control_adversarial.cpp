@@ -1,4 +1,4 @@
-// Worst-case Controller::update() over adversarial inputs (issue 16; cases in
+// Worst-case Controller::update() over adversarial inputs (cases in
 // control_adversarial.hpp: huge, tiny, NaN/Inf and absurd inputs, joint positions far out of range,
 // a degenerate hard row at a near-singular configuration, every bound active, a sweep into QP
 // overflow). Each benchmark runs one case's cycle sequence over and over (restarting it every

@@ -1,7 +1,7 @@
 // One control cycle of the reaching spec plus N registered soft inequality rows of which A are
 // switched on, a different window every cycle: the workload of `baton bench control`'s "scaling"
 // entries (apps/baton/bench_control_command.cpp), as a Google Benchmark for profiling one entry.
-// Arguments: N registered, A switched on. Issue 12's target: median ≤ 1.5 µs + 0.1 µs × A.
+// Arguments: N registered, A switched on. Target: median ≤ 1.5 µs + 0.1 µs × A.
 #include <string>
 #include <vector>
 

@@ -3,7 +3,7 @@
 // 100 control steps (0.1 s simulated) are timed on their own; the counters are the real-time
 // factor (simulated s per wall s) of the whole trial, the median of the 0.1 s chunks' factors, and
 // `rtf_p99`, the factor that 99 % of the chunks reach or beat (the 99th percentile of the chunks'
-// wall time). Target (issue 11): ≥ 20 × real time. A second benchmark times the world alone (the
+// wall time). Target: ≥ 20 × real time. A second benchmark times the world alone (the
 // command of a recorded trial replayed, no skill), which is what the physics costs.
 #include <benchmark/benchmark.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Adversarial inputs for Controller::update() (issue 16): a Panda spec with soft and hard targets,
+// Adversarial inputs for Controller::update(): a Panda spec with soft and hard targets,
 // soft and hard bounds, a measurement row and input channels that scale rows, driven through
 // cases that each stress one path — huge and tiny inputs, NaN/Inf, magnitudes that cannot be
 // meant, joint positions far outside the range, a singular configuration with a degenerate hard

@@ -67,7 +67,7 @@ void place_start(HumanParams& h, const Vector3& position, Random& rng) {
 }
 
 // The person's timing, stiffness, tremor and drift over the ranges of docs/conventions.md §5.1,
-// drawn in the order of the random protocol before issue 10 (the sensors follow: vary_sensors).
+// drawn in the order of the random protocol of the earlier friendly world (the sensors follow: vary_sensors).
 void vary_timing(Scenario& s, Random& rng) {
   HumanParams& h = s.human;
   h.start_time = rng.uniform(0.3, 1.5);

@@ -36,7 +36,7 @@ void vary_sensors(Scenario& s, Random& rng) {
   w.bias_moment = rng.uniform(0.2, 1.0);
   w.force_noise = rng.uniform(0.3, 0.8);
   w.moment_noise = rng.uniform(0.03, 0.08);
-  // Added with issue 10 (drawn after the earlier ones, which keep their values).
+  // The evaluation world's sensor errors (drawn after the earlier ones, which keep their values).
   t.calibration_position = rng.uniform(0.0, 0.005) * random_direction(rng);
   t.calibration_rotation = rng.uniform(0.0, 1.0 * kDeg) * random_direction(rng);
   w.model_error_mass = rng.uniform(-0.5, 0.5);

@@ -1,4 +1,4 @@
-// The control step's hard bound and its real dt (issue 16): adversarial inputs end in a named
+// The control step's hard bound and its real dt: adversarial inputs end in a named
 // status with a braking command inside the limits, in bounded time and iterations; magnitudes that
 // cannot be meant are refused naming the input; the controller honours dt = 0.5, 1, 2 and 4 ms.
 

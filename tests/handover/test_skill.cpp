@@ -595,7 +595,7 @@ TEST(Parameters, YamlOverridesAndErrorsNameTheKey) {
   EXPECT_NE(error("wrench: {filter_cutoff: 900}").find("'wrench.filter_cutoff'"),
             std::string::npos);
   EXPECT_NE(error("reaching: [1, 2").find("not valid YAML"), std::string::npos);
-  // Magnitudes that cannot be meant (issue 16): the key and the range are named.
+  // Magnitudes that cannot be meant: the key and the range are named.
   EXPECT_NE(error("reaching: {weight_translation: 1e308}")
                 .find("'reaching.weight_translation' must be in (0, 1e+06]"),
             std::string::npos);

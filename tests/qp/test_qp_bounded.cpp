@@ -1,4 +1,4 @@
-// The solver's hard bound (issue 16): finite but huge data are rejected or reported as a numerical
+// The solver's hard bound: finite but huge data are rejected or reported as a numerical
 // failure naming the row, never a hang; every solve stays within Solver::iteration_bound(); the
 // answer is finite and inside the box whatever the data.
 
@@ -35,7 +35,7 @@ void expect_safe(const Problem& p, const Result& r) {
   }
 }
 
-// The reproducers of issue 16: 1e300 anywhere in J, b, w, A is named, with out_of_range.
+// Huge finite data: 1e300 anywhere in J, b, w, A is named, with out_of_range.
 TEST(Bounded, HugeFiniteDataIsRejectedWithItsPlace) {
   std::mt19937 rng(16);
   const Problem base = random_problem(rng, 7, 6, 1, 2, {});

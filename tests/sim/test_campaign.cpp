@@ -53,7 +53,7 @@ void expect_protocol_error(const std::string& yaml, std::initializer_list<const 
 }
 
 // The skill sees the rod offered: it starts outside the skill's default workspace, or (the
-// workspace contains the whole handover envelope since issue 13, and the person's hand may start
+// workspace contains the whole handover envelope, and the person's hand may start
 // inside it) the person's reach moves it well over the skill's intent motion (docs/handover.md).
 bool offered_from_start(const HumanParams& h) {
   const handover::Parameters skill;

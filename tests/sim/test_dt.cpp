@@ -1,4 +1,4 @@
-// The scenario's dt is the control period end to end (issue 16): the whole demo handover (both
+// The scenario's dt is the control period end to end: the whole demo handover (both
 // directions) at dt = 0.5, 1, 2 and 4 ms, with the world checking every command as a Panda does at
 // that period, has no limit violation. Before the skill passed dt to its controller, 2 ms gave
 // position violations and 0.5 ms thousands of acceleration and jerk violations.

@@ -107,7 +107,7 @@ TEST(InputChecks, ConfigurationsOutsideTheJointLimitsAreRejectedAtSetup) {
                {"retracting.configuration", "panda_joint1"});
 }
 
-// Positions that cannot be meant are refused at load (issue 16: an offer_position of 1e300 ran a
+// Positions that cannot be meant are refused at load (an offer_position of 1e300 would run a
 // trial to a timeout): the person's positions within 10 m of the base, hand.com within 0.5 m of
 // {tf}, in scenario files and in a protocol's offers.
 TEST(InputChecks, PositionsThatCannotBeMeantAreRejected) {

@@ -230,7 +230,7 @@ TEST(WrenchSensor, BiasIsFixedInTheSensorFrame) {
   const Wrench after = sensor.output();
   EXPECT_NEAR((after.force - motion.frame.R * before.force).norm(), 0.0, 1e-12);
   EXPECT_NEAR((after.moment - motion.frame.R * before.moment).norm(), 0.0, 1e-12);
-  // The bias model before issue 10 (fixed in {w}) does not turn.
+  // The earlier friendly world's bias model (fixed in {w}) does not turn.
   p.bias_frame = BiasFrame::world;
   WrenchSensor fixed(p, kDt, 3);
   fixed.step(Wrench{}, motion);

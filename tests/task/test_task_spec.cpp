@@ -94,7 +94,7 @@ TEST_F(TaskSpecTest, FeaturesAreColumns) {
 }
 
 // Magnitudes that cannot be meant are refused at setup with the range and the constraint named
-// (issue 16: weights of 1e308 made the QP overflow), and the refused constraint is not added.
+// (weights of 1e308 would make the QP overflow), and the refused constraint is not added.
 TEST_F(TaskSpecTest, GainsWeightsAndValuesOutsideTheirRangesAreRefused) {
   const expr::ScalarExpr e = expr::z(expr::origin(tool));
   const auto expect_refused = [&](const std::function<void()>& add, const std::string& what) {

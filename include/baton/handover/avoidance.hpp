@@ -1,5 +1,5 @@
 #pragma once
-// Collision avoidance of the handover skill (issue 13): inequality rows on capsule distances with
+// Collision avoidance of the handover skill: inequality rows on capsule distances with
 // a velocity damper (the eTaSL/Faverjon–Tournassoud form)
 //
 //   ḋ ≥ −ξ (d − d_s) / (d_i − d_s)
@@ -43,7 +43,7 @@ struct TrackedArm {
 
 /// The collision avoidance rows' parameters (docs/handover.md).
 struct AvoidanceParameters {
-  bool enabled = true;  ///< add the rows (off: the skill before issue 13's avoidance)
+  bool enabled = true;  ///< add the rows (off: the skill without avoidance)
   /// Robot–person: d_s kept from the person's hand and forearm [m], d_i [m], ξ [m/s].
   double safe_distance = 0.005;
   double influence_distance = 0.15;  ///< d_i robot–person [m]: see safe_distance

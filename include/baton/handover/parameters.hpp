@@ -35,7 +35,7 @@ struct Workspace {
 };
 
 /// The reach's speed shaped by the tool's proximity to the offered object, which the person's
-/// hand holds (issue 14; not in the paper): the set point's progress along the reaching
+/// hand holds (not in the paper): the set point's progress along the reaching
 /// trajectory is slowed so that it never moves faster than limit(d), d the distance of the set
 /// point (or the tool, the nearer) to the tracked object. Fast far from the person, slow near
 /// their hand, slower at contact (collaborative-robot practice: ≤ 0.25 m/s near a person's hand).
@@ -61,7 +61,7 @@ struct ApproachParameters {
   double limit(double d) const noexcept;
 };
 
-/// When the one-actuator hand closes on an offered object (issue 14). The paper closes it on
+/// When the one-actuator hand closes on an offered object. The paper closes it on
 /// contact, and it then takes the hand's whole closing time; anticipating, it starts closing when
 /// the predicted time to contact (the tool's distance to the object covered at the approach's
 /// proximity limit) is closing_time − after_contact, so that it closes as the palm arrives. A
@@ -79,8 +79,8 @@ struct GraspParameters {
 /// paper's where it gives them.
 struct Parameters {
   ReachingParameters reaching;      ///< eq. 5–8; Table 1 gains
-  ApproachParameters approach;      ///< the reach's speed near the person (issue 14)
-  GraspParameters grasp;            ///< when the hand closes (issue 14)
+  ApproachParameters approach;      ///< the reach's speed near the person
+  GraspParameters grasp;            ///< when the hand closes
   PassingParameters passing;        ///< eq. 9–12; Table 1 gains, C_f⁻¹, C_m⁻¹, F_des
   RetractingParameters retracting;  ///< §3.4; gain 3
   Workspace workspace;              ///< where an object counts as offered

@@ -352,7 +352,7 @@ struct CampaignSummary {
   std::size_t collisions = 0;              ///< collision events, summed over trials
   std::vector<std::size_t> missing;        ///< indices < info.offers without a row (partial merge)
 };
-/// Collaborative-robot comfort limits near a person (issue 14): the tool speed within 10 cm of
+/// Collaborative-robot comfort limits near a person: the tool speed within 10 cm of
 /// their hand and at the palm's contact with the rod they hold [m/s].
 inline constexpr double kSpeedNearHand = 0.25;   ///< within 10 cm of the hand [m/s]
 inline constexpr double kSpeedAtContact = 0.15;  ///< at the palm's contact with the rod [m/s]

@@ -113,7 +113,7 @@ struct TrackerParams {
 };
 
 /// The frame the wrench bias is fixed in: the sensor's (it turns with the flange, as on a robot)
-/// or {w} (the model before issue 10, kept to reproduce earlier results).
+/// or {w} (the earlier friendly world's model, kept to reproduce earlier results).
 enum class BiasFrame {
   sensor,  ///< fixed in the sensor frame (turns with the flange)
   world    ///< fixed in {w}
@@ -136,7 +136,7 @@ struct WrenchParams {
   double model_error_damping = 0.0;
   BiasFrame bias_frame = BiasFrame::sensor;  ///< the frame the bias is fixed in
   /// The hand's and the held rod's inertial force and moment in the wrench (true and measured);
-  /// false: their weight only (the quasi-static model before issue 10).
+  /// false: their weight only (the earlier friendly world's quasi-static model).
   bool inertia = true;
 };
 
