@@ -77,16 +77,17 @@ void print_table(const sim::CampaignSummary& s, const sim::Shard& shard) {
       i.world, i.reaching, i.bidirectional ? "bidirectional" : "human-to-robot",
       i.params.empty() ? "" : ", parameters " + i.params,
       i.replay.empty() ? "" : ", replay " + i.replay);
-  fmt::print("  trials                  {}\n", s.trials);
-  fmt::print("  successes               {} ({:.1f} % of {} the robot could win; {:.1f} % of all)\n",
-             s.successes, 100.0 * s.success_rate, s.trials - s.excluded,
-             100.0 * s.success_rate_all);
-  fmt::print("  dropped by the person   {} (no robot could win them; not counted)\n", s.excluded);
-  fmt::print("  failures                {}\n", s.trials - s.successes);
+  print_row("trials", fmt::format("{}", s.trials));
+  print_row("successes",
+            fmt::format("{} ({:.1f} % of {} the robot could win; {:.1f} % of all)", s.successes,
+                        100.0 * s.success_rate, s.trials - s.excluded, 100.0 * s.success_rate_all));
+  print_row("dropped by the person",
+            fmt::format("{} (no robot could win them; not counted)", s.excluded));
+  print_row("failures", fmt::format("{}", s.trials - s.successes));
   for (const auto& [reason, count] : s.failures_by_reason) {
     fmt::print("    {:>5}  {}\n", count, reason);
   }
-  fmt::print("  by region               trials  successes  (rate)   failures\n");
+  print_row("by region", "trials  successes  (rate)   failures");
   for (const char* name : {"near", "far", "low", "middle", "high", "right", "centre", "left"}) {
     const auto it = s.by_region.find(name);
     if (it == s.by_region.end()) continue;
@@ -101,29 +102,30 @@ void print_table(const sim::CampaignSummary& s, const sim::Shard& shard) {
         failures);
   }
   fmt::print("  successful trials only:\n");
-  fmt::print("  handover time [s]       {}\n", stats_line(s.handover_time_s, "s", 3));
-  fmt::print("    reach                 {}\n", stats_line(s.reach_time_s, "s", 3));
-  fmt::print("    closing               {}\n", stats_line(s.closing_time_s, "s", 3));
-  fmt::print("    both holding          {}\n", stats_line(s.holding_time_s, "s", 3));
-  fmt::print("    release               {}\n", stats_line(s.release_time_s, "s", 3));
-  fmt::print("  give time [s]           {}\n", stats_line(s.give_time_s, "s", 3));
-  fmt::print("  max contact force [N]   {}\n", stats_line(s.max_contact_force_n, "N", 2));
-  fmt::print("  mean contact force [N]  {}\n", stats_line(s.mean_contact_force_n, "N", 2));
-  fmt::print("  peak approach speed     {}\n", stats_line(s.peak_approach_speed_mps, "m/s", 3));
-  fmt::print("  ... within 10 cm of hand {}\n", stats_line(s.peak_speed_near_hand_mps, "m/s", 3));
-  fmt::print("  ... at contact          {}\n", stats_line(s.speed_at_contact_mps, "m/s", 3));
-  fmt::print(
-      "  over the speed limits   {} above {} m/s near the hand, {} above {} m/s at contact\n",
-      s.over_speed_near_hand, sim::kSpeedNearHand, s.over_speed_at_contact, sim::kSpeedAtContact);
-  fmt::print("  both hold the rod [s]   {}\n", stats_line(s.both_hold_time_s, "s", 3));
-  fmt::print(
-      "  limit violations        position {}, velocity {}, acceleration {}, jerk {}, rejected {} "
-      "(in {} trials)\n",
-      s.violations.position, s.violations.velocity, s.violations.acceleration, s.violations.jerk,
-      s.violations.rejected, s.trials_with_violations);
-  fmt::print("  collisions              {}\n", s.collisions);
+  print_row("handover time [s]", stats_line(s.handover_time_s, "s", 3));
+  print_row("  reach", stats_line(s.reach_time_s, "s", 3));
+  print_row("  closing", stats_line(s.closing_time_s, "s", 3));
+  print_row("  both holding", stats_line(s.holding_time_s, "s", 3));
+  print_row("  release", stats_line(s.release_time_s, "s", 3));
+  print_row("give time [s]", stats_line(s.give_time_s, "s", 3));
+  print_row("max contact force [N]", stats_line(s.max_contact_force_n, "N", 2));
+  print_row("mean contact force [N]", stats_line(s.mean_contact_force_n, "N", 2));
+  print_row("peak approach speed", stats_line(s.peak_approach_speed_mps, "m/s", 3));
+  print_row("... near hand (10 cm)", stats_line(s.peak_speed_near_hand_mps, "m/s", 3));
+  print_row("... at contact", stats_line(s.speed_at_contact_mps, "m/s", 3));
+  print_row("over the speed limits",
+            fmt::format("{} above {} m/s near the hand, {} above {} m/s at contact",
+                        s.over_speed_near_hand, sim::kSpeedNearHand, s.over_speed_at_contact,
+                        sim::kSpeedAtContact));
+  print_row("both hold the rod [s]", stats_line(s.both_hold_time_s, "s", 3));
+  print_row("limit violations",
+            fmt::format("position {}, velocity {}, acceleration {}, jerk {}, rejected {} (in {} "
+                        "trials)",
+                        s.violations.position, s.violations.velocity, s.violations.acceleration,
+                        s.violations.jerk, s.violations.rejected, s.trials_with_violations));
+  print_row("collisions", fmt::format("{}", s.collisions));
   if (!s.missing.empty() && shard.whole()) {
-    fmt::print("  missing trials          {} (of {})\n", s.missing.size(), i.offers);
+    print_row("missing trials", fmt::format("{} (of {})", s.missing.size(), i.offers));
   }
 }
 

@@ -3,11 +3,14 @@
 // 0 success, 1 bad input (the option, file or key named), 2 a trial, campaign or benchmark that
 // ran and failed.
 
+#include <fmt/format.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "baton/handover/parameters.hpp"
@@ -25,6 +28,18 @@ namespace baton::app {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 1;
 inline constexpr int kExitFailed = 2;
+
+/// The label column of the terminal tables (simulate, demo, campaign): two spaces of indent, then
+/// the label padded to this width, then the value.
+inline constexpr std::size_t kLabelWidth = 24;
+
+/// Prints one table row, `label` padded to kLabelWidth. A label that would push the value column
+/// out of line is a compile error.
+template <std::size_t N>
+void print_row(const char (&label)[N], std::string_view value) {
+  static_assert(N <= kLabelWidth, "the label is longer than the tables' label column");
+  fmt::print("  {:<{}}{}\n", label, kLabelWidth, value);
+}
 
 /// Where the shipped models are: $BATON_MODELS_DIR, else <prefix>/share/baton/models next to an
 /// installed binary, else the source tree this binary was built from.

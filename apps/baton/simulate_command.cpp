@@ -57,27 +57,24 @@ void print_summary(const sim::TrialSummary& s) {
     return v ? fmt::format("{:.3f} s", *v) : std::string("-");
   };
   fmt::print("summary:\n");
-  fmt::print("  result                  {}\n",
-             s.success ? std::string("SUCCESS") : "FAILURE: " + s.failure.value_or("?"));
-  fmt::print("  grasped / retracted / taken back  {} / {} / {}\n", s.grasped, s.retracted,
-             s.bidirectional ? (s.taken ? "true" : "false") : "n/a");
-  fmt::print("  handover time (paper)   {}   (last approach start -> retraction start)\n",
-             seconds(s.handover_time_s));
-  fmt::print("  give time               {}   (presenting start -> empty retraction start)\n",
-             seconds(s.give_time_s));
-  fmt::print("  contact force           max {:.2f} N, mean {:.2f} N (true, while > 0.1 N)\n",
-             s.max_contact_force_n, s.mean_contact_force_n);
-  fmt::print("  both hold the rod       {:.3f} s\n", s.both_hold_time_s);
-  fmt::print(
-      "  peak tool speed         {:.3f} m/s approaching, {:.3f} m/s within 10 cm of the "
-      "hand\n",
-      s.peak_approach_speed_mps, s.peak_speed_near_hand_mps);
-  fmt::print(
-      "  limit violations        position {}, velocity {}, acceleration {}, jerk {}, "
-      "rejected {}\n",
-      s.violations.position, s.violations.velocity, s.violations.acceleration, s.violations.jerk,
-      s.violations.rejected);
-  fmt::print("  collisions              {}\n", s.collisions.size());
+  print_row("result", s.success ? std::string("SUCCESS") : "FAILURE: " + s.failure.value_or("?"));
+  print_row("grasped", fmt::format("{} (retracted {}, taken back {})", s.grasped, s.retracted,
+                                   s.bidirectional ? (s.taken ? "true" : "false") : "n/a"));
+  print_row("handover time (paper)",
+            seconds(s.handover_time_s) + "   (last approach start -> retraction start)");
+  print_row("give time",
+            seconds(s.give_time_s) + "   (presenting start -> empty retraction start)");
+  print_row("contact force", fmt::format("max {:.2f} N, mean {:.2f} N (true, while > 0.1 N)",
+                                         s.max_contact_force_n, s.mean_contact_force_n));
+  print_row("both hold the rod", fmt::format("{:.3f} s", s.both_hold_time_s));
+  print_row("peak tool speed",
+            fmt::format("{:.3f} m/s approaching, {:.3f} m/s within 10 cm of the hand",
+                        s.peak_approach_speed_mps, s.peak_speed_near_hand_mps));
+  print_row("limit violations",
+            fmt::format("position {}, velocity {}, acceleration {}, jerk {}, rejected {}",
+                        s.violations.position, s.violations.velocity, s.violations.acceleration,
+                        s.violations.jerk, s.violations.rejected));
+  print_row("collisions", fmt::format("{}", s.collisions.size()));
   for (const sim::CollisionRecord& c : s.collisions) {
     fmt::print("    {:.3f} s  {} ({}{}), depth {:.1f} mm\n", c.t, c.kind, c.link,
                c.other.empty() ? "" : ", " + c.other, c.depth * 1e3);
