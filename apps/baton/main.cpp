@@ -306,7 +306,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->needs(urdf_opt);
   model_cmd->add_option("--link", model_options.link, "Link whose pose to show");
-  model_cmd->add_option("--q", model_options.q, "Joint configuration [rad, m]")->expected(1, -1);
+  model_cmd
+      ->add_option("--q", model_options.q,
+                   "Joint configuration [rad, m] (default: the robot description's ready "
+                   "configuration, else zero within the limits)")
+      ->expected(1, -1);
   add_common(model_cmd, model_common, model_text, kJson);
 
   auto* bench_cmd = app.add_subcommand("bench", "Benchmarks");

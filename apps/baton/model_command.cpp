@@ -180,8 +180,8 @@ Evaluated evaluate(const ModelOptions& options) {
     }
     for (int i = 0; i < robot.num_joints(); ++i)
       q[i] = options.q[static_cast<std::size_t>(i)];
-  } else if (options.urdf.empty()) {
-    q = model::panda_ready_configuration();
+  } else if (robot.has_description()) {
+    q = robot.description().ready;
   } else {
     for (const auto& j : robot.joints()) {  // zero, moved inside the joint's limits
       if (j.type != model::JointType::continuous) {

@@ -11,6 +11,8 @@
 #include <mutex>
 #include <numbers>
 #include <sstream>
+#include <string>
+#include <string_view>
 
 #include "baton/error.hpp"
 #include "common/yaml_check.hpp"
@@ -22,6 +24,20 @@ namespace {
 // product per link, and the expression compiler recurses through it (a 20000-link chain overflowed
 // the default 8 MiB stack; 5000 compiled in 5 s and 760 MB).
 constexpr int kMaxChainDepth = 1000;
+
+// Magnitudes a robot can mean (docs/model.md, "Ranges"): beyond them the joint-limit box and the
+// QP's data lose all precision or overflow. Lengths: joint origins, collision capsules [m].
+constexpr double kMaxLength = 1e3;        // [m]
+constexpr double kMaxPosition = 1e3;      // |position limit| [rad] or [m]
+constexpr double kMaxVelocity = 1e3;      // [rad/s] or [m/s]
+constexpr double kMaxAcceleration = 1e5;  // [rad/s²] or [m/s²]
+constexpr double kMaxJerk = 1e8;          // [rad/s³] or [m/s³]
+
+std::string shown(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
 
 using expr::Frame;
 using expr::Matrix3;
@@ -142,9 +158,10 @@ void apply_limits(std::vector<Joint>& joints, const urdf::ModelInterface& urdf,
         throw Error(std::string(source) + ": joint '" + joint_name + "': '" + field +
                     "' is not a number");
       }
-      if (!std::isfinite(value) || value <= 0.0) {
+      const double most = std::string_view(field) == "acceleration" ? kMaxAcceleration : kMaxJerk;
+      if (!std::isfinite(value) || value <= 0.0 || value > most) {
         throw Error(std::string(source) + ": joint '" + joint_name + "': '" + field +
-                    "' must be a positive finite number");
+                    "' must be in (0, " + shown(most) + "] (got " + shown(value) + ")");
       }
       return value;
     };
@@ -271,6 +288,12 @@ class ModelBuilder {
       if (!entry.origin.p.allFinite() || !entry.origin.R.allFinite()) {
         throw Error(std::string(source) + ": joint '" + joint->name + "': origin is not finite");
       }
+      // The largest coordinate, not the norm: the norm of (0, 0, 1e300) overflows.
+      const double offset = entry.origin.p.lpNorm<Eigen::Infinity>();
+      if (offset > kMaxLength) {
+        throw Error(std::string(source) + ": joint '" + joint->name + "': origin " + shown(offset) +
+                    " m from its parent along an axis, beyond " + shown(kMaxLength) + " m");
+      }
       const bool on_chain = all_actuated || std::find(chain_joints.begin(), chain_joints.end(),
                                                       joint->name) != chain_joints.end();
       switch (joint->type) {
@@ -330,6 +353,12 @@ class ModelBuilder {
         throw Error(std::string(source) + ": link '" + link.name +
                     "': collision geometry has a non-positive or non-finite size");
       }
+      if (capsule.radius > kMaxLength || capsule.a.lpNorm<Eigen::Infinity>() > kMaxLength ||
+          capsule.b.lpNorm<Eigen::Infinity>() > kMaxLength) {
+        throw Error(std::string(source) + ": link '" + link.name +
+                    "': collision geometry reaches beyond " + shown(kMaxLength) +
+                    " m from the link's frame");
+      }
       model.capsules_.push_back(capsule);
     }
 
@@ -349,16 +378,18 @@ class ModelBuilder {
     const std::string where = std::string(source) + ": joint '" + joint.name + "': ";
     if (!joint.limits) throw Error(where + "no <limit> element");
     const double velocity = joint.limits->velocity;
-    if (!std::isfinite(velocity) || velocity <= 0.0) {
-      throw Error(where + "velocity limit must be positive (URDF <limit velocity=...>)");
+    if (!std::isfinite(velocity) || velocity <= 0.0 || velocity > kMaxVelocity) {
+      throw Error(where + "velocity limit must be in (0, " + shown(kMaxVelocity) +
+                  "] (URDF <limit velocity=...>, got " + shown(velocity) + ")");
     }
     j.limits.velocity = velocity;
     if (j.type != JointType::continuous) {
       const double lower = joint.limits->lower;
       const double upper = joint.limits->upper;
-      if (!std::isfinite(lower) || !std::isfinite(upper) || lower >= upper) {
-        throw Error(where + "position limits must be finite with lower < upper (got " +
-                    std::to_string(lower) + ", " + std::to_string(upper) + ")");
+      if (!std::isfinite(lower) || !std::isfinite(upper) || lower >= upper ||
+          std::abs(lower) > kMaxPosition || std::abs(upper) > kMaxPosition) {
+        throw Error(where + "position limits must be within ±" + shown(kMaxPosition) +
+                    " with lower < upper (got " + shown(lower) + ", " + shown(upper) + ")");
       }
       j.limits.lower = lower;
       j.limits.upper = upper;

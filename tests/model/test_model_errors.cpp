@@ -134,9 +134,43 @@ TEST_F(LimitsErrors, NotANumber) {
          {"j1", "'acceleration' is not a number"});
 }
 TEST_F(LimitsErrors, NonPositive) {
-  expect("joints:\n  j1: {acceleration: 1, jerk: -5}\n", {"j1", "'jerk' must be a positive"});
+  expect("joints:\n  j1: {acceleration: 1, jerk: -5}\n", {"j1", "'jerk' must be in (0, 1e+08]"});
   expect("joints:\n  j1: {acceleration: .nan, jerk: 5}\n",
-         {"j1", "'acceleration' must be a positive"});
+         {"j1", "'acceleration' must be in (0, 100000]"});
+}
+// Magnitudes that cannot be meant (docs/model.md, "Ranges") are refused with the range and the
+// value: beyond them the joint-limit box and the QP's data overflow or lose all precision.
+TEST_F(LimitsErrors, HugeLimits) {
+  expect("joints:\n  j1: {acceleration: 1e300, jerk: 5}\n",
+         {"r.urdf", "j1", "'acceleration' must be in (0, 100000] (got 1e+300)"});
+  expect("joints:\n  j1: {acceleration: 1, jerk: 1e9}\n", {"j1", "'jerk'", "(got 1e+09)"});
+}
+
+TEST(UrdfErrors, HugeMagnitudes) {
+  const auto load = [](const std::string& body) {
+    return [body] { RobotModel::from_strings(one_joint(body), kLimits, {}, "r.urdf"); };
+  };
+  expect_error(
+      load(R"(<axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1e300" effort="1"/>)"),
+      {"r.urdf", "joint 'j1'", "velocity limit must be in (0, 1000]", "got 1e+300"});
+  expect_error(
+      load(R"(<axis xyz="0 0 1"/><limit lower="-1e300" upper="1" velocity="1" effort="1"/>)"),
+      {"joint 'j1'", "position limits must be within ±1000", "got -1e+300, 1"});
+  expect_error(load(R"(<origin xyz="0 0 1e300"/><axis xyz="0 0 1"/>)"
+                    R"(<limit lower="-1" upper="1" velocity="1" effort="1"/>)"),
+               {"joint 'j1'", "origin 1e+300 m from its parent along an axis, beyond 1000 m"});
+  const std::string far_capsule =
+      R"(<robot name="r"><link name="a"/><link name="b"><collision><origin xyz="1e300 0 0"/>)"
+      R"(<geometry><sphere radius="0.1"/></geometry></collision></link>)"
+      R"(<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>)"
+      R"(<limit lower="-1" upper="1" velocity="1" effort="1"/></joint></robot>)";
+  expect_error([&] { RobotModel::from_strings(far_capsule, kLimits, {}, "r.urdf"); },
+               {"link 'b'", "collision geometry reaches beyond 1000 m"});
+  // The largest values in range load.
+  EXPECT_NO_THROW(RobotModel::from_strings(
+      one_joint(R"(<origin xyz="0 0 1000"/><axis xyz="0 0 1"/>)"
+                R"(<limit lower="-1000" upper="1000" velocity="1000" effort="1"/>)"),
+      "joints:\n  j1: {acceleration: 1e5, jerk: 1e8}\n"));
 }
 
 }  // namespace
