@@ -727,6 +727,21 @@ CampaignSummary write_campaign(const std::filesystem::path& dir, const CampaignI
   return s;
 }
 
+namespace {
+
+// A count or seed of a summary.json: a non-negative integer as JSON writes it, nothing else (a
+// float such as 1e300 converted to an integer would be undefined behaviour, a negative one wraps).
+std::uint64_t unsigned_key(const nlohmann::json& j, const char* key,
+                           const std::filesystem::path& file) {
+  const nlohmann::json& v = j.at(key);
+  if (!v.is_number_unsigned()) {
+    throw Error(file.string() + ": '" + key + "' must be an integer ≥ 0, got " + v.dump());
+  }
+  return v.get<std::uint64_t>();
+}
+
+}  // namespace
+
 std::pair<CampaignInfo, std::vector<TrialRow>> read_campaigns(
     const std::vector<std::filesystem::path>& dirs) {
   if (dirs.empty()) throw Error("merge: no campaign folders given");
@@ -741,14 +756,14 @@ std::pair<CampaignInfo, std::vector<TrialRow>> read_campaigns(
     try {
       const nlohmann::json j = nlohmann::json::parse(read_file(json_file));
       here.protocol = j.at("protocol").get<std::string>();
-      here.seed = j.at("seed").get<std::uint64_t>();
-      here.offers = j.at("offers").get<std::size_t>();
+      here.seed = unsigned_key(j, "seed", json_file);
+      here.offers = unsigned_key(j, "offers", json_file);
       here.reaching = j.at("reaching").get<std::string>();
       here.bidirectional = j.at("bidirectional").get<bool>();
       here.params = j.at("params").get<std::string>();
       here.replay = j.at("replay").get<std::string>();
       here.world = j.value("world", std::string("kinematic"));  // older summaries: kinematic
-      trials = j.at("trials").get<std::size_t>();
+      trials = unsigned_key(j, "trials", json_file);
     } catch (const nlohmann::json::exception& e) {
       throw Error(json_file.string() + ": not a campaign summary: " + e.what());
     }

@@ -123,6 +123,14 @@ TEST(OutputFile, MergeTrustsNoCountFromAFile) {
   expect_error([&] { read_campaigns({dir}); }, {"summary.json", "'offers'", "at most"});
   write_shard(dir, "2", "1000000");
   expect_error([&] { read_campaigns({dir}); }, {"'trials' is 1000000", "has 1 rows"});
+  // A count must be a JSON integer ≥ 0: a float (converting 1e300 to an integer is undefined
+  // behaviour), a negative number or a fraction is named, not converted.
+  write_shard(dir, "1e300", "1");
+  expect_error([&] { read_campaigns({dir}); }, {"'offers' must be an integer ≥ 0, got 1e+300"});
+  write_shard(dir, "2", "-1");
+  expect_error([&] { read_campaigns({dir}); }, {"'trials' must be an integer ≥ 0, got -1"});
+  write_shard(dir, "2.5", "1");
+  expect_error([&] { read_campaigns({dir}); }, {"'offers' must be an integer ≥ 0, got 2.5"});
   std::filesystem::remove_all(dir);
 }
 
