@@ -211,7 +211,7 @@ void plot(const sim::CampaignSummary& s, const std::vector<sim::TrialRow>& rows,
       "set output 'workspace.png'\nset size ratio -1\nset grid\nset key bottom left opaque font "
       "',9'\n";
   gp += "set parametric\nset trange [0:pi]\n";
-  gp += fmt::format("set multiplot layout 1,3 title \"{}\" noenhanced\n", title);
+  gp += fmt::format("set multiplot layout 1,3 title {} noenhanced\n", gnuplot_text(title));
   gp += "set xrange [-0.1:0.9]\nset yrange [-0.85:0.85]\n";
   gp += view("top view (from above)", 1, 2, "x_w [m] (forward)", "y_w [m] (+: robot's left)",
              "0.8*sin(t), 0.8*cos(t)");
@@ -270,7 +270,7 @@ void plot(const sim::CampaignSummary& s, const std::vector<sim::TrialRow>& rows,
         s.handover_time_s.median, s.reach_time_s.median, s.closing_time_s.median,
         s.holding_time_s.median, s.release_time_s.median);
   }
-  hist += fmt::format("set title \"{}\" noenhanced\n", title);
+  hist += fmt::format("set title {} noenhanced\n", gnuplot_text(title));
   hist +=
       "plot 'handover_times.dat' using 2 lc rgb '#1f77b4' title 'reach', \\\n"
       "  '' using 3 lc rgb '#ff7f0e' title 'closing', \\\n"

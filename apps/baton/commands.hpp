@@ -84,6 +84,11 @@ handover::Parameters skill_parameters(const CommonOptions& common, bool default_
 /// Throws baton::Error naming it.
 std::filesystem::path output_folder(const CommonOptions& common, const char* fallback);
 
+/// `text` as a gnuplot string literal: single-quoted (gnuplot runs `commands` in backquotes inside
+/// double quotes), each ' doubled, line breaks as spaces. For every text of a figure that comes
+/// from an input file (a scenario's or protocol's name, a failure reason).
+std::string gnuplot_text(std::string_view text);
+
 /// Runs `gnuplot SCRIPT` in `dir`; prints what it wrote, or why there is no PNG (gnuplot missing
 /// or failed). False if no PNG was made.
 bool run_gnuplot(const std::filesystem::path& dir, const char* script, const char* png);
@@ -94,8 +99,10 @@ struct ModelOptions {
   std::filesystem::path limits;  ///< empty: the shipped Panda's, or <urdf stem>_limits.yaml
   /// Robot description; empty: the shipped Panda's, or <urdf stem>_description.yaml if present.
   std::filesystem::path description;
-  std::string link;       ///< empty: the last link of the model
-  std::vector<double> q;  ///< joint configuration [rad, m]; empty: the Panda's ready pose
+  std::string link;  ///< empty: the last link of the model
+  /// Joint configuration [rad, m]; empty: the robot description's ready configuration, else
+  /// zero moved inside each joint's limits.
+  std::vector<double> q;
   bool json = false;
 };
 

@@ -6,6 +6,8 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <string>
+#include <string_view>
 
 #include "baton/error.hpp"
 #include "baton/sim/output_file.hpp"
@@ -95,15 +97,50 @@ std::filesystem::path output_folder(const CommonOptions& common, const char* fal
   return dir;
 }
 
+namespace {
+
+// `text` as one shell word: in single quotes, each ' written as '\'' (an output folder may have
+// any name).
+std::string shell_quote(std::string_view text) {
+  std::string quoted = "'";
+  for (const char c : text) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "'";
+}
+
+}  // namespace
+
+std::string gnuplot_text(std::string_view text) {
+  std::string quoted = "'";
+  for (const char c : text) {
+    if (c == '\'') {
+      quoted += "''";
+    } else if (c == '\n' || c == '\r') {
+      quoted += ' ';
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "'";
+}
+
 bool run_gnuplot(const std::filesystem::path& dir, const char* script, const char* png) {
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     fmt::print("gnuplot not found: no {} (install gnuplot-nox; the script is {})\n", png,
                (dir / script).string());
     return false;
   }
-  const std::string command = fmt::format("cd '{}' && gnuplot {}", dir.string(), script);
+  const std::string command = fmt::format("cd {} && gnuplot {}", shell_quote(dir.string()), script);
   if (std::system(command.c_str()) != 0) {
-    fmt::print("gnuplot failed on {}\n", (dir / script).string());
+    // Whole or absent: what a failed gnuplot may have left of the figure goes.
+    std::error_code ec;
+    std::filesystem::remove(dir / png, ec);
+    fmt::print("gnuplot failed on {}: no {}\n", (dir / script).string(), png);
     return false;
   }
   fmt::print("wrote {}\n", (dir / png).string());

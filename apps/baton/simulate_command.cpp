@@ -99,9 +99,11 @@ bool plot(const sim::TrialSummary& s, const std::filesystem::path& dir) {
   gp += fmt::format("set xrange [0:{:.3f}]\n", s.duration_s);
   gp += "set yrange [0:*]\n";
   gp += fmt::format("set y2range [0:{:.1f}]\n", std::max(1.0, 1.1 * s.max_contact_force_n));
-  gp += fmt::format("set title \"{}: {} — handover time {}\" noenhanced\n", s.scenario,
-                    s.success ? "success" : "failure: " + s.failure.value_or("?"),
-                    s.handover_time_s ? fmt::format("{:.2f} s", *s.handover_time_s) : "-");
+  gp += fmt::format("set title {} noenhanced\n",
+                    gnuplot_text(fmt::format(
+                        "{}: {} — handover time {}", s.scenario,
+                        s.success ? "success" : "failure: " + s.failure.value_or("?"),
+                        s.handover_time_s ? fmt::format("{:.2f} s", *s.handover_time_s) : "-")));
   // Phases: background rectangles with their names.
   double start = 0.0;
   handover::State state = handover::State::idle;

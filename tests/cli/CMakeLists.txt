@@ -38,6 +38,10 @@ baton_cli_test(simulate_fails_with_2 2 "FAILURE" IN ${work}/hold
 add_test(NAME cli.fig8 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fig8.sh $<TARGET_FILE:baton_cli>
   ${work}/fig8 ${models})
 set_tests_properties(cli.fig8 PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
+# Input names reach gnuplot as text, never as commands (figure_inputs.sh; skipped without gnuplot).
+add_test(NAME cli.figure_inputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figure_inputs.sh
+  $<TARGET_FILE:baton_cli> ${work}/figure_inputs)
+set_tests_properties(cli.figure_inputs PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
 # baton run (docs/realtime.md): the sim driver paced by the wall clock for 0.5 s (a time limit:
 # the trial is not complete, exit 2; the overrun watchdog at 1 s, as this shared machine stalls
 # for 100 ms at times), the udp driver without a robot, franka where not built.
@@ -110,6 +114,9 @@ baton_cli_test(replay_transform_needs_replay 1 "--replay-transform requires --re
 baton_cli_test(limits_needs_urdf 1 "--limits requires --urdf"
   COMMAND model --limits ${models}/panda/panda_limits.yaml)
 baton_cli_test(model_finds_panda_limits 0 "robot 'panda': 7 actuated joints"
+  COMMAND model --urdf ${models}/panda/panda.urdf)
+# Its default q is the description's ready configuration (joint 4 at -3π/4), for any robot.
+baton_cli_test(model_ready_from_description 0 "panda_joint4 rev. \\[rad\\] .* -2\\.3562"
   COMMAND model --urdf ${models}/panda/panda.urdf)
 baton_cli_test(no_protocol 1 "--protocol NAME\\|FILE is required" COMMAND campaign)
 baton_cli_test(missing_scenario 1 "File does not exist" COMMAND simulate /nonexistent.yaml)

@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -75,7 +76,7 @@ struct Envelope {
   double min_height = 0.15;                 ///< [m]
   double max_height = 0.95;                 ///< [m]
   double max_azimuth = 1.3089969389957472;  ///< 75° [rad]
-  double max_tilt = 0.7853981633974483;     ///< 45° [rad]
+  double max_tilt = std::numbers::pi / 4;   ///< 45° [rad]
 
   /// Whether p ({w}) is in the envelope (within `tolerance` [m, rad]).
   bool contains(const Vector3& p, double tolerance = 1e-9) const noexcept;
