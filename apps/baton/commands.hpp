@@ -3,11 +3,14 @@
 // 0 success, 1 bad input (the option, file or key named), 2 a trial, campaign or benchmark that
 // ran and failed.
 
+#include <fmt/format.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "baton/handover/parameters.hpp"
@@ -25,6 +28,18 @@ namespace baton::app {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 1;
 inline constexpr int kExitFailed = 2;
+
+/// The label column of the terminal tables (simulate, demo, campaign): two spaces of indent, then
+/// the label padded to this width, then the value.
+inline constexpr std::size_t kLabelWidth = 24;
+
+/// Prints one table row, `label` padded to kLabelWidth. A label that would push the value column
+/// out of line is a compile error.
+template <std::size_t N>
+void print_row(const char (&label)[N], std::string_view value) {
+  static_assert(N <= kLabelWidth, "the label is longer than the tables' label column");
+  fmt::print("  {:<{}}{}\n", label, kLabelWidth, value);
+}
 
 /// Where the shipped models are: $BATON_MODELS_DIR, else <prefix>/share/baton/models next to an
 /// installed binary, else the source tree this binary was built from.
@@ -69,6 +84,11 @@ handover::Parameters skill_parameters(const CommonOptions& common, bool default_
 /// Throws baton::Error naming it.
 std::filesystem::path output_folder(const CommonOptions& common, const char* fallback);
 
+/// `text` as a gnuplot string literal: single-quoted (gnuplot runs `commands` in backquotes inside
+/// double quotes), each ' doubled, line breaks as spaces. For every text of a figure that comes
+/// from an input file (a scenario's or protocol's name, a failure reason).
+std::string gnuplot_text(std::string_view text);
+
 /// Runs `gnuplot SCRIPT` in `dir`; prints what it wrote, or why there is no PNG (gnuplot missing
 /// or failed). False if no PNG was made.
 bool run_gnuplot(const std::filesystem::path& dir, const char* script, const char* png);
@@ -79,8 +99,10 @@ struct ModelOptions {
   std::filesystem::path limits;  ///< empty: the shipped Panda's, or <urdf stem>_limits.yaml
   /// Robot description; empty: the shipped Panda's, or <urdf stem>_description.yaml if present.
   std::filesystem::path description;
-  std::string link;       ///< empty: the last link of the model
-  std::vector<double> q;  ///< joint configuration [rad, m]; empty: the Panda's ready pose
+  std::string link;  ///< empty: the last link of the model
+  /// Joint configuration [rad, m]; empty: the robot description's ready configuration, else
+  /// zero moved inside each joint's limits.
+  std::vector<double> q;
   bool json = false;
 };
 
