@@ -42,6 +42,16 @@ void Robot::set_motion(const Eigen::VectorXd& qdot, const Eigen::VectorXd& qddot
   qddot_ = qddot;
 }
 
+void Robot::reset(const Eigen::VectorXd& q0) noexcept {
+  if (q0.size() != q_.size()) return;
+  q_ = q0;
+  qdot_.setZero();
+  qddot_.setZero();
+  tool_velocity_.setZero();
+  status_ = RobotStatus{};
+  update_poses();
+}
+
 void Robot::update_poses() noexcept {
   model_->forward_kinematics(q_, poses_);
   const auto& defs = model_->collision_capsules();

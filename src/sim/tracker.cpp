@@ -45,6 +45,14 @@ void Tracker::prime(const Frame& initial_pose, bool visible) noexcept {
   capture(0, initial_pose, visible);
 }
 
+void Tracker::reprime(const Frame& initial_pose, bool visible) noexcept {
+  if (captured_any_ && last_capture_ == 0 && count_ > 0) {
+    capture(0, initial_pose, visible);  // the same capture step: the pose is replaced
+  } else {
+    prime(initial_pose, visible);
+  }
+}
+
 void Tracker::capture(std::uint64_t k, const Frame& pose, bool visible) noexcept {
   const std::size_t n = pending_.size();
   if (captured_any_ && k == last_capture_ && count_ > 0) {

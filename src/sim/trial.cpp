@@ -388,7 +388,17 @@ Trial::Trial(const model::RobotModel& model, TrialSpec spec, const handover::Par
   collisions_.reserve(kCollisionCapacity);
   const Scenario& first = spec_.stages.front();
   // Without a q0 the robot starts where the skill rests, waiting for a handover.
+  worlds_.resize(spec_.stages.size());
   start_stage(0, first.q0.size() > 0 ? first.q0 : params_.rest_configuration);
+  switch_q_ = world_->measurements().q;
+  if (world_->restartable()) {
+    // The later stages' worlds now (setup), from the first stage's configuration: at the switch
+    // they restart from the robot's configuration then without allocating.
+    for (std::size_t k = 1; k < spec_.stages.size(); ++k) {
+      worlds_[k] = factory_(shared_model_, stage_scenario(k, switch_q_));
+      if (!worlds_[k]) throw Error("trial '" + spec_.name + "': the world factory built no world");
+    }
+  }
   skill_->reset(world_->measurements().q, 0.0);
   out_ = &skill_->output();
   input_ = world_->measurements();
@@ -400,16 +410,26 @@ double Trial::time() const noexcept {
   return t_offset_ + world_->time();
 }
 
-void Trial::start_stage(std::size_t k, const Eigen::VectorXd& q) {
+// Stage k's scenario starting at q (if given), with the trial's time limit from t_offset_ on (the
+// world stops at its own duration).
+Scenario Trial::stage_scenario(std::size_t k, const Eigen::VectorXd& q) const {
   Scenario s = spec_.stages[k];
   if (q.size() > 0) s.q0 = q;
-  // The trial's time limit rules (the world stops at its own duration).
   s.duration = std::max(s.dt, spec_.duration - t_offset_) + s.dt;
+  return s;
+}
+
+void Trial::start_stage(std::size_t k, const Eigen::VectorXd& q) {
   if (!shared_model_) shared_model_ = std::make_shared<const model::RobotModel>(model_);
-  std::unique_ptr<WorldBackend> next = factory_(shared_model_, s);
-  if (!next) throw Error("trial '" + spec_.name + "': the world factory built no world");
+  const double dt = spec_.stages[k].dt;
+  std::unique_ptr<WorldBackend>& next = worlds_[k];
+  // A world built at setup restarts here (no allocation); else it is built now.
+  if (!next || !next->restart(q, std::max(dt, spec_.duration - t_offset_) + dt)) {
+    next = factory_(shared_model_, stage_scenario(k, q));
+    if (!next) throw Error("trial '" + spec_.name + "': the world factory built no world");
+  }
   if (world_) next->continue_from(*world_);  // the robot and the wrench sensor carry on
-  world_ = std::move(next);
+  world_ = next.get();
   stage_ = k;
   seen_collisions_ = 0;
 }
@@ -485,9 +505,9 @@ bool Trial::apply(const handover::RobotCommand& command, Recorder* recorder) {
       violations_.acceleration += st.robot.acceleration_violations;
       violations_.jerk += st.robot.jerk_violations;
       violations_.rejected += st.robot.rejected_commands;
-      const Eigen::VectorXd q = world_->measurements().q;
+      switch_q_ = world_->measurements().q;  // the same size: no allocation
       t_offset_ += world_->time();
-      start_stage(stage_ + 1, q);
+      start_stage(stage_ + 1, switch_q_);
     } else {
       end_ = End::sequence_done;  // nobody to hand it back to: the human-to-robot part is done
     }

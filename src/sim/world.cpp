@@ -80,6 +80,12 @@ World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& sce
   touching_self_.assign(self_pairs_.size(), 0);
   cap_centre_.assign(n, Vector3::Zero());
   cap_bound_.assign(n, 0.0);
+  place(false);
+}
+
+// Everything of the initial state that depends on where the robot starts (the constructor's
+// last part, and restart()'s).
+void World::place(bool again) noexcept {
   if (scenario_.human.role == HumanRole::receiver) {
     hand_.set_closed();
     robot_holds_ = true;
@@ -93,8 +99,31 @@ World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& sce
   hand_motion_.reset(robot_.tool());
   compute_wrench();
   detect_collisions();
-  prime_sensors(rod_, !rod_occluded(rod_, robot_.capsules()));
+  prime_sensors(rod_, !rod_occluded(rod_, robot_.capsules()), again);
   fill_truth(rod_, robot_.tool(), robot_holds_);
+}
+
+bool World::restart(const Eigen::VectorXd& q0, double duration) noexcept {
+  if (status_.steps != 0 || q0.size() != scenario_.q0.size() || q0.size() != robot_.q().size() ||
+      !q0.allFinite() || !(duration > 0.0)) {
+    return false;
+  }
+  // What place() and the constructor before it left that place() does not set again: the
+  // collision state (events, contacts), the status, the truth, the rod's palm contact.
+  scenario_.q0 = q0;  // the same size: no allocation
+  scenario_.duration = duration;
+  robot_.reset(q0);
+  status_ = WorldStatus{};
+  event_count_ = 0;
+  for (auto* touching : {&touching_person_, &touching_rod_, &touching_table_, &touching_self_})
+    std::fill(touching->begin(), touching->end(), 0);
+  truth_ = Truth{};
+  robot_holds_ = false;
+  rod_in_tool_ = Frame{};
+  palm_force_.setZero();
+  palm_point_.setZero();
+  place(true);
+  return true;
 }
 
 void World::continue_from(const WorldBackend& previous) {

@@ -70,10 +70,20 @@ void WorldBase::track_arm() noexcept {
   meas_.person_elbow = arm_trackers_[2].output();
 }
 
-void WorldBase::prime_sensors(const Frame& rod, bool visible) noexcept {
-  tracker_.prime(rod, visible);
-  for (std::size_t i = 0; i < arm_trackers_.size(); ++i)
-    arm_trackers_[i].prime(Frame{Matrix3::Identity(), arm_point(i)});
+void WorldBase::prime_sensors(const Frame& rod, bool visible, bool again) noexcept {
+  if (again) {
+    tracker_.reprime(rod, visible);
+  } else {
+    tracker_.prime(rod, visible);
+  }
+  for (std::size_t i = 0; i < arm_trackers_.size(); ++i) {
+    const Frame arm{Matrix3::Identity(), arm_point(i)};
+    if (again) {
+      arm_trackers_[i].reprime(arm);
+    } else {
+      arm_trackers_[i].prime(arm);
+    }
+  }
   track_arm();
   human_held_ = human_.holds();
   meas_.q = robot().q();

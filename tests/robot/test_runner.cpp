@@ -153,8 +153,11 @@ TEST(Runner, RunsTheDemoLikeTheSimulatorOnAManualClock) {
   EXPECT_NEAR(report.wall_time, s.duration_s, 2 * kDt);
 }
 
+// A two-stage trial (the demo: the person gives the rod, then takes it back) run by the runner's
+// cycle thread: no allocation on the thread from its start to its end, so none on any cycle, the
+// switch to the receiver stage included (sim::Trial builds that stage's world at setup).
 TEST(Runner, NoAllocationOnTheCycleThreadAfterStart) {
-  SimDriver driver(panda(), scenario("giver_default.yaml"), parameters(false));
+  SimDriver driver(panda(), scenario("demo_fig7.yaml"), parameters(true));
   ManualClock clock;
   std::uint64_t at_start = 0, at_end = 0;
   RunnerOptions o = manual_options();
@@ -168,41 +171,35 @@ TEST(Runner, NoAllocationOnTheCycleThreadAfterStart) {
   ASSERT_EQ(report.cause, StopCause::finished);
   const sim::TrialSummary& s = driver.finish();
   EXPECT_TRUE(s.success) << s.failure.value_or("");
-  EXPECT_GT(report.cycles.cycles, 2000u);
+  EXPECT_TRUE(s.bidirectional);
+  EXPECT_EQ(driver.trial().stage(), 1u);  // the receiver stage ran
+  EXPECT_TRUE(s.taken);
+  EXPECT_GT(report.cycles.cycles, 10000u);
   EXPECT_EQ(at_end - at_start, 0u);
 }
 
-// A two-stage trial (the demo: the person gives the rod, then takes it back) stepped through the
-// runner's cycle: no allocation on any cycle but the one where the receiver stage starts, which
-// still builds that stage's world (sim::Trial, once per stage: docs/realtime.md, "The sim
-// driver"). The test fails if any other cycle allocates, or if the switch cycle stops allocating
-// (then this test and the docs are to be tightened to zero).
-TEST(Runner, ATwoStageTrialAllocatesOnlyWhenTheReceiverStageStarts) {
+// The same trial stepped, counted cycle by cycle: none allocates, the stage switch's included.
+TEST(Runner, ATwoStageTrialAllocatesOnNoCycle) {
   SimDriver driver(panda(), scenario("demo_fig7.yaml"), parameters(true));
   ManualClock clock;
   Runner runner(panda(), driver.skill(), driver, nullptr, clock, manual_options());
   runner.begin();
-  std::uint64_t cycles = 0, allocating = 0, at_switch = 0, elsewhere = 0;
+  std::uint64_t cycles = 0, allocating = 0, switches = 0;
   for (bool on = true; on;) {
     clock.advance(kDt);
     const std::size_t stage = driver.trial().stage();
     const std::uint64_t before = testing::allocations_on_this_thread();
     on = runner.step(clock.now());
-    const std::uint64_t n = testing::allocations_on_this_thread() - before;
+    if (testing::allocations_on_this_thread() != before) ++allocating;
+    if (driver.trial().stage() != stage) ++switches;
     ++cycles;
-    if (n > 0) ++allocating;
-    (driver.trial().stage() != stage ? at_switch : elsewhere) += n;
   }
   runner.end();
   const sim::TrialSummary& s = driver.finish();
   ASSERT_TRUE(s.success) << s.failure.value_or("");
-  ASSERT_EQ(driver.trial().stage(), 1u);  // the receiver stage ran
+  EXPECT_EQ(switches, 1u);  // the receiver stage ran
   EXPECT_GT(cycles, 10000u);
-  EXPECT_EQ(elsewhere, 0u);
-  EXPECT_EQ(allocating, 1u);
-  EXPECT_GT(at_switch, 0u);
-  std::printf("two-stage trial: %llu cycles, %llu allocations on the stage switch's cycle\n",
-              static_cast<unsigned long long>(cycles), static_cast<unsigned long long>(at_switch));
+  EXPECT_EQ(allocating, 0u);
 }
 
 TEST(Runner, WritesOneCsvRowPerCycle) {

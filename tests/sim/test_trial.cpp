@@ -11,6 +11,7 @@
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/recorder.hpp"
 #include "baton/sim/trial.hpp"
+#include "baton/sim/world.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/expect_error.hpp"
 
@@ -469,6 +470,74 @@ TEST(Trial, RecordingOffAllocatesNothingPerCycle) {
   EXPECT_GT(cycles, 3000);
   EXPECT_EQ(allocations, 0u);
   EXPECT_TRUE(trial.finish().success) << trial.summary().failure.value_or("");
+}
+
+// The kinematic world as a world that cannot be restarted (as the MuJoCo world): a trial then
+// builds each later stage's world when the stage starts, as it did before it built them at setup.
+class Unrestartable final : public WorldBackend {
+ public:
+  Unrestartable(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario)
+      : world_(std::move(model), scenario) {}
+  using WorldBackend::step;
+  const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
+                           HandCommand hand) noexcept override {
+    return world_.step(qdot, hand);
+  }
+  const Measurements& measurements() const noexcept override { return world_.measurements(); }
+  const Truth& truth() const noexcept override { return world_.truth(); }
+  const WorldStatus& status() const noexcept override { return world_.status(); }
+  std::span<const CollisionEvent> collisions() const noexcept override {
+    return world_.collisions();
+  }
+  const Scenario& scenario() const noexcept override { return world_.scenario(); }
+  const model::RobotModel& model() const noexcept override { return world_.model(); }
+  const Robot& robot() const noexcept override { return world_.robot(); }
+  const Human& human() const noexcept override { return world_.human(); }
+  std::string_view name() const noexcept override { return world_.name(); }
+  void continue_from(const WorldBackend& previous) override {
+    world_.continue_from(dynamic_cast<const Unrestartable&>(previous).world_);
+  }
+
+ private:
+  World world_;
+};
+
+// The demo (giver, then receiver) with the receiver's world built at setup and restarted at the
+// switch: cycle for cycle what building it at the switch gives (the measurements, the truth, the
+// summary), and no allocation on any cycle, the switch's included.
+TEST(Trial, ALaterStagesWorldBuiltAtSetupRunsAsOneBuiltAtTheSwitch) {
+  Trial prebuilt(panda(), demo_spec(), parameters());
+  Trial built(panda(), demo_spec(), parameters(),
+              [](std::shared_ptr<const model::RobotModel> model, const Scenario& scenario) {
+                return std::make_unique<Unrestartable>(std::move(model), scenario);
+              });
+  std::uint64_t cycles = 0, allocations = 0, differing = 0, built_allocations = 0;
+  for (bool more = true; more;) {
+    baton::testing::AllocationCounter counter;
+    more = prebuilt.step(nullptr);
+    allocations += counter.count();
+    baton::testing::AllocationCounter other;
+    const bool built_more = built.step(nullptr);
+    built_allocations += other.count();
+    ++cycles;
+    const Measurements& a = prebuilt.world().measurements();
+    const Measurements& b = built.world().measurements();
+    if (built_more != more || prebuilt.stage() != built.stage() || a.time != b.time || a.q != b.q ||
+        a.wrench.force != b.wrench.force || a.object.pose.p != b.object.pose.p ||
+        prebuilt.world().truth().object.p != built.world().truth().object.p ||
+        prebuilt.output().joint_velocity != built.output().joint_velocity) {
+      ++differing;
+    }
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_EQ(prebuilt.stage(), 1u);  // the receiver stage ran
+  EXPECT_GT(cycles, 10000u);
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GT(built_allocations, 0u);  // the unrestartable world is built at the switch
+  const TrialSummary& s = prebuilt.finish();
+  const TrialSummary& r = built.finish();
+  ASSERT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_EQ(summary_json(s), summary_json(r));
 }
 
 TEST(Trial, RecordingOnWritesOneRowPerCycleWithoutAllocating) {

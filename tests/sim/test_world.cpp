@@ -419,6 +419,59 @@ TEST(World, SameSeedSameRunDifferentSeedDifferentRun) {
   EXPECT_FALSE(a == c);
 }
 
+// A world built at one configuration and restarted (before its first step) at another runs bit
+// for bit as one built there: the state, the collision state and the random streams (the tracker's
+// latency jitter is drawn at the initial capture). Both roles, with all noise; a world that has
+// stepped refuses.
+TEST(World, ARestartedWorldRunsAsOneBuiltWhereItRestarted) {
+  for (const HumanRole role : {HumanRole::giver, HumanRole::receiver}) {
+    SCOPED_TRACE(role == HumanRole::giver ? "giver" : "receiver");
+    Scenario s;  // with all noise
+    s.human.role = role;
+    s.seed = 23;
+    ASSERT_GT(s.tracker.latency_jitter, 0.0);
+    Scenario at = s;
+    at.q0 = handover::Parameters{}.rest_configuration;
+    at.duration = 2.0;
+    Scenario elsewhere = s;
+    elsewhere.q0 = at.q0;
+    elsewhere.q0[0] += 0.3;
+    elsewhere.q0[3] += 0.2;
+    World built(panda(), at);
+    World restarted(panda(), elsewhere);
+    ASSERT_GT((built.truth().tool.p - restarted.truth().tool.p).norm(), 0.05);
+    ASSERT_TRUE(restarted.restartable());
+    ASSERT_TRUE(restarted.restart(at.q0, at.duration));
+    Scripted robot(panda());
+    const Frame pre = shifted(offer_grasp(s), Vector3(-0.12, 0, 0));
+    const auto same = [&] {
+      const Measurements& a = built.measurements();
+      const Measurements& b = restarted.measurements();
+      return a.time == b.time && a.q == b.q && a.qdot == b.qdot &&
+             a.wrench.force == b.wrench.force && a.wrench.moment == b.wrench.moment &&
+             a.object.valid == b.object.valid && a.object.pose.p == b.object.pose.p &&
+             a.object.stamp == b.object.stamp && a.hand == b.hand &&
+             a.person_hand.pose.p == b.person_hand.pose.p &&
+             built.truth().object.p == restarted.truth().object.p &&
+             built.truth().human_robot_distance == restarted.truth().human_robot_distance &&
+             built.status().time_up == restarted.status().time_up &&
+             built.status().failed == restarted.status().failed;
+    };
+    EXPECT_TRUE(same());
+    int steps = 0;
+    for (; steps < 2500 && same(); ++steps) {
+      const Eigen::VectorXd qdot = robot.qdot(built.measurements().q, pre);
+      const HandCommand hand = steps > 1500 ? HandCommand::open : HandCommand::close;
+      built.step(qdot, hand);
+      restarted.step(qdot, hand);
+    }
+    EXPECT_EQ(steps, 2500);
+    EXPECT_TRUE(same());
+    EXPECT_TRUE(built.status().time_up);  // the restart's duration rules
+    EXPECT_FALSE(restarted.restart(at.q0, at.duration));
+  }
+}
+
 TEST(World, AMovedWorldRunsOnAsTheOriginalWould) {
   // Two identical worlds step alike; one is moved (construction and assignment) halfway, and its
   // original storage is destroyed: the moved world must continue bit for bit.

@@ -31,6 +31,9 @@ class Robot {
   Robot(std::shared_ptr<const model::RobotModel> model, const Eigen::VectorXd& q0,
         std::string_view tool_link = {});
 
+  /// At rest at q0 (dim n) with the counters zeroed, as constructed there. Ignored unless q0 has
+  /// the model's dimension. noexcept, allocation-free.
+  void reset(const Eigen::VectorXd& q0) noexcept;
   /// Integrates q̇ over dt and updates all poses. noexcept, allocation-free.
   void step(const Eigen::Ref<const Eigen::VectorXd>& qdot, double dt) noexcept;
 

@@ -40,6 +40,10 @@ class Tracker {
   /// The pose at time 0, before the first step: the capture at step 0, so the first sample
   /// delivered (after the latency) is of the pose the world started with.
   void prime(const Frame& initial_pose, bool visible = true) noexcept;
+  /// prime() again before the first step (a world restarted with another initial pose): the
+  /// initial capture keeps its random draws and takes this pose, as if prime() had been given
+  /// it. Without an initial capture pending, prime().
+  void reprime(const Frame& initial_pose, bool visible = true) noexcept;
   /// Records the true pose at step `step_index` (time step_index·dt), captured if the step is a
   /// capture step (`visible`: the line of sight is clear), and delivers what is due. noexcept,
   /// allocation-free.

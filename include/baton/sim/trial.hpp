@@ -189,8 +189,9 @@ struct TrialSummary {
 /// stage at the scenario's control period, with the outcome decided from the world's truth.
 class Trial {
  public:
-  /// Builds the skill and the first stage's world with `world` (the kinematic world if empty).
-  /// Throws baton::Error on bad input.
+  /// Builds the skill and the first stage's world with `world` (the kinematic world if empty),
+  /// and, where the world can be restarted (WorldBackend::restartable: the kinematic world), the
+  /// later stages' worlds too, so that no stage switch allocates. Throws baton::Error on bad input.
   Trial(const model::RobotModel& model, TrialSpec spec, const handover::Parameters& parameters,
         WorldFactory world = {});
   ~Trial();
@@ -198,8 +199,9 @@ class Trial {
   Trial& operator=(const Trial&) = delete;
 
   /// One cycle: skill().step(robot_state()), then apply(the skill's output). Returns false once
-  /// the trial has ended. Does not allocate (except when a later stage's world is built, once per
-  /// stage) and does no I/O but the recorder's.
+  /// the trial has ended. Does not allocate (except, in a world that cannot be restarted — the
+  /// MuJoCo world —, when a later stage's world is built, once per stage) and does no I/O but the
+  /// recorder's.
   bool step(Recorder* recorder = nullptr);
   /// The two halves of step() for a driver that runs the skill itself (baton::robot's sim
   /// driver): the world's measurements in trial time (time and the object's stamp offset by the
@@ -234,6 +236,7 @@ class Trial {
 
  private:
   enum class End { none, collision, world_failure, time_up, sequence_done };
+  Scenario stage_scenario(std::size_t k, const Eigen::VectorXd& q) const;
   void start_stage(std::size_t k, const Eigen::VectorXd& q);
   void accumulate() noexcept;
   void note_phase(const handover::Transition& transition) noexcept;
@@ -244,7 +247,11 @@ class Trial {
   TrialSpec spec_;
   handover::Parameters params_;
   std::unique_ptr<handover::HandoverSkill> skill_;
-  std::unique_ptr<WorldBackend> world_;
+  // The stages' worlds: the first built at construction, each later one at construction too
+  // where the world can be restarted (else when its stage starts); all kept until the trial ends.
+  std::vector<std::unique_ptr<WorldBackend>> worlds_;
+  WorldBackend* world_ = nullptr;  // the current stage's
+  Eigen::VectorXd switch_q_;       // the configuration a later stage starts from
   std::size_t stage_ = 0;
   double t_offset_ = 0.0;
   handover::RobotState input_;  // the measurements in trial time

@@ -54,6 +54,10 @@ class World final : public WorldBase {
   /// see no jump, and the wrench sensor its drifted bias and noise stream, so the measured wrench
   /// does not jump back to the initial bias.
   void continue_from(const WorldBackend& previous) override;
+  bool restartable() const noexcept override { return true; }
+  /// Before its first step: the world as built at q0 with the time limit `duration` [s] (see
+  /// WorldBackend::restart).
+  bool restart(const Eigen::VectorXd& q0, double duration) noexcept override;
   /// The rod's cylinder axis end points (bottom, top) in {w}.
   void rod_axis(Vector3& bottom, Vector3& top) const noexcept;
 
@@ -64,6 +68,7 @@ class World final : public WorldBase {
     Vector3 local = Vector3::Zero();  // the same in {tf}
   };
   PalmContact palm_contact(const Frame& rod) const noexcept;
+  void place(bool again) noexcept;
   void resolve_rod() noexcept;
   void compute_wrench() noexcept;
   void detect_collisions() noexcept;

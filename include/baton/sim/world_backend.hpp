@@ -144,6 +144,16 @@ class WorldBackend {
   /// Continues from `previous` (a trial's next stage; setup): the robot keeps its motion and the
   /// wrench sensor its drifted bias. Throws baton::Error if `previous` is another kind of world.
   virtual void continue_from(const WorldBackend& previous) = 0;
+  /// Whether restart() can start this world afresh (a trial then builds its later stages' worlds
+  /// at setup, so that its stage switch does not allocate). False unless the backend says so.
+  virtual bool restartable() const noexcept { return false; }
+  /// A world built at setup and not stepped yet, started afresh as if it had been built with
+  /// its scenario's q0 = `q0` [rad] and duration = `duration` [s]: the same state, the same random
+  /// streams. noexcept, allocation-free. False (nothing changed) if the backend cannot, the world
+  /// has stepped, or q0 is not of the scenario's q0 size and finite.
+  virtual bool restart(const Eigen::VectorXd& /*q0*/, double /*duration*/) noexcept {
+    return false;
+  }
 
  protected:
   WorldBackend() = default;                                ///< for the worlds

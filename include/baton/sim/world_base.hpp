@@ -55,8 +55,9 @@ class WorldBase : public WorldBackend {
   HumanPerception perception(const Frame& rod, const Vector3& rod_velocity,
                              bool robot_holds) const noexcept;
   /// Before the first step: the trackers capture the rod (`visible`: not occluded) and the arm,
-  /// the measurements are the robot's state and the noiseless wrench of truth_.
-  void prime_sensors(const Frame& rod, bool visible) noexcept;
+  /// the measurements are the robot's state and the noiseless wrench of truth_. `again`: the
+  /// sensors were primed before (a restart, WorldBackend::restart): their random draws are kept.
+  void prime_sensors(const Frame& rod, bool visible, bool again = false) noexcept;
   /// After the step's physics: the judge's force limit and let-go checks (`reached`: the robot's
   /// hand had reached the rod, WorldLimits::reach_distance), the trackers and the wrench sensor,
   /// the measurements, the command status and the time limit. `rod` is the true rod, `robot` the
