@@ -118,6 +118,7 @@ struct RunCommandOptions {
   double overrun_limit = 0.010;           ///< [s] the overrun watchdog (RunnerOptions)
   double stale_state_limit = 0.010;       ///< [s] the stale-state watchdog
   double tracker_silence_limit = 0.5;     ///< [s] the silent-tracker watchdog
+  double command_gap_limit = 0.010;       ///< [s] the longest command gap ridden
 };
 
 /// `baton run`: the skill through the real-time runner and a driver; trial.csv and

@@ -226,6 +226,11 @@ int main(int argc, char** argv) {
       ->add_option("--tracker-silence-limit", run_options.tracker_silence_limit,
                    "Watchdog: no tracker message for this long [s] stops it (default 0.5)")
       ->check(CLI::PositiveNumber);
+  run_cmd
+      ->add_option("--gap-limit", run_options.command_gap_limit,
+                   "Watchdog: the robot carrying on by itself (commands too late) for longer than "
+                   "this [s] stops it; shorter gaps are ridden (default 0.010)")
+      ->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--robot", run_options.robot,
                       "udp: the robot's command address HOST:PORT (default 127.0.0.1:30201)");
   run_cmd->add_option("--listen", run_options.listen,

@@ -66,6 +66,10 @@ void print_report(const robot::RunReport& r) {
   fmt::print(
       "  cycles                  {}, overruns {}, stale {}, late states {}, command gaps {}\n",
       c.cycles, c.overruns, r.stale_cycles, r.late_states, r.command_gaps);
+  if (r.command_gaps > 0) {
+    fmt::print("  command gaps            longest {:.1f} ms, {} re-based cycles\n",
+               r.longest_gap * 1e3, r.rebased_cycles);
+  }
   fmt::print("  period error            median {:.1f} µs, p99 {:.1f} µs, max {:.1f} µs\n",
              c.period_error_median * 1e6, c.period_error_p99 * 1e6, c.period_error_max * 1e6);
   fmt::print("  compute                 median {:.1f} µs, p99 {:.1f} µs, max {:.1f} µs\n",
@@ -99,6 +103,7 @@ robot::RunnerOptions runner_options(const RunCommandOptions& o) {
   r.overrun_limit = o.overrun_limit;
   r.stale_state_limit = o.stale_state_limit;
   r.tracker_silence_limit = o.tracker_silence_limit;
+  r.command_gap_limit = o.command_gap_limit;
   return r;
 }
 

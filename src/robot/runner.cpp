@@ -23,6 +23,16 @@ constexpr std::size_t kStackPrefault = 64 * 1024;
 // [rad/s] the robot's commanded velocity differs from the runner's last command by more than
 // this: the robot did not apply it (the datagrams carry the doubles exactly).
 constexpr double kGapTolerance = 1e-9;
+// Re-basing after a gap: the error between the command sent and the skill's decays as a double
+// root of this factor per cycle (critically damped: no overshoot while the box does not bind),
+// and is set to zero below kRebaseSnap [rad/s] so that the stream joins the skill's exactly.
+constexpr double kRebaseRoot = 0.8;
+constexpr double kRebaseSnap = 1e-9;
+
+control::JointLimitSet limit_set(const model::RobotModel& robot) {
+  return {robot.position_lower(), robot.position_upper(), robot.velocity_limits(),
+          robot.acceleration_limits(), robot.jerk_limits()};
+}
 
 bool finite(const Eigen::VectorXd& v) noexcept {
   return v.allFinite();
@@ -179,6 +189,8 @@ std::string report_json(const RunReport& r, std::string_view driver) {
   j["stale_cycles"] = r.stale_cycles;
   j["late_states"] = r.late_states;
   j["command_gaps"] = r.command_gaps;
+  j["rebased_cycles"] = r.rebased_cycles;
+  j["longest_gap_s"] = r.longest_gap;
   j["tracker_messages"] = r.tracker_messages;
   j["records_written"] = r.records_written;
   j["records_dropped"] = r.records_dropped;
@@ -194,10 +206,12 @@ Runner::Runner(const model::RobotModel& robot, handover::HandoverSkill& skill, R
       clock_(clock),
       options_(std::move(options)),
       ramp_(robot, options_.period),
-      ring_(std::max<std::size_t>(options_.ring_capacity, 2)) {
+      ring_(std::max<std::size_t>(options_.ring_capacity, 2)),
+      rebase_shaper_(limit_set(robot), options_.period) {
   const RunnerOptions& o = options_;
   if (!(o.period > 0.0) || !(o.duration >= 0.0) || !(o.overrun_limit > 0.0) ||
-      !(o.stale_state_limit > 0.0) || !(o.tracker_silence_limit > 0.0)) {
+      !(o.stale_state_limit > 0.0) || !(o.tracker_silence_limit > 0.0) ||
+      !(o.command_gap_limit >= 0.0)) {
     throw Error("robot::Runner: the period, the limits and the duration must be positive");
   }
   const Eigen::Index n = robot.num_joints();
@@ -206,6 +220,8 @@ Runner::Runner(const model::RobotModel& robot, handover::HandoverSkill& skill, R
   previous_acceleration_ = Eigen::VectorXd::Zero(n);
   robot_velocity_ = Eigen::VectorXd::Zero(n);
   robot_acceleration_ = Eigen::VectorXd::Zero(n);
+  skill_last_ = skill_before_ = error_last_ = error_before_ = Eigen::VectorXd::Zero(n);
+  target_ = box_lower_ = box_upper_ = Eigen::VectorXd::Zero(n);
   vmax_ = robot.velocity_limits();
   amax_ = robot.acceleration_limits();
   jmax_ = robot.jerk_limits();
@@ -230,10 +246,10 @@ bool Runner::state_finite() const noexcept {
 
 void Runner::check_commanded() noexcept {
   // The robot's commanded state of its previous cycle is the runner's last command unless that
-  // command did not reach the robot in time (the robot then carried on by itself). The next
-  // command must continue from what the robot has, not from what the runner sent: the stream
-  // then goes on from there in a controlled stop (the skill's own command continues from its
-  // last one, which the robot did not apply).
+  // command did not reach the robot in time (the robot then carried on by itself, at constant
+  // acceleration on a Panda). The next command must continue from what the robot has, not from
+  // what the runner sent: the runner's stream is re-based on the robot's (rebase()), or, after a
+  // gap longer than command_gap_limit or during the stop, goes on from there in a controlled stop.
   if (!driver_.commanded(robot_velocity_, robot_acceleration_)) return;
   if (!robot_velocity_.allFinite() || !robot_acceleration_.allFinite()) {
     trigger(StopCause::nan_state, "a non-finite commanded state from the robot");
@@ -243,7 +259,57 @@ void Runner::check_commanded() noexcept {
   previous_velocity_ = robot_velocity_;
   previous_acceleration_ = robot_acceleration_;
   ++command_gaps_;
-  if (stopping_) ramp_.start(previous_velocity_, previous_acceleration_);
+  // How long the robot carried on by itself, at most: from the state the last command answered
+  // (the robot's cycle it was for) to this one (states in between that the runner did not see,
+  // a stall of this side, count in).
+  const double gap = state_.time - answered_time_;
+  longest_gap_ = std::max(longest_gap_, gap);
+  if (stopping_) {
+    ramp_.start(previous_velocity_, previous_acceleration_);
+    return;
+  }
+  if (gap > options_.command_gap_limit + 0.5 * options_.period) {
+    trigger(StopCause::command_gap,
+            "the robot carried on by itself (commands that came too late) for longer than "
+            "command_gap_limit");
+    return;
+  }
+  // Re-base: the robot's box from its commanded state, the errors of its last two cycles against
+  // the skill's last two commands (the skill continues from its own).
+  const double dt = options_.period;
+  rebase_shaper_.reset(robot_velocity_, robot_acceleration_);
+  error_last_ = robot_velocity_ - skill_last_;
+  error_before_ = robot_velocity_ - dt * robot_acceleration_ - skill_before_;
+  rebasing_ = true;
+}
+
+void Runner::rebase(const Eigen::VectorXd& u) noexcept {
+  // The command closest to the skill's plus an error that decays critically damped
+  // (e_k+1 = 2ρ e_k − ρ² e_k−1), clamped into the robot's limit box from the robot's commanded
+  // state (control::JointLimitShaper: velocity, acceleration and jerk now, and a state from which
+  // the joint can still brake within its position and velocity limits). The stream is within the
+  // robot's limits by construction and joins the skill's once the error is zero two cycles running.
+  constexpr double r = kRebaseRoot;
+  for (Eigen::Index i = 0; i < u.size(); ++i) {
+    const double e = 2.0 * r * error_last_[i] - r * r * error_before_[i];
+    target_[i] = u[i] + (std::abs(e) < kRebaseSnap ? 0.0 : e);
+  }
+  if (rebase_shaper_.compute_box(state_.q, box_lower_, box_upper_) != control::BoxStatus::ok) {
+    trigger(StopCause::command_gap,
+            "the robot's commanded state after a gap is not viable within its limits");
+    return;
+  }
+  rebase_shaper_.commit(target_);
+  const Eigen::VectorXd& c = rebase_shaper_.previous_velocity();
+  if (!within_limits(c)) {
+    trigger(StopCause::command_gap, "no command within the robot's limits after a gap");
+    return;
+  }
+  command_.joint_velocity = c;
+  error_before_ = error_last_;
+  error_last_ = c - u;
+  ++rebased_cycles_;
+  if (error_last_.isZero(0.0) && error_before_.isZero(0.0)) rebasing_ = false;
 }
 
 bool Runner::within_limits(const Eigen::VectorXd& v) const noexcept {
@@ -348,15 +414,19 @@ bool Runner::cycle(double now, double late, double overrun) noexcept {
     if (!out.joint_velocity.allFinite() ||
         out.joint_velocity.size() != command_.joint_velocity.size()) {
       trigger(StopCause::nan_command, "the skill's command is not finite");
-    } else if (!stopping_ && command_gaps_ > 0 && !within_limits(out.joint_velocity)) {
-      // After a gap the skill continues from its own last command, which the robot did not
-      // apply: where that is not within the robot's limits from what it has, the run stops.
-      trigger(StopCause::command_gap,
-              "the robot did not apply a command (it came too late) and the next one would "
-              "exceed its limits from where it is");
-    } else if (!stopping_) {
-      command_.joint_velocity = out.joint_velocity;
-      command_.hand = out.hand;
+    } else {
+      if (!stopping_) {
+        // After a gap the skill continues from its own last command, which the robot did not
+        // apply: the command sent is re-based on the robot's until the two streams are one.
+        if (rebasing_) {
+          rebase(out.joint_velocity);
+        } else {
+          command_.joint_velocity = out.joint_velocity;
+        }
+        if (!stopping_) command_.hand = out.hand;
+      }
+      skill_before_ = skill_last_;
+      skill_last_ = out.joint_velocity;
     }
     for (int i = 0; i < 3; ++i) {
       record_.contact[static_cast<std::size_t>(i)] = out.contact_force[i];
@@ -365,6 +435,7 @@ bool Runner::cycle(double now, double late, double overrun) noexcept {
   }
   if (stopping_) ramp_.step(command_.joint_velocity);  // the hand command is held
   const DriverStatus written = driver_.write(command_);
+  answered_time_ = state_.time;
   previous_acceleration_ = (command_.joint_velocity - previous_velocity_) / options_.period;
   previous_velocity_ = command_.joint_velocity;  // the stop continues from the command sent
   if (written == DriverStatus::error) trigger(StopCause::driver_error, "the driver's write failed");
@@ -496,7 +567,12 @@ void Runner::start_run() {
   cause_ = StopCause::none;
   detail_ = "";
   overruns_ = stale_cycles_ = tracker_messages_ = dropped_ = written_ = absorbed_states_ = 0;
-  command_gaps_ = 0;
+  command_gaps_ = rebased_cycles_ = 0;
+  longest_gap_ = 0.0;
+  rebasing_ = false;
+  answered_time_ = state_.time;
+  skill_last_.setZero();
+  skill_before_.setZero();
   steps_ = 0;
   predicted_ = false;
   compute_last_ = 0.0;
@@ -529,6 +605,8 @@ void Runner::finish_run() {
   report_.stale_cycles = stale_cycles_;
   report_.late_states = absorbed_states_;
   report_.command_gaps = command_gaps_;
+  report_.rebased_cycles = rebased_cycles_;
+  report_.longest_gap = longest_gap_;
   report_.tracker_messages = tracker_messages_;
   report_.records_written = written_;
   report_.records_dropped = dropped_;

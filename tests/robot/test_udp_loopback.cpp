@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -59,7 +60,8 @@ struct Stall {
   bool robot = true;
 };
 
-Lockstep lockstep(UdpSimRobotOptions faults, RunnerOptions options, Stall stall = {}) {
+Lockstep lockstep(UdpSimRobotOptions faults, RunnerOptions options,
+                  const std::vector<Stall>& stalls = {}) {
   UdpDriver driver(0, UdpEndpoint{"127.0.0.1", 1}, kWait);
   UdpObjectSource source(0);
   faults.baton = {"127.0.0.1", driver.port()};
@@ -103,10 +105,10 @@ Lockstep lockstep(UdpSimRobotOptions faults, RunnerOptions options, Stall stall 
     baton_on = runner.step(clock.now());
     out.step_allocations += testing::allocations_on_this_thread() - before;
   };
-  bool stalled = false;
+  std::size_t next_stall = 0;  // stalls in time order
   while (robot_on) {
-    if (!stalled && stall.at >= 0.0 && robot.world().time() >= stall.at - 1e-9) {
-      stalled = true;
+    if (next_stall < stalls.size() && robot.world().time() >= stalls[next_stall].at - 1e-9) {
+      const Stall& stall = stalls[next_stall++];
       for (int i = 0; i < stall.cycles && baton_on && robot_on; ++i) {
         if (stall.robot) {
           step_baton();
@@ -154,7 +156,8 @@ std::string describe(const Lockstep& l) {
     << l.robot.missed << ", end '" << l.robot.end << "'; baton: " << to_string(l.report.cause)
     << " (" << l.report.detail << "), states " << l.state.received << ", lost " << l.state.lost
     << ", stale " << l.state.stale << ", stale cycles " << l.report.stale_cycles
-    << "; transitions:";
+    << ", command gaps " << l.report.command_gaps << " (longest " << l.report.longest_gap
+    << " s), re-based cycles " << l.report.rebased_cycles << "; transitions:";
   for (const handover::Transition& tr : l.transitions)
     o << " " << tr.t << " " << handover::to_string(tr.to) << " (" << handover::to_string(tr.reason)
       << ")";
@@ -292,7 +295,7 @@ void expect_no_violation(const Lockstep& l) {
 TEST(UdpLockstepStall, ARobotStallIsCaughtUpWithinTheLimits) {
   RunnerOptions o = options(30.0);
   o.stale_state_limit = 1.0;
-  const Lockstep l = lockstep({}, o, Stall{kFaultAt, 100, true});
+  const Lockstep l = lockstep({}, o, {Stall{kFaultAt, 100, true}});
   expect_no_violation(l);
   EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
   EXPECT_TRUE(grasped(l));
@@ -305,7 +308,7 @@ TEST(UdpLockstepStall, ARobotStallIsCaughtUpWithinTheLimits) {
 // receives in the order of its cycles, within its limits.
 TEST(UdpLockstepStall, ARobotStallPastTheStaleLimitEndsInAControlledStop) {
   RunnerOptions o = options(3.0);
-  const Lockstep l = lockstep({}, o, Stall{kFaultAt, 100, true});
+  const Lockstep l = lockstep({}, o, {Stall{kFaultAt, 100, true}});
   expect_no_violation(l);
   EXPECT_EQ(l.report.cause, StopCause::stale_state) << describe(l);
   EXPECT_GE(l.report.stop_time, kFaultAt);
@@ -314,28 +317,89 @@ TEST(UdpLockstepStall, ARobotStallPastTheStaleLimitEndsInAControlledStop) {
   EXPECT_EQ(l.robot.missed, 0u);
 }
 
-// Baton stops for 10 ms while the robot reaches: the robot misses 10 commands (and carries its
-// motion on at constant acceleration, as a Panda's FCI does on a lost command); baton then finds
-// that the robot did not apply its commands, and as the skill's next command would exceed the
-// robot's limits from there, stops from the robot's own commanded state.
-TEST(UdpLockstepStall, ABatonStallEndsInAControlledStopFromTheRobotsState) {
-  RunnerOptions o = options(3.0);
-  const Lockstep l = lockstep({}, o, Stall{kFaultAt, 10, false});
+// Baton misses one cycle at 2.0 s, the robot reaching fast: the robot goes on at constant
+// acceleration for that cycle (as a Panda's FCI does on a lost command); baton's next state shows
+// it, and the runner re-bases its commands on the robot's commanded state (the skill's own next
+// command would need about three times the skill's jerk there: before the re-basing this run
+// ended in command_gap), converging back onto the skill's stream within the robot's limits; the
+// handover completes.
+TEST(UdpLockstepStall, AnIsolatedMissedCycleInAFastMotionIsRidden) {
+  const Lockstep l = lockstep({}, options(30.0), {Stall{2.0, 1, false}});
   expect_no_violation(l);
-  EXPECT_EQ(l.report.cause, StopCause::command_gap) << describe(l);
-  EXPECT_GE(l.report.command_gaps, 1u);
-  EXPECT_GE(l.report.stop_time, kFaultAt);
-  EXPECT_LE(l.report.stop_time, kFaultAt + 12 * kDt);
-  EXPECT_EQ(l.robot.missed, 10u);
+  EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
+  EXPECT_TRUE(grasped(l));
+  EXPECT_EQ(l.report.command_gaps, 1u);
+  EXPECT_EQ(l.robot.missed, 1u);
+  EXPECT_GT(l.report.rebased_cycles, 1u);     // the stream had to be re-based ...
+  EXPECT_LT(l.report.rebased_cycles, 1000u);  // ... and joined the skill's again
+  // The gap's bound: from the state baton answered last to the first one after the stall (baton
+  // did not run for the state between).
+  EXPECT_NEAR(l.report.longest_gap, 2 * kDt, 1e-9);
+  std::printf("one missed cycle at 2.0 s: %llu re-based cycles\n",
+              static_cast<unsigned long long>(l.report.rebased_cycles));
 }
 
-// Baton misses one cycle 10 ms into the first reach (the robot still accelerating gently): the
-// robot goes on at constant acceleration for that cycle; baton's next command, checked against
-// the robot's limits from the robot's own commanded state, is within them, so the run goes on
-// from there and the handover completes. (The same one-cycle stall at 2.0 s, the robot moving
-// fast, ends in command_gap: tried.)
+// A missed cycle every 0.25 s through the whole handover (reaching, passing, retracting): each
+// ridden, the handover completes, no limit violation at the robot.
+TEST(UdpLockstepStall, IsolatedMissedCyclesThroughoutTheHandoverAreRidden) {
+  std::vector<Stall> stalls;
+  for (double t = 0.5; t < 14.0; t += 0.25)
+    stalls.push_back(Stall{t, 1, false});
+  const Lockstep l = lockstep({}, options(30.0), stalls);
+  expect_no_violation(l);
+  EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
+  EXPECT_TRUE(grasped(l));
+  EXPECT_EQ(l.robot.status.grasps, 1u);
+  EXPECT_GE(l.robot.missed, 40u);
+  // A miss at rest (the skill idle) is not a gap: the robot's own zero acceleration is baton's.
+  EXPECT_LE(l.report.command_gaps, l.robot.missed);
+  EXPECT_GE(l.report.command_gaps, l.robot.missed - 5);
+}
+
+// Baton stops for 5 ms as the robot reaches fast (within command_gap_limit, 10 ms): the robot
+// misses 5 cycles, baton re-bases on its state, the handover completes within the limits.
+TEST(UdpLockstepStall, AShortBatonStallIsRidden) {
+  const Lockstep l = lockstep({}, options(30.0), {Stall{2.0, 5, false}});
+  expect_no_violation(l);
+  EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
+  EXPECT_TRUE(grasped(l));
+  EXPECT_EQ(l.robot.missed, 5u);
+  EXPECT_EQ(l.report.command_gaps, 1u);
+}
+
+// Baton stops for 15 ms while the robot reaches (beyond command_gap_limit, 10 ms; a Panda stops
+// by itself after 20 missed commands): the robot misses 15 commands, carrying its motion on at
+// constant acceleration; baton's first state after the stall shows it, and the run ends in a
+// controlled stop from the robot's own commanded state.
+TEST(UdpLockstepStall, ABatonStallBeyondTheGapLimitEndsInAControlledStopFromTheRobotsState) {
+  RunnerOptions o = options(3.0);
+  const Lockstep l = lockstep({}, o, {Stall{kFaultAt, 15, false}});
+  expect_no_violation(l);
+  EXPECT_EQ(l.report.cause, StopCause::command_gap) << describe(l);
+  EXPECT_EQ(l.report.command_gaps, 1u);
+  EXPECT_GE(l.report.stop_time, kFaultAt + 15 * kDt);
+  EXPECT_LE(l.report.stop_time, kFaultAt + 17 * kDt);
+  EXPECT_GT(l.report.stop_duration, 0.05);
+  EXPECT_EQ(l.robot.missed, 15u);
+  EXPECT_EQ(l.report.rebased_cycles, 0u);
+}
+
+// The same stall with a gap limit above it: ridden (re-based), the handover completes.
+TEST(UdpLockstepStall, ABatonStallWithinALargerGapLimitIsRidden) {
+  RunnerOptions o = options(30.0);
+  o.command_gap_limit = 0.02;
+  const Lockstep l = lockstep({}, o, {Stall{kFaultAt, 15, false}});
+  expect_no_violation(l);
+  EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
+  EXPECT_TRUE(grasped(l));
+  EXPECT_EQ(l.robot.missed, 15u);
+  EXPECT_EQ(l.report.command_gaps, 1u);
+  EXPECT_GT(l.report.rebased_cycles, 1u);
+}
+
+// Baton misses one cycle 10 ms into the first reach (the robot still accelerating gently): ridden.
 TEST(UdpLockstepStall, AOneCycleBatonStallIsRidden) {
-  const Lockstep l = lockstep({}, options(30.0), Stall{0.95, 1, false});
+  const Lockstep l = lockstep({}, options(30.0), {Stall{0.95, 1, false}});
   expect_no_violation(l);
   EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
   EXPECT_TRUE(grasped(l));

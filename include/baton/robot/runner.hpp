@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "baton/control/joint_limits.hpp"
 #include "baton/handover/skill.hpp"
 #include "baton/model/robot_model.hpp"
 #include "baton/robot/clock.hpp"
@@ -47,10 +48,9 @@ enum class StopCause : std::uint8_t {
   nan_state,       ///< a non-finite number in the robot state or a valid object pose
   nan_command,     ///< the skill returned a non-finite command
   driver_error,    ///< the driver or the object source reported an error
-  /// the robot did not apply a command of the runner (it came too late: a stall of this side or
-  /// the network) and carried on by itself, and the skill's next command would exceed the robot's
-  /// limits from there: a controlled stop from the robot's own commanded state
-  /// (RobotDriver::commanded)
+  /// the robot carried on by itself (RobotDriver::commanded: a command came too late, a stall of
+  /// this side or the network) for longer than command_gap_limit, or its state after the gap is
+  /// not viable within its limits: a controlled stop from the robot's own commanded state
   command_gap,
 };
 /// "none", "finished", "duration", ... (the enumerator's name).
@@ -66,9 +66,13 @@ struct RunnerOptions {
   double overrun_limit = 0.010;      ///< [s] a cycle this late ⇒ stop
   double stale_state_limit = 0.010;  ///< [s] no new state this long ⇒ stop
   double tracker_silence_limit = 0.5;  ///< [s] no tracker message this long ⇒ stop
-  bool realtime = true;                ///< ask for SCHED_FIFO (fall back with a warning)
-  int priority = 80;                   ///< SCHED_FIFO priority
-  bool lock_memory = true;             ///< mlockall(MCL_CURRENT | MCL_FUTURE) for the run
+  /// [s] robot time the robot may carry on by itself (commands it did not get in time, one after
+  /// the other) before a controlled stop; a shorter gap is ridden: the commands are re-based on
+  /// the robot's commanded state (docs/realtime.md, "Across a gap").
+  double command_gap_limit = 0.010;
+  bool realtime = true;     ///< ask for SCHED_FIFO (fall back with a warning)
+  int priority = 80;        ///< SCHED_FIFO priority
+  bool lock_memory = true;  ///< mlockall(MCL_CURRENT | MCL_FUTURE) for the run
   std::size_t ring_capacity = std::size_t{1} << 15;  ///< records (32768: 32 s at 1 kHz)
   /// Called on the cycle thread before the first and after the last cycle (tests count the
   /// thread's allocations in between).
@@ -91,10 +95,15 @@ struct RunReport {
   /// States that came after their cycle had run on a prediction (taken, no second cycle).
   std::uint64_t late_states = 0;
   /// States showing that the robot had not applied the last command (RobotDriver::commanded): the
-  /// runner goes on from the robot's commanded state (the skill's commands checked against the
-  /// robot's limits from there, command_gap if one is not within), and a gap during the stop
-  /// restarts it from the robot's state.
+  /// runner goes on from the robot's commanded state (re-based commands, or command_gap past
+  /// command_gap_limit), and a gap during the stop restarts it from the robot's state.
   std::uint64_t command_gaps = 0;
+  /// Cycles whose command was re-based (it differed from the skill's while the stream converged
+  /// back onto the skill's after a gap).
+  std::uint64_t rebased_cycles = 0;
+  /// [s] the longest time the robot carried on by itself (at most: from the state the last command
+  /// answered to the one showing the gap)
+  double longest_gap = 0.0;
   std::uint64_t tracker_messages = 0;  ///< messages from the object-pose source
   std::uint64_t records_written = 0;   ///< trial.csv rows
   std::uint64_t records_dropped = 0;   ///< records lost to a full ring
@@ -181,6 +190,7 @@ class Runner {
   bool cycle(double now, double late, double overrun) noexcept;
   void trigger(StopCause cause, const char* detail) noexcept;
   void check_commanded() noexcept;
+  void rebase(const Eigen::VectorXd& skill_command) noexcept;
   bool within_limits(const Eigen::VectorXd& v) const noexcept;
   bool state_finite() const noexcept;
 
@@ -198,6 +208,13 @@ class Runner {
   Eigen::VectorXd previous_velocity_, previous_acceleration_;
   Eigen::VectorXd robot_velocity_, robot_acceleration_;  // RobotDriver::commanded
   Eigen::VectorXd vmax_, amax_, jmax_;                   // the robot's limits
+  // Re-basing after a gap: the robot's limit box from its own commanded state, the skill's last
+  // two commands, the last two errors (command sent − the skill's), the target, the box.
+  control::JointLimitShaper rebase_shaper_;
+  Eigen::VectorXd skill_last_, skill_before_, error_last_, error_before_;
+  Eigen::VectorXd target_, box_lower_, box_upper_;
+  bool rebasing_ = false;
+  double answered_time_ = 0.0;  // robot time of the state (or prediction) the last command answered
   CycleRecord record_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> cycles_over_{false};
@@ -209,7 +226,8 @@ class Runner {
   bool absorbed_ = false;   // the last cycle() took a late state and ran no cycle
   bool predicted_ = false;  // the last cycle ran on a predicted state
   std::uint64_t absorbed_states_ = 0;
-  std::uint64_t command_gaps_ = 0;
+  std::uint64_t command_gaps_ = 0, rebased_cycles_ = 0;
+  double longest_gap_ = 0.0;
   std::uint64_t steps_ = 0;
   double previous_step_ = 0.0;
   std::thread writer_;
