@@ -29,6 +29,54 @@ double hand_closure(const GripperFields& g) noexcept {
   return std::clamp(1.0 - g.width / g.max_width, 0.0, 1.0);
 }
 
+void CommandStream::offer(const CycleCommand& command) noexcept {
+  if (command.final) {
+    // The last command (a zero velocity after the runner's stop): applied at the next cycle.
+    slots_[0] = command;
+    slots_[0].cycle = cycle_ + 1;
+    used_.fill(false);
+    used_[0] = true;
+    return;
+  }
+  if (command.cycle <= cycle_ && cycle_ > 0) {
+    ++late_;  // its cycle has passed: the motion went on without it
+    return;
+  }
+  const std::size_t slot = command.cycle % kSlots;
+  slots_[slot] = command;
+  used_[slot] = true;
+}
+
+const std::array<double, 7>& CommandStream::next(std::uint64_t cycle) noexcept {
+  cycle_ = cycle;
+  for (std::size_t s = 0; s < kSlots; ++s) {
+    if (used_[s] && slots_[s].final) {
+      finished_ = true;
+      for (std::size_t i = 0; i < 7; ++i) {
+        a_[i] = (slots_[s].qdot[i] - v_[i]) / dt_;
+        v_[i] = slots_[s].qdot[i];
+      }
+      return v_;
+    }
+  }
+  const std::size_t slot = cycle % kSlots;
+  if (used_[slot] && slots_[slot].cycle == cycle) {
+    used_[slot] = false;
+    started_ = true;
+    for (std::size_t i = 0; i < 7; ++i) {
+      a_[i] = (slots_[slot].qdot[i] - v_[i]) / dt_;
+      v_[i] = slots_[slot].qdot[i];
+    }
+    return v_;
+  }
+  if (started_) {
+    ++missed_;
+    for (std::size_t i = 0; i < 7; ++i)
+      v_[i] += dt_ * a_[i];  // constant acceleration
+  }
+  return v_;  // before baton's first command: at rest
+}
+
 std::array<double, 7> joint_velocities(const handover::RobotCommand& command) noexcept {
   std::array<double, 7> v{};
   for (Eigen::Index i = 0; i < 7 && i < command.joint_velocity.size(); ++i) {

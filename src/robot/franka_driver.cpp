@@ -5,6 +5,7 @@
 #include <franka/gripper.h>
 #include <franka/robot.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -16,33 +17,32 @@
 namespace baton::robot {
 
 namespace {
-
-struct CommandSlot {
-  std::array<double, 7> qdot{};
-  bool close = false;
-  bool final = false;
-};
-
+constexpr double kDt = 1e-3;  // libfranka's control period [s]
 }  // namespace
 
 class FrankaDriver::Impl {
  public:
-  explicit Impl(const std::string& ip) : robot(ip), gripper(ip), states(8), commands(8) {}
+  explicit Impl(const std::string& ip)
+      : robot(ip), gripper(ip), states(8), commands(8), stream(kDt) {}
 
   ::franka::Robot robot;
   ::franka::Gripper gripper;
-  SpscRing<franka::StateFields> states;
-  SpscRing<CommandSlot> commands;
-  CommandSlot last;  // the callback's
+  SpscRing<franka::StateFields> states;     // callback → read()
+  SpscRing<franka::CycleCommand> commands;  // write() → callback
+  // The callback's.
+  franka::CommandStream stream;
+  std::uint64_t cycle = 0;
   double time = 0.0;
+  // read()'s and write()'s.
+  franka::StateFields latest;
+  std::uint64_t answer = 0;  // the callback cycle the next command is for
   std::atomic<std::uint64_t> published{0};
   std::uint64_t consumed = 0;
   std::atomic<bool> failed{false}, running{false};
   std::atomic<bool> hand_close{false}, hand_busy{false}, hand_grasped{false};
   std::atomic<double> hand_width{0.0}, hand_max_width{0.08};
-  const char* error = "";
+  std::atomic<const char*> error{""};
   std::thread control, hand;
-  franka::StateFields latest;
 };
 
 FrankaDriver::FrankaDriver(const std::string& robot_ip) {
@@ -66,19 +66,22 @@ void FrankaDriver::start(RobotState& state) {
           [&m](const ::franka::RobotState& s,
                ::franka::Duration period) -> ::franka::JointVelocities {
             m.time += period.toSec();
+            ++m.cycle;
+            franka::CycleCommand c;
+            while (m.commands.pop(c))
+              m.stream.offer(c);
+            const ::franka::JointVelocities v(m.stream.next(m.cycle));
             franka::StateFields f;
+            f.cycle = m.cycle;
             f.time = m.time;
             f.q = s.q;
             f.dq = s.dq;
             f.O_F_ext_hat_K = s.O_F_ext_hat_K;
+            f.dq_c = m.stream.velocity();
+            f.ddq_c = m.stream.acceleration();
             m.states.push(f);
             m.published.fetch_add(1, std::memory_order_release);
-            m.published.notify_one();
-            CommandSlot c;
-            while (m.commands.pop(c))
-              m.last = c;
-            const ::franka::JointVelocities v(m.last.qdot);
-            return m.last.final ? ::franka::MotionFinished(v) : v;
+            return m.stream.finished() ? ::franka::MotionFinished(v) : v;
           },
           ::franka::ControllerMode::kJointImpedance, /*limit_rate=*/false);
     } catch (const ::franka::Exception&) {
@@ -132,7 +135,11 @@ DriverStatus FrankaDriver::read(RobotState& state) noexcept {
     m.latest = f;
     fresh = true;
   }
-  if (!fresh) return DriverStatus::no_new_state;
+  if (!fresh) {
+    ++m.answer;  // the runner predicts this cycle: its command is for the callback's next cycle
+    return DriverStatus::no_new_state;
+  }
+  m.answer = m.latest.cycle + 1;
   franka::to_robot_state(m.latest, state);
   franka::GripperFields g;
   g.commanded_close = m.hand_close;
@@ -148,11 +155,22 @@ DriverStatus FrankaDriver::read(RobotState& state) noexcept {
 DriverStatus FrankaDriver::write(const RobotCommand& command) noexcept {
   Impl& m = *impl_;
   if (m.failed) return DriverStatus::error;
-  CommandSlot c;
+  franka::CycleCommand c;
+  c.cycle = m.answer;
   c.qdot = franka::joint_velocities(command);
-  c.close = command.hand == handover::HandCommand::close;
-  m.hand_close = c.close;
+  m.hand_close = command.hand == handover::HandCommand::close;
   return m.commands.push(c) ? DriverStatus::ok : DriverStatus::error;
+}
+
+bool FrankaDriver::commanded(Eigen::Ref<Eigen::VectorXd> velocity,
+                             Eigen::Ref<Eigen::VectorXd> acceleration) const noexcept {
+  const Impl& m = *impl_;
+  if (m.latest.cycle == 0 || velocity.size() != 7 || acceleration.size() != 7) return false;
+  for (Eigen::Index i = 0; i < 7; ++i) {
+    velocity[i] = m.latest.dq_c[static_cast<std::size_t>(i)];
+    acceleration[i] = m.latest.ddq_c[static_cast<std::size_t>(i)];
+  }
+  return true;
 }
 
 void FrankaDriver::wait_for_state(double timeout) noexcept {
@@ -168,7 +186,7 @@ void FrankaDriver::wait_for_state(double timeout) noexcept {
 void FrankaDriver::stop() noexcept {
   if (!impl_) return;
   Impl& m = *impl_;
-  CommandSlot c;
+  franka::CycleCommand c;
   c.final = true;  // zero velocity: the runner's stop has already ramped down
   m.commands.push(c);
   if (m.control.joinable()) m.control.join();
@@ -177,7 +195,7 @@ void FrankaDriver::stop() noexcept {
 }
 
 std::string_view FrankaDriver::error() const noexcept {
-  return impl_->error;
+  return impl_->error.load();
 }
 
 }  // namespace baton::robot

@@ -58,5 +58,41 @@ TEST(FrankaConversion, CommandsAreFiniteAndSevenLong) {
   EXPECT_EQ(w[5], 0.0);
 }
 
+CycleCommand command(std::uint64_t cycle, double v) {
+  CycleCommand c;
+  c.cycle = cycle;
+  c.qdot.fill(v);
+  return c;
+}
+
+// Each cycle applies the command for it; a cycle without one goes on at constant acceleration; a
+// command after its cycle is dropped; one ahead of its cycle waits; the final command ends it.
+TEST(FrankaCommandStream, AppliesEachCyclesCommandAndCarriesTheMotionOnWithoutOne) {
+  CommandStream s(1e-3);
+  EXPECT_EQ(s.next(1)[0], 0.0);  // before baton's first command: at rest, not a miss
+  EXPECT_EQ(s.missed(), 0u);
+  s.offer(command(2, 0.001));
+  EXPECT_DOUBLE_EQ(s.next(2)[3], 0.001);
+  s.offer(command(3, 0.003));
+  EXPECT_DOUBLE_EQ(s.next(3)[3], 0.003);
+  EXPECT_DOUBLE_EQ(s.acceleration()[3], 2.0);  // (0.003 − 0.001) / 1 ms
+  // Cycle 4's command does not come in time: 0.003 + 1 ms · 2 rad/s².
+  EXPECT_DOUBLE_EQ(s.next(4)[3], 0.005);
+  EXPECT_DOUBLE_EQ(s.acceleration()[3], 2.0);
+  EXPECT_EQ(s.missed(), 1u);
+  s.offer(command(4, 0.004));  // late: dropped
+  EXPECT_EQ(s.late(), 1u);
+  s.offer(command(6, 0.009));  // ahead: waits for cycle 6
+  s.offer(command(5, 0.007));
+  EXPECT_DOUBLE_EQ(s.next(5)[0], 0.007);
+  EXPECT_DOUBLE_EQ(s.next(6)[0], 0.009);
+  EXPECT_FALSE(s.finished());
+  CycleCommand last;
+  last.final = true;
+  s.offer(last);
+  EXPECT_EQ(s.next(7)[0], 0.0);
+  EXPECT_TRUE(s.finished());
+}
+
 }  // namespace
 }  // namespace baton::robot::franka
