@@ -104,9 +104,9 @@ struct Parameters {
   /// Closing in, the robot's own arm and hand hide the object from the tracker: within
   /// object_lost_near_distance of where it was last seen, the reach goes on towards that pose
   /// for object_lost_near_timeout before it gives up (a person who holds still is reached; one
-  /// who took the object away leaves nothing to touch) [m], [s].
+  /// who took the object away leaves nothing to touch) [m].
   double object_lost_near_distance = 0.25;
-  double object_lost_near_timeout = 2.0;
+  double object_lost_near_timeout = 2.0;  ///< see object_lost_near_distance [s]
 
   double contact_threshold = 1.0;       ///< filtered contact force that starts passing [N] (§4.2)
   double release_threshold = 2.0;       ///< hand closed and force below → retract [N] (§4.2)
