@@ -20,6 +20,10 @@ namespace {
 constexpr double kGravity = 9.81;
 constexpr double kHoldForce = 0.2;  // a finger presses the rod with more than this: touching [N]
 constexpr double kDivergedSpeed = 1e3;  // a joint or the rod faster than this: diverged [rad/s]
+// The robot lets go of the rod when its fingers have not both pressed on it for this long [s]:
+// while the hand opens on a rod the person pulls, the contact solver's stick-slip drops one
+// finger's contact for 1–8 ms at a time (docs/physics.md, "Who holds the rod").
+constexpr double kLetGoTime = 0.02;
 
 Eigen::VectorXd initial_q(const model::RobotModel& model, const Scenario& s) {
   return s.q0.size() > 0 ? s.q0 : model.description().ready;
@@ -102,14 +106,19 @@ struct MujocoWorld::Impl {
   // Per step.
   Eigen::VectorXd q, qd, q_d_prev, tau, tau_prev, qdot_c;
   Vector3 target_grip_prev = Vector3::Zero();
+  // The velocity of the person's target grip point the arm's damper follows [m/s]: the target's
+  // motion with its acceleration limited to PhysicsParams::hand_acceleration, so that a step of
+  // the target (the person stops pulling, drops the tremor) is no velocity (update_target).
+  Vector3 target_velocity = Vector3::Zero();
   Vector3 rod_p_prev = Vector3::Zero();
   Vector3 person_force = Vector3::Zero();
   // The person's rotational spring-damper on the rod per principal axis of its inertia (x, y the
   // transverse axes about the grip, z the rod's own): stiffness [N·m/rad], damping [N·m·s/rad].
   Eigen::Matrix<double, 3, 2> rotation_gain = Eigen::Matrix<double, 3, 2>::Zero();
   bool robot_holds = false;
+  int apart_steps = 0;  // control steps since both fingers last pressed on the rod
   bool finger_a_touch = false, finger_b_touch = false;
-  double robot_rod_force = 0.0;  // normal force robot geoms exert on the rod [N]
+  Vector3 robot_rod_force = Vector3::Zero();  // net force the robot exerts on the rod {w} [N]
   // Touching now / before, per pair (robot capsule × {person part, rod, table, hand back, self}).
   std::vector<char> touch, touched;
 
@@ -119,7 +128,8 @@ struct MujocoWorld::Impl {
   void place_initial();
   void set_rotation_gain() noexcept;
   void set_person_body() noexcept;
-  void apply_person_force(double dt) noexcept;
+  void update_target(double dt) noexcept;
+  void apply_person_force() noexcept;
   void table_contact() noexcept;
   double rod_lowest() const noexcept;
   void control_torque(double alpha) noexcept;
@@ -151,6 +161,9 @@ MujocoWorld::Impl::Impl(MujocoWorld* world, const std::filesystem::path& urdf,
   if (!(params.arm_damping_ratio >= 0.0 && params.arm_damping_ratio <= 1.5)) {
     throw Error(
         "sim::MujocoWorld: arm_damping_ratio must be in [0, 1.5] (stable explicit damping)");
+  }
+  if (!(params.hand_acceleration >= 0.0)) {
+    throw Error("sim::MujocoWorld: hand_acceleration must be >= 0");
   }
   if (!(params.wrist_stiffness >= 0.0)) {
     throw Error("sim::MujocoWorld: wrist_stiffness must be >= 0");
@@ -348,10 +361,26 @@ void MujocoWorld::Impl::table_contact() noexcept {
   m->geom_conaffinity[rod_geom] = off ? 0 : 1;
 }
 
-void MujocoWorld::Impl::apply_person_force(double dt) noexcept {
+void MujocoWorld::Impl::update_target(double dt) noexcept {
+  // The target grip point moves smoothly (minimum-jerk reaches, tremor, drift) and jumps where
+  // the person changes their mind: the pull's offset vanishes when the robot lets go, the tremor
+  // and drift when the person withdraws. Differentiated, a jump of a centimetre is a velocity of
+  // 10 m/s for one step, and the damper turned it into a 200 N blow on the rod (the demo's 128 N
+  // contact spike, docs/physics.md). The damper follows the target's velocity with its change per
+  // step limited to what a hand's planned motion can do; the jump acts through the spring alone.
+  const Vector3 target_grip = self->human_.grip_point(self->human_.target());
+  const Vector3 raw = (target_grip - target_grip_prev) / dt;
+  const Vector3 change = raw - target_velocity;
+  const double limit = params.hand_acceleration * dt;
+  target_velocity += change.norm() > limit ? Vector3(change * (limit / change.norm())) : change;
+  target_grip_prev = target_grip;
+}
+
+void MujocoWorld::Impl::apply_person_force() noexcept {
   // The person's arm: Human::force_on_rod (the spring to the target grip and the weight share,
-  // scaled by the grip), a damper on the grip point's velocity relative to the target's, and a
-  // rotational spring-damper to the target orientation; applied at the grip point.
+  // scaled by the grip), a damper on the grip point's velocity relative to the target's
+  // (update_target), and a rotational spring-damper to the target orientation; applied at the
+  // grip point.
   mjData* dd = d.get();
   double* xf = dd->xfrc_applied + 6 * rod_body;
   std::fill(xf, xf + 6, 0.0);
@@ -366,11 +395,9 @@ void MujocoWorld::Impl::apply_person_force(double dt) noexcept {
   const Vector3 v(vel[3], vel[4], vel[5]);
   const Vector3 grip_point = self->human_.grip_point(rod);
   const Vector3 v_grip = v + w.cross(grip_point - rod.p);
-  const Vector3 target_grip = self->human_.grip_point(self->human_.target());
-  const Vector3 v_target = (target_grip - target_grip_prev) / dt;
   const double c =
       2.0 * params.arm_damping_ratio * std::sqrt(self->scenario_.human.stiffness * r.mass);
-  const Vector3 F = self->human_.force_on_rod(rod, r.mass) - grip * c * (v_grip - v_target);
+  const Vector3 F = self->human_.force_on_rod(rod, r.mass) - grip * c * (v_grip - target_velocity);
   // The rotational spring-damper per principal axis of the rod (rotation_gain, set_rotation_gain).
   const Matrix3 Ri = Eigen::Map<const RowMatrix3>(dd->ximat + 9 * rod_body);
   const Vector3 error =
@@ -410,7 +437,7 @@ void MujocoWorld::Impl::read_contacts() noexcept {
   const mjData* dd = d.get();
   std::fill(touch.begin(), touch.end(), 0);
   finger_a_touch = finger_b_touch = false;
-  robot_rod_force = 0.0;
+  robot_rod_force.setZero();
   bool rod_on_table = false;
   const bool rod_held = robot_holds || self->human_.holds();
   const Frame tf = body_frame(dd, tool_body);
@@ -427,10 +454,17 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     double f[6];
     mj_contactForce(m.get(), dd, i, f);
     const double normal = f[0];
+    // The contact force in {w}: MuJoCo's is in the contact frame (normal first, from geom1 to
+    // geom2) and acts on geom2.
+    const auto on_rod = [&] {
+      Vector3 fw;
+      mju_rotVecMatT(fw.data(), f, c.frame);
+      return c.geom2 == rod_geom ? fw : Vector3(-fw);
+    };
     const double depth = -c.dist;
     const bool fingers = r1 == Role::finger_a || r1 == Role::finger_b;
     if (fingers && r2 == Role::rod) {
-      robot_rod_force += normal;
+      robot_rod_force += on_rod();
       if (normal > kHoldForce) (r1 == Role::finger_a ? finger_a_touch : finger_b_touch) = true;
       continue;
     }
@@ -464,7 +498,7 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     const bool is_hand =
         self->model_->link_index(self->model_->collision_capsules()[k].link) == hand_link;
     if (r2 == Role::rod) {
-      robot_rod_force += normal;
+      robot_rod_force += on_rod();
       if (!rod_held || depth <= 0.0) continue;
       // The palm (the hand capsule's front) holds the rod; its back, sides and other links
       // strike it.
@@ -502,8 +536,14 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     }
   }
   touched.swap(touch);
-  // The robot holds the rod while both fingers press on it.
-  const bool holds = finger_a_touch && finger_b_touch;
+
+  // The robot holds the rod while both fingers press on it, and lets go when they have not both
+  // pressed for kLetGoTime (a contact that chatters while the hand opens is still a grasp).
+  const bool both = finger_a_touch && finger_b_touch;
+  apart_steps = both ? 0 : apart_steps + 1;
+  const bool holds = both || (robot_holds && apart_steps * self->scenario_.dt < kLetGoTime - 1e-12);
+  std::fprintf(stderr, "holds %.4f %d hand %d\n", self->meas_.time, int(holds),
+               int(self->hand_.state()));
   if (robot_holds && !holds && self->hand_.state() == HandState::opening) {
     self->status_.robot_release_time = self->meas_.time;
   }
@@ -530,14 +570,19 @@ void MujocoWorld::Impl::read_wrench() noexcept {
   self->truth_.wrench.moment = M + (ps - tf.p).cross(F);
   self->truth_.human_force = person_force;
   self->truth_.human_load = person_force.z();
-  // Force exchanged through the rod beyond the weight (as the kinematic world defines it).
+  // Force exchanged through the rod beyond the weight (as the kinematic world defines it): while
+  // both hold, the person's force less their share of the weight; while only the person does,
+  // the net force of the robot on the rod (the kinematic world's palm force). A finger squeezing
+  // the rod against the palm before the other finger arrives is internal to the hand and the rod:
+  // the sum of the normal forces counted it (18.5 N in giver_default's closing while the person
+  // felt 2 N, docs/physics.md, "The contact force").
   if (robot_holds && self->human_.holds()) {
     self->truth_.contact_force =
         (person_force -
          self->human_.weight_share() * self->scenario_.rod.mass * kGravity * Vector3::UnitZ())
             .norm();
   } else if (self->human_.holds()) {
-    self->truth_.contact_force = robot_rod_force;
+    self->truth_.contact_force = robot_rod_force.norm();
   } else {
     self->truth_.contact_force = 0.0;
   }
@@ -599,17 +644,17 @@ const Measurements& MujocoWorld::step(const Eigen::Ref<const Eigen::VectorXd>& q
   const bool finished_closing = hand_.step(hand_command, dt);
   d->ctrl[w.hand_actuator] = hand_.closure() * FingerGeometry::travel;
   human_.step(t, dt, in);
+  w.update_target(dt);
   w.set_person_body();
 
   w.table_contact();
   const int n = w.params.substeps;
   for (int s = 0; s < n; ++s) {
     mj_step1(w.m.get(), d);
-    w.apply_person_force(dt);
+    w.apply_person_force();
     w.control_torque(static_cast<double>(s + 1) / n);
     mj_step2(w.m.get(), d);
   }
-  w.target_grip_prev = human_.grip_point(human_.target());
   // Contacts, body poses and sensors are those of the last substep's start (mj_step2 integrates
   // after computing them): half a millisecond old at the default two substeps.
 
@@ -695,6 +740,7 @@ void MujocoWorld::continue_from(const WorldBackend& previous) {
   hand_motion_ = p->hand_motion_;
   w.actual = o.actual;
   w.robot_holds = o.robot_holds;
+  w.apart_steps = o.apart_steps;
   w.rod_p_prev = o.rod_p_prev;
   mj_forward(w.m.get(), d);
   w.read_contacts();

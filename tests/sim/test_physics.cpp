@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -422,8 +423,15 @@ TEST(Physics, TheDemoHandoverSucceedsWithNoViolationAndNoCollision) {
   const model::RobotModel& robot = *panda();
   double worst_desired = 1.0, worst_measured = 1.0, worst_gap = 0.0;
   int worst_joint = -1;
+  // Who holds the rod, each change (docs/physics.md, "Who holds the rod").
+  std::vector<RodHolder> holders{trial.world().truth().holder};
+  std::string holder_changes(to_string(holders.back()));
   while (trial.step()) {
     const auto& world = dynamic_cast<const MujocoWorld&>(trial.world());
+    if (world.truth().holder != holders.back()) {
+      holders.push_back(world.truth().holder);
+      if (holders.size() <= 12) holder_changes.append(" ").append(to_string(holders.back()));
+    }
     const Eigen::VectorXd& qd = world.desired_q();
     const Eigen::VectorXd& q = world.measurements().q;
     for (int i = 0; i < 7; ++i) {
@@ -448,9 +456,39 @@ TEST(Physics, TheDemoHandoverSucceedsWithNoViolationAndNoCollision) {
   EXPECT_TRUE(summary.collisions.empty());
   EXPECT_GE(worst_desired, 0.0) << "the command ran past joint " << worst_joint << "'s limit";
   EXPECT_GT(summary.transitions.size(), 1u);
-  std::printf("[ physics  ] demo in MuJoCo: %s after %.3f s (%zu transitions)\n",
-              summary.success ? "success" : summary.failure->c_str(), summary.duration_s,
-              summary.transitions.size());
+  // No blow on the rod near the person: the true contact force stays below the judge's 20 N
+  // (the Panda's default collision reflex) at every step, not only beyond 50 ms. Before, 127.9 N
+  // for 1 ms when the person's arm damper differentiated a jump of their target
+  // (docs/physics.md, "The contact force").
+  EXPECT_LT(summary.max_contact_force_n, WorldLimits::contact_force);
+  // The rod goes person -> both -> robot -> both -> person, once each: a hand opening on a rod
+  // the person pulls does not let go and grasp again with the contact solver's stick-slip (it
+  // did 50 times, and the person withdrew at the first).
+  const std::vector<RodHolder> expected{RodHolder::human, RodHolder::both, RodHolder::robot,
+                                        RodHolder::both, RodHolder::human};
+  EXPECT_TRUE(holders == expected) << holders.size() << " holders: " << holder_changes;
+  std::printf(
+      "[ physics  ] demo in MuJoCo: %s after %.3f s (%zu transitions), max contact force %.2f "
+      "N, %zu holders\n",
+      summary.success ? "success" : summary.failure->c_str(), summary.duration_s,
+      summary.transitions.size(), summary.max_contact_force_n, holders.size());
+}
+
+TEST(Physics, TheDefaultGiverTrialPressesTheRodWithLessThan10N) {
+  // giver_default both ways in physics. The hand closing on the rod the person holds: one finger
+  // presses it into the palm before the other arrives, a squeeze inside the hand that the
+  // person does not feel (the net force of the robot on the rod is what reaches them); the
+  // person taking it back pulls with up to 8 N. Before: 128 N (the person's damper on a jump of
+  // their target) and 18.5 N while closing (the sum of the normal forces counted the squeeze).
+  const TrialSpec spec = load_trial(kModels / "scenarios" / "giver_default.yaml");
+  handover::Parameters params;
+  params.robot_to_human = true;
+  Trial trial(*panda(), spec, params, mujoco_world_factory(kUrdf));
+  const TrialSummary& summary = trial.run();
+  std::printf("[ physics  ] giver_default in MuJoCo: %s, max contact force %.2f N\n",
+              summary.success ? "success" : summary.failure->c_str(), summary.max_contact_force_n);
+  EXPECT_TRUE(summary.success) << summary.failure.value_or("");
+  EXPECT_LT(summary.max_contact_force_n, 10.0);
 }
 
 // The physics model takes the hand, the tool, the table's links and the pairs that never collide

@@ -40,6 +40,10 @@ struct PhysicsParams {
   double friction = 1.0;           ///< sliding friction coefficient of every contact
   double wrist_stiffness = 3.0;    ///< the person's rotational grip stiffness [N·m/rad]
   double arm_damping_ratio = 0.7;  ///< the person's arm spring-damper, damping ratio
+  /// The largest acceleration of the person's target the arm's damper follows [m/s²]: ten times
+  /// the peak of a minimum-jerk reach of 0.5 m in 0.8 s (4.5 m/s²); a jump of the target (a
+  /// change of mind) acts through the spring only (docs/physics.md, "The person's grip").
+  double hand_acceleration = 50.0;
 };
 
 /// The MJCF text of the physics world for `scenario`: the robot from `urdf` (its links' inertial
