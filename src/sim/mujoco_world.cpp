@@ -542,8 +542,6 @@ void MujocoWorld::Impl::read_contacts() noexcept {
   const bool both = finger_a_touch && finger_b_touch;
   apart_steps = both ? 0 : apart_steps + 1;
   const bool holds = both || (robot_holds && apart_steps * self->scenario_.dt < kLetGoTime - 1e-12);
-  std::fprintf(stderr, "holds %.4f %d hand %d\n", self->meas_.time, int(holds),
-               int(self->hand_.state()));
   if (robot_holds && !holds && self->hand_.state() == HandState::opening) {
     self->status_.robot_release_time = self->meas_.time;
   }
