@@ -118,7 +118,9 @@ struct MujocoWorld::Impl {
   bool robot_holds = false;
   int apart_steps = 0;  // control steps since both fingers last pressed on the rod
   bool finger_a_touch = false, finger_b_touch = false;
-  Vector3 robot_rod_force = Vector3::Zero();  // net force the robot exerts on the rod {w} [N]
+  // The net force robot geoms (links, fingers) exert on the rod, |Σ f| over their contacts [N]:
+  // the fingers' squeeze cancels in the sum, a push on the rod does not.
+  double robot_rod_force = 0.0;
   // Touching now / before, per pair (robot capsule × {person part, rod, table, hand back, self}).
   std::vector<char> touch, touched;
 
@@ -437,7 +439,7 @@ void MujocoWorld::Impl::read_contacts() noexcept {
   const mjData* dd = d.get();
   std::fill(touch.begin(), touch.end(), 0);
   finger_a_touch = finger_b_touch = false;
-  robot_rod_force.setZero();
+  Vector3 on_rod = Vector3::Zero();
   bool rod_on_table = false;
   const bool rod_held = robot_holds || self->human_.holds();
   const Frame tf = body_frame(dd, tool_body);
@@ -447,24 +449,23 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     auto g1 = static_cast<std::size_t>(c.geom1), g2 = static_cast<std::size_t>(c.geom2);
     Role r1 = role[g1], r2 = role[g2];
     // Ordered: robot, then fingers, then the rod, then the rest.
-    if (rank(r2) < rank(r1)) {
+    const bool swapped = rank(r2) < rank(r1);
+    if (swapped) {
       std::swap(g1, g2);
       std::swap(r1, r2);
     }
     double f[6];
     mj_contactForce(m.get(), dd, i, f);
+    // The force on MuJoCo's geom2 in {w} (the contact frame's rows are its axes in {w}), then on
+    // the ordered second geom.
+    const Vector3 force =
+        (swapped ? -1.0 : 1.0) *
+        (Eigen::Map<const RowMatrix3>(c.frame).transpose() * Vector3(f[0], f[1], f[2]));
     const double normal = f[0];
-    // The contact force in {w}: MuJoCo's is in the contact frame (normal first, from geom1 to
-    // geom2) and acts on geom2.
-    const auto on_rod = [&] {
-      Vector3 fw;
-      mju_rotVecMatT(fw.data(), f, c.frame);
-      return c.geom2 == rod_geom ? fw : Vector3(-fw);
-    };
     const double depth = -c.dist;
     const bool fingers = r1 == Role::finger_a || r1 == Role::finger_b;
     if (fingers && r2 == Role::rod) {
-      robot_rod_force += on_rod();
+      on_rod += force;
       if (normal > kHoldForce) (r1 == Role::finger_a ? finger_a_touch : finger_b_touch) = true;
       continue;
     }
@@ -498,7 +499,7 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     const bool is_hand =
         self->model_->link_index(self->model_->collision_capsules()[k].link) == hand_link;
     if (r2 == Role::rod) {
-      robot_rod_force += on_rod();
+      on_rod += force;
       if (!rod_held || depth <= 0.0) continue;
       // The palm (the hand capsule's front) holds the rod; its back, sides and other links
       // strike it.
@@ -536,7 +537,7 @@ void MujocoWorld::Impl::read_contacts() noexcept {
     }
   }
   touched.swap(touch);
-
+  robot_rod_force = on_rod.norm();
   // The robot holds the rod while both fingers press on it, and lets go when they have not both
   // pressed for kLetGoTime (a contact that chatters while the hand opens is still a grasp).
   const bool both = finger_a_touch && finger_b_touch;
@@ -580,7 +581,7 @@ void MujocoWorld::Impl::read_wrench() noexcept {
          self->human_.weight_share() * self->scenario_.rod.mass * kGravity * Vector3::UnitZ())
             .norm();
   } else if (self->human_.holds()) {
-    self->truth_.contact_force = robot_rod_force.norm();
+    self->truth_.contact_force = robot_rod_force;
   } else {
     self->truth_.contact_force = 0.0;
   }
