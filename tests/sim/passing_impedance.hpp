@@ -1,6 +1,8 @@
 // The passing phase's impedance measured in a world (test_trial.cpp, test_physics.cpp).
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -111,9 +113,11 @@ inline PassingImpedance passing_impedance(const model::RobotModel& model,
   return fit;
 }
 
-/// Prints the fit beside the prediction of eq. 15 (for the test log).
-inline void print_impedance(const char* world, const PassingImpedance& fit,
-                            const handover::PassingParameters& passing) {
+/// Prints the fit beside the prediction of eq. 15 (for the test log), then checks it: enough
+/// samples, the drift moved the hand on every axis, and K and D within 10 % of
+/// PassingParameters::equivalent_stiffness_force / equivalent_damping_force.
+inline void expect_equation15(const char* world, const PassingImpedance& fit,
+                              const handover::PassingParameters& passing) {
   const Vector3 k = passing.equivalent_stiffness_force();
   const Vector3 d = passing.equivalent_damping_force();
   std::printf("[ %s ] passing from %.3f s; the trial: %s\n", world, fit.contact,
@@ -124,6 +128,12 @@ inline void print_impedance(const char* world, const PassingImpedance& fit,
         "p spread %.4f m, residual %.3f N, %zu samples\n",
         world, i, fit.stiffness[i], k[i], fit.damping[i], d[i], fit.spread[i], fit.residual[i],
         fit.samples);
+  }
+  ASSERT_GT(fit.samples, 30000u) << fit.outcome;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(fit.spread[i], 0.002) << "axis " << i << ": the drift did not move the hand";
+    EXPECT_NEAR(fit.stiffness[i], k[i], 0.1 * k[i]) << "axis " << i;
+    EXPECT_NEAR(fit.damping[i], d[i], 0.1 * d[i]) << "axis " << i;
   }
 }
 

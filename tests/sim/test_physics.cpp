@@ -342,15 +342,7 @@ TEST(Physics, PassingIsTheImpedanceOfEquation15PerAxis) {
   handover::Parameters params;
   const PassingImpedance fit =
       passing_impedance(*panda(), kModels, params, mujoco_world_factory(kUrdf));
-  print_impedance("physics  ", fit, params.passing);
-  ASSERT_GT(fit.samples, 30000u) << fit.outcome;
-  const Vector3 k = params.passing.equivalent_stiffness_force();
-  const Vector3 d = params.passing.equivalent_damping_force();
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_GT(fit.spread[i], 0.002) << "axis " << i << ": the drift did not move the hand";
-    EXPECT_NEAR(fit.stiffness[i], k[i], 0.1 * k[i]) << "axis " << i;
-    EXPECT_NEAR(fit.damping[i], d[i], 0.1 * d[i]) << "axis " << i;
-  }
+  expect_equation15("physics  ", fit, params.passing);
 }
 
 TEST(Physics, TheDemoHandoverSucceedsWithNoViolationAndNoCollision) {
