@@ -14,6 +14,7 @@
 #include "baton/sim/trial.hpp"
 #include "baton/sim/world_factory.hpp"
 #include "commands.hpp"
+#include "common/shell_quote.hpp"
 #ifdef BATON_HAVE_MUJOCO
 #include "baton/sim/mujoco_render.hpp"
 #include "baton/sim/mujoco_world.hpp"
@@ -97,24 +98,6 @@ std::filesystem::path output_folder(const CommonOptions& common, const char* fal
   return dir;
 }
 
-namespace {
-
-// `text` as one shell word: in single quotes, each ' written as '\'' (an output folder may have
-// any name).
-std::string shell_quote(std::string_view text) {
-  std::string quoted = "'";
-  for (const char c : text) {
-    if (c == '\'') {
-      quoted += "'\\''";
-    } else {
-      quoted += c;
-    }
-  }
-  return quoted + "'";
-}
-
-}  // namespace
-
 std::string gnuplot_text(std::string_view text) {
   std::string quoted = "'";
   for (const char c : text) {
@@ -135,7 +118,8 @@ bool run_gnuplot(const std::filesystem::path& dir, const char* script, const cha
                (dir / script).string());
     return false;
   }
-  const std::string command = fmt::format("cd {} && gnuplot {}", shell_quote(dir.string()), script);
+  const std::string command =
+      fmt::format("cd {} && gnuplot {}", common::shell_quote(dir.string()), script);
   if (std::system(command.c_str()) != 0) {
     // Whole or absent: what a failed gnuplot may have left of the figure goes.
     std::error_code ec;

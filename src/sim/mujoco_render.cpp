@@ -14,6 +14,7 @@
 #include "baton/error.hpp"
 #include "baton/sim/output_file.hpp"
 #include "baton/sim/trial.hpp"
+#include "common/shell_quote.hpp"
 
 namespace baton::sim {
 
@@ -62,18 +63,6 @@ void fig7_camera(mjvCamera& cam) {
   cam.distance = 2.1;
   cam.azimuth = 90.0;  // looking along +y_w: +x_w (towards the person) to the right
   cam.elevation = -12.0;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (const char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
 }
 
 }  // namespace
@@ -277,7 +266,7 @@ TrialFilm::TrialFilm(std::filesystem::path dir, FilmOptions options)
       std::to_string(options.width) + "x" + std::to_string(options.height) + " -r " +
       std::to_string(options.fps) +
       " -i - -c:v libx264 -preset veryfast -crf 23 -pix_fmt yuv420p -movflags +faststart " +
-      shell_quote(video.string());
+      common::shell_quote(video.string());
   f.ffmpeg = popen(command.c_str(), "w");
   if (!f.ffmpeg) throw Error(video.string() + ": cannot start ffmpeg");
   f.report.video = video;
