@@ -106,11 +106,25 @@ AvoidanceConstraints add_avoidance(
   const expr::VectorExpr forearm_b = moving(AvoidanceInputs::forearm_b);
   const expr::VectorExpr rod_a = moving(AvoidanceInputs::rod_a);
   const expr::VectorExpr rod_b = moving(AvoidanceInputs::rod_b);
-  const int hand_rank = rank.empty() ? -1 : *std::max_element(rank.begin(), rank.end());
+  // The links holding the rod (no rod rows): the description's hand and fingers; without a
+  // description, the last capsule-carrying link.
+  const int last_rank = rank.empty() ? -1 : *std::max_element(rank.begin(), rank.end());
+  const std::vector<model::Capsule>& model_capsules = robot.collision_capsules();
+  const auto grasps = [&](std::size_t i) {
+    return robot.has_description() ? robot.description().grasps(model_capsules[i].link)
+                                   : rank[i] == last_rank;
+  };
+  // The fingers' envelope (the description's `fingers`) gets no rows: kept from the person like
+  // the links, it stalls reaches the palm alone completes and makes the robot flee a receiver who
+  // reaches past its closed fingers (docs/handover.md, "Collision avoidance": measured).
+  const auto fingers = [&](std::size_t i) {
+    return robot.has_description() && !robot.description().fingers.empty() &&
+           model_capsules[i].link == robot.description().fingers;
+  };
   for (std::size_t i = 0; i < capsules.size(); ++i) {
-    if (rank[i] < 3) continue;
+    if (rank[i] < 3 || fingers(i)) continue;
     const CapsuleExpr& c = capsules[i];
-    if (rank[i] != hand_rank) {  // the last link, the hand, grasps the rod
+    if (!grasps(i)) {
       out.rod.push_back("avoid." + c.name + ".rod");
       add_pair(spec, out.rod.back(), c, rod_a, rod_b, p.rod_radius, p.safe_distance,
                p.influence_distance, p);
@@ -123,7 +137,6 @@ AvoidanceConstraints add_avoidance(
              p.safe_distance, p.influence_distance, p);
   }
   // Self-collision.
-  const std::vector<model::Capsule>& model_capsules = robot.collision_capsules();
   for (const auto& [first, second] : self_pairs) {
     bool any = false;
     for (std::size_t i = 0; i < capsules.size(); ++i) {

@@ -101,6 +101,16 @@ void check_links(const RobotDescription& d, const RobotModel& model, std::string
   if (!at_or_below(model, d.tool, d.hand)) {
     fail("tool", "'" + d.tool + "' is not at or below the hand '" + d.hand + "'");
   }
+  if (!d.fingers.empty()) {
+    check_link("fingers", d.fingers);
+    if (d.fingers == d.hand || !at_or_below(model, d.fingers, d.hand)) {
+      fail("fingers", "'" + d.fingers + "' is not below the hand '" + d.hand + "'");
+    }
+    if (!has_capsule(model, d.fingers)) {
+      fail("fingers", "'" + d.fingers + "' carries no collision capsule (the fingers' envelope: " +
+                          "a URDF <collision> cylinder or sphere)");
+    }
+  }
   for (std::size_t i = 0; i < d.on_table.size(); ++i) {
     check_link("on_table[" + std::to_string(i) + "]", d.on_table[i]);
   }
@@ -159,15 +169,15 @@ RobotDescription RobotDescription::parse(std::string_view yaml, const RobotModel
     throw Error(std::string(source) + ": expected a mapping with keys 'flange', 'hand', 'tool', " +
                 "'ready_configuration'");
   }
-  static constexpr const char* kKeys[] = {
-      "robot",    "flange",        "hand",       "tool",
-      "on_table", "never_collide", "avoid_self", "ready_configuration"};
+  static constexpr const char* kKeys[] = {"robot",         "flange",     "hand",
+                                          "tool",          "fingers",    "on_table",
+                                          "never_collide", "avoid_self", "ready_configuration"};
   for (const auto& entry : root) {
     const std::string& key = entry.first.Scalar();
     if (std::none_of(std::begin(kKeys), std::end(kKeys), [&](const char* k) { return key == k; })) {
       throw Error(where(source, entry.first, key) +
-                  "unknown key (expected robot, flange, hand, tool, on_table, never_collide, "
-                  "avoid_self, ready_configuration)");
+                  "unknown key (expected robot, flange, hand, tool, fingers, on_table, "
+                  "never_collide, avoid_self, ready_configuration)");
     }
   }
   if (const YAML::Node robot = root["robot"]; robot && !robot.IsScalar()) {
@@ -179,6 +189,7 @@ RobotDescription RobotDescription::parse(std::string_view yaml, const RobotModel
     if (!root[key]) throw Error(std::string(source) + ": missing key '" + key + "'");
     *field = read_name(root[key], source, key);
   }
+  if (const YAML::Node fingers = root["fingers"]) d.fingers = read_name(fingers, source, "fingers");
   if (const YAML::Node table = root["on_table"]) {
     if (!table.IsSequence()) throw Error(where(source, table, "on_table") + "expected a list");
     for (std::size_t i = 0; i < table.size(); ++i) {

@@ -102,9 +102,12 @@ void emit_link(Writer& w, const urdf::LinkConstSharedPtr& link, const std::strin
           << "\" fullinertia=\"" << num(I(0, 0)) << " " << num(I(1, 1)) << " " << num(I(2, 2))
           << " " << num(I(0, 1)) << " " << num(I(0, 2)) << " " << num(I(1, 2)) << "\"/>\n";
   }
+  // Every capsule is a geom but the fingers' envelope: the physics world's fingers are their own
+  // geoms (emit_fingers), inside it.
   const auto& caps = w.model.collision_capsules();
+  const bool envelope = name == w.model.description().fingers;
   for (std::size_t i = 0; i < caps.size(); ++i) {
-    if (caps[i].link != name) continue;
+    if (envelope || caps[i].link != name) continue;
     const bool sphere = (caps[i].b - caps[i].a).norm() < 1e-9;
     w.out << indent << "<geom name=\"" << capsule_geom_name(i) << "\" ";
     if (sphere) {
@@ -152,22 +155,6 @@ void emit_link(Writer& w, const urdf::LinkConstSharedPtr& link, const std::strin
 
 }  // namespace
 
-double palm_front(const model::RobotModel& model) {
-  const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.num_joints());
-  const model::RobotDescription& description = model.description();
-  const Frame hand = model.link_pose(description.hand, q0);
-  const Frame tf = model.link_pose(description.tool, q0);
-  double front = -std::numeric_limits<double>::infinity();
-  for (const auto& c : model.collision_capsules()) {
-    if (c.link != description.hand) continue;
-    for (const Vector3& e : {c.a, c.b}) {
-      const Vector3 local = tf.R.transpose() * (hand.R * e + hand.p - tf.p);
-      front = std::max(front, local.x() + c.radius);
-    }
-  }
-  return std::isfinite(front) ? front : 0.0;
-}
-
 std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model::RobotModel& model,
                              const Scenario& scenario, const PhysicsParams& params) {
   std::ifstream in(urdf_file);
@@ -187,7 +174,7 @@ std::string mujoco_model_xml(const std::filesystem::path& urdf_file, const model
   const Eigen::VectorXd q0 = Eigen::VectorXd::Zero(model.num_joints());
   w.tool_in_hand = compose(inverse(model.link_pose(description.hand, q0)),
                            model.link_pose(description.tool, q0));
-  w.finger_x = palm_front(model) + scenario.rod.radius + FingerGeometry::wrap;
+  w.finger_x = finger_x(model, scenario.rod.radius);
 
   const RodParams& rod = scenario.rod;
   const double h = scenario.dt / params.substeps;

@@ -6,6 +6,7 @@
 
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/human.hpp"
+#include "fingers.hpp"
 
 namespace baton::sim {
 
@@ -15,20 +16,6 @@ inline constexpr const char* kHandActuator = "hand";
 inline constexpr const char* kWristSite = "wrist_ft";
 inline constexpr const char* kRod = "rod";
 inline constexpr const char* kTable = "table";
-
-/// The two fingers (docs/physics.md, "The model"), in {tf}.
-struct FingerGeometry {
-  static constexpr double travel = 0.07;       ///< open: at y_tf = ±travel; closed on nothing: 0
-  static constexpr double radius = 0.01;       ///< [m]
-  static constexpr double half_length = 0.03;  ///< along z_tf [m]
-  static constexpr double mass = 0.03;         ///< [kg]
-  static constexpr double damping = 20.0;      ///< slide joint damping [N·s/m]
-  /// The fingers' line lies this far in front of the axis of a rod against the palm [m].
-  static constexpr double wrap = 0.005;
-};
-
-/// The front of the hand's capsule (the palm) along x_tf, in {tf} [m] (0 without one).
-double palm_front(const model::RobotModel& model);
 
 inline std::string capsule_geom_name(std::size_t i) {
   return "capsule" + std::to_string(i);

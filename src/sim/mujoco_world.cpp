@@ -101,6 +101,8 @@ struct MujocoWorld::Impl {
   std::vector<Role> role;         // per geom
   std::vector<int> geom_capsule;  // per geom: the robot capsule index, or the body part
   int hand_link = -1;
+  int finger_capsule = -1;  // the robot capsule a finger's contact counts as
+  std::array<int, 2> finger_geom{};
   std::size_t ncap = 0;
 
   // Per step.
@@ -239,13 +241,26 @@ void MujocoWorld::Impl::index() {
   ncap = self->model_->collision_capsules().size();
   role.assign(static_cast<std::size_t>(mm->ngeom), Role::other);
   geom_capsule.assign(static_cast<std::size_t>(mm->ngeom), -1);
+  // A finger's contact with the person, the table or a link is judged as the fingers' envelope
+  // (the description's `fingers`, a capsule without a geom here) or, without one, as the palm.
+  const auto first_capsule = [&](const std::string& link) {
+    const auto& caps = self->model_->collision_capsules();
+    for (std::size_t i = 0; i < caps.size(); ++i) {
+      if (caps[i].link == link) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  finger_capsule = description.fingers.empty() ? first_capsule(description.hand)
+                                               : first_capsule(description.fingers);
   for (std::size_t i = 0; i < ncap; ++i) {
+    if (self->model_->collision_capsules()[i].link == description.fingers) continue;
     const auto g = static_cast<std::size_t>(id(mjOBJ_GEOM, capsule_geom_name(i)));
     role[g] = Role::robot;
     geom_capsule[g] = static_cast<int>(i);
   }
-  role[static_cast<std::size_t>(id(mjOBJ_GEOM, kFingerA))] = Role::finger_a;
-  role[static_cast<std::size_t>(id(mjOBJ_GEOM, kFingerB))] = Role::finger_b;
+  finger_geom = {id(mjOBJ_GEOM, kFingerA), id(mjOBJ_GEOM, kFingerB)};
+  role[static_cast<std::size_t>(finger_geom[0])] = Role::finger_a;
+  role[static_cast<std::size_t>(finger_geom[1])] = Role::finger_b;
   rod_geom = id(mjOBJ_GEOM, kRod);
   role[static_cast<std::size_t>(rod_geom)] = Role::rod;
   role[static_cast<std::size_t>(id(mjOBJ_GEOM, kTable))] = Role::table;
@@ -474,23 +489,19 @@ void MujocoWorld::Impl::read_contacts() noexcept {
       continue;
     }
     if (fingers && (r2 == Role::person || r2 == Role::table)) {
-      // A finger is part of the hand: judged as the hand's capsule.
-      if (hand_link < 0 || depth <= 0.0) continue;
-      for (std::size_t k = 0; k < ncap; ++k) {
-        if (self->model_->link_index(self->model_->collision_capsules()[k].link) != hand_link)
-          continue;
-        const std::size_t other =
-            r2 == Role::person ? static_cast<std::size_t>(geom_capsule[g2]) : ncap + kBodyParts;
-        touch[pair(k, other)] = 1;
-        if (!touched[pair(k, other)]) {
-          if (r2 == Role::person) {
-            self->record(CollisionKind::robot_person, static_cast<int>(k),
-                         to_string(static_cast<BodyPart>(geom_capsule[g2])), depth);
-          } else {
-            self->record(CollisionKind::robot_table, static_cast<int>(k), {}, depth);
-          }
+      // Judged as the fingers' envelope (the kinematic world checks the same capsule).
+      if (finger_capsule < 0 || depth <= 0.0) continue;
+      const auto k = static_cast<std::size_t>(finger_capsule);
+      const std::size_t other =
+          r2 == Role::person ? static_cast<std::size_t>(geom_capsule[g2]) : ncap + kBodyParts;
+      touch[pair(k, other)] = 1;
+      if (!touched[pair(k, other)]) {
+        if (r2 == Role::person) {
+          self->record(CollisionKind::robot_person, static_cast<int>(k),
+                       to_string(static_cast<BodyPart>(geom_capsule[g2])), depth);
+        } else {
+          self->record(CollisionKind::robot_table, static_cast<int>(k), {}, depth);
         }
-        break;
       }
       continue;
     }
@@ -526,8 +537,11 @@ void MujocoWorld::Impl::read_contacts() noexcept {
       if (!touched[pair(k, ncap + kBodyParts)]) {
         self->record(CollisionKind::robot_table, static_cast<int>(k), {}, depth);
       }
-    } else if (r2 == Role::robot && depth > 0.0) {
-      const auto k2 = static_cast<std::size_t>(geom_capsule[g2]);
+    } else if ((r2 == Role::robot || r2 == Role::finger_a || r2 == Role::finger_b) && depth > 0.0) {
+      // A link touching a finger touches the fingers' envelope.
+      if (r2 != Role::robot && finger_capsule < 0) continue;
+      const auto k2 =
+          static_cast<std::size_t>(r2 == Role::robot ? geom_capsule[g2] : finger_capsule);
       const std::size_t a = std::min(k, k2), b = std::max(k, k2);
       touch[pair(a, kBodyParts + 3 + b)] = 1;
       if (!touched[pair(a, kBodyParts + 3 + b)]) {
@@ -590,7 +604,7 @@ void MujocoWorld::Impl::read_wrench() noexcept {
 void MujocoWorld::Impl::fill_truth() noexcept {
   self->fill_truth(rod_frame(), actual.tool(), robot_holds);
   double closest = std::numeric_limits<double>::infinity(), closest_hand = closest;
-  for (const WorldCapsule& c : actual.capsules()) {
+  const auto approach = [&](const WorldCapsule& c) {
     for (std::size_t b = 0; b < kBodyParts; ++b) {
       const double dist = capsule_distance(c, self->body_[b]);
       closest = std::min(closest, dist);
@@ -598,6 +612,18 @@ void MujocoWorld::Impl::fill_truth() noexcept {
         closest_hand = std::min(closest_hand, dist);
       }
     }
+  };
+  // The links' capsules, and the finger geoms in the place of the fingers' envelope.
+  const auto caps = actual.capsules();
+  const std::string& fingers = self->model_->description().fingers;
+  for (std::size_t i = 0; i < caps.size(); ++i) {
+    if (self->model_->collision_capsules()[i].link != fingers) approach(caps[i]);
+  }
+  for (const int g : finger_geom) {
+    const Vector3 p = Eigen::Map<const Vector3>(d->geom_xpos + 3 * g);
+    const Vector3 axis = Eigen::Map<const RowMatrix3>(d->geom_xmat + 9 * g).col(2);
+    const double half = m->geom_size[3 * g + 1];
+    approach({p - half * axis, p + half * axis, m->geom_size[3 * g]});
   }
   self->truth_.human_robot_distance = closest;
   self->truth_.hand_robot_distance = closest_hand;

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "baton/error.hpp"
+#include "fingers.hpp"
 
 namespace baton::sim {
 
@@ -55,25 +56,36 @@ World::World(std::shared_ptr<const model::RobotModel> model, const Scenario& sce
     : WorldBase(std::move(model), scenario, "sim::World"),
       robot_(model_, initial_q(*model_, scenario_)) {
   // The robot description (docs/model.md) names the hand (its first capsule is the palm), the
-  // links standing on the table, and the link pairs the self-collision check leaves out.
+  // fingers' link (never checked against the rod: the fingers wrap it), the links standing on the
+  // table, and the link pairs the self-collision check leaves out.
   const model::RobotDescription& description = model_->description();
   hand_link_ = model_->link_index(description.hand);
   const std::vector<model::Capsule>& capsules = model_->collision_capsules();
   const std::size_t n = capsules.size();
   on_table_.assign(n, 0);
+  fingers_.assign(n, 0);
+  bool first_finger = true;
   for (std::size_t i = 0; i < n; ++i) {
     if (robot_.capsule_link(i) == hand_link_ && hand_capsule_ < 0) {
       hand_capsule_ = static_cast<int>(i);
     }
     const auto& table = description.on_table;
     on_table_[i] = std::find(table.begin(), table.end(), capsules[i].link) != table.end();
+    // 1: the fingers' envelope's first capsule, which stands for the two fingers; 2: its others.
+    if (!description.fingers.empty() && capsules[i].link == description.fingers) {
+      fingers_[i] = first_finger ? 1 : 2;
+      first_finger = false;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
-      if (capsules[i].link != capsules[j].link &&
+      if (capsules[i].link != capsules[j].link && fingers_[i] != 2 && fingers_[j] != 2 &&
           !description.never_collides(capsules[i].link, capsules[j].link)) {
         self_pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
       }
     }
   }
+  finger_x_ = finger_x(*model_, scenario_.rod.radius);
   touching_person_.assign(n * kBodyParts, 0);
   touching_rod_.assign(2 * n, 0);
   touching_table_.assign(n, 0);
@@ -311,11 +323,28 @@ void World::detect_collisions() noexcept {
   std::array<double, 2> group_r;
   group_sphere(0, kArm, group_c[0], group_r[0]);
   group_sphere(kArm, kBodyParts, group_c[1], group_r[1]);
+  // The fingers' envelope is checked as the two fingers it encloses, where the hand's closure
+  // puts them (stopped by a rod between them), as the MuJoCo world's finger geoms.
+  double finger_y = FingerGeometry::travel * (1.0 - hand_.closure());
+  if (robot_holds_ || in_palm) {
+    finger_y = std::max(finger_y, scenario_.rod.radius + FingerGeometry::radius);
+  }
+  const std::array<WorldCapsule, 2> fingers = finger_capsules(robot_.tool(), finger_x_, finger_y);
+  const auto distance = [&](std::size_t i, const WorldCapsule& other) {
+    if (!fingers_[i]) return capsule_distance(caps[i], other);
+    return std::min(capsule_distance(fingers[0], other), capsule_distance(fingers[1], other));
+  };
   for (std::size_t i = 0; i < n; ++i) {
-    cap_centre_[i] = centre(caps[i]);
-    cap_bound_[i] = bound(caps[i]);
+    if (fingers_[i]) {
+      cap_centre_[i] = 0.5 * (centre(fingers[0]) + centre(fingers[1]));
+      cap_bound_[i] = finger_y + bound(fingers[0]);
+    } else {
+      cap_centre_[i] = centre(caps[i]);
+      cap_bound_[i] = bound(caps[i]);
+    }
   }
   for (std::size_t i = 0; i < n; ++i) {
+    if (fingers_[i] == 2) continue;  // the fingers are checked once, with the first
     const int ci = static_cast<int>(i);
     const Vector3& cap_c = cap_centre_[i];
     const double cap_r = cap_bound_[i];
@@ -326,7 +355,7 @@ void World::detect_collisions() noexcept {
       const WorldCapsule& part = body_[b];
       const double far = group_lower[b < kArm ? 0 : 1];
       const double lower = far > margin ? far : (cap_c - part_c[b]).norm() - cap_r - part_r[b];
-      const double d = lower > margin ? lower : capsule_distance(caps[i], part);
+      const double d = lower > margin ? lower : distance(i, part);
       closest = std::min(closest, d);
       if (b <= static_cast<std::size_t>(BodyPart::forearm))
         closest_hand = std::min(closest_hand, d);
@@ -343,7 +372,8 @@ void World::detect_collisions() noexcept {
     char& tr = touching_rod_[(is_hand ? 0 : n) + i];
     bool touch = false;
     double dr = 0.0;
-    if (rod_held && !(is_hand && robot_holds_) && (cap_c - rod_c).norm() - cap_r - rod_r <= 0.0) {
+    if (rod_held && !fingers_[i] && !(is_hand && robot_holds_) &&
+        (cap_c - rod_c).norm() - cap_r - rod_r <= 0.0) {
       dr = capsule_distance(caps[i], rod);
       touch = dr < 0.0 && !(is_hand && in_palm);
     }
@@ -351,7 +381,11 @@ void World::detect_collisions() noexcept {
     tr = touch;
     // (c) the table.
     if (!on_table_[i]) {
-      const double depth = table - (std::min(caps[i].a.z(), caps[i].b.z()) - caps[i].radius);
+      const auto lowest = [](const WorldCapsule& c) {
+        return std::min(c.a.z(), c.b.z()) - c.radius;
+      };
+      const double depth = table - (fingers_[i] ? std::min(lowest(fingers[0]), lowest(fingers[1]))
+                                                : lowest(caps[i]));
       char& tt = touching_table_[i];
       if (depth > 0.0 && !tt) record(CollisionKind::robot_table, ci, {}, depth);
       tt = depth > 0.0;
@@ -366,7 +400,7 @@ void World::detect_collisions() noexcept {
     double d = 0.0;
     const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>(j);
     if ((cap_centre_[ui] - cap_centre_[uj]).norm() - cap_bound_[ui] - cap_bound_[uj] <= 0.0) {
-      d = capsule_distance(ca, cb);
+      d = fingers_[ui] ? distance(ui, cb) : distance(uj, ca);
       touch = d < 0.0;
     }
     char& ts = touching_self_[k];

@@ -10,6 +10,7 @@
 #include "baton/expr/geometry.hpp"
 #include "baton/handover/skill.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/fingered_panda.hpp"
 
 namespace baton::handover {
 namespace {
@@ -56,6 +57,27 @@ TEST(Avoidance, TheRowsAreNamedPerLinkAndObject) {
   const HandoverSkill plain(panda, off);
   EXPECT_FALSE(has_constraint(plain.controller(), "avoid.hand.person_hand"));
   EXPECT_FALSE(has_constraint(plain.controller(), "self.link5.hand"));
+}
+
+// The fingers' envelope (the description's `fingers`) gets no rows (docs/handover.md, "Collision
+// avoidance"), and the hand keeps its palm's rows: the same rows as the Panda without it.
+TEST(Avoidance, TheFingersEnvelopeGetsNoRowsAndTheHandKeepsItsOwn) {
+  const model::RobotModel fingered = model::RobotModel::panda(test::write_fingered_panda(
+      kModels, std::filesystem::path(BATON_BINARY_DIR) / "tests" / "fingered_panda_avoidance"));
+  ASSERT_EQ(fingered.description().fingers, "panda_fingers");
+  const model::RobotModel panda = model::RobotModel::panda(kModels);
+  task::TaskSpec with(fingered), without(panda);
+  const AvoidanceConstraints a = add_avoidance(with, AvoidanceParameters{});
+  const AvoidanceConstraints b = add_avoidance(without, AvoidanceParameters{});
+  EXPECT_EQ(a.person_hand, b.person_hand);
+  EXPECT_EQ(a.person_forearm, b.person_forearm);
+  EXPECT_EQ(a.rod, b.rod);
+  EXPECT_EQ(a.self, b.self);
+  EXPECT_NE(std::find(a.person_hand.begin(), a.person_hand.end(), "avoid.hand.person_hand"),
+            a.person_hand.end());
+  EXPECT_EQ(std::find(a.rod.begin(), a.rod.end(), "avoid.hand.rod"), a.rod.end());
+  for (const auto& c : with.constraints())
+    EXPECT_EQ(c.name.find("fingers"), std::string::npos);
 }
 
 TEST(Avoidance, TheRowsAreVelocityDampersWithAGuard) {

@@ -10,6 +10,7 @@
 #include "baton/model/robot_description.hpp"
 #include "baton/model/robot_model.hpp"
 #include "support/expect_error.hpp"
+#include "support/fingered_panda.hpp"
 #include "support/renamed_panda.hpp"
 
 namespace baton::model {
@@ -159,6 +160,52 @@ TEST(RobotDescription, InconsistentLinksAndPairsAreRefused) {
   test::expect_error(
       [] { parse(edited("[panda_link2, panda_link5]", "[panda_link3, panda_link1]")); },
       {"key 'avoid_self[1]'", "also in never_collide"});
+}
+
+TEST(RobotDescription, TheFingersAreALinkBelowTheHandWithCapsules) {
+  const RobotModel shipped = RobotModel::panda(kModels);
+  EXPECT_EQ(shipped.description().fingers, "");
+  EXPECT_TRUE(shipped.description().grasps("panda_hand"));
+  EXPECT_FALSE(shipped.description().grasps(""));
+  const std::string urdf = test::fingered_panda_urdf(kModels);
+  const std::string limits = test::read_text(kPanda / "panda_limits.yaml");
+  const std::string description = test::fingered_panda_description(kModels);
+  const RobotModel m = RobotModel::from_strings(urdf, limits, {}, "f.urdf", description);
+  const RobotDescription& d = m.description();
+  EXPECT_EQ(d.fingers, "panda_fingers");
+  EXPECT_TRUE(d.grasps("panda_fingers"));
+  EXPECT_TRUE(d.grasps("panda_hand"));
+  EXPECT_FALSE(d.grasps("panda_link7"));
+  EXPECT_TRUE(d.never_collides("panda_fingers", "panda_hand"));
+  EXPECT_EQ(m.collision_capsules().size(), shipped.collision_capsules().size() + 3);
+  // The envelope's capsules in {tf}: cores along y_tf from -0.07 to 0.07 m at x_tf = 0.015 m.
+  const Eigen::VectorXd q = d.ready;
+  const expr::Frame tf = m.link_pose(d.tool, q);
+  const expr::Frame fingers = m.link_pose(d.fingers, q);
+  for (const Capsule& c : m.collision_capsules()) {
+    if (c.link != d.fingers) continue;
+    const expr::Vector3 a = tf.R.transpose() * (fingers.R * c.a + fingers.p - tf.p);
+    const expr::Vector3 b = tf.R.transpose() * (fingers.R * c.b + fingers.p - tf.p);
+    EXPECT_NEAR(a.x(), 0.015, 1e-12);
+    EXPECT_NEAR(std::abs(a.y() - b.y()), 0.14, 1e-12);
+    EXPECT_NEAR(a.z(), b.z(), 1e-12);
+    EXPECT_DOUBLE_EQ(c.radius, 0.0225);
+  }
+  const auto with = [&](const std::string& fingers_line) {
+    std::string text = description;
+    text.replace(text.find("fingers: panda_fingers"), 22, fingers_line);
+    return RobotModel::from_strings(urdf, limits, {}, "f.urdf", text);
+  };
+  test::expect_error([&] { with("fingers: panda_hand"); },
+                     {"key 'fingers'", "'panda_hand' is not below the hand 'panda_hand'"});
+  test::expect_error([&] { with("fingers: panda_link7"); },
+                     {"key 'fingers'", "'panda_link7' is not below the hand"});
+  test::expect_error([&] { with("fingers: panda_grasp_centre"); },
+                     {"key 'fingers'", "'panda_grasp_centre' carries no collision capsule"});
+  test::expect_error([&] { with("fingers: panda_finger"); },
+                     {"key 'fingers'", "'panda_finger' is not a link of robot 'panda'"});
+  test::expect_error([&] { with("fingers: [panda_fingers]"); },
+                     {"key 'fingers'", "expected a link name"});
 }
 
 TEST(RobotDescription, TheReadyConfigurationIsCheckedJointByJoint) {

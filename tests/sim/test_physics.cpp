@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -17,6 +18,7 @@
 #include "baton/sim/trial.hpp"
 #include "passing_impedance.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/fingered_panda.hpp"
 #include "support/renamed_panda.hpp"
 
 #ifdef BATON_HAVE_MUJOCO
@@ -424,6 +426,65 @@ TEST(Physics, TheDefaultGiverTrialPressesTheRodWithLessThan10N) {
               summary.success ? "success" : summary.failure->c_str(), summary.max_contact_force_n);
   EXPECT_TRUE(summary.success) << summary.failure.value_or("");
   EXPECT_LT(summary.max_contact_force_n, 10.0);
+}
+
+// The fingers' envelope of the description (docs/model.md) holds both finger geoms, open, closed
+// on the rod and closed on nothing, for the rods it is sized for (radius 1.09–2.59 cm), and not
+// for a thicker one; it has no geom of its own.
+TEST(Physics, TheFingersEnvelopeEnclosesBothFingersAtEveryClosure) {
+  const std::filesystem::path dir = test::write_fingered_panda(
+      kModels, std::filesystem::path(BATON_BINARY_DIR) / "tests" / "fingered_panda_physics");
+  const std::filesystem::path urdf = dir / "panda" / "panda.urdf";
+  const auto fingered = std::make_shared<const model::RobotModel>(model::RobotModel::panda(dir));
+  const std::string xml_file = (dir / "model.xml").string();
+  for (const double radius : {0.011, 0.012, 0.02, 0.025, 0.0258, 0.035}) {
+    SCOPED_TRACE("rod radius " + std::to_string(radius));
+    Scenario s = quiet();
+    s.rod.radius = radius;
+    const std::string xml = mujoco_model_xml(urdf, *fingered, s, {});
+    EXPECT_EQ(xml.find("type=\"capsule\" fromto=\"0.015"), std::string::npos);  // no envelope geom
+    std::ofstream(xml_file) << xml;
+    char error[1000] = "";
+    mjModel* m = mj_loadXML(xml_file.c_str(), nullptr, error, sizeof error);
+    ASSERT_NE(m, nullptr) << error;
+    mjData* d = mj_makeData(m);
+    const int body = mj_name2id(m, mjOBJ_BODY, "panda_fingers");
+    ASSERT_GE(body, 0);
+    const double travel = 0.07, finger_radius = 0.01;
+    bool enclosed = true;
+    for (const double slide : {0.0, travel - radius - finger_radius, travel}) {
+      for (const char* finger : {"finger_a", "finger_b"}) {
+        d->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, finger)]] = slide;
+      }
+      mj_kinematics(m, d);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Rb(d->xmat + 9 * body);
+      const Eigen::Map<const Vector3> pb(d->xpos + 3 * body);
+      for (const char* finger : {"finger_a", "finger_b"}) {
+        const int g = mj_name2id(m, mjOBJ_GEOM, finger);
+        ASSERT_NEAR(m->geom_size[3 * g], finger_radius, 1e-12);
+        const Vector3 p = Eigen::Map<const Vector3>(d->geom_xpos + 3 * g);
+        const Vector3 axis =
+            Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g)
+                .col(2);
+        // A capsule lies in a union of capsules if both ends of its core lie in one of them
+        // shrunk by its radius (the envelope's cores are parallel: the distance is convex).
+        for (const double sign : {-1.0, 1.0}) {
+          const Vector3 end = p + sign * m->geom_size[3 * g + 1] * axis;
+          double inside = -1e9;
+          for (const model::Capsule& c : fingered->collision_capsules()) {
+            if (c.link != "panda_fingers") continue;
+            const Vector3 a = Rb * c.a + pb, b = Rb * c.b + pb;
+            const double t = closest_on_segment(a, b, end);
+            inside = std::max(inside, c.radius - finger_radius - (a + t * (b - a) - end).norm());
+          }
+          enclosed = enclosed && inside >= -1e-9;
+        }
+      }
+    }
+    EXPECT_EQ(enclosed, radius < 0.03);
+    mj_deleteData(d);
+    mj_deleteModel(m);
+  }
 }
 
 // The physics model takes the hand, the tool, the table's links and the pairs that never collide

@@ -13,6 +13,7 @@
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/world.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/fingered_panda.hpp"
 
 namespace baton::sim {
 namespace {
@@ -293,6 +294,70 @@ TEST(World, RobotTouchingTheHumanHandIsACollision) {
     }
   }
   EXPECT_TRUE(found);
+}
+
+// The fingers' envelope (docs/model.md): the world checks the two fingers it encloses, where the
+// hand's closure puts them, against the person; the envelope itself decides nothing.
+TEST(World, APersonsHandOnAnOpenFingerIsACollisionOnlyWithTheFingersEnvelope) {
+  const std::filesystem::path dir = test::write_fingered_panda(
+      kModels, std::filesystem::path(BATON_BINARY_DIR) / "tests" / "fingered_panda_world");
+  const auto fingered = std::make_shared<const model::RobotModel>(model::RobotModel::panda(dir));
+  // The person holds the rod still (never reaches), standing away in front of the robot.
+  Scenario s = quiet();
+  s.human.start_time = 100.0;
+  s.human.has_stand_position = true;
+  s.human.stand_position = Vector3(1.1, 0.3, 0.0);
+  const World probe(fingered, s);
+  const Frame tf = probe.truth().tool;
+  const double finger_x = 0.0166;  // the open fingers' line for a 2 cm rod: at y_tf = ±0.07 m
+  // Where the person's hand centre goes, in {tf}, and the rod's axis there.
+  struct Case {
+    Vector3 hand;
+    Vector3 axis;
+    bool fingers_touch;
+  };
+  const Case cases[] = {
+      // Beside the open finger at +y (4 mm into it), the rod pointing away from the hand.
+      {{finger_x + 0.01, 0.115, 0.0}, Vector3::UnitY(), true},
+      // In front of the palm between the open fingers: inside the envelope, 3 cm from a finger.
+      {{finger_x + 0.045, 0.0, 0.0}, Vector3::UnitX(), false}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.fingers_touch ? "beside the finger" : "between the fingers");
+    Scenario t = s;
+    t.human.offer_orientation = rotation_with_z(tf.R * c.axis, tf.R.col(2));
+    const Vector3 grip =
+        probe.human().grip_point(Frame{t.human.offer_orientation, Vector3::Zero()});
+    t.human.start_position = tf.p + tf.R * c.hand - grip;
+    t.human.offer_position = t.human.start_position;
+    for (const bool with_fingers : {true, false}) {
+      const World world(
+          with_fingers ? fingered : std::make_shared<const model::RobotModel>(panda()), t);
+      ASSERT_NEAR((world.human_body()[0].a - (tf.p + tf.R * c.hand)).norm(), 0.0, 1e-9);
+      // Nothing but the fingers reaches the person: every link's capsule is clear of the body.
+      const auto caps = world.robot().capsules();
+      for (std::size_t i = 0; i < caps.size(); ++i) {
+        if (world.model().collision_capsules()[i].link == "panda_fingers") continue;
+        for (const WorldCapsule& part : world.human_body()) {
+          EXPECT_GT(capsule_distance(caps[i], part), 0.0)
+              << world.model().collision_capsules()[i].link;
+        }
+      }
+      // Every event the fingers touching the person (their hand, and the wrist's end of the
+      // forearm beside it).
+      std::string events;
+      bool fingers_hit = false, others = false;
+      for (const CollisionEvent& e : world.collisions()) {
+        events += std::string(to_string(e.kind)) + "/" + std::string(e.link) + "/" +
+                  std::string(e.other) + " ";
+        fingers_hit = fingers_hit || (e.kind == CollisionKind::robot_person &&
+                                      e.link == "panda_fingers" && e.other == "hand");
+        others = others || e.kind != CollisionKind::robot_person || e.link != "panda_fingers";
+      }
+      SCOPED_TRACE(events);
+      EXPECT_EQ(fingers_hit, with_fingers && c.fingers_touch);
+      EXPECT_FALSE(others);
+    }
+  }
 }
 
 TEST(World, HandBackStrikingTheRodIsACollisionPalmContactIsNot) {

@@ -18,6 +18,8 @@
 //   avoid.<link>.rod              the same capsules but the hand's against the offered rod (the
 //                                 palm must touch it), from the tracked rod pose
 //   self.<link>.<link>            the self-collision pairs that a reach can bring together
+// The capsules of the robot description's `fingers` (enclosing the fingers) get no rows: see
+// docs/handover.md, "Collision avoidance", for what keeping them from the person measured.
 // <link> is the URDF link name less its robot prefix ("panda_link5" → "link5"); a link's second
 // capsule gets a "b" ("link5b"). The person is known only from the skill's inputs: a tracked arm
 // (RobotState::person_hand, person_wrist, person_elbow) or, without it, the tracked rod's held end

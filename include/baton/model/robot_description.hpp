@@ -29,6 +29,11 @@ struct RobotDescription {
   /// The tool frame {tf}, the grasp centre the skill controls (the Panda's
   /// `panda_grasp_centre`). At or below the hand.
   std::string tool;
+  /// The link whose collision capsules enclose the hand's fingers, open and closed (docs/model.md,
+  /// "The fingers' envelope"); empty: none. Below the hand, carrying a capsule. The worlds check
+  /// the fingers in its place against the person, the table and the other links, never against
+  /// the rod (the fingers wrap it); the skill gives it no avoidance rows. Optional.
+  std::string fingers;
   /// Links standing on the table: their capsules are not checked against it (the Panda's base
   /// and first link, whose capsule reaches down to the mounting plate).
   std::vector<std::string> on_table;
@@ -46,10 +51,17 @@ struct RobotDescription {
   /// Whether {a, b} (either order) is one of the never_collide pairs.
   bool never_collides(std::string_view a, std::string_view b) const noexcept;
 
+  /// Whether `link` is the hand or the fingers' link: the links holding the rod, which the rod
+  /// checks and the rod's avoidance rows leave out (or judge by the palm's grasp zone).
+  bool grasps(std::string_view link) const noexcept {
+    return link == hand || (!fingers.empty() && link == fingers);
+  }
+
   /// Checks the description against `model` (every link a link of the model, the hand at or
-  /// below the flange and carrying a capsule, the tool at or below the hand, pairs of two
-  /// different links, avoid_self pairs carrying capsules and not in never_collide, ready within
-  /// the limits); throws baton::Error naming `source` and the key.
+  /// below the flange and carrying a capsule, the tool at or below the hand, the fingers below
+  /// the hand and carrying a capsule, pairs of two different links, avoid_self pairs carrying
+  /// capsules and not in never_collide, ready within the limits); throws baton::Error naming
+  /// `source` and the key.
   void validate(const RobotModel& model, std::string_view source) const;
 
   /// Reads a description (YAML) for `model` and validates it; `source` names it in messages.

@@ -80,7 +80,11 @@ class World final : public WorldBase {
   std::vector<char> touching_person_, touching_rod_, touching_table_, touching_self_;
   std::vector<std::pair<int, int>> self_pairs_;  // non-adjacent capsule pairs
   std::vector<char> on_table_;                   // capsules of the links standing on the table
-  std::vector<Vector3> cap_centre_;              // per step: the capsules' bounding spheres
+  // Per capsule: 1 the fingers' envelope's first (checked as the two fingers), 2 its others
+  // (not checked), 0 a link's. None is checked against the rod.
+  std::vector<char> fingers_;
+  double finger_x_ = 0.0;            // the fingers' line in {tf} [m] (fingers.hpp)
+  std::vector<Vector3> cap_centre_;  // per step: the capsules' bounding spheres
   std::vector<double> cap_bound_;
   int hand_link_ = -1;
   int hand_capsule_ = -1;
