@@ -176,6 +176,34 @@ WorldRenderer::WorldRenderer() : impl_(std::make_unique<Impl>()) {
 
 WorldRenderer::~WorldRenderer() = default;
 
+std::string wrap_caption(std::string_view text, int width,
+                         const std::function<int(char)>& glyph_width) {
+  std::string out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    std::string_view line = text.substr(start, end - start);
+    while (true) {
+      // The longest prefix that fits, then back to its last space if the line goes on.
+      int used = 0;
+      std::size_t fit = 0;
+      while (fit < line.size() && used + glyph_width(line[fit]) <= width)
+        used += glyph_width(line[fit++]);
+      if (fit == line.size()) break;
+      const std::size_t space = line.substr(0, fit + 1).rfind(' ');
+      const std::size_t cut =
+          space != std::string_view::npos && space > 0 ? space : std::max<std::size_t>(fit, 1);
+      out.append(line.substr(0, cut)).push_back('\n');
+      line.remove_prefix(std::min(line.size(), cut + (line[cut] == ' ' ? 1 : 0)));
+    }
+    out.append(line);
+    if (end == text.size()) break;
+    out.push_back('\n');
+    start = end + 1;
+  }
+  return out;
+}
+
 void WorldRenderer::render(const MujocoWorld& world, int width, int height,
                            std::string_view caption, std::string_view detail, Image& image) {
   Impl& r = *impl_;
@@ -191,7 +219,13 @@ void WorldRenderer::render(const MujocoWorld& world, int width, int height,
                   &r.scene);
   const mjrRect viewport{0, 0, width, height};
   mjr_render(viewport, &r.scene, &r.gl);
-  const std::string text(caption), text2(detail);
+  // mjr_overlay draws the text a glyph's width in from the left edge; keep as much on the right.
+  const auto glyph = [&](char c) {
+    const auto k = static_cast<unsigned char>(c);
+    return k < 127 ? r.gl.charWidthBig[k] : r.gl.charWidthBig[static_cast<int>('?')];
+  };
+  const std::string text = wrap_caption(caption, width - 4 * glyph('M'), glyph);
+  const std::string text2(detail);
   mjr_overlay(mjFONT_BIG, mjGRID_TOPLEFT, viewport, text.c_str(), text2.c_str(), &r.gl);
   r.pixels.resize(static_cast<std::size_t>(width) * height * 3);
   mjr_readPixels(r.pixels.data(), nullptr, viewport, &r.gl);
@@ -308,8 +342,8 @@ FilmReport TrialFilm::finish(const Trial& trial) {
   Impl& f = *impl_;
   if (f.options.film_strip) {
     const TrialSummary& s = trial.summary();
-    f.add_strip_frame(trial, s.success ? std::string("end: success")
-                                       : std::string("end: ") + category(s.outcome.kind));
+    f.add_strip_frame(
+        trial, s.success ? std::string("end: success") : std::string("end: ") + reason(s.outcome));
   }
   const auto t0 = Clock::now();
   if (f.ffmpeg) {

@@ -24,6 +24,7 @@
 #ifdef BATON_HAVE_MUJOCO
 #include <mujoco/mujoco.h>
 
+#include "baton/sim/mujoco_render.hpp"
 #include "baton/sim/mujoco_world.hpp"
 #endif
 
@@ -426,6 +427,42 @@ TEST(Physics, TheDefaultGiverTrialPressesTheRodWithLessThan10N) {
               summary.success ? "success" : summary.failure->c_str(), summary.max_contact_force_n);
   EXPECT_TRUE(summary.success) << summary.failure.value_or("");
   EXPECT_LT(summary.max_contact_force_n, 10.0);
+}
+
+// A film strip's last caption carries the whole failure reason: wrapped at spaces to the frame's
+// width, never cut (each line fits; no character is lost but the spaces broken at).
+TEST(Physics, ALongCaptionIsWrappedToTheFramesWidth) {
+  const auto glyph = [](char c) { return c == 'i' ? 6 : 15; };
+  const std::string caption =
+      "7  end: collision: robot_person (panda_fingers, forearm)\nt = 12.34 s";
+  const int width = 480 - 4 * 15;  // a film strip frame less the overlay's margins [px]
+  const std::string wrapped = wrap_caption(caption, width, glyph);
+  EXPECT_NE(wrapped, caption);
+  std::string joined;
+  std::size_t lines = 0;
+  for (std::size_t start = 0; start <= wrapped.size();) {
+    const std::size_t end = std::min(wrapped.find('\n', start), wrapped.size());
+    const std::string line = wrapped.substr(start, end - start);
+    int px = 0;
+    for (const char c : line)
+      px += glyph(c);
+    EXPECT_LE(px, width) << line;
+    EXPECT_FALSE(line.empty());
+    joined += line;
+    ++lines;
+    start = end + 1;
+  }
+  EXPECT_EQ(lines, 4u);
+  EXPECT_EQ(wrapped, "7  end: collision:\nrobot_person (panda_fingers,\nforearm)\nt = 12.34 s");
+  std::string letters = caption;
+  std::erase_if(letters, [](char c) { return c == ' ' || c == '\n'; });
+  std::erase_if(joined, [](char c) { return c == ' '; });
+  EXPECT_EQ(joined, letters);
+  // What fits stays as it is; a word wider than a line is broken inside it.
+  EXPECT_EQ(wrap_caption("3  passing (receive)\nt = 4.00 s", width, glyph),
+            "3  passing (receive)\nt = 4.00 s");
+  EXPECT_EQ(wrap_caption("abcdef", 45, glyph), "abc\ndef");
+  EXPECT_EQ(wrap_caption("", 45, glyph), "");
 }
 
 // The fingers' envelope of the description (docs/model.md) holds both finger geoms, open, closed

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -34,6 +35,12 @@ struct Image {
 /// Writes `image` as a PNG file. Throws baton::Error naming the file.
 void write_png(const std::filesystem::path& file, const Image& image);
 
+/// `text` with each line broken at its spaces (a word wider than a line at any character) so
+/// that no line is wider than `width` [px], `glyph_width(c)` being character c's width [px]: a
+/// caption that fits its frame. Lines end at '\n'; a broken line loses the space it broke at.
+std::string wrap_caption(std::string_view text, int width,
+                         const std::function<int(char)>& glyph_width);
+
 /// An offscreen renderer of MuJoCo worlds (one OSMesa context; one thread).
 class WorldRenderer {
  public:
@@ -47,7 +54,8 @@ class WorldRenderer {
   WorldRenderer& operator=(const WorldRenderer&) = delete;
 
   /// Renders `world` as it is now, from the Fig. 7 camera, `width` × `height` px (at most
-  /// kMaxWidth × kMaxHeight), with `caption` and `detail` in the top-left corner.
+  /// kMaxWidth × kMaxHeight), with `caption` (wrapped to the image's width: wrap_caption) and
+  /// `detail` in the top-left corner.
   void render(const MujocoWorld& world, int width, int height, std::string_view caption,
               std::string_view detail, Image& image);
 
