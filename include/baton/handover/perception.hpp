@@ -120,11 +120,13 @@ struct ReleaseParameters {
   /// The lift (skill.cpp): until the load has transferred, the weight the robot expects grows
   /// at `lift_rate` while the hand's distance from where it closed, predicted `lift_lead` ahead
   /// at its current rate of rise, is below `lift_rise`. A person holding on is a spring of
-  /// 200–800 N/m: 1.5 cm up, the robot carries 3–12 N of the load, and the world counts a rod
-  /// moved 2 cm while the person holds it as pulled from them [kg/s], [s], [m].
+  /// 200–800 N/m: 1.8 cm up, the robot carries 3.6–14 N of the load. The world counts a rod
+  /// moved 2 cm while the person holds it as pulled from them, and the rod overshoots the limit
+  /// by about 1 mm (the prediction's lag, the hand's turn): at 1.9 cm 32 of 60 people who hold
+  /// on are pulled, at 1.85 cm none (docs/handover.md, "The lift") [kg/s], [s], [m].
   double lift_rate = 0.3;
   double lift_lead = 0.7;    ///< [s]: see lift_rate
-  double lift_rise = 0.015;  ///< [m]: see lift_rate
+  double lift_rise = 0.018;  ///< [m]: see lift_rate
   /// Until the tool is this far from where the retraction started, the contact force (the load
   /// less the estimated weight) is watched; above `resist_force` the person still holds: stop and
   /// hold again [m]. A hand of 200 N/m or stiffer pulls with 10 N before the end of the watch.
