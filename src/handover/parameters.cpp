@@ -187,6 +187,8 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "wrench.tare_distance", tare_distance, 0.0, true, 1.0, "m");
   in_range(source, "thresholds.contact_distance", contact_distance, 0.0, false, 0.5, "m");
   in_range(source, "thresholds.grasp_check_distance", grasp_check_distance, 0.0, false, 0.5, "m");
+  in_range(source, "thresholds.push", push_force, contact_threshold, false, 100.0, "N");
+  in_range(source, "thresholds.push_time", push_time, 0.0, true, 5.0, "s");
   for (int i = 0; i < 3; ++i) {
     in_range(source, "workspace.center", workspace.center[i], -10.0, true, 10.0, "m");
     in_range(source, "wrench.hand_com", hand_com[i], -1.0, true, 1.0, "m");
@@ -375,7 +377,9 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"release", d(p.release_threshold)},
         {"give_release", d(p.give_release_threshold)},
         {"contact_distance", d(p.contact_distance)},
-        {"grasp_check_distance", d(p.grasp_check_distance)}}},
+        {"grasp_check_distance", d(p.grasp_check_distance)},
+        {"push", d(p.push_force)},
+        {"push_time", d(p.push_time)}}},
       {"avoidance",
        {{"enabled", flag(p.avoidance.enabled)},
         {"safe_distance", d(p.avoidance.safe_distance)},

@@ -76,6 +76,10 @@ std::string_view to_string(Reason reason) noexcept {
       return "the hand closed without the object in it";
     case Reason::grasped:
       return "the hand closed on the object before the contact force rose";
+    case Reason::pushed:
+      return "the hand pushed the object beside the grasp";
+    case Reason::backed_off:
+      return "backed away from the push: reaching again";
   }
   return "unknown";
 }
@@ -146,7 +150,7 @@ class HandoverSkill::Impl {
   LowPass tracker_filter;  // tracked position the reach aims at
   LoadMonitor load_monitor;
   DropDetector drop_detector;
-  Sustained entering, leaving, withdrawn, steady, missed;
+  Sustained entering, leaving, withdrawn, steady, missed, pushing;
 
   // State.
   State state = State::idle;
@@ -157,6 +161,7 @@ class HandoverSkill::Impl {
   bool awaiting_open = false;       // retracting(empty) waits for the hand to open
   bool dropped = false;             // the object fell; cleared once it is lifted again
   bool awaiting_new_offer = false;  // after a passing timeout: until the object leaves
+  bool reach_again = false;         // after backing off a push: the object is still offered
   // Intent: the object has been outside the workspace, or moved from where it was first seen.
   bool seen_outside = false;
   bool anchored = false;
@@ -219,6 +224,7 @@ class HandoverSkill::Impl {
   void plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::VectorXd& goal) noexcept;
   void capture_passing_target(const expr::Frame& tool) noexcept;
+  void start_back_off(const expr::Frame& tool, double t) noexcept;
   void update_lift(double t, double dt, const expr::Vector3& load,
                    const expr::Vector3& tool_position) noexcept;
   void go_idle(Reason reason, double t, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
@@ -433,6 +439,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   backing_off = false;
   dropped = false;
   awaiting_new_offer = false;
+  reach_again = false;
   seen_outside = false;
   anchored = false;
   watch_since = t;
@@ -446,6 +453,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   entering.reset();
   leaving.reset();
   withdrawn.reset();
+  pushing.reset();
   arm_primed = rod_primed = false;
   t_previous = t;
   phase_start = t;
@@ -582,6 +590,16 @@ double HandoverSkill::Impl::time_to_contact(const expr::Vector3& object, const e
   return elapsed;
 }
 
+// Backing away from the rod along the approach direction (x of {tf}) with the passing
+// admittance (its target moved back), for kBackOffTime, before the retraction to rest.
+void HandoverSkill::Impl::start_back_off(const expr::Frame& tool, double t) noexcept {
+  backing_off = true;
+  back_off_until = t + kBackOffTime;
+  expr::Frame away = tool;
+  away.p -= 2.0 * params.reaching.standoff * tool.R.col(0);
+  capture_passing_target(away);
+}
+
 // Contact (or a grasp closed ahead of it): passing(receive) holds the tool where it is.
 void HandoverSkill::Impl::start_passing(const expr::Frame& tool, Reason reason, double t) noexcept {
   enter(State::passing_receive, reason, t);
@@ -671,6 +689,7 @@ void HandoverSkill::Impl::go_idle(Reason reason, double t,
   output.hand = HandCommand::open;
   holding = false;
   entering.reset();
+  pushing.reset();
   seen_outside = false;
   anchored = false;
   watch_since = t;
@@ -793,6 +812,14 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       if (contact_norm > params.contact_threshold && tracked &&
           (tool.p - aim.p).norm() <= params.contact_distance) {
         start_passing(tool, Reason::contact, t);
+      } else if (pushing.update(contact_norm > params.push_force, t, params.push_time)) {
+        // Pushing the object where the palm cannot take it: back away along the approach
+        // direction (the passing admittance yields to the push meanwhile), then reach again
+        // from idle (the object is still offered).
+        enter(State::retracting_empty, Reason::pushed, t);
+        start_back_off(tool, t);
+        activate(pass_group);
+        reach_again = true;
       } else if (output.hand == HandCommand::close && in.hand == HandState::closed) {
         // Closed ahead of the contact force: on the object if it is within the capture distance
         // of the grasp centre (passing then holds it), else missed: open, and reach again.
@@ -931,14 +958,16 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         // hand is still around it), then retract.
         if (in.hand == HandState::open) {
           awaiting_open = false;
-          backing_off = true;
-          back_off_until = t + kBackOffTime;
-          expr::Frame away = tool;
-          away.p -= 2.0 * params.reaching.standoff * tool.R.col(0);
-          capture_passing_target(away);
+          start_back_off(tool, t);
         }
       } else if (backing_off) {
-        if (t >= back_off_until) {
+        if (t >= back_off_until && reach_again) {
+          // Backed away from a push: idle (towards rest) and reach again for the offer.
+          backing_off = false;
+          reach_again = false;
+          go_idle(Reason::backed_off, t, in.q);
+          seen_outside = true;
+        } else if (t >= back_off_until) {
           backing_off = false;
           plan_joint(t, in.q, params.rest_configuration);
           activate(retract_group);

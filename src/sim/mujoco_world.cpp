@@ -539,8 +539,11 @@ void MujocoWorld::Impl::read_contacts() noexcept {
   touched.swap(touch);
   robot_rod_force = on_rod.norm();
   // The robot holds the rod while both fingers press on it, and lets go when they have not both
-  // pressed for kLetGoTime (a contact that chatters while the hand opens is still a grasp).
-  const bool both = finger_a_touch && finger_b_touch;
+  // pressed for kLetGoTime (a contact that chatters while the hand opens is still a grasp). An
+  // opening hand that has let go does not take hold again: a rod the person draws out brushes
+  // both opening fingers (under 1 N for 70 ms in the physics demo) without being gripped.
+  const bool regrip = robot_holds || self->hand_.state() != HandState::opening;
+  const bool both = finger_a_touch && finger_b_touch && regrip;
   apart_steps = both ? 0 : apart_steps + 1;
   const bool holds = both || (robot_holds && apart_steps * self->scenario_.dt < kLetGoTime - 1e-12);
   if (robot_holds && !holds && self->hand_.state() == HandState::opening) {

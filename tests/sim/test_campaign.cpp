@@ -259,6 +259,31 @@ TEST(Campaign, RerunReproducesTheCampaignsTrial) {
   test::expect_error([&] { (void)rerun_trial(panda(), p, 3, options, nullptr); }, {"rerun", "3"});
 }
 
+// Two `workspace` offers (seed 1) whose rod the reach pressed 4.5–5.7 cm from the grasp centre,
+// beside the palm, until the world's 20 N limit (21.3 and 20.1 N): the skill now backs away from
+// the push and reaches again, and the force stays below the limit.
+TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
+  const Protocol p = workspace_protocol(1000, 1);
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  for (const std::size_t index : {139u, 31u}) {
+    const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
+    EXPECT_NE(s.outcome.kind, FailureKind::contact_force)
+        << index << ": " << s.failure.value_or("");
+    EXPECT_LT(s.max_contact_force_n, 20.0) << index;
+    const auto pushed = std::find_if(s.transitions.begin(), s.transitions.end(), [](const auto& t) {
+      return t.reason == handover::Reason::pushed;
+    });
+    ASSERT_NE(pushed, s.transitions.end()) << index;
+    EXPECT_EQ(pushed->from, handover::State::reaching);
+    const auto again = std::find_if(pushed, s.transitions.end(), [](const auto& t) {
+      return t.from == handover::State::idle && t.to == handover::State::reaching;
+    });
+    EXPECT_NE(again, s.transitions.end()) << index << ": the offer was not reached for again";
+  }
+}
+
 TEST(Campaign, TrialSeedsDependOnSeedAndIndexOnly) {
   EXPECT_EQ(trial_seed(1, 5), trial_seed(1, 5));
   EXPECT_NE(trial_seed(1, 5), trial_seed(1, 6));

@@ -135,6 +135,13 @@ struct Parameters {
   /// 10 Hz) within this distance of the tool's grasp centre [m]: a force felt farther away is not
   /// the rod in the palm (the hand's inertia, the bias turning with the flange, a bump).
   double contact_distance = 0.015;
+  /// A contact force above this while reaching, sustained for `push_time`, with the tracked
+  /// object not within contact_distance of the grasp centre, is the hand pushing the rod (and
+  /// the person's hand) where it cannot grasp it — the rod against the palm's edge, the reach
+  /// pinned by the avoidance rows: the reach stops and starts over from rest (reason `pushed`)
+  /// before the push reaches the world's 20 N limit [N], [s].
+  double push_force = 8.0;
+  double push_time = 0.05;  ///< [s]: see push_force
   /// The hand closed in passing(receive) with the tracked object (2 Hz low-passed) farther than
   /// this from the grasp centre for `withdraw_time` has missed it (the soft hand captures a rod
   /// within 2 cm): it opens and reaches again [m].

@@ -55,6 +55,8 @@ enum class Reason : std::uint8_t {
   object_dropped,    ///< the object fell before the hand held it
   missed_grasp,      ///< the hand closed beside the object: open it and reach again
   grasped,           ///< the hand, closing ahead of the contact, closed with the object in the palm
+  pushed,            ///< reaching, the hand pushed the object beside the grasp: back off
+  backed_off,        ///< backed away from a push: idle, and the object is reached for again
 };
 /// Readable message ("contact force above threshold", "the object fell", ...).
 std::string_view to_string(Reason reason) noexcept;
