@@ -102,6 +102,7 @@ struct MujocoWorld::Impl {
   std::vector<int> geom_capsule;  // per geom: the robot capsule index, or the body part
   int hand_link = -1;
   std::size_t ncap = 0;
+  double palm_x = 0.0;  // the palm's front on x_tf (palm_front, computed once: it allocates) [m]
 
   // Per step.
   Eigen::VectorXd q, qd, q_d_prev, tau, tau_prev, qdot_c;
@@ -127,7 +128,8 @@ struct MujocoWorld::Impl {
   Impl(MujocoWorld* world, const std::filesystem::path& urdf, const PhysicsParams& p);
   void load(const std::string& xml, const std::filesystem::path& urdf);
   void index();
-  void place_initial();
+  void reset(const Eigen::VectorXd& q0) noexcept;
+  void place_initial(bool again) noexcept;
   void set_rotation_gain() noexcept;
   void set_person_body() noexcept;
   void update_target(double dt) noexcept;
@@ -173,6 +175,7 @@ MujocoWorld::Impl::Impl(MujocoWorld* world, const std::filesystem::path& urdf,
   load(mujoco_model_xml(urdf, *self->model_, self->scenario_, params), urdf);
   index();
   set_rotation_gain();
+  palm_x = palm_front(*self->model_);
   const int n = self->model_->num_joints();
   q = Eigen::VectorXd::Zero(n);
   qd = q;
@@ -272,7 +275,36 @@ void MujocoWorld::Impl::set_rotation_gain() noexcept {
   }
 }
 
-void MujocoWorld::Impl::place_initial() {
+// Back to the state the constructor leaves before place_initial(), the robot at q0 (the same size
+// as the model's joints: no allocation): MuJoCo's data as mj_makeData makes it (mj_resetData), the
+// robots, the tracking loop, the person's arm damper, the grasp and the contact state.
+void MujocoWorld::Impl::reset(const Eigen::VectorXd& q0) noexcept {
+  mj_resetData(m.get(), d.get());
+  command.reset(q0);
+  actual.reset(q0);
+  q.setZero();
+  qd.setZero();
+  tau.setZero();
+  tau_prev.setZero();
+  qdot_c.setZero();
+  q_d_prev = command.q();
+  target_grip_prev.setZero();
+  target_velocity.setZero();
+  rod_p_prev.setZero();
+  person_force.setZero();
+  robot_holds = false;
+  apart_steps = 0;
+  finger_a_touch = finger_b_touch = false;
+  robot_rod_force = 0.0;
+  std::fill(touch.begin(), touch.end(), 0);
+  std::fill(touched.begin(), touched.end(), 0);
+}
+
+// Everything of the initial state that depends on where the robot starts (the constructor's last
+// part, and restart()'s; `again`: the sensors were primed before, their random draws are kept).
+// The person's capsules (mjModel's geom sizes) and the rod's table contact are set here, from the
+// person's state, whatever an earlier call left.
+void MujocoWorld::Impl::place_initial(bool again) noexcept {
   mjData* dd = d.get();
   const Eigen::VectorXd& q0 = command.q();
   for (std::size_t i = 0; i < qpos_adr.size(); ++i)
@@ -283,7 +315,7 @@ void MujocoWorld::Impl::place_initial() {
     // The rod in the closed hand: its axis along z_tf, against the palm, the fingers on it.
     self->hand_.set_closed();
     const Frame tf = body_frame(dd, tool_body);
-    const double x = palm_front(*self->model_) + self->scenario_.rod.radius + 1e-3;
+    const double x = palm_x + self->scenario_.rod.radius + 1e-3;
     rod.R = tf.R;
     rod.p = tf.p + x * tf.R.col(0);
     const double closed =
@@ -316,7 +348,7 @@ void MujocoWorld::Impl::place_initial() {
   self->hand_motion_.reset(actual.tool());
   read_contacts();
   read_wrench();
-  self->prime_sensors(rod_frame(), !self->rod_occluded(rod_frame(), actual.capsules()));
+  self->prime_sensors(rod_frame(), !self->rod_occluded(rod_frame(), actual.capsules()), again);
   fill_truth();
 }
 
@@ -607,7 +639,27 @@ MujocoWorld::MujocoWorld(std::shared_ptr<const model::RobotModel> model, const S
                          const std::filesystem::path& urdf, const PhysicsParams& params)
     : WorldBase(std::move(model), scenario, "sim::MujocoWorld"),
       impl_(std::make_unique<Impl>(this, urdf, params)) {
-  impl_->place_initial();
+  impl_->place_initial(false);
+}
+
+bool MujocoWorld::restart(const Eigen::VectorXd& q0, double duration) noexcept {
+  Impl& w = *impl_;
+  if (status_.steps != 0 || q0.size() != scenario_.q0.size() || q0.size() != w.q.size() ||
+      !q0.allFinite() || !(duration > 0.0)) {
+    return false;
+  }
+  // What place_initial() does not set again: the scenario's start, the status (the grasp and
+  // collision record), the collision events, the truth. The person, the hand's timing and the
+  // sensors have not stepped: they are as built (the receiver's hand is closed again, the trackers
+  // reprimed with their draws).
+  scenario_.q0 = q0;  // the same size: no allocation
+  scenario_.duration = duration;
+  status_ = WorldStatus{};
+  event_count_ = 0;
+  truth_ = Truth{};
+  w.reset(q0);
+  w.place_initial(true);
+  return true;
 }
 
 MujocoWorld::~MujocoWorld() = default;

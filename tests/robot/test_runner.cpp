@@ -16,6 +16,11 @@
 #include "support/allocation_counter.hpp"
 #include "support/panda_checker.hpp"
 
+#ifdef BATON_HAVE_MUJOCO
+#include "baton/sim/mujoco_world.hpp"
+#include "support/mujoco_allocations.hpp"
+#endif
+
 namespace baton::robot {
 namespace {
 
@@ -176,6 +181,44 @@ TEST(Runner, NoAllocationOnTheCycleThreadAfterStart) {
   EXPECT_TRUE(s.taken);
   EXPECT_GT(report.cycles.cycles, 10000u);
   EXPECT_EQ(at_end - at_start, 0u);
+}
+
+// The same in the MuJoCo world (`baton run --driver sim --world mujoco` on the demo): no
+// allocation on the cycle thread from its start to its end, MuJoCo's own (mju_malloc) counted
+// too; the receiver stage's world is built at setup and restarted at the switch.
+TEST(Runner, NoAllocationOnTheCycleThreadAfterStartInTheMujocoWorld) {
+#ifndef BATON_HAVE_MUJOCO
+  GTEST_SKIP() << "MuJoCo was not found when this build was configured";
+#else
+  SimDriver driver(panda(), scenario("demo_fig7.yaml"), parameters(true),
+                   sim::mujoco_world_factory(kModels / "panda" / "panda.urdf"));
+  ManualClock clock;
+  const testing::MujocoAllocationHook hook;
+  std::uint64_t at_start = 0, at_end = 0, mujoco_at_start = 0, mujoco_at_end = 0;
+  RunnerOptions o = manual_options();
+  o.on_cycle_thread_start = [&] {
+    at_start = testing::allocations_on_this_thread();
+    mujoco_at_start = testing::mujoco_allocations_on_this_thread();
+  };
+  o.on_cycle_thread_end = [&] {
+    at_end = testing::allocations_on_this_thread();
+    mujoco_at_end = testing::mujoco_allocations_on_this_thread();
+  };
+  Runner runner(panda(), driver.skill(), driver, nullptr, clock, o);
+  std::FILE* csv = std::tmpfile();
+  ASSERT_NE(csv, nullptr);
+  const RunReport& report = runner.run(csv);
+  std::fclose(csv);
+  ASSERT_EQ(report.cause, StopCause::finished);
+  const sim::TrialSummary& s = driver.finish();
+  EXPECT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_EQ(driver.trial().world().name(), "mujoco");
+  EXPECT_EQ(driver.trial().stage(), 1u);  // the receiver stage ran
+  EXPECT_TRUE(s.taken);
+  EXPECT_GT(report.cycles.cycles, 10000u);
+  EXPECT_EQ(at_end - at_start, 0u);
+  EXPECT_EQ(mujoco_at_end - mujoco_at_start, 0u);
+#endif
 }
 
 // The same trial stepped, counted cycle by cycle: none allocates, the stage switch's included.

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <numbers>
@@ -13,6 +14,7 @@
 
 #include "baton/error.hpp"
 #include "baton/handover/parameters.hpp"
+#include "baton/handover/skill.hpp"
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/trial.hpp"
 #include "passing_impedance.hpp"
@@ -23,6 +25,8 @@
 #include <mujoco/mujoco.h>
 
 #include "baton/sim/mujoco_world.hpp"
+#include "baton/sim/recorder.hpp"
+#include "support/mujoco_allocations.hpp"
 #endif
 
 namespace baton::sim {
@@ -452,6 +456,213 @@ TEST(Physics, ARenamedPandaGivesThePandasModelUnderItsNames) {
   EXPECT_LT((world.measurements().q - q0).cwiseAbs().maxCoeff(), 2e-3);
   EXPECT_TRUE(world.collisions().empty());
   EXPECT_FALSE(world.status().failed);
+}
+
+// n numbers of a and b, bit for bit.
+template <typename T>
+bool same_bits(const T* a, const T* b, long n) {
+  return n <= 0 || std::memcmp(a, b, sizeof(T) * static_cast<std::size_t>(n)) == 0;
+}
+
+// MuJoCo's state of two worlds of the same model, bit for bit: the physical state, the solver's
+// warm start, the controls and applied forces, the sensors, the mocap bodies and what the world
+// changes in its mjModel (the person's capsules, the rod's table contact).
+bool same_physics(const MujocoWorld& a, const MujocoWorld& b) {
+  const mjModel* m = a.mj_model();
+  const mjModel* mb = b.mj_model();
+  const mjData* da = a.mj_data();
+  const mjData* db = b.mj_data();
+  return da->time == db->time && da->ncon == db->ncon && same_bits(da->qpos, db->qpos, m->nq) &&
+         same_bits(da->qvel, db->qvel, m->nv) && same_bits(da->qacc, db->qacc, m->nv) &&
+         same_bits(da->qacc_warmstart, db->qacc_warmstart, m->nv) &&
+         same_bits(da->act, db->act, m->na) && same_bits(da->ctrl, db->ctrl, m->nu) &&
+         same_bits(da->qfrc_applied, db->qfrc_applied, m->nv) &&
+         same_bits(da->xfrc_applied, db->xfrc_applied, 6L * m->nbody) &&
+         same_bits(da->sensordata, db->sensordata, m->nsensordata) &&
+         same_bits(da->mocap_pos, db->mocap_pos, 3L * m->nmocap) &&
+         same_bits(da->mocap_quat, db->mocap_quat, 4L * m->nmocap) &&
+         same_bits(m->geom_size, mb->geom_size, 3L * m->ngeom) &&
+         same_bits(m->geom_rbound, mb->geom_rbound, m->ngeom) &&
+         same_bits(m->geom_contype, mb->geom_contype, m->ngeom) &&
+         same_bits(m->geom_conaffinity, mb->geom_conaffinity, m->ngeom);
+}
+
+// What two worlds give the skill and the judge, bit for bit (== on doubles), and their tracking
+// loops.
+bool same_world(const MujocoWorld& a, const MujocoWorld& b) {
+  const Measurements& x = a.measurements();
+  const Measurements& y = b.measurements();
+  const Truth& s = a.truth();
+  const Truth& t = b.truth();
+  const WorldStatus& u = a.status();
+  const WorldStatus& v = b.status();
+  return x.time == y.time && x.q == y.q && x.qdot == y.qdot && x.object.valid == y.object.valid &&
+         x.object.pose.p == y.object.pose.p && x.object.pose.R == y.object.pose.R &&
+         x.object.stamp == y.object.stamp && x.wrench.force == y.wrench.force &&
+         x.wrench.moment == y.wrench.moment && x.hand == y.hand &&
+         x.hand_closure == y.hand_closure && x.person_hand.pose.p == y.person_hand.pose.p &&
+         x.person_wrist.pose.p == y.person_wrist.pose.p &&
+         x.person_elbow.pose.p == y.person_elbow.pose.p && s.object.p == t.object.p &&
+         s.object.R == t.object.R && s.tool.p == t.tool.p && s.wrench.force == t.wrench.force &&
+         s.holder == t.holder && s.contact_force == t.contact_force &&
+         s.human_force == t.human_force && s.human_robot_distance == t.human_robot_distance &&
+         s.human_phase == t.human_phase && s.human_grip == t.human_grip && u.steps == v.steps &&
+         u.time_up == v.time_up && u.failed == v.failed && u.grasps == v.grasps &&
+         u.failed_grasps == v.failed_grasps && u.grasp_time == v.grasp_time &&
+         u.robot_release_time == v.robot_release_time && u.rod_dropped == v.rod_dropped &&
+         u.let_go_time == v.let_go_time && u.robot.jerk_violations == v.robot.jerk_violations &&
+         u.robot.acceleration_violations == v.robot.acceleration_violations &&
+         a.collisions().size() == b.collisions().size() && a.desired_q() == b.desired_q() &&
+         a.torque() == b.torque() && a.finger_closure() == b.finger_closure();
+}
+
+// A world built at one configuration and restarted (before its first step) at another runs bit
+// for bit as one built there (MuJoCo's data, the robot, the rod, the person's capsules, the
+// sensors and their random streams), and the restart allocates nothing, MuJoCo's allocations
+// included. Both roles with all noise: the giver's rod reached, grasped and taken by the skill;
+// the receiver's rod held still in the closed hand, the person reaching for it, the hand opening.
+// A world that has stepped refuses.
+TEST(Physics, ARestartedWorldRunsAsOneBuiltWhereItRestarted) {
+  const handover::Parameters params;
+  for (const HumanRole role : {HumanRole::giver, HumanRole::receiver}) {
+    const bool giver = role == HumanRole::giver;
+    SCOPED_TRACE(giver ? "giver" : "receiver");
+    Scenario s;  // with all noise
+    s.human.role = role;
+    s.seed = 23;
+    ASSERT_GT(s.tracker.latency_jitter, 0.0);
+    Scenario at = s;
+    at.q0 = params.rest_configuration;
+    at.duration = 9.0;
+    Scenario elsewhere = s;
+    elsewhere.q0 = at.q0;
+    elsewhere.q0[0] += 0.3;
+    elsewhere.q0[3] += 0.2;
+    MujocoWorld built(panda(), at, kUrdf);
+    MujocoWorld restarted(panda(), elsewhere, kUrdf);
+    ASSERT_GT((built.truth().tool.p - restarted.truth().tool.p).norm(), 0.05);
+    ASSERT_FALSE(same_physics(built, restarted));
+    ASSERT_TRUE(restarted.restartable());
+    {
+      const testing::MujocoAllocationHook hook;
+      const std::uint64_t mujoco_before = testing::mujoco_allocations_on_this_thread();
+      const testing::AllocationCounter counter;
+      ASSERT_TRUE(restarted.restart(at.q0, at.duration));
+      EXPECT_EQ(counter.count(), 0u);
+      EXPECT_EQ(testing::mujoco_allocations_on_this_thread() - mujoco_before, 0u);
+    }
+    EXPECT_TRUE(same_world(built, restarted));
+    EXPECT_TRUE(same_physics(built, restarted));
+    handover::HandoverSkill skill(*panda(), params, panda()->description().tool, s.dt);
+    skill.reset(built.measurements().q, 0.0);
+    const Eigen::VectorXd still = Eigen::VectorXd::Zero(7);
+    bool both_held = false;
+    int steps = 0;
+    for (; steps < 9000 && same_world(built, restarted) && same_physics(built, restarted);
+         ++steps) {
+      Command command;
+      if (giver) {
+        command = skill.step(built.measurements());
+      } else {
+        command.joint_velocity = still;
+        command.hand = built.time() < 4.0 ? HandCommand::close : HandCommand::open;
+      }
+      built.step(command);
+      restarted.step(command);
+      both_held = both_held || built.truth().holder == RodHolder::both;
+    }
+    EXPECT_EQ(steps, 9000);
+    EXPECT_TRUE(same_world(built, restarted));
+    EXPECT_TRUE(same_physics(built, restarted));
+    EXPECT_TRUE(both_held);  // the stretch includes the person and the robot holding the rod
+    if (giver) {
+      EXPECT_GE(built.status().grasps, 1u);
+    } else {
+      EXPECT_EQ(built.truth().holder, RodHolder::human);  // the person took the rod
+    }
+    EXPECT_TRUE(built.status().time_up);  // the restart's duration rules
+    EXPECT_FALSE(restarted.restart(at.q0, at.duration));
+  }
+}
+
+// A MuJoCo world that cannot be restarted (as before MujocoWorld::restart): a trial then builds
+// each later stage's world when the stage starts.
+class UnrestartableMujoco final : public WorldBackend {
+ public:
+  UnrestartableMujoco(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario)
+      : world_(std::move(model), scenario, kUrdf) {}
+  using WorldBackend::step;
+  const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
+                           HandCommand hand) noexcept override {
+    return world_.step(qdot, hand);
+  }
+  const Measurements& measurements() const noexcept override { return world_.measurements(); }
+  const Truth& truth() const noexcept override { return world_.truth(); }
+  const WorldStatus& status() const noexcept override { return world_.status(); }
+  std::span<const CollisionEvent> collisions() const noexcept override {
+    return world_.collisions();
+  }
+  const Scenario& scenario() const noexcept override { return world_.scenario(); }
+  const model::RobotModel& model() const noexcept override { return world_.model(); }
+  const Robot& robot() const noexcept override { return world_.robot(); }
+  const Human& human() const noexcept override { return world_.human(); }
+  std::string_view name() const noexcept override { return world_.name(); }
+  void continue_from(const WorldBackend& previous) override {
+    world_.continue_from(dynamic_cast<const UnrestartableMujoco&>(previous).world_);
+  }
+  const MujocoWorld& world() const noexcept { return world_; }
+
+ private:
+  MujocoWorld world_;
+};
+
+// The demo in physics (giver, then receiver) with the receiver's world built at setup and
+// restarted at the switch: cycle for cycle what building it at the switch gives (MuJoCo's state,
+// the measurements, the truth, the commands, the summary), and no cycle allocates, the switch's
+// included (MuJoCo's allocations counted too).
+TEST(Physics, ALaterStagesWorldBuiltAtSetupRunsAsOneBuiltAtTheSwitch) {
+  const TrialSpec spec = load_trial(kModels / "scenarios" / "demo_fig7.yaml");
+  handover::Parameters params;
+  params.robot_to_human = true;
+  Trial prebuilt(*panda(), spec, params, mujoco_world_factory(kUrdf));
+  Trial built(*panda(), spec, params,
+              [](std::shared_ptr<const model::RobotModel> model, const Scenario& scenario) {
+                return std::make_unique<UnrestartableMujoco>(std::move(model), scenario);
+              });
+  const testing::MujocoAllocationHook hook;
+  std::uint64_t cycles = 0, allocations = 0, differing = 0, built_allocations = 0;
+  std::uint64_t built_mujoco_allocations = 0;
+  for (bool more = true; more;) {
+    std::uint64_t mujoco_before = testing::mujoco_allocations_on_this_thread();
+    const testing::AllocationCounter counter;
+    more = prebuilt.step(nullptr);
+    allocations += counter.count() + testing::mujoco_allocations_on_this_thread() - mujoco_before;
+    mujoco_before = testing::mujoco_allocations_on_this_thread();
+    const testing::AllocationCounter other;
+    const bool built_more = built.step(nullptr);
+    built_allocations += other.count();
+    built_mujoco_allocations += testing::mujoco_allocations_on_this_thread() - mujoco_before;
+    ++cycles;
+    const auto& a = dynamic_cast<const MujocoWorld&>(prebuilt.world());
+    const auto& b = dynamic_cast<const UnrestartableMujoco&>(built.world()).world();
+    if (built_more != more || prebuilt.stage() != built.stage() || !same_world(a, b) ||
+        !same_physics(a, b) || prebuilt.output().joint_velocity != built.output().joint_velocity ||
+        prebuilt.output().hand != built.output().hand) {
+      ++differing;
+    }
+  }
+  EXPECT_EQ(differing, 0u);
+  EXPECT_EQ(prebuilt.stage(), 1u);  // the receiver stage ran
+  EXPECT_GT(cycles, 10000u);
+  EXPECT_EQ(allocations, 0u);
+  // The unrestartable world is built at the switch: C++ and MuJoCo (mjModel, mjData) allocations.
+  EXPECT_GT(built_allocations, 0u);
+  EXPECT_GT(built_mujoco_allocations, 0u);
+  const TrialSummary& s = prebuilt.finish();
+  const TrialSummary& r = built.finish();
+  ASSERT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_TRUE(s.taken);
+  EXPECT_EQ(summary_json(s), summary_json(r));
 }
 
 #endif

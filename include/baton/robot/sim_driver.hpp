@@ -7,9 +7,8 @@
 //
 // The runner steps the trial's own skill (skill()); read() is the world's measurements in trial
 // time, write() one world step of dt with the command. Per cycle noexcept and allocation-free, the
-// switch to the receiver stage included in the kinematic world (sim::Trial builds that stage's
-// world at setup and restarts it at the switch); the MuJoCo world, which cannot be restarted yet,
-// is still built at the switch (once, on the cycle thread).
+// switch to the receiver stage included, in either world (sim::Trial builds that stage's world at
+// setup and restarts it at the switch, WorldBackend::restart).
 
 #include <memory>
 

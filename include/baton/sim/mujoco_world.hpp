@@ -76,6 +76,12 @@ class MujocoWorld final : public WorldBase {
   /// Copies the whole physical state (robot, fingers, rod), the tracking loop's desired state and
   /// last torque, the hand actuator and the wrench sensor of a MujocoWorld with the same model.
   void continue_from(const WorldBackend& previous) override;
+  bool restartable() const noexcept override { return true; }
+  /// A world built at setup and not stepped yet, started afresh as one built with q0 = `q0` [rad]
+  /// and duration = `duration` [s] (WorldBackend::restart): MuJoCo's data reset, the robot, the
+  /// rod (in the closed hand for a receiver, at the person's target for a giver), the person's
+  /// capsules and the sensors placed and primed as a fresh build does, the random streams kept.
+  bool restart(const Eigen::VectorXd& q0, double duration) noexcept override;
 
   /// The tracking loop's desired joint positions (the integrated command) [rad].
   const Eigen::VectorXd& desired_q() const noexcept;
