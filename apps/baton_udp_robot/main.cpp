@@ -54,12 +54,19 @@ int main(int argc, char** argv) {
   app.add_option("--tracker-silent-after", o.tracker_silent_after, "[s] stop the object stream");
   app.add_option("--nan-after", o.nan_after, "[s] send q4 as NaN");
   app.add_option("--error-after", o.error_after, "[s] set the robot's error flag");
+  std::string record;
+  app.add_option("--record", record,
+                 "Write every cycle's applied command and the world's truth (the person, who holds "
+                 "the rod) to this CSV at the end");
   CLI11_PARSE(app, argc, argv);
   try {
     o.baton = robot::parse_endpoint(baton_address, "--baton");
     o.tracker = robot::parse_endpoint(tracker_address, "--tracker");
     const model::RobotModel panda = model::RobotModel::panda(BATON_SOURCE_MODELS_DIR);
     const sim::TrialSpec spec = sim::load_trial(scenario);
+    if (!record.empty()) {
+      o.record_cycles = static_cast<std::size_t>(o.duration / spec.stages.front().dt) + 2;
+    }
     robot::UdpSimRobot sim_robot(panda, spec.stages.front(), o);
     g_robot.store(&sim_robot);
     std::signal(SIGINT, on_interrupt);
@@ -70,6 +77,10 @@ int main(int argc, char** argv) {
     robot::SteadyClock clock;
     const robot::UdpSimRobotReport& r = sim_robot.run(clock);
     g_robot.store(nullptr);
+    if (!record.empty()) {
+      robot::write_records(sim_robot.records(), record);
+      std::printf("wrote %s (%zu cycles)\n", record.c_str(), sim_robot.records().size());
+    }
     const sim::RobotStatus& rs = r.status.robot;
     std::printf(
         "end: %s at %.3f s\ncycles %llu, commands %llu, missed %llu (at most %llu in a row), "

@@ -339,6 +339,7 @@ void Runner::trigger(StopCause cause, const char* detail) noexcept {
 
 bool Runner::cycle(double now, double late, double overrun) noexcept {
   const double previous_time = state_.time;
+  if (predicted_) predicted_state_ = state_;  // the same sizes: no allocation
   const DriverStatus read = driver_.read(state_);
   if (read == DriverStatus::finished) {
     if (!stopping_) cause_ = StopCause::finished;
@@ -347,10 +348,15 @@ bool Runner::cycle(double now, double late, double overrun) noexcept {
   absorbed_ = false;
   if (read == DriverStatus::ok && predicted_ &&
       state_.time <= previous_time + 0.5 * options_.period) {
-    // A late state, for a robot cycle already run on a prediction: the measurement replaces the
-    // prediction, and the skill is not stepped a second time for that cycle (the robot already
-    // has its command; two steps per robot cycle would skip one of them at the robot).
-    state_.time = previous_time;
+    // A late state, for a robot cycle already run on a prediction: the robot is alive and
+    // already has that cycle's command, so the skill is not stepped a second time (two steps per
+    // robot cycle would skip one of them at the robot). Nor is the late measurement the skill's:
+    // it is of a past cycle (after a robot stall of N cycles, up to N cycles old), and a cycle
+    // that ran on a prediction next would give it to the skill under the present time — a jump
+    // of q back by the stall's motion, which the skill reads as a blow on the wrist (the tool's
+    // acceleration in its inertia compensation): the contact or the person's resistance it
+    // reacts to. The skill's state stays the prediction until a state that is not late comes.
+    state_ = predicted_state_;
     last_state_ = now;
     absorbed_ = true;
     ++absorbed_states_;
@@ -558,6 +564,7 @@ void Runner::start_run() {
     source_->start();
     object_ = state_.object;
   }
+  predicted_state_ = state_;  // sized like the driver's state
   report_.start_time = state_.time;
   report_.end_time = state_.time;
   skill_.reset(state_.q, state_.time);

@@ -6,9 +6,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <utility>
 
+#include "baton/error.hpp"
+#include "baton/handover/hand.hpp"
 #include "baton/handover/parameters.hpp"
 
 namespace baton::robot {
@@ -59,6 +62,7 @@ UdpSimRobot::UdpSimRobot(const model::RobotModel& model, sim::Scenario scenario,
   qddot_ = qdot_;
   buffer_.resize(kCommandBuffer);
   buffered_.assign(kCommandBuffer, false);
+  records_.resize(options_.record_cycles);
 }
 
 UdpSimRobot::~UdpSimRobot() = default;
@@ -183,7 +187,8 @@ bool UdpSimRobot::apply_cycle(bool fresh) noexcept {
     return end("baton's final command");
   }
   const std::size_t slot = state_sequence_ % kCommandBuffer;
-  if (fresh && answered()) {
+  const bool answered_now = answered();
+  if (fresh && answered_now) {
     const udp::CommandMessage& m = buffer_[slot];
     buffered_[slot] = false;
     ++report_.commands;
@@ -211,7 +216,29 @@ bool UdpSimRobot::apply_cycle(bool fresh) noexcept {
     first_wait_ += dt;
     if (first_wait_ > options_.first_command_timeout) return end("no command from baton");
   }
+  const std::uint32_t cycle_state = state_sequence_;
   world_->step(qdot_, hand_);
+  if (record_count_ < records_.size()) {
+    UdpSimRobotRecord& r = records_[record_count_++];
+    const sim::Truth& truth = world_->truth();
+    r.time = world_->time();
+    r.wall = cycle_wall_;
+    r.state = cycle_state;
+    r.fresh = fresh && answered_now;
+    for (std::size_t i = 0; i < 7; ++i)
+      r.qdot[i] = qdot_[static_cast<Eigen::Index>(i)];
+    r.hand = hand_;
+    r.hand_state = world_->measurements().hand;
+    r.holder = truth.holder;
+    r.human_phase = truth.human_phase;
+    r.human_load = truth.human_load;
+    r.contact_force = truth.contact_force;
+    r.human_grip = truth.human_grip;
+    for (int i = 0; i < 3; ++i) {
+      r.tool[static_cast<std::size_t>(i)] = truth.tool.p[i];
+      r.force[static_cast<std::size_t>(i)] = world_->measurements().wrench.force[i];
+    }
+  }
   if (world_->time() >= options_.duration - 1e-9) return end("duration");
   if (stop_) return end("stop requested");
   return true;
@@ -233,6 +260,7 @@ const UdpSimRobotReport& UdpSimRobot::run(Clock& clock) {
   const double dt = world_->dt();
   double deadline = clock.now();
   for (;;) {
+    cycle_wall_ = clock.now();
     send_cycle();
     deadline += dt;
     // A stall of this thread (the machine did not run it for more than a cycle) pauses the
@@ -252,6 +280,31 @@ const UdpSimRobotReport& UdpSimRobot::run(Clock& clock) {
     if (!apply_cycle(answered())) break;
   }
   return report_;
+}
+
+void write_records(std::span<const UdpSimRobotRecord> records, const std::string& file) {
+  std::FILE* f = std::fopen(file.c_str(), "w");
+  if (!f) throw Error("cannot write the robot's record '" + file + "'");
+  std::fprintf(f,
+               "t,wall_t,state_sequence,fresh,qd1,qd2,qd3,qd4,qd5,qd6,qd7,hand_command,hand_state,"
+               "holder,human_phase,human_load,contact_force,human_grip,tool_x,tool_y,tool_z,fx,fy,"
+               "fz\n");
+  for (const UdpSimRobotRecord& r : records) {
+    std::fprintf(f, "%.3f,%.6f,%u,%d", r.time, r.wall, r.state, r.fresh ? 1 : 0);
+    for (double v : r.qdot)
+      std::fprintf(f, ",%.9g", v);
+    std::fprintf(f, ",%s,%s,%s,%s,%.6g,%.6g,%.4g", std::string(handover::to_string(r.hand)).c_str(),
+                 std::string(handover::to_string(r.hand_state)).c_str(),
+                 std::string(sim::to_string(r.holder)).c_str(),
+                 std::string(sim::to_string(r.human_phase)).c_str(), r.human_load, r.contact_force,
+                 r.human_grip);
+    for (double v : r.tool)
+      std::fprintf(f, ",%.7g", v);
+    for (double v : r.force)
+      std::fprintf(f, ",%.6g", v);
+    std::fprintf(f, "\n");
+  }
+  if (std::fclose(f) != 0) throw Error("cannot write the robot's record '" + file + "'");
 }
 
 }  // namespace baton::robot

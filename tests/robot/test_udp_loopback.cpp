@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "baton/error.hpp"
 #include "baton/handover/parameters.hpp"
 #include "baton/handover/skill.hpp"
 #include "baton/model/robot_model.hpp"
@@ -45,6 +46,7 @@ struct Lockstep {
   UdpSimRobotReport robot;
   UdpCounters state, object;
   std::vector<handover::Transition> transitions;
+  std::vector<UdpSimRobotRecord> records;  // the robot's, if UdpSimRobotOptions::record_cycles
   std::uint64_t undelivered = 0;       // cycles where a datagram sent did not arrive within kWait
   std::uint64_t step_allocations = 0;  // allocations inside Runner::step, summed
 };
@@ -141,6 +143,7 @@ Lockstep lockstep(UdpSimRobotOptions faults, RunnerOptions options,
   out.state = driver.counters();
   out.object = source.counters();
   out.transitions.assign(skill.transitions().begin(), skill.transitions().end());
+  out.records.assign(robot.records().begin(), robot.records().end());
   return out;
 }
 
@@ -405,6 +408,80 @@ TEST(UdpLockstepStall, AOneCycleBatonStallIsRidden) {
   EXPECT_TRUE(grasped(l));
   EXPECT_EQ(l.report.command_gaps, 1u);
   EXPECT_EQ(l.robot.missed, 1u);
+}
+
+// After a robot stall the robot catches up through the commands baton sent meanwhile, and its
+// states come late: each is absorbed (no second skill step). A cycle that runs on a prediction in
+// the middle of that catch-up (a state that comes a little too late: on this machine the
+// scheduling jitter after a stall) once gave the skill the last absorbed, older state under the
+// present time — a jump of q back by up to the stall's motion, which the skill's inertia
+// compensation read as a blow on the wrist. That was the failed 60 s pair (docs/realtime.md): a
+// "resistance" as the retraction with the rod started although the person had let go (twice,
+// then the passing timed out and the hand opened: the rod dropped), and a "contact" before the
+// hand reached the rod. Reproduced here by a 100 ms robot stall and a one-cycle stall 50 ms into
+// the catch-up, in the early retraction and in the final approach: the handover goes as without
+// any stall (the same transitions within 20 ms), within the limits. Without the fix both fail
+// (tried: "the person still held on" at 9.40 s; the contact at 7.00 s instead of 7.26 s).
+TEST(UdpLockstepStall, ACycleOnAPredictionDuringTheCatchUpAfterARobotStallGivesTheSkillNoOldState) {
+  RunnerOptions o = options(30.0);
+  o.stale_state_limit = 1.0;
+  UdpSimRobotOptions f;
+  f.max_missed = 100000;
+  const Lockstep reference = lockstep(f, o);
+  ASSERT_EQ(reference.report.cause, StopCause::sequence_done) << describe(reference);
+  for (const double at : {6.9, 9.3}) {
+    SCOPED_TRACE("robot stall at " + std::to_string(at) + " s");
+    const Lockstep l = lockstep(f, o, {Stall{at, 100, true}, Stall{at + 0.05, 1, true}});
+    expect_no_violation(l);
+    EXPECT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
+    EXPECT_GE(l.report.late_states, 99u);
+    ASSERT_EQ(l.transitions.size(), reference.transitions.size()) << describe(l);
+    for (std::size_t i = 0; i < l.transitions.size(); ++i) {
+      EXPECT_EQ(l.transitions[i].to, reference.transitions[i].to) << describe(l);
+      EXPECT_EQ(l.transitions[i].reason, reference.transitions[i].reason) << describe(l);
+      EXPECT_NEAR(l.transitions[i].t, reference.transitions[i].t, 0.02) << describe(l);
+    }
+    EXPECT_EQ(l.robot.status.grasps, 1u);
+    EXPECT_FALSE(l.robot.status.rod_dropped);
+  }
+}
+
+// The reference robot records every cycle (baton_udp_robot --record): what it applied and the
+// world's truth. Over the handover: one record per stepped cycle, fresh exactly when a command
+// was applied, the rod going from the person to both to the robot, and the CSV written.
+TEST(UdpLockstep, TheReferenceRobotRecordsEveryCycle) {
+  UdpSimRobotOptions f;
+  f.record_cycles = 30000;
+  const Lockstep l = lockstep(f, options(30.0));
+  ASSERT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
+  ASSERT_FALSE(l.records.empty());
+  EXPECT_EQ(l.records.size(), l.robot.cycles - 1);  // the last cycle ends on the final command
+  std::uint64_t fresh = 0;
+  std::vector<sim::RodHolder> holders{l.records.front().holder};
+  for (std::size_t i = 0; i < l.records.size(); ++i) {
+    const UdpSimRobotRecord& r = l.records[i];
+    if (r.fresh) ++fresh;
+    if (r.holder != holders.back()) holders.push_back(r.holder);
+    if (i > 0) {
+      EXPECT_EQ(r.state, l.records[i - 1].state + 1);
+    }
+  }
+  EXPECT_EQ(fresh, l.robot.commands - 1);  // the final command is applied by no step
+  const std::vector<sim::RodHolder> expected{sim::RodHolder::human, sim::RodHolder::both,
+                                             sim::RodHolder::robot};
+  EXPECT_TRUE(holders == expected) << holders.size();
+  const auto file = std::filesystem::temp_directory_path() / "baton_udp_robot_record.csv";
+  write_records(l.records, file.string());
+  std::FILE* in = std::fopen(file.string().c_str(), "r");
+  ASSERT_NE(in, nullptr);
+  std::size_t lines = 0;
+  for (int c = 0; (c = std::fgetc(in)) != EOF;) {
+    if (c == '\n') ++lines;
+  }
+  std::fclose(in);
+  std::filesystem::remove(file);
+  EXPECT_EQ(lines, l.records.size() + 1);
+  EXPECT_THROW(write_records(l.records, "/nonexistent/dir/robot.csv"), Error);
 }
 
 }  // namespace

@@ -203,6 +203,9 @@ class Runner {
   SpscRing<CycleRecord> ring_;
   Histogram period_error_, compute_;
   RobotState state_;
+  // The predicted state a late state replaced in driver_.read (restored: a late state is not the
+  // skill's measurement, see cycle()); sized at start, so copying it does not allocate.
+  RobotState predicted_state_;
   ObjectPose object_;
   RobotCommand command_;
   Eigen::VectorXd previous_velocity_, previous_acceleration_;

@@ -18,6 +18,8 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -47,7 +49,32 @@ struct UdpSimRobotOptions {
   double tracker_silent_after = -1.0;  ///< [s] no more object datagrams
   double nan_after = -1.0;             ///< [s] q4 is sent as NaN
   double error_after = -1.0;           ///< [s] the error flag is set
+  /// Cycles to record (records(); 0: none). The records are kept in memory, allocated at setup.
+  std::size_t record_cycles = 0;
 };
+
+/// One cycle of the reference robot as recorded (UdpSimRobotOptions::record_cycles): what the
+/// robot applied and the world's ground truth after the step.
+struct UdpSimRobotRecord {
+  double time = 0.0;             ///< robot time after the step [s]
+  double wall = 0.0;             ///< run(): the clock at the cycle's start [s] (0 in lockstep)
+  std::uint32_t state = 0;       ///< the state sequence number of the cycle
+  bool fresh = false;            ///< this cycle's command came in time (else: missed)
+  std::array<double, 7> qdot{};  ///< the joint velocity applied [rad/s]
+  handover::HandCommand hand = handover::HandCommand::open;    ///< the hand command applied
+  handover::HandState hand_state = handover::HandState::open;  ///< the hand after the step
+  sim::RodHolder holder = sim::RodHolder::human;               ///< who holds the rod
+  sim::HumanPhase human_phase = sim::HumanPhase::waiting;      ///< what the person does
+  double human_load = 0.0;        ///< the vertical force the person carries [N]
+  double contact_force = 0.0;     ///< the force exchanged through the rod [N] (sim::Truth)
+  double human_grip = 0.0;        ///< the person's grip (1 … 0)
+  std::array<double, 3> tool{};   ///< the true {tf} origin in {w} [m]
+  std::array<double, 3> force{};  ///< the measured wrist force sent (in {w}) [N]
+};
+
+/// records() as CSV (a header, one row per record). Setup: allocates, throws baton::Error naming
+/// the file if it cannot be written.
+void write_records(std::span<const UdpSimRobotRecord> records, const std::string& file);
 
 /// What the reference robot saw.
 struct UdpSimRobotReport {
@@ -101,6 +128,10 @@ class UdpSimRobot {
   const sim::World& world() const noexcept { return *world_; }
   /// What run() saw.
   const UdpSimRobotReport& report() const noexcept { return report_; }
+  /// The recorded cycles (UdpSimRobotOptions::record_cycles; the first ones, if there were more).
+  std::span<const UdpSimRobotRecord> records() const noexcept {
+    return {records_.data(), record_count_};
+  }
 
  private:
   void send_state(double t) noexcept;
@@ -132,6 +163,9 @@ class UdpSimRobot {
   handover::HandCommand hand_ = handover::HandCommand::open;
   UdpSimRobotReport report_;
   Eigen::VectorXd qdot_, qddot_;  // the commanded velocity and its backward difference
+  std::vector<UdpSimRobotRecord> records_;
+  std::size_t record_count_ = 0;
+  double cycle_wall_ = 0.0;  // run(): the clock at this cycle's start
 };
 
 }  // namespace baton::robot
