@@ -76,6 +76,7 @@ class MujocoWorld final : public WorldBase {
   /// Copies the whole physical state (robot, fingers, rod), the tracking loop's desired state and
   /// last torque, the hand actuator and the wrench sensor of a MujocoWorld with the same model.
   void continue_from(const WorldBackend& previous) override;
+  /// True: a MujocoWorld can be restarted (restart()).
   bool restartable() const noexcept override { return true; }
   /// A world built at setup and not stepped yet, started afresh as one built with q0 = `q0` [rad]
   /// and duration = `duration` [s] (WorldBackend::restart): MuJoCo's data reset, the robot, the
