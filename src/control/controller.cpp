@@ -94,6 +94,11 @@ class Controller::Impl {
   bool selection_stale = true;
   bool selection_guarded = false;
   bool needed_all = false;  // needed holds every output: the plain sweep
+  // While the selection is kept (not stale, no guarded row taking part), switching an unguarded
+  // row on or off updates it in place: per output, how many rows taking part and active monitors
+  // need it (needed holds the outputs with a count > 0, num_needed of them).
+  std::vector<int> output_uses;
+  int num_needed = 0;
   // The rows that took part in the last cycle (their diagnostics are cleared by the next).
   std::vector<int> cycle_rows;
   int num_cycle_rows = 0;
@@ -128,6 +133,8 @@ class Controller::Impl {
 
   void mark_input(int type, int slot, bool valid) noexcept;
   void set_row(int row, bool on) noexcept;
+  void use_outputs(const CompiledRow& r, int delta) noexcept;
+  void use_output(int slot, int delta) noexcept;
   qp::ProblemView problem_view(int m, int ne, int ni, int me) const noexcept;
 
   Status update(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept;
@@ -260,6 +267,7 @@ Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
   }
   needed = plan.output_set();
   guards = plan.output_set();
+  output_uses.assign(static_cast<std::size_t>(plan.num_outputs()), 0);
   const qp::Dimensions dims = solver.dimensions();
   const auto nxs = static_cast<std::size_t>(nx);
   const auto ms = static_cast<std::size_t>(dims.m_soft_max);
@@ -352,7 +360,17 @@ void Controller::Impl::set_row(int row, bool on) noexcept {
   const auto r = static_cast<std::size_t>(row);
   if ((row_switch[r] != 0) == on) return;
   row_switch[r] = on ? 1 : 0;
-  selection_stale = true;
+  const CompiledRow& cr = rows[r];
+  if (selection_stale || selection_guarded || cr.guarded) {
+    selection_stale = true;  // selected anew by the next cycle
+  } else if (cr.group < 0 || group_active[static_cast<std::size_t>(cr.group)] != 0) {
+    // The kept selection, updated in place.
+    taking_part[r] = on ? 1 : 0;
+    use_outputs(cr, on ? 1 : -1);
+    needed_all = num_needed == plan.num_outputs();
+  } else {
+    taking_part[r] = 0;  // its group is off: no part, nothing needed
+  }
   auto& list_size = num_on;
   if (on) {
     on_pos[r] = list_size;
@@ -364,6 +382,22 @@ void Controller::Impl::set_row(int row, bool on) noexcept {
     on_pos[static_cast<std::size_t>(last)] = pos;
     on_pos[r] = -1;
   }
+}
+
+void Controller::Impl::use_output(int slot, int delta) noexcept {
+  int& uses = output_uses[static_cast<std::size_t>(slot)];
+  const bool was = uses > 0;
+  uses += delta;
+  const bool is = uses > 0;
+  if (was == is) return;
+  needed.set(expr::Output<double>{slot}, is);
+  num_needed += is ? 1 : -1;
+}
+
+// The outputs a row taking part needs: its value (or rotation) and its measurement.
+void Controller::Impl::use_outputs(const CompiledRow& r, int delta) noexcept {
+  use_output(r.angular ? r.rotation.slot : r.value.slot, delta);
+  if (r.form == task::RowForm::measurement) use_output(r.measured.slot, delta);
 }
 
 void Controller::Impl::reset_state() noexcept {
@@ -418,8 +452,8 @@ void Controller::Impl::brake() noexcept {
 // switched on, then the values and Jacobians of the rows taking part — switched on, group active,
 // guard at or below its threshold — and of the active monitors (Plan::evaluate(OutputSet): only
 // the instructions they depend on). A row that is off, in an inactive group or guarded away costs
-// no expression work beyond its guard. Without switches since the last cycle and without guards,
-// the last cycle's selection is reused.
+// no expression work beyond its guard. Without guards, the selection is kept from cycle to cycle
+// (a row switch updates it in place, set_row); a group switch or a guarded row selects anew.
 void Controller::Impl::evaluate() noexcept {
   if (!selection_stale && !selection_guarded) {
     if (needed_all) {
@@ -429,6 +463,8 @@ void Controller::Impl::evaluate() noexcept {
     }
     return;
   }
+  std::fill(output_uses.begin(), output_uses.end(), 0);
+  num_needed = 0;
   selection_stale = false;
   guards.clear();
   bool any_guard = false;
@@ -449,22 +485,16 @@ void Controller::Impl::evaluate() noexcept {
     const bool active = (r.group < 0 || group_active[static_cast<std::size_t>(r.group)] != 0) &&
                         (!r.guarded || plan.value(r.guard) <= r.guard_threshold);
     taking_part[i] = active ? 1 : 0;
-    if (!active) continue;
-    if (r.angular) {
-      needed.insert(r.rotation);
-    } else {
-      needed.insert(r.value);
-    }
-    if (r.form == task::RowForm::measurement) needed.insert(r.measured);
+    if (active) use_outputs(r, 1);
   }
   for (const CompiledMonitor& mon : monitors) {
     if (mon.group < 0 || group_active[static_cast<std::size_t>(mon.group)] != 0) {
-      needed.insert(mon.value);
+      use_output(mon.value.slot, 1);
     }
   }
   // Everything needed (a spec with nothing switched off): the plain sweep, without the subset's
   // selection (bitwise the same values and Jacobians).
-  needed_all = needed.count() == plan.num_outputs();
+  needed_all = num_needed == plan.num_outputs();
   if (needed_all) {
     plan.evaluate();
   } else {

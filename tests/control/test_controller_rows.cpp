@@ -304,6 +304,73 @@ TEST_F(ControllerRowsTest, TheSelectionFollowsSwitchesAfterSteadyCycles) {
   EXPECT_EQ(taking_part(), 13);
 }
 
+// Row switches between cycles update the kept selection in place (no re-selection): the same
+// commands, bitwise, and the same instructions as a controller that selects anew every cycle
+// (a group switched off and on again), with rows of a group that is off switched too, a
+// measurement row (two outputs) and an angular row whose rotation output another row shares.
+TEST_F(ControllerRowsTest, RowSwitchesUpdateTheKeptSelectionInPlace) {
+  task::TaskSpec spec(panda);
+  spec.add_group("g", true);
+  spec.add_group("other", true);
+  add_reach(spec);
+  add_walls(spec, 30);
+  for (int k = 0; k < 6; ++k) {
+    spec.add_bounds("grouped" + std::to_string(k), expr::x(p), -1.0, 0.4 + 0.02 * k,
+                    {.gain = 5.0, .group = "other"});
+  }
+  spec.add_measurement("push", expr::z(p), expr::input_scalar("pushed"),
+                       {.gain = 0.5, .weight = 0.1});
+  spec.add_measurement("twist", expr::rotation(tool), expr::input_vector("omega"),
+                       {.gain = 0.2, .weight = 0.01});
+  spec.add_monitor("high", expr::z(p), 0.5, task::Crossing::either, "other");
+  Controller kept(spec);
+  Controller fresh(spec);
+  const int n = kept.num_rows();
+  const int group = kept.group("g");
+  const int other = kept.group("other");
+  std::mt19937 rng(3);
+  Eigen::VectorXd q = model::panda_ready_configuration();
+  std::uint64_t kept_total = 0;
+  int switched = 0;
+  for (int step = 0; step < 600; ++step) {
+    for (int k = 0; k < 4; ++k) {
+      const int row = static_cast<int>(rng() % static_cast<unsigned>(n));
+      const bool on = rng() % 2 == 0;
+      switched += kept.row_switched_on(row) != on ? 1 : 0;
+      kept.set_row_active(row, on);
+      fresh.set_row_active(row, on);
+    }
+    if (step % 50 == 25) {
+      const bool on = !kept.group_active(other);
+      kept.set_group_active(other, on);
+      fresh.set_group_active(other, on);
+    }
+    fresh.set_group_active(group, false);  // forces a re-selection
+    fresh.set_group_active(group, true);
+    const double pushed = 0.1 * std::sin(0.01 * step);
+    kept.set_input(kept.input_scalar("pushed"), pushed);
+    fresh.set_input(fresh.input_scalar("pushed"), pushed);
+    const Vector3 omega(0.0, 0.05 * pushed, -pushed);
+    kept.set_input(kept.input_vector("omega"), omega);
+    fresh.set_input(fresh.input_vector("omega"), omega);
+    const std::uint64_t a0 = kept.instructions_evaluated(), b0 = fresh.instructions_evaluated();
+    ASSERT_EQ(kept.update(q, step * kDt), fresh.update(q, step * kDt));
+    ASSERT_EQ(kept.instructions_evaluated() - a0, fresh.instructions_evaluated() - b0)
+        << "step " << step;
+    kept_total += kept.instructions_evaluated() - a0;
+    for (int i = 0; i < 7; ++i)
+      ASSERT_EQ(kept.command()[i], fresh.command()[i]) << "step " << step;
+    for (int r = 0; r < n; ++r) {
+      ASSERT_EQ(kept.diagnostics().row_active[static_cast<std::size_t>(r)],
+                fresh.diagnostics().row_active[static_cast<std::size_t>(r)])
+          << "step " << step << ", row " << r;
+    }
+    q += kept.command() * kDt;
+  }
+  EXPECT_GT(switched, 800);
+  EXPECT_GT(kept_total, 0u);
+}
+
 // A soft bounds row is an elastic row of the QP: the problem keeps the 7 joint variables whatever
 // the number of soft inequalities, and the reported slack is the amount by which the velocity
 // bound is missed.
