@@ -169,7 +169,13 @@ bool Core<N>::solve_box(const WorkingSet* initial) noexcept {
       for (int k = 0; k < nn; ++k)
         lam += hi[k] * x[k];
       if ((a == Activity::lower && lam < -dtol) || (a == Activity::upper && lam > dtol)) {
-        st[i] = Activity::inactive;
+        // Released. In a narrow box the variable would usually cross it: when the Newton step
+        // along it alone, −λ/H_ii, goes past the opposite side, the guess is that side.
+        const double step = -lam / hi[i];
+        const bool across = a == Activity::lower ? ub[i] < kInfinity && lb[i] + step > ub[i]
+                                                 : lb[i] > -kInfinity && ub[i] + step < lb[i];
+        st[i] = across ? (a == Activity::lower ? Activity::upper : Activity::lower)
+                       : Activity::inactive;
         changed = true;
       }
     }

@@ -820,6 +820,57 @@ TEST(Solver, AnyInitialWorkingSetGivesTheSameAnswer) {
 // ---------------------------------------------------------------------------------------------
 // Real time: no heap allocation in any solve path.
 
+// A narrow box far from the unconstrained minimiser (the joint-limit box of a jerk-limited cycle):
+// the optimum is a vertex. Warm-started from the opposite vertex, every bound's multiplier has
+// the wrong sign; the fast path guesses the opposite side for a bound whose one-variable Newton
+// step crosses the box, so it reaches the vertex in one iteration (releasing them would take at
+// least two: all free, then all back at their other sides), with the dual method's answer.
+TEST(Solver, NarrowBoxWarmStartedFromTheOppositeVertex) {
+  std::mt19937 rng(21);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> unif(0.002, 0.02);
+  for (const int n : {7, 9}) {
+    Settings dual_only;
+    dual_only.box_fast_path = false;
+    for (int trial = 0; trial < 200; ++trial) {
+      Problem p;
+      p.n = n;
+      p.m = n;
+      p.mu = 1e-3;
+      p.wq.assign(static_cast<std::size_t>(n), 1.0);
+      std::vector<double> sign(static_cast<std::size_t>(n));
+      for (int r = 0; r < n; ++r) {
+        for (int c = 0; c < n; ++c)
+          p.J.push_back(r == c ? 1.0 + 0.2 * std::abs(gauss(rng)) : 0.05 * gauss(rng));
+        sign[static_cast<std::size_t>(r)] = rng() % 2 == 0 ? 1.0 : -1.0;
+        p.w.push_back(1.0);
+      }
+      for (int r = 0; r < n; ++r)
+        p.b.push_back(sign[static_cast<std::size_t>(r)] * (1.0 + std::abs(gauss(rng))));
+      WorkingSet opposite(n, 0);
+      for (int i = 0; i < n; ++i) {
+        const double centre = 0.1 * gauss(rng), half = unif(rng);
+        p.lb.push_back(centre - half);
+        p.ub.push_back(centre + half);
+        opposite.bounds[static_cast<std::size_t>(i)] =
+            sign[static_cast<std::size_t>(i)] > 0 ? Activity::lower : Activity::upper;
+      }
+      Solver fast(Dimensions{n, n, 0});
+      Solver dual(Dimensions{n, n, 0}, dual_only);
+      const Result& r = fast.solve(p.view(), opposite);
+      ASSERT_EQ(r.status, SolveStatus::optimal);
+      EXPECT_EQ(r.iterations, 1) << "n " << n << ", trial " << trial;
+      const Result& d = dual.solve(p.view());
+      ASSERT_EQ(d.status, SolveStatus::optimal);
+      for (int i = 0; i < n; ++i) {
+        const auto is = static_cast<std::size_t>(i);
+        EXPECT_NEAR(r.x[is], d.x[is], 1e-12);
+        EXPECT_EQ(r.working_set.bounds[is], sign[is] > 0 ? Activity::upper : Activity::lower);
+      }
+    }
+  }
+}
+
 TEST(Solver, SolveDoesNotAllocate) {
   std::mt19937 rng(11);
   Flavor deg;
