@@ -169,11 +169,14 @@ bool Core<N>::solve_box(const WorkingSet* initial) noexcept {
       for (int k = 0; k < nn; ++k)
         lam += hi[k] * x[k];
       if ((a == Activity::lower && lam < -dtol) || (a == Activity::upper && lam > dtol)) {
-        // Released. In a narrow box the variable would usually cross it: when the Newton step
-        // along it alone, −λ/H_ii, goes past the opposite side, the guess is that side.
+        // Released. From a warm start in a narrow box the variable usually crosses it (the last
+        // cycle's side became the wrong one): when the Newton step along it alone, −λ/H_ii, goes
+        // past the opposite side, the guess is that side. (Cold guesses, from the unconstrained
+        // minimiser, do better released: measured on the limit family.)
         const double step = -lam / hi[i];
-        const bool across = a == Activity::lower ? ub[i] < kInfinity && lb[i] + step > ub[i]
-                                                 : lb[i] > -kInfinity && ub[i] + step < lb[i];
+        const bool across = initial != nullptr &&
+                            (a == Activity::lower ? ub[i] < kInfinity && lb[i] + step > ub[i]
+                                                  : lb[i] > -kInfinity && ub[i] + step < lb[i]);
         st[i] = across ? (a == Activity::lower ? Activity::upper : Activity::lower)
                        : Activity::inactive;
         changed = true;
