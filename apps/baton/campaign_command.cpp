@@ -384,6 +384,11 @@ int campaign(const CampaignCommandOptions& o) {
     run.parameters.reaching.standoff = paper.standoff;
   }
   if (o.bidirectional) run.parameters.robot_to_human = true;
+  if (run.parameters.robot_to_human && !(o.duration > 0.0)) {
+    // A bidirectional trial is two handovers (the robot gives the rod back): the protocol's
+    // time limit is for one (docs/campaign.md, "Bidirectional").
+    protocol.modifiers.push_back([](sim::Offer& offer) { offer.scenario.duration *= 2.0; });
+  }
   const sim::WorldKind world = world_kind(o.common, protocol.world);
   if (o.render_failures && world != sim::WorldKind::mujoco) {
     throw Error(

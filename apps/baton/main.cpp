@@ -269,7 +269,8 @@ int main(int argc, char** argv) {
                          "Also hand the rod back to the person (sets the parameters' "
                          "robot_to_human; default: human-to-robot only)");
   campaign_cmd->add_option("--duration", campaign_duration,
-                           "Time limit per trial [s] (default: the protocol's, 15 s)");
+                           "Time limit per trial [s] (default: the protocol's, 15 s; twice that "
+                           "for bidirectional trials)");
   campaign_cmd->add_option("--rerun", campaign_options.rerun,
                            "Re-run one trial (its label in trials.csv) with recording on: "
                            "trial.csv, summary.json, fig8.png in --out");

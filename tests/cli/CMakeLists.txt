@@ -71,6 +71,10 @@ baton_cli_test(campaign_human_to_robot_by_default 0 "human-to-robot"
 baton_cli_test(campaign_keeps_a_files_robot_to_human 0 "minimum_jerk, bidirectional, parameters"
   COMMAND campaign --protocol paper28 --n 1 --params ${CMAKE_CURRENT_SOURCE_DIR}/params/robot_to_human.yaml
   --out ${work}/r2h_file --no-figures)
+# A bidirectional trial is two handovers: its default time limit is twice the protocol's (with
+# 15 s, the first two paper28 offers ended `timeout: still retracting (empty)`).
+baton_cli_test(campaign_bidirectional_has_time_for_both 0 "successes +2 \\(100.0 %"
+  COMMAND campaign --protocol paper28 --n 2 --bidirectional --out ${work}/bidirectional --no-figures)
 baton_cli_test(campaign_file_without_robot_to_human 0 "minimum_jerk, human-to-robot, parameters"
   COMMAND campaign --protocol paper28 --n 1 --params ${models}/parameters/rest_palm_forward.yaml
   --out ${work}/r2h_other --no-figures)
