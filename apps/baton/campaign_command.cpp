@@ -387,7 +387,7 @@ int campaign(const CampaignCommandOptions& o) {
   if (run.parameters.robot_to_human && !(o.duration > 0.0)) {
     // A bidirectional trial is two handovers (the robot gives the rod back): the protocol's
     // time limit is for one (docs/campaign.md, "Bidirectional").
-    protocol.modifiers.push_back([](sim::Offer& offer) { offer.scenario.duration *= 2.0; });
+    protocol.scale_duration(2.0);
   }
   const sim::WorldKind world = world_kind(o.common, protocol.world);
   if (o.render_failures && world != sim::WorldKind::mujoco) {

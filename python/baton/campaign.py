@@ -41,6 +41,8 @@ def setup(protocol="paper28", n=None, seed=1, parameters=None, shard=None, bidir
         parameters.reaching.standoff = paper.standoff
     if bidirectional:
         parameters.robot_to_human = True
+    if parameters.robot_to_human:
+        prot.scale_duration(2.0)  # two handovers, as `baton campaign` without --duration
     if isinstance(shard, str):
         shard = sim.parse_shard(shard)
     options = sim.CampaignOptions(parameters=parameters, seed=seed, jobs=jobs,

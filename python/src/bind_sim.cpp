@@ -233,7 +233,9 @@ void bind_sim(py::module_& m) {
           [](sim::Protocol& p, const py::object& world) {
             p.set_world(world_kind(world, p.world));
           },
-          py::arg("world"), "Runs every offer in `world` (a WorldKind or its name), as --world.");
+          py::arg("world"), "Runs every offer in `world` (a WorldKind or its name), as --world.")
+      .def("scale_duration", &sim::Protocol::scale_duration, py::arg("factor"),
+           "Multiplies every offer's time limit (a bidirectional campaign: 2, as the CLI).");
   m.def("make_protocol", &sim::make_protocol, py::arg("name_or_file"), py::arg("n") = 1,
         py::arg("seed") = 1, "paper28, random or workspace (n offers from seed), or a file.");
   m.def("paper28_protocol", [] { return sim::paper28_protocol(); });

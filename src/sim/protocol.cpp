@@ -67,7 +67,8 @@ void place_start(HumanParams& h, const Vector3& position, Random& rng) {
 }
 
 // The person's timing, stiffness, tremor and drift over the ranges of docs/conventions.md §5.1,
-// drawn in the order of the random protocol of the earlier friendly world (the sensors follow: vary_sensors).
+// drawn in the order of the random protocol of the earlier friendly world (the sensors follow:
+// vary_sensors).
 void vary_timing(Scenario& s, Random& rng) {
   HumanParams& h = s.human;
   h.start_time = rng.uniform(0.3, 1.5);
@@ -392,6 +393,14 @@ void Protocol::truncate(std::size_t n) {
 void Protocol::set_world(WorldKind kind) {
   world = kind;
   modifiers.push_back([kind](Offer& offer) { offer.scenario.world.kind = kind; });
+}
+
+void Protocol::scale_duration(double factor) {
+  if (!(std::isfinite(factor) && factor > 0.0)) {
+    throw Error("protocol " + name + ": a duration factor must be finite and > 0 (got " +
+                std::to_string(factor) + ")");
+  }
+  modifiers.push_back([factor](Offer& offer) { offer.scenario.duration *= factor; });
 }
 
 bool Envelope::contains(const Vector3& p, double tolerance) const noexcept {

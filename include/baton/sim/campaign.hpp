@@ -118,6 +118,9 @@ struct Protocol {
   /// Runs every offer in `kind` (`--world`: overrides the file's `world:`); the campaign's
   /// CampaignOptions::world must build that world.
   void set_world(WorldKind kind);
+  /// Multiplies every offer's time limit by `factor` (> 0): a bidirectional campaign gives each
+  /// trial twice the protocol's, the time of two handovers (docs/campaign.md).
+  void scale_duration(double factor);
 };
 
 /// The scenario every protocol's offer starts from: a giver with the defaults of docs/sim.md, a
