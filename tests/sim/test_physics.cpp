@@ -22,6 +22,7 @@
 #include "support/allocation_counter.hpp"
 #include "support/fingered_panda.hpp"
 #include "support/renamed_panda.hpp"
+#include "support/unrestartable_world.hpp"
 
 #ifdef BATON_HAVE_MUJOCO
 #include <mujoco/mujoco.h>
@@ -685,34 +686,7 @@ TEST(Physics, ARestartedWorldRunsAsOneBuiltWhereItRestarted) {
 
 // A MuJoCo world that cannot be restarted (as before MujocoWorld::restart): a trial then builds
 // each later stage's world when the stage starts.
-class UnrestartableMujoco final : public WorldBackend {
- public:
-  UnrestartableMujoco(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario)
-      : world_(std::move(model), scenario, kUrdf) {}
-  using WorldBackend::step;
-  const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
-                           HandCommand hand) noexcept override {
-    return world_.step(qdot, hand);
-  }
-  const Measurements& measurements() const noexcept override { return world_.measurements(); }
-  const Truth& truth() const noexcept override { return world_.truth(); }
-  const WorldStatus& status() const noexcept override { return world_.status(); }
-  std::span<const CollisionEvent> collisions() const noexcept override {
-    return world_.collisions();
-  }
-  const Scenario& scenario() const noexcept override { return world_.scenario(); }
-  const model::RobotModel& model() const noexcept override { return world_.model(); }
-  const Robot& robot() const noexcept override { return world_.robot(); }
-  const Human& human() const noexcept override { return world_.human(); }
-  std::string_view name() const noexcept override { return world_.name(); }
-  void continue_from(const WorldBackend& previous) override {
-    world_.continue_from(dynamic_cast<const UnrestartableMujoco&>(previous).world_);
-  }
-  const MujocoWorld& world() const noexcept { return world_; }
-
- private:
-  MujocoWorld world_;
-};
+using UnrestartableMujoco = test::Unrestartable<MujocoWorld>;
 
 // The demo in physics (giver, then receiver) with the receiver's world built at setup and
 // restarted at the switch: cycle for cycle what building it at the switch gives (MuJoCo's state,
@@ -725,7 +699,7 @@ TEST(Physics, ALaterStagesWorldBuiltAtSetupRunsAsOneBuiltAtTheSwitch) {
   Trial prebuilt(*panda(), spec, params, mujoco_world_factory(kUrdf));
   Trial built(*panda(), spec, params,
               [](std::shared_ptr<const model::RobotModel> model, const Scenario& scenario) {
-                return std::make_unique<UnrestartableMujoco>(std::move(model), scenario);
+                return std::make_unique<UnrestartableMujoco>(std::move(model), scenario, kUrdf);
               });
   const testing::MujocoAllocationHook hook;
   std::uint64_t cycles = 0, allocations = 0, differing = 0, built_allocations = 0;

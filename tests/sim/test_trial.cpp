@@ -15,6 +15,7 @@
 #include "passing_impedance.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/expect_error.hpp"
+#include "support/unrestartable_world.hpp"
 
 namespace baton::sim {
 namespace {
@@ -478,33 +479,7 @@ TEST(Trial, RecordingOffAllocatesNothingPerCycle) {
 
 // The kinematic world as a world that cannot be restarted (as the MuJoCo world): a trial then
 // builds each later stage's world when the stage starts, as it did before it built them at setup.
-class Unrestartable final : public WorldBackend {
- public:
-  Unrestartable(std::shared_ptr<const model::RobotModel> model, const Scenario& scenario)
-      : world_(std::move(model), scenario) {}
-  using WorldBackend::step;
-  const Measurements& step(const Eigen::Ref<const Eigen::VectorXd>& qdot,
-                           HandCommand hand) noexcept override {
-    return world_.step(qdot, hand);
-  }
-  const Measurements& measurements() const noexcept override { return world_.measurements(); }
-  const Truth& truth() const noexcept override { return world_.truth(); }
-  const WorldStatus& status() const noexcept override { return world_.status(); }
-  std::span<const CollisionEvent> collisions() const noexcept override {
-    return world_.collisions();
-  }
-  const Scenario& scenario() const noexcept override { return world_.scenario(); }
-  const model::RobotModel& model() const noexcept override { return world_.model(); }
-  const Robot& robot() const noexcept override { return world_.robot(); }
-  const Human& human() const noexcept override { return world_.human(); }
-  std::string_view name() const noexcept override { return world_.name(); }
-  void continue_from(const WorldBackend& previous) override {
-    world_.continue_from(dynamic_cast<const Unrestartable&>(previous).world_);
-  }
-
- private:
-  World world_;
-};
+using Unrestartable = test::Unrestartable<World>;
 
 // The demo (giver, then receiver) with the receiver's world built at setup and restarted at the
 // switch: cycle for cycle what building it at the switch gives (the measurements, the truth, the
