@@ -153,6 +153,10 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "release.lift_rate", release.lift_rate, 0.0, true, 10.0, "kg/s");
   in_range(source, "release.lift_lead", release.lift_lead, 0.0, true, 5.0, "s");
   in_range(source, "release.lift_rise", release.lift_rise, 0.0, true, 0.1, "m");
+  in_range(source, "release.closing_spread_cap", release.closing_spread_cap, 0.0, true, 0.1, "m");
+  in_range(source, "release.closing_watch_distance", release.closing_watch_distance, 0.0, true, 0.5,
+           "m");
+  in_range(source, "release.lift_turn", release.lift_turn, 0.0, true, 1.0, "");
   in_range(source, "release.watch_distance", release.watch_distance, 0.0, true, 0.5, "m");
   in_range(source, "release.resist_force", release.resist_force, 0.0, false, 50.0, "N");
   in_range(source, "drop.fall", drop.fall, 0.0, false, 1.0, "m");
@@ -189,6 +193,7 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "thresholds.grasp_check_distance", grasp_check_distance, 0.0, false, 0.5, "m");
   in_range(source, "thresholds.push", push_force, contact_threshold, false, 100.0, "N");
   in_range(source, "thresholds.push_time", push_time, 0.0, true, 5.0, "s");
+  in_range(source, "thresholds.press_time", press_time, 0.0, true, 5.0, "s");
   for (int i = 0; i < 3; ++i) {
     in_range(source, "workspace.center", workspace.center[i], -10.0, true, 10.0, "m");
     in_range(source, "wrench.hand_com", hand_com[i], -1.0, true, 1.0, "m");
@@ -333,6 +338,9 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"lift_rate", d(p.release.lift_rate)},
         {"lift_lead", d(p.release.lift_lead)},
         {"lift_rise", d(p.release.lift_rise)},
+        {"closing_spread_cap", d(p.release.closing_spread_cap)},
+        {"closing_watch_distance", d(p.release.closing_watch_distance)},
+        {"lift_turn", d(p.release.lift_turn)},
         {"watch_distance", d(p.release.watch_distance)},
         {"resist_force", d(p.release.resist_force)}}},
       {"drop",
@@ -379,7 +387,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"contact_distance", d(p.contact_distance)},
         {"grasp_check_distance", d(p.grasp_check_distance)},
         {"push", d(p.push_force)},
-        {"push_time", d(p.push_time)}}},
+        {"push_time", d(p.push_time)},
+        {"press_time", d(p.press_time)}}},
       {"avoidance",
        {{"enabled", flag(p.avoidance.enabled)},
         {"safe_distance", d(p.avoidance.safe_distance)},

@@ -33,7 +33,8 @@ const expr::Vector3& LowPass::update(const expr::Vector3& x, double dt) noexcept
   return value_;
 }
 
-void LoadMonitor::start(double t) noexcept {
+void LoadMonitor::start(double t, const std::array<expr::Vector3, 2>& grips) noexcept {
+  grips_ = grips;
   count_ = 0;
   head_ = 0;
   next_sample_ = t;
@@ -48,7 +49,7 @@ bool LoadMonitor::update(double t, const expr::Vector3& load, const expr::Frame&
   mass_ = load.z() / gravity_;
   // The window's samples, one every window/kSlots: the oldest is the load and height a window ago.
   if (t >= next_sample_) {
-    ring_[head_] = {t, load.z(), tool.p.z(), tool.R};
+    ring_[head_] = {t, load.z(), tool.p, tool.R};
     head_ = (head_ + 1) % kSlots;
     count_ = std::min(count_ + 1, kSlots);
     next_sample_ = t + p_.window / static_cast<double>(kSlots);
@@ -58,7 +59,13 @@ bool LoadMonitor::update(double t, const expr::Vector3& load, const expr::Frame&
   steady_ = held_ = still_ = false;
   if (count_ == kSlots) {
     const Sample& old = ring_[head_];  // the next to be overwritten: the oldest
-    const double dz = tool.p.z() - old.z, df = load.z() - old.force;
+    // The vertical motion of the grip segment's ends, and the least of its points'.
+    const auto rise = [&](const expr::Vector3& g) {
+      return (tool.p + tool.R * g - old.p - old.R * g).z();
+    };
+    const double dz0 = rise(grips_[0]), dz1 = rise(grips_[1]);
+    const double dz = dz0 * dz1 <= 0.0 ? 0.0 : (std::abs(dz0) < std::abs(dz1) ? dz0 : dz1);
+    const double df = load.z() - old.force;
     const bool moved = std::abs(dz) >= p_.min_motion;
     if (moved) stiffness_ = df / dz;
     // The turn over the window: acos((tr(R_oldᵀ R) − 1)/2).

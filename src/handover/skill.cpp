@@ -150,7 +150,7 @@ class HandoverSkill::Impl {
   LowPass tracker_filter;  // tracked position the reach aims at
   LoadMonitor load_monitor;
   DropDetector drop_detector;
-  Sustained entering, leaving, withdrawn, steady, missed, pushing;
+  Sustained entering, leaving, withdrawn, steady, missed, pushing, pressing;
 
   // State.
   State state = State::idle;
@@ -175,11 +175,22 @@ class HandoverSkill::Impl {
   double last_seen = 0.0;
   double retract_end = 0.0;
   double closed_at = 0.0;  // when the hand reported closed in passing(receive) [s]
-  expr::Vector3 closed_position = expr::Vector3::Zero();  // the tool then [m] in {w}
-  double previous_height = 0.0;                           // the tool's height the cycle before [m]
-  double rise_rate = 0.0;                                 // its rate, low-passed [m/s]
-  expr::Frame release_pose;     // the tool where the retraction with the object started
-  double capture_height = 0.0;  // the passing target's height [m] in {w}
+  expr::Vector3 closed_position = expr::Vector3::Zero();      // the tool then [m] in {w}
+  expr::Matrix3 closed_rotation = expr::Matrix3::Identity();  // ... and its orientation
+  // Where the person's hand may hold the rod (avoidance.grip_near and grip_far below the grasp
+  // along the tracked rod's axis) as the hand closed, in {tf} then [m]: the held rod turns with
+  // the hand, and their hand with it.
+  std::array<expr::Vector3, 2> closed_grips{expr::Vector3::Zero(), expr::Vector3::Zero()};
+  // The tracked object's extent from the final approach (release.closing_watch_distance) until
+  // the hand closed (its bounding box, in {w} [m]) and, once closed, the farthest it was from
+  // where it then is [m]: the palm's push and the closing, which pulls the rod into the palm,
+  // had already moved the person's hand that far.
+  expr::Vector3 closing_low = expr::Vector3::Zero(), closing_high = expr::Vector3::Zero();
+  double closing_spread = 0.0;
+  double previous_height = 0.0;  // the tool's height the cycle before [m]
+  double rise_rate = 0.0;        // its rate, low-passed [m/s]
+  expr::Frame release_pose;      // the tool where the retraction with the object started
+  double capture_height = 0.0;   // the passing target's height [m] in {w}
   expr::Vector3 capture_position = expr::Vector3::Zero();  // the passing target [m] in {w}
   double probe_t0 = -1.0;  // when the lift's probe started [s] (< 0: none under way)
   Eigen::VectorXd retract_target;
@@ -226,7 +237,7 @@ class HandoverSkill::Impl {
   void capture_passing_target(const expr::Frame& tool) noexcept;
   void start_back_off(const expr::Frame& tool, double t) noexcept;
   void update_lift(double t, double dt, const expr::Vector3& load,
-                   const expr::Vector3& tool_position) noexcept;
+                   const expr::Frame& tool) noexcept;
   void go_idle(Reason reason, double t, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
   void update_avoidance(double t, double dt, const TrackedArm& arm, const expr::Frame& aim,
                         bool tracked) noexcept;
@@ -454,6 +465,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   leaving.reset();
   withdrawn.reset();
   pushing.reset();
+  pressing.reset();
   arm_primed = rod_primed = false;
   t_previous = t;
   phase_start = t;
@@ -608,6 +620,7 @@ void HandoverSkill::Impl::start_passing(const expr::Frame& tool, Reason reason, 
   mass = params.object_mass;
   withdrawn.reset();
   missed.reset();
+  closing_spread = 0.0;
   capture_passing_target(tool);
   activate(pass_group);
   output.hand = HandCommand::close;
@@ -650,8 +663,8 @@ void HandoverSkill::Impl::capture_passing_target(const expr::Frame& tool) noexce
 // hand back and whose load changes with it (held), and their hand moves by less than probe_lift
 // and back.
 void HandoverSkill::Impl::update_lift(double t, double dt, const expr::Vector3& load,
-                                      const expr::Vector3& tool_position) noexcept {
-  const double tool_height = tool_position.z();
+                                      const expr::Frame& tool) noexcept {
+  const double tool_height = tool.p.z();
   if (dt > 0.0) {
     const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * params.filter_cutoff * dt);
     rise_rate += alpha * ((tool_height - previous_height) / dt - rise_rate);
@@ -659,9 +672,17 @@ void HandoverSkill::Impl::update_lift(double t, double dt, const expr::Vector3& 
   previous_height = tool_height;
   if (t - closed_at < params.load_time || !(dt > 0.0)) return;
   const ReleaseParameters& r = params.release;
-  // How far the hand has moved the object from where it closed (up, and sideways as the
-  // admittance yields to the person's pull or the wrench model's error).
-  const double rise = (tool_position - closed_position).norm();
+  // How far the hand has moved the person's hand from where both began to hold the object: the
+  // farthest a point of the rod between the grasp and the person's farthest grip moved since the
+  // hand closed (up, sideways as the admittance yields to the person's pull or the wrench model's
+  // error, and turned with the hand: a point's displacement is convex along the rod, so the
+  // farthest is an end), plus how far the closing had moved the rod.
+  const expr::Vector3 shift = tool.p - closed_position;
+  const expr::Matrix3 turn = tool.R - closed_rotation;
+  double moved = shift.norm();
+  for (const expr::Vector3& grip : closed_grips)
+    moved = std::max(moved, (shift + turn * grip).norm());
+  const double rise = moved + closing_spread;
   const double ceiling = r.probe_load / params.gravity;
   if (probe_t0 >= 0.0 && t - probe_t0 >= r.probe_duration) {
     probe_t0 = -1.0;
@@ -690,6 +711,7 @@ void HandoverSkill::Impl::go_idle(Reason reason, double t,
   holding = false;
   entering.reset();
   pushing.reset();
+  pressing.reset();
   seen_outside = false;
   anchored = false;
   watch_since = t;
@@ -784,13 +806,15 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
                           t, params.intent_enter_time)) {
         enter(State::reaching, Reason::object_entered_workspace, t);
         leaving.reset();
+        pressing.reset();
+        closing_low = closing_high = aim.p;
         drop_detector.reset();
         plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone,
                    params.approach.shaped);
         activate(reach_group);
       }
       break;
-    case State::reaching:
+    case State::reaching: {
       if (seen) {
         // Re-planned whenever the object moves: the trajectory's end follows the measured pose;
         // its start and timing stay, so the set point moves continuously.
@@ -799,6 +823,12 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         controller->set_input(reach_object, aim.R);
       }
       shape_reach(t, dt, aim.p, tool.p);
+      if (seen && (tool.p - aim.p).norm() > params.release.closing_watch_distance) {
+        closing_low = closing_high = aim.p;
+      } else if (seen) {
+        closing_low = closing_low.cwiseMin(aim.p);
+        closing_high = closing_high.cwiseMax(aim.p);
+      }
       // Anticipating the contact, the hand starts closing when the predicted time to contact is
       // its closing time less after_contact (the prediction only within that horizon).
       if (params.grasp.anticipate && output.hand == HandCommand::open &&
@@ -809,8 +839,11 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
           output.hand = HandCommand::close;
         }
       }
-      if (contact_norm > params.contact_threshold && tracked &&
-          (tool.p - aim.p).norm() <= params.contact_distance) {
+      const bool touching = contact_norm > params.contact_threshold && tracked;
+      const double off_centre = (tool.p - aim.p).norm();
+      const bool pressed = pressing.update(touching && off_centre <= params.grasp.capture_distance,
+                                           t, params.press_time);
+      if (touching && (off_centre <= params.contact_distance || pressed)) {
         start_passing(tool, Reason::contact, t);
       } else if (pushing.update(contact_norm > params.push_force, t, params.push_time)) {
         // Pushing the object where the palm cannot take it: back away along the approach
@@ -841,21 +874,33 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         seen_outside = true;
       }
       break;
+    }
     case State::passing_receive:
+      if (!holding && seen) {
+        closing_low = closing_low.cwiseMin(aim.p);
+        closing_high = closing_high.cwiseMax(aim.p);
+      }
       if (in.hand == HandState::closed && !holding) {
         holding = true;
         closed_at = t;
         closed_position = tool.p;
+        closed_rotation = tool.R;
+        closed_grips = {
+            tool.R.transpose() * (aim.p - params.avoidance.grip_near * aim.R.col(2) - tool.p),
+            tool.R.transpose() * (aim.p - params.avoidance.grip_far * aim.R.col(2) - tool.p)};
+        closing_spread =
+            std::min((closing_high - aim.p).cwiseMax(aim.p - closing_low).cwiseMax(0.0).norm(),
+                     params.release.closing_spread_cap);
         previous_height = tool.p.z();
         rise_rate = 0.0;
-        load_monitor.start(t);
+        load_monitor.start(t, closed_grips);
         steady.reset();
       }
       // The load has transferred (LoadMonitor: the robot carries a plausible weight that does not
       // change as the hand moves, nobody pushes sideways, sustained): retract with the estimate.
       if (holding) load_monitor.update(t, load, tool);
       if (holding && !load_monitor.transferred()) {
-        update_lift(t, dt, load, tool.p);
+        update_lift(t, dt, load, tool);
       }
       if (holding && load_monitor.transferred()) {
         transferred = true;
@@ -904,7 +949,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         enter(State::passing_receive, Reason::resisted, t);
         capture_passing_target(release_pose);
         activate(pass_group);
-        load_monitor.start(t);
+        load_monitor.start(t, closed_grips);
         transferred = false;
         mass = params.object_mass;
         steady.reset();
@@ -992,7 +1037,11 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   }
   controller->set_input(pass_share, share);
   controller->set_input(pass_force, contact);
-  controller->set_input(pass_moment, contact_moment);
+  // During the lift the hand yields to only lift_turn of the moment: a held rod that turned
+  // with the hand would swing the person's hand, below the grasp, farther than the lift.
+  const bool lifting = state == State::passing_receive && holding && !load_monitor.transferred();
+  controller->set_input(pass_moment,
+                        expr::Vector3((lifting ? params.release.lift_turn : 1.0) * contact_moment));
   const TrackedArm arm{in.person_hand.pose.p, in.person_wrist.pose.p, in.person_elbow.pose.p,
                        in.person_hand.valid && in.person_wrist.valid && in.person_elbow.valid};
   update_avoidance(t, dt, arm, aim, tracked);

@@ -34,10 +34,10 @@ std::vector<std::string> make_columns() {
     add("raw_", a);
   for (const char* a : {"fx", "fy", "fz", "mx", "my", "mz"})
     add("contact_", a);
-  for (const char* n :
-       {"contact_norm", "true_contact_force", "hand_state", "hand_command", "hand_closure",
-        "holder", "human_phase", "hand_object_distance", "base_object_distance",
-        "human_hand_distance", "human_robot_distance", "expected_mass", "person_force", "event"}) {
+  for (const char* n : {"contact_norm", "true_contact_force", "hand_state", "hand_command",
+                        "hand_closure", "holder", "human_phase", "hand_object_distance",
+                        "base_object_distance", "human_hand_distance", "human_robot_distance",
+                        "expected_mass", "person_force", "person_offset", "event"}) {
     add(n, "");
   }
   return c;
@@ -158,6 +158,7 @@ void Recorder::record(const Trial& trial, const char* events) noexcept {
   row.number(tr.human_robot_distance, 5);
   row.number(trial.skill().object_mass(), 4);
   row.number(tr.human_force.norm(), 4);
+  row.number(tr.human_offset.norm(), 5);
   row.text(events ? events : "");
   row.text("\n", false);
   const std::size_t bytes = row.finish();

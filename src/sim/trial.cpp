@@ -19,9 +19,9 @@ namespace {
 constexpr double kNearHand = 0.10;      // "within 10 cm of the person's hand" [m]
 constexpr double kContactSample = 0.1;  // contact counted in the mean above this [N]
 constexpr std::size_t kCollisionCapacity = 256;
-// Pulled from the person (docs/conventions.md §6): the robot moved the rod this far from where it
-// was when both first held it [m], or retracted, while the person held it with more than this force
-// [N].
+// Pulled from the person (docs/conventions.md §6): while both hold the rod, the robot moved the
+// person's hand this far from where their arm holds it (Truth::human_offset) [m], or retracted,
+// while the person held it with more than this force [N].
 constexpr double kPullDistance = 0.02;
 constexpr double kPullForce = 2.0;
 
@@ -212,8 +212,10 @@ std::string message(const Outcome& o) {
       return "dropped by the person: let go before the robot's hand reached the rod; landed" + at;
     case FailureKind::pulled_from_person:
       return "pulled from the person" + at +
-             ": the robot moved the rod away while the person "
-             "held it with " +
+             (o.other == "retracting"
+                  ? std::string(": the robot retracted while the person held the rod with ")
+                  : std::string(": the robot moved the person's hand more than 2 cm from where "
+                                "they held the rod, pulling with ")) +
              fmt_value(o.value, 1) + " N";
     case FailureKind::contact_force:
       return "contact force above 20 N for more than 50 ms" + at + " (peak " +
@@ -528,22 +530,20 @@ void Trial::accumulate() noexcept {
     ++force_samples_;
   }
   if (tr.holder == RodHolder::both) both_hold_ += dt;
-  // Pulled from the person (giver stage): the held rod moved away from where it was when both
-  // first held it, or the robot retracts, while the person holds it with more than 2 N.
+  // Pulled from the person (giver stage): while both hold the rod, the robot has moved the
+  // person's hand more than 2 cm from where their arm holds it, or retracts, while the person
+  // holds it with more than 2 N. The hand's offset, not the rod's motion: a person who moves
+  // the rod themselves (their drift, their arm bringing back a rod the closing hand had moved)
+  // is not pulled; a robot that lifts it against their arm is.
   if (stage_ == 0 && tr.holder == RodHolder::both) {
-    if (!both_held_) {
-      both_held_ = true;
-      both_held_at_ = tr.object.p;
-    }
     const double f = tr.human_force.norm();
-    const bool moved = (tr.object.p - both_held_at_).norm() > kPullDistance;
+    const bool moved = tr.human_offset.norm() > kPullDistance;
     if (pulled_time_ < 0.0 && f > kPullForce &&
         (moved || out_->state == handover::State::retracting_full)) {
       pulled_time_ = time();
       pulled_force_ = f;
+      pulled_retracting_ = !moved;
     }
-  } else {
-    both_held_ = false;
   }
   const double v = world_->robot().tool_velocity().norm();
   if (out_->state == handover::State::reaching) {
@@ -694,6 +694,7 @@ const TrialSummary& Trial::finish() {
     o.value = c.depth;
   } else if (o.kind == FailureKind::pulled_from_person) {
     o.value = pulled_force_;
+    o.other = pulled_retracting_ ? "retracting" : "moved";
   } else if (o.kind == FailureKind::contact_force) {
     o.value = st.force_limit_peak;
   }

@@ -157,6 +157,8 @@ void WorldBase::fill_truth(const Frame& rod, const Frame& tool, bool robot_holds
   truth_.axis_distance = (bottom + s * (top - bottom) - tool.p).norm();
   truth_.axis_angle = std::acos(std::min(1.0, std::abs(rod.R.col(2).dot(tool.R.col(2)))));
   truth_.human_hand = human_.holds() ? human_.grip_point(rod) : human_.free_hand();
+  truth_.human_offset =
+      human_.holds() ? Vector3(human_.free_hand() - human_.grip_point(rod)) : Vector3::Zero();
   truth_.human_phase = human_.phase();
   truth_.human_grip = human_.holds() ? human_.grip_strength() : 0.0;
   truth_.rod_falling = !robot_holds && !human_.holds() && !status_.rod_dropped;

@@ -585,6 +585,34 @@ TEST(LoadMonitor, ASteadyLoadOnARisingToolIsTransferredUnlessTheToolSwings) {
   EXPECT_FALSE(monitor.transferred());
 }
 
+// A tool that rises 14 mm/s by turning 0.1 rad/s about a point of the person's grip segment (9–19
+// cm along the rod from the grasp) moves the person's hand neither up nor down as a whole: one end
+// of the segment rises, the other falls. With the grips the monitor sees no motion of the
+// person's hand (still: nothing decided); taking the person's hand at the tool, it saw a steady
+// load on a rising tool and decided transferred.
+TEST(LoadMonitor, ATurnAboutThePersonsGripIsNoMotionOfTheirHand) {
+  const auto run = [](bool with_grips) {
+    LoadMonitor monitor(ReleaseParameters{}, 9.81);
+    if (with_grips) {
+      monitor.start(0.0, {Vector3(-0.09, 0.0, 0.0), Vector3(-0.19, 0.0, 0.0)});
+    } else {
+      monitor.start(0.0);
+    }
+    const Vector3 pivot(0.5, 0.0, 0.3);
+    bool transferred = false;
+    for (int k = 0; k <= 1000; ++k) {
+      const double t = k * 1e-3;
+      Frame tool;
+      tool.R = Eigen::AngleAxisd(-0.1 * t, Vector3::UnitY()).toRotationMatrix();
+      tool.p = pivot - tool.R * Vector3(-0.14, 0.0, 0.0);
+      transferred = monitor.update(t, Vector3(0.0, 0.0, 2.0), tool);
+    }
+    return std::pair{transferred, monitor.still()};
+  };
+  EXPECT_EQ(run(false), std::pair(true, false));
+  EXPECT_EQ(run(true), std::pair(false, true));
+}
+
 TEST(Parameters, DefaultsAreThePapers) {
   const Parameters p;
   EXPECT_DOUBLE_EQ(p.reaching.gain_translation, 2.0);

@@ -284,6 +284,24 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
   }
 }
 
+// Four `workspace` offers (seed 1) of heavy rods held by soft arms whose person the lift pulled:
+// the hand turned with the person's pull (the passing admittance's moment), and the person's
+// grip, 10–18 cm below the grasp, swung 2 cm from where their arm held it while the hand itself
+// rose 0.6–1.5 cm (0117: 0.6 cm); and the palm's push before the contact had moved their hand
+// 5–7 mm already (0543). The lift now counts the grip's displacement and the push, and turns
+// less while it lifts.
+TEST(Campaign, ALiftThatTurnsTheRodDoesNotPullThePersonsHand) {
+  const Protocol p = workspace_protocol(1000, 1);
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  for (const std::size_t index : {116u, 542u, 791u, 915u}) {
+    const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
+    EXPECT_NE(s.outcome.kind, FailureKind::pulled_from_person)
+        << index << ": " << s.failure.value_or("");
+  }
+}
+
 TEST(Campaign, TrialSeedsDependOnSeedAndIndexOnly) {
   EXPECT_EQ(trial_seed(1, 5), trial_seed(1, 5));
   EXPECT_NE(trial_seed(1, 5), trial_seed(1, 6));

@@ -298,9 +298,9 @@ TEST(Trial, APersonWhoLetsGoDuringTheClosingDropsTheRod) {
 TEST(Trial, ASlowCautiousPersonIsPulledExactlyWhenTheTruthSaysSo) {
   // A release rule unlike the skill's: lets go once the load they carry is down to 0.8 m g (as
   // soon as the robot takes a fifth of the weight), sustained 0.3 s, after a 0.4 s reaction,
-  // opening over 0.2 s. The world's verdict must agree with the truth, whichever it is: the rod
-  // moved more than 2 cm from where both first held it, or the robot retracting, while the person
-  // held it with more than 2 N.
+  // opening over 0.2 s. The world's verdict must agree with the truth, whichever it is: the
+  // person's grip on the rod more than 2 cm from where their arm's target puts it, or the robot
+  // retracting, while the person held it with more than 2 N.
   TrialSpec spec = scenario("giver_default.yaml");
   HumanParams& h = spec.stages.front().human;
   h.release_load_fraction = 0.8;
@@ -308,19 +308,15 @@ TEST(Trial, ASlowCautiousPersonIsPulledExactlyWhenTheTruthSaysSo) {
   h.reaction_delay = 0.4;
   h.release_duration = 0.2;
   Trial trial(panda(), spec, parameters(false));
-  bool both = false, pulled = false;
-  Vector3 at = Vector3::Zero();
+  bool pulled = false;
   double pulled_at = -1.0;
   while (trial.step()) {
     const Truth& tr = trial.world().truth();
-    if (tr.holder != RodHolder::both) {
-      both = false;
-      continue;
-    }
-    if (!both) at = tr.object.p;
-    both = true;
-    const bool away =
-        (tr.object.p - at).norm() > 0.02 || trial.skill().state() == State::retracting_full;
+    if (tr.holder != RodHolder::both) continue;
+    const Human& person = trial.world().human();
+    const double offset =
+        (person.grip_point(person.target()) - person.grip_point(tr.object)).norm();
+    const bool away = offset > 0.02 || trial.skill().state() == State::retracting_full;
     if (!pulled && away && tr.human_force.norm() > 2.0) {
       pulled = true;
       pulled_at = trial.time();

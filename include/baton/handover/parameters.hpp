@@ -142,6 +142,12 @@ struct Parameters {
   /// before the push reaches the world's 20 N limit [N], [s].
   double push_force = 8.0;
   double push_time = 0.05;  ///< [s]: see push_force
+  /// A contact force above contact_threshold while reaching, sustained for `press_time`, with
+  /// the tracked object within the hand's capture radius (grasp.capture_distance) though not
+  /// within contact_distance, is the palm pressing the rod at the edge of its grasp zone: the
+  /// hand closes (passing starts, reason `contact`) instead of pressing the person's hand away
+  /// (in the physics world 1.4 s at 3–7 N moved a person's hand 4 cm) [s].
+  double press_time = 0.2;
   /// The hand closed in passing(receive) with the tracked object (2 Hz low-passed) farther than
   /// this from the grasp centre for `withdraw_time` has missed it (the soft hand captures a rod
   /// within 2 cm): it opens and reaches again [m].

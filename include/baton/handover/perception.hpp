@@ -127,6 +127,20 @@ struct ReleaseParameters {
   double lift_rate = 0.3;
   double lift_lead = 0.7;    ///< [s]: see lift_rate
   double lift_rise = 0.018;  ///< [m]: see lift_rate
+  /// The lift's rise counts from where the tracked object was from the final approach on (the
+  /// grasp centre within `closing_watch_distance` of it) until the hand closed, not only from
+  /// where the hand closed: the palm's push before the contact and the closing, which pulls the
+  /// rod into the palm, move the person's hand too (3–7 mm in `workspace`, 1–4 mm of closing in
+  /// the physics world). That shift (the farthest the tracked object was from where it is when
+  /// the hand reports closed) counts up to `closing_spread_cap`; beyond it a noisy tracker would
+  /// stop the lift altogether [m], [m].
+  double closing_watch_distance = 0.04;
+  double closing_spread_cap = 0.005;  ///< [m]: see closing_watch_distance
+  /// While the lift is under way the passing admittance yields to this share of the measured
+  /// moment (1: the whole, eq. 12 as in the rest of passing): the person's arm pulls their grip,
+  /// 9–19 cm below the grasp, and a hand that turned with that moment would swing the person's
+  /// hand farther than it lifts the object [-].
+  double lift_turn = 0.2;
   /// Until the tool is this far from where the retraction started, the contact force (the load
   /// less the estimated weight) is watched; above `resist_force` the person still holds: stop and
   /// hold again [m]. A hand of 200 N/m or stiffer pulls with 10 N before the end of the watch.
@@ -150,8 +164,15 @@ class LoadMonitor {
   LoadMonitor(const ReleaseParameters& parameters, double gravity) noexcept
       : p_(parameters), gravity_(gravity) {}
 
-  /// Starts watching at time t (the hand has closed on the object).
-  void start(double t) noexcept;
+  /// Starts watching at time t (the hand has closed on the object), the person's hand taken to
+  /// move with the tool.
+  void start(double t) noexcept { start(t, {expr::Vector3::Zero(), expr::Vector3::Zero()}); }
+  /// Starts watching at time t; `grips`: where the person's hand may hold the object, the ends of
+  /// a segment in {tf} [m]. The motion that tells a held object from a free one is the person's
+  /// hand's: the least vertical motion of a point of that segment (none if its ends moved in
+  /// opposite directions: the tool turned about a point of it, where a person's grip holds the
+  /// load without changing it).
+  void start(double t, const std::array<expr::Vector3, 2>& grips) noexcept;
   /// Feeds one cycle; returns whether the load has transferred (sustained).
   bool update(double t, const expr::Vector3& load, const expr::Frame& tool) noexcept;
   /// Whether the load has transferred (the last update's result).
@@ -170,11 +191,13 @@ class LoadMonitor {
 
  private:
   struct Sample {
-    double t = 0.0, force = 0.0, z = 0.0;
+    double t = 0.0, force = 0.0;
+    expr::Vector3 p = expr::Vector3::Zero();
     expr::Matrix3 R = expr::Matrix3::Identity();
   };
   ReleaseParameters p_;
   double gravity_ = 9.81;
+  std::array<expr::Vector3, 2> grips_{expr::Vector3::Zero(), expr::Vector3::Zero()};
   std::array<Sample, kSlots> ring_{};
   std::size_t count_ = 0, head_ = 0;
   double next_sample_ = 0.0;

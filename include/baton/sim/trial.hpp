@@ -264,9 +264,8 @@ class Trial {
   bool taken_ = false;
   bool not_released_ = false;  // the retraction with the rod ended with the person holding
   // Pulled from the person: the rod where it was when both first held it, and the verdict.
-  bool both_held_ = false;
-  Vector3 both_held_at_ = Vector3::Zero();
   double pulled_time_ = -1.0, pulled_force_ = 0.0;
+  bool pulled_retracting_ = false;
   std::uint64_t failed_grasps_ = 0;
   Violations violations_;
   std::vector<CollisionRecord> collisions_;  // reserved

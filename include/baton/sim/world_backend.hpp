@@ -61,6 +61,11 @@ struct Truth {
   Vector3 human_force = Vector3::Zero();  ///< force the person exerts on the rod {w} [N]
   double human_load = 0.0;                ///< its vertical component [N]
   Vector3 human_hand = Vector3::Zero();   ///< the person's hand centre {w}
+  /// Where the person's arm wants their grip point less where it is (Human::target()'s grip
+  /// point − the held rod's), in {w} [m]; zero while they do not hold the rod. How far the
+  /// robot has moved the person's hand from where they hold it: the spring of their arm pulls
+  /// back with stiffness × this.
+  Vector3 human_offset = Vector3::Zero();
   /// Distance between the person's body capsules and the closest robot capsule [m]: exact up to
   /// 10 cm, beyond that a lower bound (bounding spheres).
   double human_robot_distance = 0.0;
