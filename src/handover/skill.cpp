@@ -148,6 +148,10 @@ class HandoverSkill::Impl {
   ToolAcceleration tool_acceleration;
   LowPass intent_filter;   // tracked position for the intent decisions
   LowPass tracker_filter;  // tracked position the reach aims at
+  // The anticipated grasp: the hand's closure as the skill's commands drive it (0 open … 1
+  // closed, at 1/closing_time per second).
+  double closure = 0.0;
+  double hand_switched_at = -1.0;  // when the anticipated grasp last changed the command [s]
   LoadMonitor load_monitor;
   DropDetector drop_detector;
   Sustained entering, leaving, withdrawn, steady, missed, pushing;
@@ -447,6 +451,8 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   force_filter.reset();
   moment_filter.reset();
   tool_acceleration.reset();
+  closure = 0.0;
+  hand_switched_at = -1.0;
   intent_filter.reset();
   tracker_filter.reset();
   drop_detector.reset();
@@ -568,8 +574,8 @@ double HandoverSkill::Impl::progress_rate(double tau, double distance) const noe
 // slowed one).
 void HandoverSkill::Impl::shape_reach(double t, double dt, const expr::Vector3& object,
                                       const expr::Vector3& tool) noexcept {
-  if (!reach_shaped) return;
   if (dt > 0.0) reach_tau = std::min(reach_tau + reach_rate * dt, 1.0);
+  if (!reach_shaped) return;  // the nominal timing (the progress only followed)
   const double distance = std::min((setpoint(reach_tau) - object).norm(), (tool - object).norm());
   reach_rate = std::max(progress_rate(reach_tau, distance), 1e-6);
   const double duration = 1.0 / reach_rate;
@@ -577,14 +583,27 @@ void HandoverSkill::Impl::shape_reach(double t, double dt, const expr::Vector3& 
   controller->set_input(reach_duration, duration);
 }
 
-// The predicted time until the tool reaches the object [s] (at most a little beyond `horizon`):
-// its distance covered at the proximity limit (near the person the limit binds: the tool moves at
-// it), in steps of kPredictionStep · limit.
+// The predicted time until the palm reaches the object — the tool within capture_distance of it
+// [s] (at most a little beyond `horizon`): the set point's progress integrated as shape_reach()
+// drives it (near the person the proximity limit binds), in steps of kPredictionStep, with the
+// tool's present lag behind it (a tool held back by the avoidance rows or a joint limit lags its
+// set point, and arrives later).
 double HandoverSkill::Impl::time_to_contact(const expr::Vector3& object, const expr::Vector3& tool,
                                             double horizon) const noexcept {
-  double d = (tool - object).norm(), elapsed = 0.0;
-  while (d > 0.0 && elapsed <= horizon) {
-    d -= params.approach.limit(d) * kPredictionStep;
+  if ((tool - object).norm() <= params.grasp.capture_distance) return 0.0;
+  // The tool's lag behind the set point: it keeps it while the set point moves, and it decays at
+  // the reaching gain once the set point has stopped.
+  const expr::Vector3 lag = tool - setpoint(reach_tau);
+  const double decay = std::exp(-params.reaching.gain_translation * kPredictionStep);
+  double tau = reach_tau, elapsed = 0.0, share = 1.0;
+  for (;;) {
+    const expr::Vector3 p = setpoint(tau);
+    const double d = (p + share * lag - object).norm();
+    if (d <= params.grasp.capture_distance) break;
+    if (elapsed > horizon) return horizon + kPredictionStep;
+    const double limiting = std::min(d, (p - object).norm());  // as shape_reach() takes it
+    tau = std::min(tau + progress_rate(tau, limiting) * kPredictionStep, 1.0);
+    if (tau >= 1.0) share *= decay;
     elapsed += kPredictionStep;
   }
   return elapsed;
@@ -708,6 +727,16 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   // held): the weights are tared, the inertia is predicted from the tool's acceleration.
   const double carried = params.hand_mass + (holding ? mass : 0.0);
   force_filter.update(in.wrench.force - carried * tool_acceleration.update(t, tool.p), dt);
+  // The hand's closure as the last command drives it (the anticipated grasp's timing; the hand's
+  // reported open and closed states correct it).
+  if (in.hand == HandState::open) {
+    closure = 0.0;
+  } else if (in.hand == HandState::closed) {
+    closure = 1.0;
+  } else if (dt > 0.0) {
+    const double rate = (output.hand == HandCommand::close ? dt : -dt) / params.grasp.closing_time;
+    closure = std::clamp(closure + rate, 0.0, 1.0);
+  }
   moment_filter.update(in.wrench.moment, dt);
   const bool seen = in.object.valid && in.object.pose.p.allFinite();
   if (seen) {
@@ -799,14 +828,37 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         controller->set_input(reach_object, aim.R);
       }
       shape_reach(t, dt, aim.p, tool.p);
-      // Anticipating the contact, the hand starts closing when the predicted time to contact is
-      // its closing time less after_contact (the prediction only within that horizon).
-      if (params.grasp.anticipate && output.hand == HandCommand::open &&
-          in.hand == HandState::open && tracked) {
-        const double lead = params.grasp.closing_time - params.grasp.after_contact;
-        const double reach = params.approach.far_speed * lead + params.reaching.standoff;
-        if ((tool.p - aim.p).norm() < reach && time_to_contact(aim.p, tool.p, lead) <= lead) {
-          output.hand = HandCommand::close;
+      // Anticipating the contact, the hand closes so that it finishes after_contact after the
+      // palm's predicted arrival: it starts closing once the time it still needs to close is
+      // that much longer than the predicted time to contact (half of after_contact more when it
+      // closes again), opens again while it would finish more than twice after_contact early
+      // (the tool held back or the object drawn back) or when it is about to close (within half
+      // of after_contact) with the object not within capture_distance, never reversing within
+      // after_contact of its last change; within contact_distance it closes on the object.
+      if (params.grasp.anticipate && tracked && in.hand != HandState::closed) {
+        const GraspParameters& g = params.grasp;
+        const double distance = (tool.p - aim.p).norm();
+        const double remaining = (1.0 - closure) * g.closing_time;
+        const double horizon = remaining + g.after_contact;
+        HandCommand command = output.hand;
+        if (distance <= params.contact_distance) {
+          command = HandCommand::close;
+        } else if (distance >= params.approach.far_speed * horizon + params.reaching.standoff ||
+                   (remaining <= 0.5 * g.after_contact && distance > g.capture_distance)) {
+          command = HandCommand::open;
+        } else if (t - hand_switched_at >= g.after_contact) {
+          const double early =
+              remaining - g.after_contact - time_to_contact(aim.p, tool.p, horizon);
+          if (output.hand == HandCommand::close && early < -2.0 * g.after_contact) {
+            command = HandCommand::open;
+          } else if (output.hand == HandCommand::open &&
+                     early >= (closure > 0.0 ? 0.5 * g.after_contact : 0.0)) {
+            command = HandCommand::close;
+          }
+        }
+        if (command != output.hand) {
+          output.hand = command;
+          hand_switched_at = t;
         }
       }
       if (contact_norm > params.contact_threshold && tracked &&
@@ -817,6 +869,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         // direction (the passing admittance yields to the push meanwhile), then reach again
         // from idle (the object is still offered).
         enter(State::retracting_empty, Reason::pushed, t);
+        output.hand = HandCommand::open;  // a hand closing ahead of the contact would catch it
         start_back_off(tool, t);
         activate(pass_group);
         reach_again = true;

@@ -31,8 +31,9 @@ Parameters harness_parameters(bool anticipate = false) {
 // A kinematic robot, a scripted person and sensors; the test decides the measured wrench.
 class Harness {
  public:
-  explicit Harness(bool anticipate = false)
-      : panda_(model::RobotModel::panda(kModels)), skill_(panda_, harness_parameters(anticipate)) {
+  explicit Harness(bool anticipate = false) : Harness(harness_parameters(anticipate)) {}
+  explicit Harness(const Parameters& parameters)
+      : panda_(model::RobotModel::panda(kModels)), skill_(panda_, parameters) {
     input_.q = Parameters{}.rest_configuration;
     poses_.resize(static_cast<std::size_t>(panda_.num_links()));
     tool_link_ = static_cast<std::size_t>(panda_.link_index("panda_grasp_centre"));
@@ -307,23 +308,44 @@ TEST(HandoverSkill, AGraspBesideTheRodIsMissedAndRetried) {
   ASSERT_TRUE(h.run_until(1.5, State::reaching));  // once the hand is open (1 s)
 }
 
-// Closing ahead of the contact (grasp.anticipate), the hand closes with the rod not in the palm
-// (the person drew it back 6 cm 0.2 s before the hand had closed): the grasp has failed, the hand
-// re-opens and the robot reaches again.
+// Closing ahead of the contact (grasp.anticipate) with a hand faster than the skill believes
+// (grasp.closing_time 2 s, the hand's 1 s), the hand closes with the rod not yet in the palm:
+// the grasp has failed, the hand re-opens and the robot reaches again.
 TEST(HandoverSkill, AFailedAnticipatedGraspReopensAndRetries) {
-  Harness h(true);
+  Parameters p = harness_parameters(true);
+  p.grasp.closing_time = 2.0;
+  Harness h(p);
   h.offer();
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
   ASSERT_TRUE(h.run(4.0, [](const SkillOutput& o) { return o.hand == HandCommand::close; }));
   EXPECT_EQ(h.skill_.state(), State::reaching);  // closing before any contact
   EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.02);
-  ASSERT_FALSE(h.run(0.8, [](const SkillOutput& o) { return o.state != State::reaching; }));
-  h.object_.p += Vector3(0.06, 0.0, 0.0);  // away from the robot
   ASSERT_TRUE(h.run_until(1.5, State::idle));
   EXPECT_EQ(h.skill_.transitions().back().from, State::reaching);
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::missed_grasp);
+  EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.02);
   EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::open);
   ASSERT_TRUE(h.run_until(1.5, State::reaching));  // once the hand is open (1 s)
+}
+
+// Drawn back early in the closing (0.3 s after it started, the palm still far from the rod), the
+// rod would not reach the palm before the hand closed: the hand opens again while the robot
+// follows the rod, with no failed grasp, and closes as the palm arrives at its new place.
+TEST(HandoverSkill, AnAnticipatedGraspOpensAgainWhenTheRodIsDrawnBackEarly) {
+  Harness h(true);
+  h.offer();
+  ASSERT_TRUE(h.run_until(0.2, State::reaching));
+  ASSERT_TRUE(h.run(4.0, [](const SkillOutput& o) { return o.hand == HandCommand::close; }));
+  ASSERT_FALSE(h.run(0.3, [](const SkillOutput& o) { return o.state != State::reaching; }));
+  EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.03);
+  h.object_.p += Vector3(0.06, 0.0, 0.0);  // away from the robot
+  ASSERT_TRUE(h.run(0.3, [](const SkillOutput& o) { return o.hand == HandCommand::open; }));
+  EXPECT_EQ(h.skill_.state(), State::reaching);
+  EXPECT_NE(h.input_.hand, HandState::closed);
+  ASSERT_TRUE(h.run_until(4.0, State::passing_receive));
+  for (const Transition& tr : h.skill_.transitions())
+    EXPECT_NE(tr.reason, Reason::missed_grasp);
+  EXPECT_LE((h.tool().p - h.object_.p).norm(), 0.02);
 }
 
 // The same offer without the person drawing back: the hand closes as the palm arrives, with the

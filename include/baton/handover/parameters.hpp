@@ -40,8 +40,10 @@ struct Workspace {
 /// point (or the tool, the nearer) to the tracked object. Fast far from the person, slow near
 /// their hand, slower at contact (collaborative-robot practice: ≤ 0.25 m/s near a person's hand).
 struct ApproachParameters {
-  /// Off by default for now (docs/handover.md, "Measured": with it on, tests of the release and
-  /// passing rules fail); false: the trajectory's own timing, with the standoff's approach time.
+  /// Off by default for now (docs/handover.md, "Measured: the handover time per phase": with it
+  /// and grasp.anticipate on, `workspace` gains successes but one more trial ends pulled from the
+  /// person, and tests of the passing rules fail); false: the trajectory's own timing, with the
+  /// standoff's approach time.
   bool shaped = false;
   double far_speed = 0.95;      ///< anywhere [m/s]
   double near_speed = 0.20;     ///< within near_distance of the object [m/s]
@@ -62,10 +64,12 @@ struct ApproachParameters {
 };
 
 /// When the one-actuator hand closes on an offered object. The paper closes it on
-/// contact, and it then takes the hand's whole closing time; anticipating, it starts closing when
-/// the predicted time to contact (the tool's distance to the object covered at the approach's
-/// proximity limit) is closing_time − after_contact, so that it closes as the palm arrives. A
-/// hand that closes before the contact force rose with the tracked object farther than
+/// contact, and it then takes the hand's whole closing time; anticipating, it closes so that it
+/// finishes after_contact after the predicted arrival of the palm (the tool within
+/// capture_distance of the object: the reach's set point as the proximity limit drives it, with
+/// the tool's lag behind it), and opens again while it would finish early (the tool held back):
+/// the closure, estimated from the commands at 1/closing_time per second, follows the approach.
+/// A hand that closes before the contact force rose with the tracked object farther than
 /// capture_distance from the grasp centre has missed it: it opens and reaches again (reason
 /// missed_grasp).
 struct GraspParameters {
