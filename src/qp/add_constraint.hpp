@@ -92,8 +92,10 @@ double Core<N>::compute_z_r() noexcept {
 }
 
 /// Appends constraint (k, sign) to the working set. Requires d = 𝒥ᵀn computed for the current 𝒥.
-/// Givens rotations zero d[q+1..n) into d[q] and are applied to 𝒥's columns; R gains column
-/// d[0..q].
+/// One Householder reflection P (Pd₂ = ±‖d₂‖e₁) zeroes d[q+1..n) into d[q] and is applied to 𝒥₂'s
+/// columns (𝒥₂ ← 𝒥₂P; column q negated too when that makes d[q] = ‖d₂‖ > 0); R gains column
+/// d[0..q]. One square root and one division, where a chain of Givens rotations had one of each
+/// per entry, each waiting for the last.
 template <int N>
 void Core<N>::add_to_factorization(int k, int sign, bool equality, double rhs, double u) noexcept {
   const int nn = n();
@@ -101,24 +103,39 @@ void Core<N>::add_to_factorization(int k, int sign, bool equality, double rhs, d
   const int q = q_;
   double* __restrict Jm = Jm_.data();
   double* __restrict d = d_.data();
-  for (int j = nn - 1; j > q; --j) {
-    const double b = d[j];
-    if (b == 0.0) continue;
-    const double a = d[j - 1];
-    const double h = std::sqrt(a * a + b * b);
-    const double ih = 1.0 / h;
-    const double c = a * ih;
-    const double s = b * ih;
-    d[j - 1] = h;
-    d[j] = 0.0;
-    double* __restrict c0 = Jm + (j - 1) * l;
-    double* __restrict c1 = Jm + j * l;
-    for (int i = 0; i < l; ++i) {
-      const double v0 = c0[i];
-      const double v1 = c1[i];
-      c0[i] = c * v0 + s * v1;
-      c1[i] = c * v1 - s * v0;
+  double sigma = 0.0;
+  for (int j = q + 1; j < nn; ++j)
+    sigma += d[j] * d[j];
+  if (sigma > 0.0) {
+    const double dq = d[q];
+    const double norm = std::sqrt(dq * dq + sigma);
+    const double alpha = dq > 0.0 ? -norm : norm;  // v₀ = d_q − α without cancellation
+    const double v0 = dq - alpha;
+    const double tau = 2.0 / (v0 * v0 + sigma);
+    // w = 𝒥₂ v, then 𝒥₂[:, j] −= τ v_j w.
+    double* __restrict w = hw_.data();
+    double* __restrict cq = Jm + q * l;
+    for (int i = 0; i < l; ++i)
+      w[i] = cq[i] * v0;
+    for (int j = q + 1; j < nn; ++j) {
+      const double vj = d[j];
+      const double* __restrict cj = Jm + j * l;
+      for (int i = 0; i < l; ++i)
+        w[i] += cj[i] * vj;
     }
+    // Column q gets the flip when α < 0: −(c_q − τ v₀ w).
+    const double f = alpha < 0.0 ? -1.0 : 1.0;
+    const double tq = tau * v0;
+    for (int i = 0; i < l; ++i)
+      cq[i] = f * (cq[i] - tq * w[i]);
+    for (int j = q + 1; j < nn; ++j) {
+      const double tj = tau * d[j];
+      double* __restrict cj = Jm + j * l;
+      for (int i = 0; i < l; ++i)
+        cj[i] -= tj * w[i];
+      d[j] = 0.0;
+    }
+    d[q] = norm;
   }
   double* __restrict Rq = R_.data() + q * ld();
   for (int i = 0; i <= q; ++i)

@@ -122,7 +122,8 @@ class Core final : public CoreBase {
 
   // Iterates and work vectors.
   std::vector<double> x_, xprev_, d_, z_, r_, u_, rhs_, tmp_, row_norm_;
-  std::vector<int> act_;               // constraint index: bound i → i, row r → n + r
+  std::vector<double> hw_;  // add_to_factorization: the Householder reflection's 𝒥₂ v
+  std::vector<int> act_;    // constraint index: bound i → i, row r → n + r
   std::vector<signed char> act_sign_;  // +1: lower side (nᵀx ≥ lo), −1: upper (−nᵀx ≥ −hi)
   std::vector<unsigned char> act_eq_;  // equality: never dropped, multiplier free
   std::vector<Activity> bstate_, rstate_;

@@ -23,22 +23,30 @@ bool Core<N>::factorize(double shift) noexcept {
   // A pivot below this (relative to the largest diagonal entry) is round-off: H is singular.
   const double pivot_floor = 1e-10 * max2(max_diag, 1e-300);
   if constexpr (N > 0 && N <= 8) {
-    // The whole factor in N registers.
+    // The whole factor in N registers (the loops unrolled, so that no column goes to memory).
     V8 c[N];
+#pragma GCC unroll 8
     for (int j = 0; j < N; ++j) {
       load8(c[j], H + j * 8);
       c[j][j] += shift;
     }
+    // The later columns are updated with the unscaled column and 1/pivot, so that only a
+    // division (not the square root) is on the dependency chain from one pivot to the next.
+#pragma GCC unroll 8
     for (int j = 0; j < N; ++j) {
       const double pivot = c[j][j];
       if (!(pivot > pivot_floor)) return false;
-      const double id = std::sqrt(pivot) * (1.0 / pivot);
+      const double ip = 1.0 / pivot;
+#pragma GCC unroll 8
+      for (int k = j + 1; k < N; ++k)
+        c[k] -= c[j] * (c[j][k] * ip);
+      const double id = std::sqrt(ip);
       inv[j] = id;
       c[j] *= id;
-      for (int k = j + 1; k < N; ++k)
-        c[k] -= c[j] * c[j][k];
     }
+#pragma GCC unroll 8
     for (int j = 0; j < N; ++j) {
+#pragma GCC unroll 8
       for (int i = 0; i < j; ++i)
         c[j][i] = 0.0;
       store8(L + j * 8, c[j]);
@@ -88,6 +96,7 @@ void Core<N>::solve_unconstrained() noexcept {
     V8 yv;
     load8(yv, g);
     yv = -yv;
+#pragma GCC unroll 8
     for (int k = 0; k < N; ++k) {
       const double yk = yv[k] * inv[k];
       V8 lk;
@@ -142,21 +151,18 @@ void Core<N>::reset_factorization() noexcept {
   double* __restrict Jm = Jm_.data();
   double* __restrict y = z_.data();
   if constexpr (N > 0 && N <= 8) {
-    // Columns of M = L⁻¹ in registers (independent chains); M[k, j] is stored as 𝒥[j, k].
-    V8 lc[N];
+    // Rows of M = L⁻¹ in registers, M[k, ·] = (e_k − Σ_{i<k} L[k, i] M[i, ·]) / L[k, k]: row k
+    // of M is column k of 𝒥, stored whole; no lane is extracted.
+    V8 m[N];
+#pragma GCC unroll 8
     for (int k = 0; k < N; ++k) {
-      load8(lc[k], L + k * 8);
-      store8(Jm + k * 8, V8{});
-    }
-    for (int j = 0; j < N; ++j) {
-      V8 yv = {};
-      yv[j] = 1.0;
-      for (int k = j; k < N; ++k) {
-        const double yk = yv[k] * inv[k];
-        yv -= lc[k] * yk;
-        yv[k] = yk;
-        Jm[k * 8 + j] = yk;
-      }
+      V8 acc = {};
+      acc[k] = 1.0;
+#pragma GCC unroll 8
+      for (int i = 0; i < k; ++i)
+        acc -= m[i] * L[i * 8 + k];
+      m[k] = acc * inv[k];
+      store8(Jm + k * 8, m[k]);
     }
     (void)y;
     q_ = 0;

@@ -47,9 +47,11 @@ void Core<N>::form_normal_equations(const ProblemView& p) noexcept {
       const double wr = w[r];
       const V8 t = jv * wr;
       gv -= t * b[r];
+#pragma GCC unroll 8
       for (int k = 0; k < N; ++k)
         h[k] += t * jv[k];
     }
+#pragma GCC unroll 8
     for (int k = 0; k < N; ++k) {
       h[k][k] += p.mu * wq[k];
       store8(H + k * 8, h[k]);

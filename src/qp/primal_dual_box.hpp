@@ -112,39 +112,42 @@ bool Core<N>::solve_box(const WorkingSet* initial) noexcept {
         for (int a = 0; a < nf; ++a)
           c[a] -= hj[free_idx[a]] * xj;
       }
-      // Cholesky of H_FF (left-looking, lower, column-major with stride nf).
+      // H_FF = L D Lᵀ (right-looking, column-major with stride nf, unscaled: column b holds
+      // D_b L[·, b]), no square roots; ip holds 1 / D_b.
+      double* __restrict ip = d_.data();
       for (int b = 0; b < nf; ++b) {
         const double* __restrict hb = H + free_idx[b] * l;
         double* __restrict cb = Lr + b * nf;
         for (int a = b; a < nf; ++a)
           cb[a] = hb[free_idx[a]];
-        for (int k = 0; k < b; ++k) {
-          const double* __restrict ck = Lr + k * nf;
-          const double lbk = ck[b];
-          for (int a = b; a < nf; ++a)
-            cb[a] -= ck[a] * lbk;
-        }
-        const double pivot = cb[b];
-        if (!(pivot > 1e-10 * H[free_idx[b] * l + free_idx[b]])) return false;
-        const double id = std::sqrt(pivot) * (1.0 / pivot);
-        for (int a = b; a < nf; ++a)
-          cb[a] *= id;
-        cb[b] = id;  // the diagonal holds its reciprocal
       }
-      // Forward then backward substitution, in c.
       for (int b = 0; b < nf; ++b) {
         const double* __restrict cb = Lr + b * nf;
-        const double yb = c[b] * cb[b];
+        const double pivot = cb[b];
+        if (!(pivot > 1e-10 * H[free_idx[b] * l + free_idx[b]])) return false;
+        const double ib = 1.0 / pivot;
+        ip[b] = ib;
+        for (int k = b + 1; k < nf; ++k) {
+          const double f = cb[k] * ib;
+          double* __restrict ck = Lr + k * nf;
+          for (int a = k; a < nf; ++a)
+            ck[a] -= cb[a] * f;
+        }
+      }
+      // L D Lᵀ x_F = c: forward (c ← D⁻¹L⁻¹c), then backward substitution, in c.
+      for (int b = 0; b < nf; ++b) {
+        const double* __restrict cb = Lr + b * nf;
+        const double yb = c[b] * ip[b];
         c[b] = yb;
         for (int a = b + 1; a < nf; ++a)
           c[a] -= cb[a] * yb;
       }
       for (int b = nf - 1; b >= 0; --b) {
         const double* __restrict cb = Lr + b * nf;
-        double s = c[b];
+        double s = 0.0;
         for (int a = b + 1; a < nf; ++a)
-          s -= cb[a] * c[a];
-        c[b] = s * cb[b];
+          s += cb[a] * c[a];
+        c[b] -= s * ip[b];
       }
       for (int a = 0; a < nf; ++a)
         x[free_idx[a]] = c[a];

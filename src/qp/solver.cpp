@@ -48,6 +48,7 @@ Core<N>::Core(const Dimensions& dims, const Settings& settings)
   u_.assign(n + 1, 0.0);
   rhs_.assign(n + 1, 0.0);
   tmp_.assign(n, 0.0);
+  hw_.assign(n, 0.0);
   row_norm_.assign(mg, 0.0);
   act_.assign(n + 1, 0);
   act_sign_.assign(n + 1, 0);
