@@ -8,6 +8,7 @@
 #include "baton/qp/problem.hpp"
 #include "baton/qp/result.hpp"
 #include "baton/qp/solver.hpp"
+#include "qp/simd.hpp"
 
 namespace baton::qp::detail {
 
@@ -60,6 +61,7 @@ class Core final : public CoreBase {
 
   // primal_dual_box.hpp
   bool solve_box(const WorkingSet* initial) noexcept;
+  bool solve_fixed8(const V8* hc, double* lam) noexcept;
   // form_normal_equations.hpp
   void form_normal_equations(const ProblemView& p) noexcept;
   // factorize.hpp

@@ -14,6 +14,7 @@
 #include <cstdint>
 
 #include "qp/core.hpp"
+#include "qp/simd.hpp"
 
 namespace baton::qp::detail {
 
@@ -82,12 +83,50 @@ bool Core<N>::solve_box(const WorkingSet* initial) noexcept {
   double* __restrict c = tmp_.data();
   // Then the dual method takes over (Settings::max_iterations bounds both together).
   const int max_iterations = std::min(5 + nn / 3, max_iterations_);
+  // n ≤ 8: H's columns in registers for every iteration, the fixed variables' multipliers in lam8.
+  V8 hc[N > 0 && N <= 8 ? N : 1];
+  double lam8[8] = {};
+  if constexpr (N > 0 && N <= 8) {
+#pragma GCC unroll 8
+    for (int j = 0; j < N; ++j)
+      load8(hc[j], H + j * 8);
+  }
+  // n ≤ 8 with at least kMinFreeInRegisters free variables: the system in registers
+  // (solve_fixed8); with fewer, the gathered free block below is cheaper (measured on the limit
+  // family, about 5 of 7 bounds active).
+  constexpr int kMinFreeInRegisters = 4;
+  bool registers = false;  // the last iterate came from solve_fixed8, its multipliers in lam8
+  auto in_registers = [&] {
+    registers = false;
+    if constexpr (N > 0 && N <= 8) {
+      int nfree = 0;
+      for (int i = 0; i < nn; ++i)
+        nfree += st[i] == Activity::inactive ? 1 : 0;
+      registers = nfree >= kMinFreeInRegisters;
+    }
+    return registers;
+  };
+  // λ_i = (H x + g)_i of a fixed variable.
+  auto multiplier = [&](int i) {
+    if (registers) {
+      return lam8[i];
+    } else {
+      const double* __restrict hi = H + i * l;  // column i = row i (symmetric)
+      double lam = g[i];
+      for (int k = 0; k < nn; ++k)
+        lam += hi[k] * x[k];
+      return lam;
+    }
+  };
   std::uint64_t sig_last = ~std::uint64_t{0};
   std::uint64_t sig_before_last = ~std::uint64_t{0};
   for (int it = 0; it < max_iterations; ++it) {
     if (!any) {
       // Nothing active: the (vectorised) unconstrained solve.
+      registers = false;
       if ((it > 0 || initial != nullptr) && !unconstrained()) return false;
+    } else if (in_registers()) {
+      if (!solve_fixed8(hc, lam8)) return false;
     } else {
       // Fix the active variables, gather the free block.
       int nf = 0;
@@ -167,16 +206,13 @@ bool Core<N>::solve_box(const WorkingSet* initial) noexcept {
         continue;
       }
       if (a == Activity::equal) continue;
-      const double* __restrict hi = H + i * l;  // column i = row i (symmetric)
-      double lam = g[i];
-      for (int k = 0; k < nn; ++k)
-        lam += hi[k] * x[k];
+      const double lam = multiplier(i);
       if ((a == Activity::lower && lam < -dtol) || (a == Activity::upper && lam > dtol)) {
         // Released. From a warm start in a narrow box the variable usually crosses it (the last
         // cycle's side became the wrong one): when the Newton step along it alone, −λ/H_ii, goes
         // past the opposite side, the guess is that side. (Cold guesses, from the unconstrained
         // minimiser, do better released: measured on the limit family.)
-        const double step = -lam / hi[i];
+        const double step = -lam / H[i * l + i];
         const bool across = initial != nullptr &&
                             (a == Activity::lower ? ub[i] < kInfinity && lb[i] + step > ub[i]
                                                   : lb[i] > -kInfinity && ub[i] + step < lb[i]);
@@ -216,10 +252,7 @@ bool Core<N>::solve_box(const WorkingSet* initial) noexcept {
     for (int i = 0; i < nn; ++i) {
       const Activity a = st[i];
       if (a == Activity::inactive) continue;
-      const double* __restrict hi = H + i * l;
-      double lam = g[i];
-      for (int k = 0; k < nn; ++k)
-        lam += hi[k] * x[k];
+      const double lam = multiplier(i);
       const auto qs = static_cast<std::size_t>(q_);
       act_[qs] = i;
       act_sign_[qs] = static_cast<signed char>(a == Activity::upper ? -1 : 1);
@@ -235,6 +268,97 @@ bool Core<N>::solve_box(const WorkingSet* initial) noexcept {
   }
   iterations_ += max_iterations;
   return false;
+}
+
+// n ≤ 8: the box fast path's system with the variables of bstate_ fixed at their bounds, in
+// registers: H̃ x = r, where H̃ is H with the fixed rows and columns replaced by the identity, r_F =
+// −(g_F + H_FW x_W) and r_W = x_W (so x_W comes out exactly), factorised as L D Lᵀ (no square
+// roots) and solved; then the fixed variables' multipliers λ = H x + g into lam. False when a
+// pivot of the free block is below 1e-10 of its diagonal entry (H_FF not safely definite).
+template <int N>
+bool Core<N>::solve_fixed8(const V8* hc, double* lam) noexcept {
+  if constexpr (N > 0 && N <= 8) {
+    constexpr int K = N;
+    const Activity* __restrict st = bstate_.data();
+    const double* __restrict lb = p_.lb.data();
+    const double* __restrict ub = p_.ub.data();
+    const double* __restrict H = H_.data();
+    double fm[8] = {};  // 1: free
+    double xw[8] = {};  // the fixed variables' values, 0 where free
+    for (int i = 0; i < K; ++i) {
+      const Activity a = st[i];
+      if (a == Activity::inactive) {
+        fm[i] = 1.0;
+      } else {
+        xw[i] = a == Activity::upper ? ub[i] : lb[i];
+      }
+    }
+    V8 free, fixed_x, gv;
+    load8(free, fm);
+    load8(fixed_x, xw);
+    load8(gv, g_.data());
+    V8 r = -gv;
+#pragma GCC unroll 8
+    for (int j = 0; j < K; ++j)
+      r -= hc[j] * xw[j];
+    r = r * free + fixed_x;
+    V8 c[K];
+#pragma GCC unroll 8
+    for (int j = 0; j < K; ++j) {
+      c[j] = hc[j] * free * fm[j];
+      c[j][j] += 1.0 - fm[j];
+    }
+    // L D Lᵀ, right-looking on unscaled columns (column j holds D_j L[·, j]); ip = 1 / D.
+    // A fixed column is e_j and eliminates nothing: skipped, so the chain of divisions is as
+    // long as the free block.
+    double ip[8] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+#pragma GCC unroll 8
+    for (int j = 0; j < K; ++j) {
+      if (fm[j] == 0.0) continue;
+      const double pivot = c[j][j];
+      if (!(pivot > 1e-10 * H[j * 8 + j])) return false;
+      const double ib = 1.0 / pivot;
+      ip[j] = ib;
+#pragma GCC unroll 8
+      for (int k = j + 1; k < K; ++k)
+        c[k] -= c[j] * (c[j][k] * ib);
+#pragma GCC unroll 8
+      for (int i = 0; i < j; ++i)
+        c[j][i] = 0.0;
+    }
+    // y = D⁻¹ L⁻¹ r, then Lᵀ x = y column by column (L[k, i] = c_i[k] / D_i).
+    V8 y = r;
+#pragma GCC unroll 8
+    for (int j = 0; j < K; ++j) {
+      const double zj = y[j] * ip[j];
+      y -= c[j] * zj;
+      y[j] = zj;
+    }
+    double cs[K * 8];
+#pragma GCC unroll 8
+    for (int j = 0; j < K; ++j)
+      store8(cs + j * 8, c[j] * ip[j]);
+    double* __restrict x = x_.data();
+    store8(x, y);
+#pragma GCC unroll 8
+    for (int k = K - 1; k > 0; --k) {
+      const double xk = x[k];
+#pragma GCC unroll 8
+      for (int i = 0; i < k; ++i)
+        x[i] -= cs[i * 8 + k] * xk;
+    }
+    V8 xv, lv = gv;
+    load8(xv, x);
+#pragma GCC unroll 8
+    for (int k = 0; k < K; ++k)
+      lv += hc[k] * xv[k];
+    store8(lam, lv);
+    return true;
+  } else {
+    (void)hc;
+    (void)lam;
+    return false;
+  }
 }
 
 }  // namespace baton::qp::detail
