@@ -25,6 +25,24 @@ struct CycleStats {
   long cycles = 0, failed = 0;
 };
 
+using Clock = std::chrono::steady_clock;
+
+// Median cost of the pair of clock reads around a timed call [µs], subtracted from every sample
+// (as `baton bench qp` and the Google Benchmarks in bench/ do), so that the figures are the cost
+// of update() alone.
+double clock_overhead_us() {
+  std::vector<double> samples(20001);
+  for (double& s : samples) {
+    const auto t0 = Clock::now();
+    const auto t1 = Clock::now();
+    s = std::chrono::duration<double, std::micro>(t1 - t0).count();
+  }
+  std::nth_element(samples.begin(),
+                   samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 2),
+                   samples.end());
+  return samples[samples.size() / 2];
+}
+
 double quantile(std::vector<double> v, double q) {
   const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
@@ -34,7 +52,8 @@ double quantile(std::vector<double> v, double q) {
 // Switches rows between cycles (untimed, like the application's input writes).
 using Between = std::function<void(handover::PhaseBenchmark&, long cycle)>;
 
-CycleStats measure(handover::PhaseBenchmark& workload, long cycles, const Between& between = {}) {
+CycleStats measure(handover::PhaseBenchmark& workload, long cycles, double overhead_us,
+                   const Between& between = {}) {
   for (long i = 0; i < 5000; ++i) {
     if (between) between(workload, -1 - i);
     workload.step();  // warm caches and the QP's working set
@@ -46,12 +65,13 @@ CycleStats measure(handover::PhaseBenchmark& workload, long cycles, const Betwee
     if (between) between(workload, i);
     workload.prepare();
     const testing::AllocationCounter counter;
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = Clock::now();
     const control::Status status = workload.update();
-    const auto t1 = std::chrono::steady_clock::now();
+    const auto t1 = Clock::now();
     allocations += counter.count();
     if (status != control::Status::ok) ++stats.failed;
-    times[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    times[static_cast<std::size_t>(i)] =
+        std::max(0.0, std::chrono::duration<double, std::micro>(t1 - t0).count() - overhead_us);
   }
   stats.cycles = cycles;
   stats.median_us = quantile(times, 0.5);
@@ -61,9 +81,9 @@ CycleStats measure(handover::PhaseBenchmark& workload, long cycles, const Betwee
   return stats;
 }
 
-CycleStats measure(handover::PhaseBenchmark::Phase phase, long cycles) {
+CycleStats measure(handover::PhaseBenchmark::Phase phase, long cycles, double overhead_us) {
   handover::PhaseBenchmark workload(models_dir(), phase);
-  return measure(workload, cycles);
+  return measure(workload, cycles, overhead_us);
 }
 
 struct ScalingPoint {
@@ -75,7 +95,7 @@ struct ScalingPoint {
 // which `active` are switched on each cycle: a different set every cycle (a window moving by
 // active/2 + 1 rows), the rest off, as a collision-avoidance layer would switch the pairs that
 // are near. Only update() is timed.
-ScalingPoint measure_scaling(int registered, int active, long cycles) {
+ScalingPoint measure_scaling(int registered, int active, long cycles, double overhead_us) {
   handover::PhaseBenchmark workload(models_dir(), handover::PhaseBenchmark::Phase::reaching,
                                     handover::PhaseBenchmark::clearance_rows(registered));
   control::Controller& controller = workload.controller();
@@ -101,18 +121,19 @@ ScalingPoint measure_scaling(int registered, int active, long cycles) {
   ScalingPoint point;
   point.registered = registered;
   point.active = active;
-  point.stats = measure(workload, cycles, between);
+  point.stats = measure(workload, cycles, overhead_us, between);
   return point;
 }
 
 }  // namespace
 
 int bench_control(long cycles, bool json) {
-  const CycleStats reach = measure(handover::PhaseBenchmark::Phase::reaching, cycles);
-  const CycleStats pass = measure(handover::PhaseBenchmark::Phase::passing, cycles);
+  const double overhead_us = clock_overhead_us();
+  const CycleStats reach = measure(handover::PhaseBenchmark::Phase::reaching, cycles, overhead_us);
+  const CycleStats pass = measure(handover::PhaseBenchmark::Phase::passing, cycles, overhead_us);
   std::vector<ScalingPoint> scaling;
   for (const auto& [n, a] : {std::pair{0, 0}, {50, 5}, {200, 10}, {500, 20}})
-    scaling.push_back(measure_scaling(n, a, cycles));
+    scaling.push_back(measure_scaling(n, a, cycles, overhead_us));
   bool scaling_ok = true;
   for (const ScalingPoint& s : scaling) {
     scaling_ok = scaling_ok && s.stats.allocations_per_cycle == 0.0;
@@ -133,13 +154,15 @@ int bench_control(long cycles, bool json) {
     }
     std::cout << nlohmann::json{{"reach", object(reach)},
                                 {"pass", object(pass)},
-                                {"scaling", points}}
+                                {"scaling", points},
+                                {"clock_overhead_us", overhead_us}}
                      .dump(2)
               << '\n';
   } else {
     fmt::print(
-        "Controller::update() on the Panda at 1 kHz, {} cycles per spec (incl. 2 clock reads)\n",
-        cycles);
+        "Controller::update() on the Panda at 1 kHz, {} cycles per spec (the two clock reads "
+        "around each, {:.3f} µs, subtracted)\n",
+        cycles, overhead_us);
     fmt::print("{:<28} {:>10} {:>10} {:>10} {:>14}\n", "spec", "median µs", "p99 µs", "max µs",
                "allocs/cycle");
     fmt::print("{:<28} {:>10.3f} {:>10.3f} {:>10.1f} {:>14.1f}\n", "reach (eq. 5-8 + limits)",
