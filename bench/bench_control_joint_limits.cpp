@@ -1,7 +1,8 @@
 // Cost of the joint-limit box for the 7 joints of a Panda at 1 kHz: one cycle = compute_box +
 // commit (+ 7 additions integrating q). Scenarios: far from the limits (the usual case), all joints
 // braking against or resting on their upper limits (root finding every cycle), and random commands
-// over the whole range (the test suite's mix).
+// over the whole range (the test suite's mix). Argument: JointLimitOptions::missed_cycles (0: no
+// robustness to missed commands; 3: the default; 20: a Panda's own stop).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -36,7 +37,7 @@ JointLimitSet panda_limits() {
 // The desired velocities are precomputed, so that only the shaper (and 7 clamps) is timed.
 void cycle_benchmark(benchmark::State& state, int mode) {
   const JointLimitSet limits = panda_limits();
-  JointLimitShaper shaper(limits, 1e-3);
+  JointLimitShaper shaper(limits, 1e-3, {.missed_cycles = static_cast<int>(state.range(0))});
   Eigen::VectorXd q = 0.5 * (limits.q_min + limits.q_max), lo(7), hi(7), cmd(7);
   if (mode == 1) q = limits.q_max.array() - 0.3;
   constexpr int kTable = 1 << 14;
@@ -71,9 +72,9 @@ void BM_JointLimitBox_RandomCommands(benchmark::State& state) {
   cycle_benchmark(state, 2);
 }
 
-BENCHMARK(BM_JointLimitBox_Free);
-BENCHMARK(BM_JointLimitBox_AgainstLimits);
-BENCHMARK(BM_JointLimitBox_RandomCommands);
+BENCHMARK(BM_JointLimitBox_Free)->ArgName("missed")->Arg(0)->Arg(3)->Arg(20);
+BENCHMARK(BM_JointLimitBox_AgainstLimits)->ArgName("missed")->Arg(0)->Arg(3)->Arg(20);
+BENCHMARK(BM_JointLimitBox_RandomCommands)->ArgName("missed")->Arg(0)->Arg(3)->Arg(20);
 
 }  // namespace
 

@@ -29,6 +29,11 @@ constexpr double kRootWidth = 1e-9;
 constexpr int kMaxSecantSteps = 8;
 constexpr double kSnapToRest = 1e-6;  // [rad/s]
 constexpr int kMaxRootIterations = 30;
+// With missed_cycles > 0 the cruise velocity is v_max less this share of it (docs/joint_limits.md
+// §5a): any ε > 0 ends the approach to the limit with zero acceleration in finite time.
+constexpr double kCruiseGap = 1e-3;
+// The largest JointLimitOptions::missed_cycles (the position test costs N + 1 excursions).
+constexpr int kMaxMissedCycles = 1000;
 // A command counts as outside the box in commit() beyond this (relative) round-off.
 constexpr double kClampTolerance = 1e-12;
 
@@ -57,20 +62,40 @@ inline double shadow(const Joint& jt, double v_prev, double x) noexcept {
   return std::clamp((x - v_prev) * jt.inv_h - jt.half_jh, -jt.a_c, jt.a_c);
 }
 
-// The velocity-viability bound of the + side: the largest x with x + r(x) ≤ v_c, where
-// r = α⁺²/(2 j_c) is what the velocity still gains while the shadow acceleration
-// α = (x − v_prev)/h − j h/2 is braked to zero with the certificate's jerk j_c.
-double velocity_bound(const Joint& jt, double v_prev) noexcept {
-  const double x0 = v_prev + jt.half_jh * jt.h;  // α(x0) = 0
-  const double d = jt.v_c - x0;
-  if (d <= 0.0) return std::min(x0, jt.v_c);
-  const double c = jt.j_c * jt.h * jt.h;
-  return x0 + 2.0 * d / (1.0 + std::sqrt(1.0 + 2.0 * d / c));
+// The largest x with x + n·(x − v_prev)⁺ + r(x) ≤ v_top, where x + n·(x − v_prev) is the robot's
+// velocity after n cycles at constant acceleration (x − v_prev)/h, and r = α⁺²/(2 j_c) is what the
+// velocity still gains while the shadow acceleration α = (x − v_prev)/h − j h/2 is braked to zero
+// with the certificate's jerk j_c. With y = x − v_prev, D = v_top − v_prev: y ≤ D/(n+1) while
+// α ≤ 0, else z = y − j h²/2 solves z²/(2 j_c h²) + (n+1) z = D − (n+1) j h²/2.
+double velocity_root(const Joint& jt, double v_prev, int n, double v_top) noexcept {
+  const double d = v_top - v_prev;
+  if (d <= 0.0) return v_top;  // x ≤ v_prev: no extrapolation gain, no rise
+  const double m = n + 1.0;
+  const double d_rise = d - m * jt.half_jh * jt.h;
+  if (d_rise <= 0.0) return v_prev + d / m;  // the bound is reached with α ≤ 0
+  return v_prev + jt.half_jh * jt.h +
+         2.0 * d_rise / (m + std::sqrt(m * m + 2.0 * d_rise * jt.inv_c));
 }
 
-// Whether x passes the + side's velocity viability (the closed form only when needed).
-inline bool velocity_ok(const Joint& jt, double v_prev, double x) noexcept {
-  return x + rise(jt, shadow(jt, v_prev, x)) <= jt.v_c || x <= velocity_bound(jt, v_prev);
+// The velocity-viability bound of the + side, robust to `n` missed cycles (docs/joint_limits.md §4,
+// §5a): x + r(x) ≤ v_c − ε (with n = 0: v_c) and x + n·(x − v_prev)⁺ + r(x) ≤ v_c. The first alone
+// is the bound without missed cycles; ε = kCruiseGap·v_max makes the approach to the velocity limit
+// end in finite time with zero acceleration (a cruise robust to any number of missed cycles)
+// instead of approaching v_c geometrically under the second with a > 0 forever.
+double velocity_bound(const Joint& jt, double v_prev, int n) noexcept {
+  if (n == 0) return velocity_root(jt, v_prev, 0, jt.v_c);
+  return std::min(velocity_root(jt, v_prev, 0, jt.v_c - jt.cruise_gap),
+                  velocity_root(jt, v_prev, n, jt.v_cn));
+}
+
+// Whether x passes the + side's velocity viability for n missed cycles (the closed form only when
+// needed).
+inline bool velocity_ok(const Joint& jt, double v_prev, double x, int n) noexcept {
+  const double xr = x + rise(jt, shadow(jt, v_prev, x));
+  const bool ok =
+      n == 0 ? xr <= jt.v_c
+             : xr <= jt.v_c - jt.cruise_gap && xr + n * std::max(x - v_prev, 0.0) <= jt.v_cn;
+  return ok || x <= velocity_bound(jt, v_prev, n);
 }
 
 // Bound on q + x·dt for the + side, whatever the rounding of the robot's integration (a command
@@ -108,13 +133,35 @@ inline double excursion(const Joint& jt, double v, double a) noexcept {
 
 // How far (> 0: not viable) commanding x leaves the + side's certificate beyond q_hi: the next
 // position, the certificate's excursion from the shadow state (x, α) and the round-off term ρ of
-// the rising part of the profile.
-inline double position_excess(const Joint& jt, double q, double v_prev, double q_hi,
-                              double x) noexcept {
+// the rising part of the profile — the largest over the states after n = 0 … `missed` cycles of the
+// robot's own extrapolation (velocity x + n·(x − v_prev), position q + x·h + h·Σ_{m≤n} (x + m·(x −
+// v_prev)), the same α: the acceleration stays). Nondecreasing in x (each term is).
+inline double position_excess(const Joint& jt, double q, double v_prev, double q_hi, double x,
+                              int missed) noexcept {
   const double alpha = shadow(jt, v_prev, x);
   const double r = rise(jt, alpha);
-  const double rho = jt.h * std::min(r, std::max(x + r, 0.0));
-  return (next_position(jt.h, q, x) - q_hi) + excursion(jt, x, alpha) + rho;
+  const double p0 = next_position(jt.h, q, x) - q_hi;
+  const double dv = x - v_prev;
+  // Round-off of one extrapolated step that moves up (one that does not move up never raises the
+  // position: those are left out, which keeps the bound nondecreasing in x and exact at rest).
+  const double round = kRound * (std::abs(q) + jt.span);
+  auto excess = [&](double p, double v) {
+    return p + excursion(jt, v, alpha) + jt.h * std::min(r, std::max(v + r, 0.0));
+  };
+  if (x >= 0.0 && dv >= 0.0) {
+    // Moving towards q_hi and not decelerating: every term grows with n, the last is the worst.
+    const double n = missed;
+    const double moved =
+        x > 0.0 || dv > 0.0 ? n * (jt.h * (x + 0.5 * (n + 1.0) * dv) + round) : 0.0;
+    return excess(p0 + moved, x + n * dv);
+  }
+  double worst = excess(p0, x), p = p0;
+  for (int n = 1; n <= missed; ++n) {
+    const double v = x + n * dv;
+    if (v > 0.0) p += jt.h * v + round;
+    worst = std::max(worst, excess(p, v));
+  }
+  return worst;
 }
 
 // The largest x in [kl, ku] that the + side's position certificate admits, to within kRootWidth
@@ -122,11 +169,10 @@ inline double position_excess(const Joint& jt, double q, double v_prev, double q
 // where the bound is expected (constant-jerk extrapolation of the last commands): secant steps
 // from there first, then bisection on the bracket [kl, ku].
 double position_bound(const Joint& jt, double q, double v_prev, double q_hi, double kl, double ku,
-                      double guess, bool& viable) noexcept {
+                      double guess, int missed, bool& viable) noexcept {
   viable = true;
   if (q_hi == kInf) return ku;
-  if (next_position(jt.h, q, ku) + jt.reach <= q_hi) return ku;  // far from the limit
-  auto f = [&](double x) { return position_excess(jt, q, v_prev, q_hi, x); };
+  auto f = [&](double x) { return position_excess(jt, q, v_prev, q_hi, x, missed); };
   // Best admissible point (lo, f ≤ 0) and smallest inadmissible one (hi, f > 0) seen so far.
   double lo = kl, hi = ku, flo = 0.0;
   bool have_lo = false, have_hi = false;
@@ -283,6 +329,10 @@ JointLimitShaper::JointLimitShaper(JointLimitSet limits, double dt, JointLimitOp
   if (!(std::isfinite(m) && m >= 0.0)) {
     throw Error("joint limits: position_margin must be finite and >= 0 (got " + number(m) + ")");
   }
+  if (options_.missed_cycles < 0 || options_.missed_cycles > kMaxMissedCycles) {
+    throw Error("joint limits: missed_cycles must be in [0, " + std::to_string(kMaxMissedCycles) +
+                "] (got " + std::to_string(options_.missed_cycles) + ")");
+  }
   joints_.resize(static_cast<std::size_t>(n_));
   for (Eigen::Index i = 0; i < n_; ++i) {
     const double lo = limits_.q_min[i], hi = limits_.q_max[i];
@@ -301,6 +351,18 @@ JointLimitShaper::JointLimitShaper(JointLimitSet limits, double dt, JointLimitOp
     jt.v_c = jt.v * (1.0 - kRound);
     jt.reach =
         braking_excursion(jt.v, jt.a_c, jt.a_c, jt.j_c) + dt * jt.a_c * jt.a_c / (2.0 * jt.j_c);
+    // After N extrapolated cycles from any command in the kinematic interval: |x| ≤ v_max,
+    // |x − v_prev| ≤ a·dt, so the velocity is at most v_max + N·a·dt and the position moved at most
+    // dt·N·(v_max + (N + 1)/2·a·dt).
+    const int n_missed = options_.missed_cycles;
+    jt.missed = n_missed;
+    jt.span = dt * n_missed * (jt.v + 0.5 * (n_missed + 1) * jt.a * dt);
+    jt.reach_missed = braking_excursion(jt.v + n_missed * jt.a * dt, jt.a_c, jt.a_c, jt.j_c) +
+                      dt * jt.a_c * jt.a_c / (2.0 * jt.j_c) + jt.span * (1.0 + n_missed * kRound);
+    jt.inv_c = 1.0 / (jt.j_c * dt * dt);
+    // The robot's N extrapolated velocities carry N more roundings.
+    jt.v_cn = jt.v * (1.0 - kRound * (1.0 + n_missed));
+    jt.cruise_gap = n_missed > 0 ? kCruiseGap * jt.v : 0.0;
     jt.h = dt;
     jt.inv_h = 1.0 / dt;
     jt.half_jh = 0.5 * jt.j * dt;
@@ -375,6 +437,30 @@ inline Kinematic kinematic_interval(double v_max, double a_max, double j_max, do
   return k;
 }
 
+// The viability bounds of both sides for `missed` cycles of extrapolation.
+struct Viability {
+  double u_vel, l_vel, u_pos, l_pos;
+  bool up_ok, low_ok;
+};
+
+inline Viability viability(const Joint& jt, double q, double vp, double k_lo, double k_hi,
+                           double guess, int missed) noexcept {
+  Viability b{k_hi, k_lo, k_hi, k_lo, true, true};
+  // The closed form only when the kinematic interval's end does not pass.
+  if (!velocity_ok(jt, vp, k_hi, missed)) b.u_vel = velocity_bound(jt, vp, missed);
+  if (!velocity_ok(jt, -vp, -k_lo, missed)) b.l_vel = -velocity_bound(jt, -vp, missed);
+  // Position viability, bracketed first around the constant-jerk extrapolation. (Far from a limit,
+  // which is the usual case, the test is one comparison.)
+  const double reach = missed > 0 ? jt.reach_missed + missed * kRound * std::abs(q) : jt.reach;
+  if (next_position(jt.h, q, k_hi) + reach > jt.q_hi) {
+    b.u_pos = position_bound(jt, q, vp, jt.q_hi, k_lo, k_hi, guess, missed, b.up_ok);
+  }
+  if (next_position(jt.h, -q, -k_lo) + reach > -jt.q_lo) {
+    b.l_pos = -position_bound(jt, -q, -vp, -jt.q_lo, -k_hi, -k_lo, -guess, missed, b.low_ok);
+  }
+  return b;
+}
+
 }  // namespace
 
 void JointLimitShaper::compute_joint(Eigen::Index i, double q, double& lo, double& hi,
@@ -393,23 +479,20 @@ void JointLimitShaper::compute_joint(Eigen::Index i, double q, double& lo, doubl
     return;
   }
 
-  // Velocity viability (both sides: the − side is the + side of the mirrored joint); the closed
-  // form only when the kinematic interval's end does not pass.
-  const double u_vel = velocity_ok(jt, vp, k.hi) ? k.hi : velocity_bound(jt, vp);
-  const double l_vel = velocity_ok(jt, -vp, -k.lo) ? k.lo : -velocity_bound(jt, -vp);
-  // Position viability, bracketed first around the constant-jerk extrapolation.
+  // Velocity and position viability (both sides: the − side is the + side of the mirrored joint),
+  // robust to `missed` cycles of the robot's extrapolation.
   const double extrapolated = vp + h * (ap + h * j_prev_[i]);
   const double guess = std::isfinite(extrapolated) ? extrapolated : vp;
-  bool up_ok = true, low_ok = true;
-  // (Far from a limit, which is the usual case, the test is one comparison.)
-  const double u_pos = next_position(h, q, k.hi) + jt.reach <= jt.q_hi
-                           ? k.hi
-                           : position_bound(jt, q, vp, jt.q_hi, k.lo, k.hi, guess, up_ok);
-  const double l_pos = next_position(h, -q, -k.lo) + jt.reach <= -jt.q_lo
-                           ? k.lo
-                           : -position_bound(jt, -q, -vp, -jt.q_lo, -k.hi, -k.lo, -guess, low_ok);
-  if (!up_ok) flags.relaxed |= limit::position_upper;
-  if (!low_ok) flags.relaxed |= limit::position_lower;
+  Viability b = viability(jt, q, vp, k.lo, k.hi, guess, jt.missed);
+  if (jt.missed > 0 && (!b.up_ok || !b.low_ok ||
+                        std::max({k.lo, b.l_vel, b.l_pos}) > std::min({k.hi, b.u_vel, b.u_pos}))) {
+    // Not robust to missed cycles (e.g. the robot's state right after a gap): given up first.
+    flags.relaxed |= limit::missed_cycles;
+    b = viability(jt, q, vp, k.lo, k.hi, guess, 0);
+  }
+  const double u_vel = b.u_vel, l_vel = b.l_vel, u_pos = b.u_pos, l_pos = b.l_pos;
+  if (!b.up_ok) flags.relaxed |= limit::position_upper;
+  if (!b.low_ok) flags.relaxed |= limit::position_lower;
 
   double u = std::min({k.hi, u_vel, u_pos});
   double l = std::max({k.lo, l_vel, l_pos});
@@ -506,9 +589,10 @@ bool JointLimitShaper::is_viable(Eigen::Index i, double q, double v_prev, double
   }
   const Joint& jt = joints_[static_cast<std::size_t>(i)];
   if (std::abs(v) > jt.v) return false;
-  if (!velocity_ok(jt, v_prev, v) || !velocity_ok(jt, -v_prev, -v)) return false;
-  if (jt.q_hi != kInf && position_excess(jt, q, v_prev, jt.q_hi, v) > 0.0) return false;
-  if (jt.q_lo != -kInf && position_excess(jt, -q, -v_prev, -jt.q_lo, -v) > 0.0) return false;
+  const int n = jt.missed;
+  if (!velocity_ok(jt, v_prev, v, n) || !velocity_ok(jt, -v_prev, -v, n)) return false;
+  if (jt.q_hi != kInf && position_excess(jt, q, v_prev, jt.q_hi, v, n) > 0.0) return false;
+  if (jt.q_lo != -kInf && position_excess(jt, -q, -v_prev, -jt.q_lo, -v, n) > 0.0) return false;
   return true;
 }
 

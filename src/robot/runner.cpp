@@ -294,7 +294,16 @@ void Runner::rebase(const Eigen::VectorXd& u) noexcept {
     const double e = 2.0 * r * error_last_[i] - r * r * error_before_[i];
     target_[i] = u[i] + (std::abs(e) < kRebaseSnap ? 0.0 : e);
   }
-  if (rebase_shaper_.compute_box(state_.q, box_lower_, box_upper_) != control::BoxStatus::ok) {
+  // Right after a gap the robot's state need not be robust to a further gap (the box gives that
+  // up first, limit::missed_cycles); any other relaxed limit: not viable.
+  const control::BoxStatus box = rebase_shaper_.compute_box(state_.q, box_lower_, box_upper_);
+  bool viable = box == control::BoxStatus::ok;
+  if (box == control::BoxStatus::relaxed) {
+    viable = true;
+    for (const control::JointBoxFlags& f : rebase_shaper_.flags())
+      viable = viable && (f.relaxed & ~control::limit::missed_cycles) == 0;
+  }
+  if (!viable) {
     trigger(StopCause::command_gap,
             "the robot's commanded state after a gap is not viable within its limits");
     return;

@@ -47,7 +47,15 @@ bool StopRamp::advance(Eigen::VectorXd& v, Eigen::VectorXd& a) const noexcept {
   for (Eigen::Index i = 0; i < v.size(); ++i) {
     const double vi = v[i], ai = a[i];
     if (vi == 0.0 && ai == 0.0) continue;
-    const double J = share_ * jmax_[i], A = share_ * amax_[i];
+    const double A = share_ * amax_[i];
+    double J = share_ * jmax_[i];
+    // Releasing an acceleration that still drives the joint towards its velocity limit: with the
+    // share of the jerk the velocity would gain a²/(2·share·j) and could pass the limit (from a
+    // state the joint-limit box left, which guarantees v + (a − j·dt/2)²/(2j) ≤ v_max only with
+    // the full jerk): then the full jerk limit, less the round-off the box allows for too.
+    if (vi * ai > 0.0 && std::abs(vi) + ai * ai / (2.0 * J) > vmax_[i]) {
+      J = jmax_[i] * (1.0 - 1e-9);
+    }
     const double dj = J * dt_;  // the most the acceleration may move in one cycle
     double next;
     const double land = -vi / dt_;  // the acceleration that lands on v = 0 now

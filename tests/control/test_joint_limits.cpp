@@ -23,6 +23,12 @@ using test::expect_error;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kDt = 1e-3;
 
+// The box's top speed with missed_cycles > 0 (the default): 0.1 % below v_max, at zero acceleration
+// (docs/joint_limits.md §5a).
+double cruise_velocity(double v_max) {
+  return v_max * (1.0 - 1e-3);
+}
+
 // docs/panda.md.
 JointLimitSet panda_limits() {
   JointLimitSet l;
@@ -211,6 +217,182 @@ TEST(JointLimits, InvarianceFromRandomViableStates) {
   EXPECT_GT(viable, 1000);
 }
 
+// A missed command, as a Panda handles it: the motion goes on at constant acceleration
+// (v += a·dt, q += v·dt). Returns false (with `failure`) if the robot would stop on its velocity
+// limit or leave its position limits.
+bool miss(Robot& robot) {
+  for (Eigen::Index i = 0; i < robot.q.size(); ++i) {
+    robot.v[i] = robot.v[i] + robot.a[i] * robot.dt;
+    robot.q[i] = robot.q[i] + robot.v[i] * robot.dt;
+    const std::string at = " joint " + std::to_string(i) + " v " + std::to_string(robot.v[i]);
+    if (std::abs(robot.v[i]) > robot.limits.v_max[i]) robot.failure = "velocity" + at;
+    if (robot.q[i] > robot.limits.q_max[i] || robot.q[i] < robot.limits.q_min[i]) {
+      robot.failure = "position " + std::to_string(robot.q[i]) + at;
+    }
+  }
+  return robot.failure.empty();
+}
+
+// Whether the robot's state is viable for a box with missed_cycles = 0 (the robot's state after a
+// gap is not required to be robust to further gaps).
+bool viable_after_gap(const JointLimitSet& limits, const Robot& robot) {
+  JointLimitShaper after(limits, kDt, {.missed_cycles = 0});
+  after.reset(robot.v, robot.a);
+  Eigen::VectorXd lo(robot.q.size()), hi(robot.q.size());
+  return after.compute_box(robot.q, lo, hi) == BoxStatus::ok;
+}
+
+// Joint 1 accelerating at full rate towards its velocity limit (the fast reach of the UDP runs,
+// docs/realtime.md): with the default box, one to three missed commands at any cycle leave the
+// velocity within v_max and a viable state; with missed_cycles = 0 (the box before) one missed
+// command at the limit exceeds v_max.
+TEST(JointLimits, MissedCommandsWhileAcceleratingToTheVelocityLimitStayWithinIt) {
+  const JointLimitSet limits = panda_limits();
+  for (const int missed : {1, 3, 20}) {
+    JointLimitShaper shaper(limits, kDt, {.missed_cycles = missed});
+    EXPECT_EQ(shaper.options().missed_cycles, missed);
+    // From the middle of each range, joint 1 (range 5.8 rad) reaches its velocity limit.
+    Robot robot(limits, kDt, 0.5 * (limits.q_min + limits.q_max));
+    Eigen::VectorXd lo(7), hi(7);
+    double peak = 0.0;
+    for (int k = 0; k < 400; ++k) {
+      ASSERT_EQ(shaper.compute_box(robot.q, lo, hi), BoxStatus::ok) << "cycle " << k;
+      shaper.commit(hi);  // as fast as allowed, every joint
+      ASSERT_TRUE(robot.step(hi)) << robot.failure;
+      peak = std::max(peak, robot.v[0]);
+      for (int n = 1; n <= missed; ++n) {
+        Robot gap = robot;
+        for (int m = 0; m < n; ++m)
+          ASSERT_TRUE(miss(gap)) << gap.failure << " cycle " << k << " missed " << n;
+        ASSERT_TRUE(viable_after_gap(limits, gap)) << "cycle " << k << " missed " << n;
+      }
+    }
+    // Cruises just below the limit, with zero acceleration: robust to any gap there.
+    const double cruise = cruise_velocity(limits.v_max[0]);
+    EXPECT_GT(peak, cruise - 1e-6) << "reaches the cruise velocity";
+    EXPECT_EQ(robot.a[0], 0.0);
+    Robot gap = robot;
+    for (int m = 0; m < 100; ++m)
+      ASSERT_TRUE(miss(gap)) << gap.failure;
+  }
+  // The box before (no robustness to a missed command): at the limit, one missed command goes
+  // beyond it.
+  JointLimitShaper before(limits, kDt, {.missed_cycles = 0});
+  Robot robot(limits, kDt, 0.5 * (limits.q_min + limits.q_max));
+  Eigen::VectorXd lo(7), hi(7);
+  int beyond = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    ASSERT_EQ(before.compute_box(robot.q, lo, hi), BoxStatus::ok);
+    before.commit(hi);
+    ASSERT_TRUE(robot.step(hi)) << robot.failure;
+    Robot gap = robot;
+    if (!miss(gap)) {
+      ++beyond;
+      worst = std::max(worst, gap.v[0] - limits.v_max[0]);
+    }
+  }
+  EXPECT_GT(beyond, 0);
+  EXPECT_GT(worst, 1e-4);
+}
+
+// The position certificate alone does not cover the robot's extrapolation: from random viable
+// states of a box with missed_cycles = 0, one missed command sometimes leaves the position limits
+// (near rest on a limit: the certificate brakes within a cycle, the extrapolation does not);
+// with the default box (3) never, and the state after 1–3 missed commands is viable.
+TEST(JointLimits, MissedCommandsFromRandomViableStatesStayWithinTheLimitsAndViable) {
+  const JointLimitSet limits = panda_limits();
+  std::mt19937_64 rng(2026);
+  auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  for (const int missed : {0, 3}) {
+    JointLimitShaper shaper(limits, kDt, {.missed_cycles = missed});
+    Eigen::VectorXd q(7), v0(7), a0(7), lo(7), hi(7), cmd(7);
+    int viable = 0, position_failures = 0, velocity_failures = 0, not_viable_after = 0;
+    for (int trial = 0; trial < 100000; ++trial) {
+      for (int i = 0; i < 7; ++i) {
+        const double span = limits.q_max[i] - limits.q_min[i];
+        // Near the limits, many states close to rest.
+        const double d = span * std::pow(uni(0, 1), 6);
+        q[i] = uni(0, 1) < 0.5 ? limits.q_min[i] + d : limits.q_max[i] - d;
+        v0[i] = uni(-1, 1) * std::pow(uni(0, 1), 4) * limits.v_max[i];
+        a0[i] = uni(-1, 1) * limits.a_max[i];
+      }
+      shaper.reset(v0, a0);
+      if (shaper.compute_box(q, lo, hi) != BoxStatus::ok) continue;
+      ++viable;
+      for (int i = 0; i < 7; ++i) {
+        const int pick = std::uniform_int_distribution<int>(0, 2)(rng);
+        cmd[i] = pick == 0 ? lo[i] : pick == 1 ? hi[i] : uni(lo[i], hi[i]);
+      }
+      Robot robot(limits, kDt, q);
+      robot.v = v0;
+      robot.a = a0;
+      ASSERT_TRUE(robot.step(cmd)) << robot.failure << " trial " << trial;
+      const int n =
+          std::max(1, missed > 0 ? std::uniform_int_distribution<int>(1, missed)(rng) : 1);
+      for (int m = 0; m < n; ++m) {
+        if (!miss(robot)) {
+          (robot.failure.rfind("position", 0) == 0 ? position_failures : velocity_failures)++;
+          break;
+        }
+      }
+      if (robot.failure.empty() && !viable_after_gap(limits, robot)) ++not_viable_after;
+    }
+    EXPECT_GT(viable, 5000);
+    if (missed == 0) {
+      EXPECT_GT(position_failures, 0);
+    } else {
+      EXPECT_EQ(position_failures, 0);
+      EXPECT_EQ(velocity_failures, 0);
+      EXPECT_EQ(not_viable_after, 0);
+    }
+  }
+}
+
+// Recursive feasibility with the robustness to missed commands, over whole runs: a stream of
+// random commands clamped into the box, with missed commands at random (runs of 1–3, the robot
+// extrapolating), and the box after each gap reset to the robot's state as baton's runner does:
+// the robot never leaves its limits, the box is never empty, and relaxes only the robustness to a
+// further gap right after one, for a few cycles.
+TEST(JointLimits, RandomRunsWithMissedCommandsNeverViolateAnything) {
+  const JointLimitSet limits = panda_limits();
+  std::mt19937_64 rng(31);
+  for (std::uint64_t seed = 0; seed < 30; ++seed) {
+    JointLimitShaper shaper(limits, kDt);
+    Robot robot(limits, kDt, random_rest_position(limits, rng));
+    std::vector<Desire> desire;
+    for (int i = 0; i < 7; ++i)
+      desire.emplace_back(seed * 17 + std::uint64_t(i), limits.v_max[i]);
+    Eigen::VectorXd lo(7), hi(7), cmd(7);
+    int gaps = 0, recovering = 0, longest_recovery = 0;
+    for (int k = 0; k < 5000; ++k) {
+      const BoxStatus status = shaper.compute_box(robot.q, lo, hi);
+      recovering = status == BoxStatus::ok ? 0 : recovering + 1;
+      longest_recovery = std::max(longest_recovery, recovering);
+      for (int i = 0; i < 7; ++i) {
+        ASSERT_LE(lo[i], hi[i]);
+        ASSERT_EQ(shaper.flags()[std::size_t(i)].relaxed & ~limit::missed_cycles, 0)
+            << "seed " << seed << " cycle " << k << " joint " << i;
+        cmd[i] = desire[std::size_t(i)].next(lo[i], hi[i]);
+      }
+      ASSERT_TRUE(status == BoxStatus::ok || status == BoxStatus::relaxed);
+      shaper.commit(cmd);
+      ASSERT_TRUE(robot.step(cmd)) << robot.failure << " seed " << seed << " cycle " << k;
+      // A gap while the box is robust to one (not while it recovers from the last).
+      if (status == BoxStatus::ok && std::uniform_int_distribution<int>(0, 99)(rng) == 0) {
+        const int n = std::uniform_int_distribution<int>(1, 3)(rng);
+        for (int m = 0; m < n; ++m)
+          ASSERT_TRUE(miss(robot)) << robot.failure << " seed " << seed << " cycle " << k;
+        shaper.reset(robot.v, robot.a);
+        k += n;
+        ++gaps;
+      }
+    }
+    EXPECT_GT(gaps, 20);
+    EXPECT_LT(longest_recovery, 100) << "seed " << seed;
+  }
+}
+
 TEST(JointLimits, PandaWithPositionMargin) {
   const JointLimitSet limits = panda_limits();
   JointLimitSet inner = limits;
@@ -309,7 +491,7 @@ TEST(JointLimits, PushingIntoALimitStopsAndPullingAwayWorksAtOnce) {
       const double away = dir > 0 ? lo[i] : hi[i];
       EXPECT_LT(dir * away, -0.99 * limits.j_max[i] * kDt * kDt);
       drive(shaper, robot, 500, [&](int, Eigen::Index j) { return j == i ? -dir * v : 0.0; });
-      EXPECT_NEAR(robot.v[i], -dir * v, 1e-12);  // full speed away
+      EXPECT_NEAR(robot.v[i], -dir * cruise_velocity(v), 1e-12);  // full speed away
     }
   }
 }
@@ -485,14 +667,17 @@ TEST(JointLimits, ContinuousAndHugeRanges) {
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     run_viable(l, kDt, random_rest_position(l, rng), seed, 5000);
   }
-  // Far from everything, the box reaches ±v_max.
-  JointLimitShaper shaper(l, kDt);
-  Robot robot(l, kDt, Eigen::Vector4d(1e9, 5e5, 0.0, 1e3));
-  drive(shaper, robot, 3000, [&](int, Eigen::Index j) { return l.v_max[j]; });
-  EXPECT_NEAR(robot.v[0], 2.0, 1e-12);
-  EXPECT_NEAR(robot.v[1], 3.0, 1e-12);
-  EXPECT_NEAR(robot.v[3], 0.5, 1e-12);
-  EXPECT_LT(robot.v[2], 1.0);  // approaching q_max = 2 from 0 at 1 rad/s: still braking or stopped
+  // Far from everything, the box reaches its cruise velocity (±v_max without missed cycles).
+  for (const int missed : {0, 3}) {
+    JointLimitShaper shaper(l, kDt, {.missed_cycles = missed});
+    Robot robot(l, kDt, Eigen::Vector4d(1e9, 5e5, 0.0, 1e3));
+    drive(shaper, robot, 3000, [&](int, Eigen::Index j) { return l.v_max[j]; });
+    auto top = [&](double v) { return missed > 0 ? cruise_velocity(v) : v; };
+    EXPECT_NEAR(robot.v[0], top(2.0), 1e-12);
+    EXPECT_NEAR(robot.v[1], top(3.0), 1e-12);
+    EXPECT_NEAR(robot.v[3], top(0.5), 1e-12);
+    EXPECT_LT(robot.v[2], 1.0);  // approaching q_max = 2 from 0 at 1 rad/s: braking or stopped
+  }
 }
 
 TEST(JointLimits, OtherRatesAndRandomLimits) {

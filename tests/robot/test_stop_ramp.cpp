@@ -5,6 +5,7 @@
 #include <random>
 #include <thread>
 
+#include "baton/control/joint_limits.hpp"
 #include "baton/model/robot_model.hpp"
 #include "baton/robot/cycle_statistics.hpp"
 #include "baton/robot/ring_buffer.hpp"
@@ -67,6 +68,32 @@ TEST(StopRamp, StopsFromRandomMotionWithinThePandasLimits) {
     EXPECT_GT(cycles, 0);
     EXPECT_LT(ramp.duration(), 3.0) << "trial " << trial;
   }
+}
+
+// A stop that starts while a joint accelerates into its velocity limit as fast as a joint-limit box
+// without robustness to missed commands allows (missed_cycles = 0: the guarantee v + (a −
+// j·dt/2)²/(2j) ≤ v_max that the robot's state also has right after a gap of up to the default
+// box's 3 missed commands): the ramp stays within the limit. (With half the jerk throughout, the
+// velocity gained while the acceleration is released passed the limit.)
+TEST(StopRamp, AStopWhileAcceleratingIntoTheVelocityLimitStaysWithinIt) {
+  StopRamp ramp(panda(), kDt);
+  control::JointLimitSet limits{panda().position_lower(), panda().position_upper(),
+                                panda().velocity_limits(), panda().acceleration_limits(),
+                                panda().jerk_limits()};
+  control::JointLimitShaper shaper(limits, kDt, {.missed_cycles = 0});
+  Eigen::VectorXd q = 0.5 * (panda().position_lower() + panda().position_upper());
+  Eigen::VectorXd lo(7), hi(7);
+  for (int k = 0; k < 300; ++k) {
+    ASSERT_EQ(shaper.compute_box(q, lo, hi), control::BoxStatus::ok);
+    shaper.commit(hi);
+    q += kDt * hi;
+    long cycles = 0;
+    ASSERT_EQ(
+        ramp_violations(ramp, shaper.previous_velocity(), shaper.previous_acceleration(), cycles),
+        "")
+        << "stop at cycle " << k;
+  }
+  EXPECT_GT(shaper.previous_velocity()[0], 0.999 * limits.v_max[0]);
 }
 
 TEST(StopRamp, AtRestIsDoneAtOnceAndSmallMotionStopsQuickly) {

@@ -6,7 +6,9 @@
 // j_k = (a_k − a_{k−1})/dt; the positions q_{k+1} = q_k + v_k·dt must stay in [q_min, q_max].
 // JointLimitShaper gives, per joint and per cycle, the interval of commands v_k that pass those
 // checks now AND leave a viable state: one from which a jerk-, acceleration- and velocity-limited
-// braking sequence stops inside the position limits. Whatever the QP picks inside the box, the box
+// braking sequence stops inside the position limits — also after the robot has carried the motion
+// on by itself, at constant acceleration, for up to `missed_cycles` missed commands (what a Panda
+// does with a command that comes too late). Whatever the QP picks inside the box, the box
 // of the next cycle is non-empty again (invariance), so a controller that always clamps into it
 // never sends a command the robot rejects and never leaves the position limits (proof per side and
 // tests for both sides together: docs/joint_limits.md §5).
@@ -49,6 +51,15 @@ struct JointLimitOptions {
   /// Distance kept from q_min and q_max [rad] (≥ 0; at most half of each joint's range). The box
   /// keeps the positions inside [q_min + margin, q_max − margin].
   double position_margin = 0.0;
+  /// Missed commands the box is robust to, N ≥ 0 (at most 1000). A Panda that misses a command
+  /// carries the motion on at constant acceleration (v_{k+n} = v_k + n·a_k·dt, a_k = (v_k −
+  /// v_{k−1})/dt) and stops after 20 in a row. Every command in the box leaves, after any n ≤ N
+  /// such cycles, the velocities within ±v_max, the positions within the limits and a state from
+  /// which the joint can still brake inside them (docs/joint_limits.md §5a). With N > 0 the box
+  /// cruises at 0.999·v_max with zero acceleration (robust there to any number of missed cycles).
+  /// Default 3: what libfranka's own rate limiter allows for on a Panda (kTolNumberPacketsLost =
+  /// 3). 0: the commands the robot receives only.
+  int missed_cycles = 3;
 };
 
 /// Bits of JointBoxFlags::active and JointBoxFlags::relaxed.
@@ -60,6 +71,10 @@ inline constexpr std::uint8_t acceleration = 1 << 3;    ///< |a_k| ≤ a_max
 inline constexpr std::uint8_t jerk = 1 << 4;            ///< |j_k| ≤ j_max
 inline constexpr std::uint8_t measurement = 1 << 5;     ///< q_k was NaN/Inf (relaxed only)
 inline constexpr std::uint8_t state = 1 << 6;  ///< v_{k−1}/a_{k−1} NaN/Inf, replaced by 0 (relaxed)
+/// Robustness to JointLimitOptions::missed_cycles missed commands (relaxed only): the state is
+/// viable, but not after the robot's extrapolation of N more missed cycles (e.g. right after a
+/// gap).
+inline constexpr std::uint8_t missed_cycles = 1 << 7;
 }  // namespace limit
 
 /// Per joint: which limits bound the box (active) and which had to be given up (relaxed).
@@ -98,11 +113,17 @@ namespace detail {
 /// Per-joint constants of JointLimitShaper (implementation detail; see docs/joint_limits.md),
 /// precomputed so that a cycle divides (almost) nothing.
 struct JointConstants {
-  double q_lo, q_hi;  ///< position limits with the margin [rad]
-  double v, a, j;     ///< v_max; a_max and j_max shrunk by 1e-9 (round-off of the robot's checks)
-  double a_c, j_c;    ///< a_max and j_max of the braking certificate (shrunk by 1e-6)
-  double v_c;         ///< v_max of the certificate (v_max less 8 ulp)
-  double reach;       ///< bound on the excursion + round-off term over all admissible states
+  double q_lo, q_hi;    ///< position limits with the margin [rad]
+  double v, a, j;       ///< v_max; a_max and j_max shrunk by 1e-9 (round-off of the robot's checks)
+  double a_c, j_c;      ///< a_max and j_max of the braking certificate (shrunk by 1e-6)
+  double v_c;           ///< v_max of the certificate (v_max less 8 ulp)
+  double reach;         ///< bound on the excursion + round-off term over all admissible states
+  int missed;           ///< N: missed commands the box is robust to
+  double reach_missed;  ///< reach after N extrapolated cycles (reach when N = 0)
+  double span;          ///< bound on |q_{k+n} − q_{k+1}| over n ≤ N extrapolated cycles [rad]
+  double inv_c;         ///< 1/(j_c·dt²)
+  double v_cn;          ///< v_c of the velocity test with N missed cycles (N more roundings)
+  double cruise_gap;  ///< ε = 1e-3·v_max if N > 0, else 0: the cruise velocity is v_c − ε [rad/s]
   double h, inv_h, half_jh, inv_jc, inv_2jc, inv_ac;  ///< dt, 1/dt, j·dt/2, 1/j_c, 1/(2j_c), 1/a_c
 };
 }  // namespace detail
@@ -111,7 +132,8 @@ struct JointConstants {
 class JointLimitShaper {
  public:
   /// Validates (baton::Error naming joint and field; dt must be finite and > 0; the margin finite,
-  /// ≥ 0 and at most half of every range) and sizes everything. Starts at rest (v = a = 0).
+  /// ≥ 0 and at most half of every range; missed_cycles in [0, 1000]) and sizes everything. Starts
+  /// at rest (v = a = 0).
   JointLimitShaper(JointLimitSet limits, double dt, JointLimitOptions options = {});
 
   /// The number of joints n.
@@ -156,8 +178,9 @@ class JointLimitShaper {
 
   /// The viability test itself: would commanding v on joint i, at measured position q after the
   /// previous command v_prev, pass the robot's velocity check and leave a viable state (position,
-  /// and velocity after braking the acceleration)? The acceleration and jerk checks of this step
-  /// are not part of it (they are the box's kinematic interval). For tests and diagnostics.
+  /// and velocity after braking the acceleration), also after the robot's extrapolation of up to
+  /// missed_cycles missed commands? The acceleration and jerk checks of this step are not part of
+  /// it (they are the box's kinematic interval). For tests and diagnostics.
   [[nodiscard]] bool is_viable(Eigen::Index i, double q, double v_prev, double v) const noexcept;
 
  private:

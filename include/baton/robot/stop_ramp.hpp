@@ -4,9 +4,11 @@
 // jerk-limited stop, in discrete time: each cycle the acceleration moves by at most `share` × the
 // jerk limit × dt towards −sign(v_s)·min(share × a_max, √(2·j·|v_s|)), where v_s = v + a·|a|/(2j)
 // is the velocity at which the acceleration would reach zero; a last step lands on v = 0 when the
-// jerk allows it and the next. The acceleration stays continuous from a₀ and the jerk within the
-// limit by construction, so the stream the robot differentiates stays within its limits
-// (tests/robot). The hand command is the caller's (held).
+// jerk allows it and the next. An acceleration that still drives a joint towards its velocity
+// limit, and would pass it with the share of the jerk, is released with the full jerk limit. The
+// acceleration stays continuous from a₀ and the jerk within the limit by construction, so the
+// stream the robot differentiates stays within its limits (tests/robot). The hand command is the
+// caller's (held).
 //
 // Setup allocates; start() and step() are noexcept and allocation-free.
 
