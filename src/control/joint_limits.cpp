@@ -444,18 +444,20 @@ struct Viability {
 };
 
 inline Viability viability(const Joint& jt, double q, double vp, double k_lo, double k_hi,
-                           double guess, int missed) noexcept {
+                           double guess, int missed, bool k_relaxed) noexcept {
   Viability b{k_hi, k_lo, k_hi, k_lo, true, true};
   // The closed form only when the kinematic interval's end does not pass.
   if (!velocity_ok(jt, vp, k_hi, missed)) b.u_vel = velocity_bound(jt, vp, missed);
   if (!velocity_ok(jt, -vp, -k_lo, missed)) b.l_vel = -velocity_bound(jt, -vp, missed);
   // Position viability, bracketed first around the constant-jerk extrapolation. (Far from a limit,
-  // which is the usual case, the test is one comparison.)
+  // which is the usual case, the test is one comparison; reach_missed assumes |x − v_prev| ≤ a·h,
+  // which a relaxed kinematic interval does not keep.)
   const double reach = missed > 0 ? jt.reach_missed + missed * kRound * std::abs(q) : jt.reach;
-  if (next_position(jt.h, q, k_hi) + reach > jt.q_hi) {
+  const bool exact = k_relaxed && missed > 0;
+  if (exact || next_position(jt.h, q, k_hi) + reach > jt.q_hi) {
     b.u_pos = position_bound(jt, q, vp, jt.q_hi, k_lo, k_hi, guess, missed, b.up_ok);
   }
-  if (next_position(jt.h, -q, -k_lo) + reach > -jt.q_lo) {
+  if (exact || next_position(jt.h, -q, -k_lo) + reach > -jt.q_lo) {
     b.l_pos = -position_bound(jt, -q, -vp, -jt.q_lo, -k_hi, -k_lo, -guess, missed, b.low_ok);
   }
   return b;
@@ -483,12 +485,12 @@ void JointLimitShaper::compute_joint(Eigen::Index i, double q, double& lo, doubl
   // robust to `missed` cycles of the robot's extrapolation.
   const double extrapolated = vp + h * (ap + h * j_prev_[i]);
   const double guess = std::isfinite(extrapolated) ? extrapolated : vp;
-  Viability b = viability(jt, q, vp, k.lo, k.hi, guess, jt.missed);
+  Viability b = viability(jt, q, vp, k.lo, k.hi, guess, jt.missed, k.relaxed != 0);
   if (jt.missed > 0 && (!b.up_ok || !b.low_ok ||
                         std::max({k.lo, b.l_vel, b.l_pos}) > std::min({k.hi, b.u_vel, b.u_pos}))) {
     // Not robust to missed cycles (e.g. the robot's state right after a gap): given up first.
     flags.relaxed |= limit::missed_cycles;
-    b = viability(jt, q, vp, k.lo, k.hi, guess, 0);
+    b = viability(jt, q, vp, k.lo, k.hi, guess, 0, k.relaxed != 0);
   }
   const double u_vel = b.u_vel, l_vel = b.l_vel, u_pos = b.u_pos, l_pos = b.l_pos;
   if (!b.up_ok) flags.relaxed |= limit::position_upper;
