@@ -1,8 +1,10 @@
 include(GoogleTest)
 
-# Support shared by all tests: a global allocation counter (operator new/delete replacement).
-add_library(baton_test_support STATIC support/allocation_counter.cpp)
+# Support shared by all tests: a global allocation counter (operator new/delete replacement) and
+# a lock counter (the POSIX lock calls interposed, in the binaries that use it).
+add_library(baton_test_support STATIC support/allocation_counter.cpp support/lock_counter.cpp)
 target_include_directories(baton_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(baton_test_support PUBLIC ${CMAKE_DL_LIBS})
 baton_set_compile_options(baton_test_support)
 baton_set_interface_options(baton_test_support PUBLIC)
 

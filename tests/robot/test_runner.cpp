@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "baton/error.hpp"
@@ -14,6 +15,7 @@
 #include "baton/robot/sim_driver.hpp"
 #include "baton/sim/trial.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/lock_counter.hpp"
 #include "support/panda_checker.hpp"
 
 #ifdef BATON_HAVE_MUJOCO
@@ -164,10 +166,16 @@ TEST(Runner, RunsTheDemoLikeTheSimulatorOnAManualClock) {
 TEST(Runner, NoAllocationOnTheCycleThreadAfterStart) {
   SimDriver driver(panda(), scenario("demo_fig7.yaml"), parameters(true));
   ManualClock clock;
-  std::uint64_t at_start = 0, at_end = 0;
+  std::uint64_t at_start = 0, at_end = 0, locks_at_start = 0, locks_at_end = 0;
   RunnerOptions o = manual_options();
-  o.on_cycle_thread_start = [&] { at_start = testing::allocations_on_this_thread(); };
-  o.on_cycle_thread_end = [&] { at_end = testing::allocations_on_this_thread(); };
+  o.on_cycle_thread_start = [&] {
+    at_start = testing::allocations_on_this_thread();
+    locks_at_start = testing::locks_on_this_thread();
+  };
+  o.on_cycle_thread_end = [&] {
+    at_end = testing::allocations_on_this_thread();
+    locks_at_end = testing::locks_on_this_thread();
+  };
   Runner runner(panda(), driver.skill(), driver, nullptr, clock, o);
   std::FILE* csv = std::tmpfile();
   ASSERT_NE(csv, nullptr);
@@ -181,6 +189,16 @@ TEST(Runner, NoAllocationOnTheCycleThreadAfterStart) {
   EXPECT_TRUE(s.taken);
   EXPECT_GT(report.cycles.cycles, 10000u);
   EXPECT_EQ(at_end - at_start, 0u);
+  EXPECT_EQ(locks_at_end - locks_at_start, 0u);  // no lock either (tests/support/lock_counter)
+}
+
+// The lock counter sees a lock: a std::mutex taken on this thread counts (so the cycle thread's
+// zero above is a measurement, not a counter that never moves).
+TEST(Runner, TheLockCounterCountsAMutexTakenOnThisThread) {
+  std::mutex mutex;
+  const std::uint64_t before = testing::locks_on_this_thread();
+  { const std::lock_guard<std::mutex> guard(mutex); }
+  EXPECT_EQ(testing::locks_on_this_thread() - before, 1u);
 }
 
 // The same in the MuJoCo world (`baton run --driver sim --world mujoco` on the demo): no
