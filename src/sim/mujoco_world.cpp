@@ -20,6 +20,10 @@ namespace {
 constexpr double kGravity = 9.81;
 constexpr double kHoldForce = 0.2;  // a finger presses the rod with more than this: touching [N]
 constexpr double kDivergedSpeed = 1e3;  // a joint or the rod faster than this: diverged [rad/s]
+// A joint of the robot faster than this many times its velocity limit has run away from the
+// command (which the world checks against that limit): the simulated servo, not the skill, has
+// failed, and the trial ends as diverged (docs/physics.md, "The joint-level tracking loop").
+constexpr double kRunawayFactor = 2.0;
 // The robot lets go of the rod when its fingers have not both pressed on it for this long [s]:
 // while the hand opens on a rod the person pulls, the contact solver's stick-slip drops one
 // finger's contact for 1–8 ms at a time (docs/physics.md, "Who holds the rod").
@@ -108,6 +112,7 @@ struct MujocoWorld::Impl {
 
   // Per step.
   Eigen::VectorXd q, qd, q_d_prev, tau, tau_prev, qdot_c;
+  Eigen::VectorXd runaway_speed;  // per joint: kRunawayFactor × its velocity limit [rad/s]
   Vector3 target_grip_prev = Vector3::Zero();
   // The velocity of the person's target grip point the arm's damper follows [m/s]: the target's
   // motion with its acceleration limited to PhysicsParams::hand_acceleration, so that a step of
@@ -164,6 +169,9 @@ MujocoWorld::Impl::Impl(MujocoWorld* world, const std::filesystem::path& urdf,
   if (params.substeps < 1 || params.substeps > 100) {
     throw Error("sim::MujocoWorld: substeps must be in [1, 100]");
   }
+  if (!(params.torque_rate_limit > 0.0)) {
+    throw Error("sim::MujocoWorld: torque_rate_limit must be > 0 (infinite: no limit)");
+  }
   if (!(params.arm_damping_ratio >= 0.0 && params.arm_damping_ratio <= 1.5)) {
     throw Error(
         "sim::MujocoWorld: arm_damping_ratio must be in [0, 1.5] (stable explicit damping)");
@@ -185,6 +193,11 @@ MujocoWorld::Impl::Impl(MujocoWorld* world, const std::filesystem::path& urdf,
   tau_prev = q;
   qdot_c = q;
   q_d_prev = command.q();
+  runaway_speed = self->model_->velocity_limits();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double limit = runaway_speed[i];
+    runaway_speed[i] = limit > 0.0 ? kRunawayFactor * limit : kDivergedSpeed;
+  }
   touch.assign(ncap * (ncap + kBodyParts + 3), 0);
   touched = touch;
 }
@@ -738,12 +751,16 @@ const Measurements& MujocoWorld::step(const Eigen::Ref<const Eigen::VectorXd>& q
   // Contacts, body poses and sensors are those of the last substep's start (mj_step2 integrates
   // after computing them): half a millisecond old at the default two substeps.
 
-  bool finite = true;
-  for (int i = 0; i < w.m->nq && finite; ++i)
-    finite = std::isfinite(d->qpos[i]);
-  for (int i = 0; i < w.m->nv && finite; ++i)
-    finite = std::abs(d->qvel[i]) < kDivergedSpeed;
-  if (!finite || d->warning[mjWARN_BADQACC].number > 0) {
+  // A NaN, a runaway (a body faster than kDivergedSpeed, a joint beyond its runaway speed) or
+  // MuJoCo's bad acceleration: the simulation has failed.
+  bool sane = true;
+  for (int i = 0; i < w.m->nq && sane; ++i)
+    sane = std::isfinite(d->qpos[i]);
+  for (int i = 0; i < w.m->nv && sane; ++i)
+    sane = std::abs(d->qvel[i]) < kDivergedSpeed;
+  for (std::size_t i = 0; i < w.dof_adr.size() && sane; ++i)
+    sane = std::abs(d->qvel[w.dof_adr[i]]) < w.runaway_speed[static_cast<Eigen::Index>(i)];
+  if (!sane || d->warning[mjWARN_BADQACC].number > 0) {
     status_.diverged_time = t;
     status_.failed = true;
     return meas_;

@@ -17,6 +17,7 @@
 #include "baton/handover/parameters.hpp"
 #include "baton/handover/skill.hpp"
 #include "baton/model/robot_model.hpp"
+#include "baton/sim/campaign.hpp"
 #include "baton/sim/trial.hpp"
 #include "passing_impedance.hpp"
 #include "support/allocation_counter.hpp"
@@ -276,6 +277,58 @@ TEST(Physics, ABlowUpEndsTheTrialAsSimulationDivergedWithItsTime) {
   EXPECT_LT(summary.duration_s, 1.1);
   ASSERT_TRUE(summary.failure);
   EXPECT_NE(summary.failure->find("simulation diverged"), std::string::npos) << *summary.failure;
+}
+
+// Trial workspace-0097 of `baton campaign --protocol workspace --n 200 --seed 1 --world mujoco`
+// in physics (as `--rerun workspace-0097` runs it), with the tracking loop's parameters `physics`.
+TrialSummary rerun_workspace_0097(const PhysicsParams& physics) {
+  Protocol protocol = make_protocol("workspace", 200, 1);
+  protocol.set_world(WorldKind::mujoco);
+  std::size_t index = protocol.size();
+  for (std::size_t i = 0; i < protocol.size(); ++i) {
+    if (protocol.offer(i).label == "workspace-0097") index = i;
+  }
+  EXPECT_LT(index, protocol.size());
+  CampaignOptions options;  // as the CLI's campaign: human-to-robot
+  options.parameters.robot_to_human = false;
+  options.seed = 1;
+  options.world = mujoco_world_factory(kUrdf, physics);
+  return rerun_trial(*panda(), protocol, index, options, nullptr);
+}
+
+// The reach of workspace-0097 asks joint 2 for 10 rad/s² within the Panda's jerk limit: a torque
+// rate of I·jerk far above 1000 N·m/s. With the torque clamped to that rate inside the joint
+// controller (the world before), the stiff loop lagged, oscillated up from 2.1 s (q̇2 −2.7 →
+// +6.2 → −16.6 rad/s, the limit 2.175) and the hand hit the table at 3.089 s with 101 position
+// limit violations. The Panda's own controller tracks it.
+TEST(Physics, TheJointControllerTracksAReachThatNeedsAFastTorqueRise) {
+  const TrialSummary summary = rerun_workspace_0097(PhysicsParams{});
+  std::printf(
+      "[ physics  ] workspace-0097: %s at %.3f s, %llu position limit violations, peak "
+      "approach speed %.2f m/s\n",
+      summary.failure.value_or("success").c_str(), summary.duration_s,
+      static_cast<unsigned long long>(summary.violations.position),
+      summary.peak_approach_speed_mps);
+  EXPECT_NE(summary.outcome.kind, FailureKind::diverged) << *summary.failure;
+  EXPECT_EQ(summary.violations.total(), 0u);
+  EXPECT_LT(summary.peak_approach_speed_mps, 1.7);  // the Panda's Cartesian speed limit [m/s]
+  for (const CollisionRecord& c : summary.collisions)
+    EXPECT_NE(c.type, CollisionKind::robot_table) << c.link;
+}
+
+// The same reach with the torque-rate clamp in the loop (PhysicsParams::torque_rate_limit): the
+// servo runs away from a command that passes the Panda's checks; the world says so (a joint at
+// more than twice its velocity limit) instead of simulating a robot that no Panda is.
+TEST(Physics, AJointControllerThatRunsAwayEndsTheTrialAsSimulationDiverged) {
+  PhysicsParams clamped;
+  clamped.torque_rate_limit = 1000.0;
+  const TrialSummary summary = rerun_workspace_0097(clamped);
+  ASSERT_TRUE(summary.failure);
+  std::printf("[ physics  ] workspace-0097 with the torque rate clamped: %s\n",
+              summary.failure->c_str());
+  EXPECT_EQ(summary.outcome.kind, FailureKind::diverged) << *summary.failure;
+  EXPECT_GT(summary.outcome.time, 2.0);  // the oscillation grows from 2.1 s
+  EXPECT_LT(summary.outcome.time, 3.0);  // before the hand reaches the table (3.089 s)
 }
 
 TEST(Physics, AThinRodHeldByThePersonDoesNotSpinUp) {

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -32,7 +33,11 @@ struct PhysicsParams {
   std::array<double, 7> kp{3000, 3000, 3000, 2500, 2500, 2000, 2000};  ///< stiffness [N·m/rad]
   std::array<double, 7> kd{100, 100, 100, 80, 30, 25, 15};             ///< damping [N·m·s/rad]
   std::array<double, 7> torque_limit{87, 87, 87, 87, 12, 12, 12};      ///< [N·m]
-  double torque_rate_limit = 1000.0;                                   ///< [N·m/s]
+  /// A rate limit on the tracking loop's torque [N·m/s]; none by default. The Panda's 1000 N·m/s
+  /// is a condition on a commanded torque (libfranka's torque interface; for a joint motion
+  /// command a "recommended" one its trajectory processing fulfils), not a clamp inside its joint
+  /// controller: a clamp there lags the stiff loop until it oscillates up (docs/physics.md).
+  double torque_rate_limit = std::numeric_limits<double>::infinity();
   double joint_damping = 0.5;      ///< viscous joint damping in the model [N·m·s/rad]
   double joint_friction = 0.2;     ///< Coulomb joint friction (frictionloss) [N·m]
   double joint_armature = 0.05;    ///< reflected rotor inertia [kg·m²]
