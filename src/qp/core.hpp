@@ -8,6 +8,7 @@
 #include "baton/qp/problem.hpp"
 #include "baton/qp/result.hpp"
 #include "baton/qp/solver.hpp"
+#include "qp/simd.hpp"
 
 namespace baton::qp::detail {
 
@@ -60,6 +61,7 @@ class Core final : public CoreBase {
 
   // primal_dual_box.hpp
   bool solve_box(const WorkingSet* initial) noexcept;
+  bool solve_fixed8(const V8* hc, double* lam) noexcept;
   // form_normal_equations.hpp
   void form_normal_equations(const ProblemView& p) noexcept;
   // factorize.hpp
@@ -122,7 +124,8 @@ class Core final : public CoreBase {
 
   // Iterates and work vectors.
   std::vector<double> x_, xprev_, d_, z_, r_, u_, rhs_, tmp_, row_norm_;
-  std::vector<int> act_;               // constraint index: bound i → i, row r → n + r
+  std::vector<double> hw_;  // add_to_factorization: the Householder reflection's 𝒥₂ v
+  std::vector<int> act_;    // constraint index: bound i → i, row r → n + r
   std::vector<signed char> act_sign_;  // +1: lower side (nᵀx ≥ lo), −1: upper (−nᵀx ≥ −hi)
   std::vector<unsigned char> act_eq_;  // equality: never dropped, multiplier free
   std::vector<Activity> bstate_, rstate_;
