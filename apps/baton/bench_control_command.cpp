@@ -27,28 +27,6 @@ struct CycleStats {
 
 using Clock = std::chrono::steady_clock;
 
-// Median cost of the pair of clock reads around a timed call [µs], subtracted from every sample
-// (as `baton bench qp` and the Google Benchmarks in bench/ do), so that the figures are the cost
-// of update() alone.
-double clock_overhead_us() {
-  std::vector<double> samples(20001);
-  for (double& s : samples) {
-    const auto t0 = Clock::now();
-    const auto t1 = Clock::now();
-    s = std::chrono::duration<double, std::micro>(t1 - t0).count();
-  }
-  std::nth_element(samples.begin(),
-                   samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 2),
-                   samples.end());
-  return samples[samples.size() / 2];
-}
-
-double quantile(std::vector<double> v, double q) {
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
 // Switches rows between cycles (untimed, like the application's input writes).
 using Between = std::function<void(handover::PhaseBenchmark&, long cycle)>;
 
@@ -128,7 +106,9 @@ ScalingPoint measure_scaling(int registered, int active, long cycles, double ove
 }  // namespace
 
 int bench_control(long cycles, bool json) {
-  const double overhead_us = clock_overhead_us();
+  // The clock reads' cost is subtracted from every sample (as `baton bench qp` and bench/ do),
+  // so that the figures are the cost of update() alone.
+  const double overhead_us = clock_read_overhead_ns() * 1e-3;
   const CycleStats reach = measure(handover::PhaseBenchmark::Phase::reaching, cycles, overhead_us);
   const CycleStats pass = measure(handover::PhaseBenchmark::Phase::passing, cycles, overhead_us);
   std::vector<ScalingPoint> scaling;

@@ -30,26 +30,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double clock_overhead_ns() {
-  std::vector<double> samples(20001);
-  for (double& s : samples) {
-    const auto t0 = Clock::now();
-    const auto t1 = Clock::now();
-    s = std::chrono::duration<double, std::nano>(t1 - t0).count();
-  }
-  std::nth_element(samples.begin(),
-                   samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 2),
-                   samples.end());
-  return samples[samples.size() / 2];
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-
 struct FileReport {
   std::string file;
   std::string family;
@@ -171,7 +151,7 @@ FileReport bench_file(const std::string& path, const qp::InstanceFile& file, int
 }  // namespace
 
 int bench_qp(const std::vector<std::string>& files, int repeats, bool json) {
-  const double overhead_ns = clock_overhead_ns();
+  const double overhead_ns = clock_read_overhead_ns();
   std::vector<FileReport> reports;
   // Every file is read before any is timed: a bad file is bad input (exit status 1).
   std::vector<qp::InstanceFile> read;

@@ -93,6 +93,13 @@ std::string gnuplot_text(std::string_view text);
 /// or failed). False if no PNG was made.
 bool run_gnuplot(const std::filesystem::path& dir, const char* script, const char* png);
 
+/// Median cost of the pair of steady-clock reads around a timed call [ns]: what `baton bench`
+/// subtracts from every sample.
+double clock_read_overhead_ns();
+
+/// The q-quantile of `v` (nearest rank; NaN for an empty `v`).
+double quantile(std::vector<double> v, double q);
+
 /// Options of `baton model`.
 struct ModelOptions {
   std::filesystem::path urdf;    ///< empty: the shipped Panda

@@ -4,8 +4,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -129,6 +131,27 @@ bool run_gnuplot(const std::filesystem::path& dir, const char* script, const cha
   }
   fmt::print("wrote {}\n", (dir / png).string());
   return true;
+}
+
+double clock_read_overhead_ns() {
+  using Clock = std::chrono::steady_clock;
+  std::vector<double> samples(20001);
+  for (double& s : samples) {
+    const auto t0 = Clock::now();
+    const auto t1 = Clock::now();
+    s = std::chrono::duration<double, std::nano>(t1 - t0).count();
+  }
+  std::nth_element(samples.begin(),
+                   samples.begin() + static_cast<std::ptrdiff_t>(samples.size() / 2),
+                   samples.end());
+  return samples[samples.size() / 2];
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
 }
 
 }  // namespace baton::app
