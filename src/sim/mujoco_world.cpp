@@ -466,8 +466,15 @@ void MujocoWorld::Impl::apply_person_force() noexcept {
       Ri.transpose() * rotation_vector(self->human_.target().R * rod.R.transpose());
   const Vector3 torque = grip * (Ri * (rotation_gain.col(0).cwiseProduct(error) -
                                        rotation_gain.col(1).cwiseProduct(Ri.transpose() * w)));
+  // The weight the person carries (Human::force_on_rod's weight share) is carried with its
+  // moment: the wrist holds the rod's orientation against its weight as the arm holds its position
+  // (the kinematic world's person holds the target pose exactly), so that share acts at the centre
+  // of mass. Applied at the grip, its moment about the grip, m g ℓ sin θ (2 N·m for a 1 kg rod with
+  // its centre of mass 0.21 m above the grip), against the wrist's 3 N·m/rad tipped an offer by
+  // 28° before the robot reached it (docs/physics.md, "The person's grip").
+  const Vector3 carried = self->human_.weight_share() * r.mass * kGravity * Vector3::UnitZ();
   const Vector3 com = Eigen::Map<const Vector3>(dd->xipos + 3 * rod_body);
-  const Vector3 moment = torque + (grip_point - com).cross(F);
+  const Vector3 moment = torque + (grip_point - com).cross(Vector3(F - carried));
   for (int i = 0; i < 3; ++i) {
     xf[i] = F[i];
     xf[3 + i] = moment[i];

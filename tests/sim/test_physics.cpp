@@ -364,6 +364,39 @@ TEST(Physics, AThinRodHeldByThePersonDoesNotSpinUp) {
   EXPECT_EQ(world.truth().holder, RodHolder::human);
 }
 
+TEST(Physics, APersonHoldsAHeavyRodAtTheOrientationTheyOfferIt) {
+  // workspace-0024's rod (1 kg, 0.375 m, its centre of mass 0.21 m above the grip) offered 18°
+  // from the vertical; the robot stays away. The kinematic world's person holds the target pose
+  // exactly. Carrying the weight at the grip without its moment, the wrist's 3 N·m/rad let the
+  // rod tip to 46° from the vertical, 28° from the offer, before the robot reached it
+  // (docs/physics.md, "The person's grip"). The reach swings the rod on the wrist's spring (up
+  // to 11°); from 1 s after it the rod is where the person offers it.
+  Scenario s = quiet();
+  s.human.hold_forever = true;
+  s.rod.mass = 1.0;
+  s.rod.length = 0.375;
+  s.rod.radius = 0.021;
+  s.rod.grip_height = 0.05;
+  s.rod.grasp_height = 0.23;
+  s.rod.com_height = 0.26;
+  const double tilt = 18.0 * std::numbers::pi / 180.0;
+  s.human.offer_orientation = Eigen::AngleAxisd(tilt, Vector3::UnitX()).toRotationMatrix();
+  MujocoWorld world(panda(), s, kUrdf);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
+  const double settled = s.human.start_time + s.human.reach_duration + 1.0;
+  double worst = 0.0;
+  while (world.time() < settled + 1.0) {
+    world.step(zero, HandCommand::open);
+    if (world.time() < settled) continue;
+    const double c = world.truth().object.R.col(2).dot(world.human().target().R.col(2));
+    worst = std::max(worst, std::acos(std::min(1.0, c)));
+  }
+  std::printf("[ physics  ] heavy rod offered at 18 deg: largest tilt from the offer %.2f deg\n",
+              worst * 180.0 / std::numbers::pi);
+  EXPECT_EQ(world.truth().holder, RodHolder::human);
+  EXPECT_LT(worst, 1.0 * std::numbers::pi / 180.0);
+}
+
 // The skill in physics with a giver scenario; returns the summary and the time the passing
 // started (< 0: never).
 double passing_start(Trial& trial) {
