@@ -414,11 +414,14 @@ double MujocoWorld::Impl::rod_lowest() const noexcept {
 
 void MujocoWorld::Impl::table_contact() noexcept {
   // The table is the kinematic world's plane at the base, everywhere: a person standing beyond
-  // the robot's table may hold the rod lower than its top (a hand at rest). While the person holds
-  // it below the plane, the rod does not touch the table (else it starts inside it and the
-  // contact shoots it out); once it is above, or nobody holds it, it does.
+  // the robot's table may hold the rod lower than its top (a hand at rest). While someone holds
+  // it below the plane, the rod does not touch the table (as in the kinematic world, where only a
+  // falling rod meets it): else it is inside the table when the contact turns on and the contact
+  // shoots it out — when the robot's hand closed on a rod held 5 cm into the table, it shot the
+  // rod out along its axis at 4 m/s and pulled the person with 112 N (workspace-0173,
+  // docs/physics.md "The table"). Once it is above, or nobody holds it, it does.
   const bool below = rod_lowest() < self->scenario_.world.table_height - 1e-3;
-  const bool off = below && self->human_.holds() && !robot_holds;
+  const bool off = below && (self->human_.holds() || robot_holds);
   m->geom_contype[rod_geom] = off ? 8 : 9;
   m->geom_conaffinity[rod_geom] = off ? 0 : 1;
 }

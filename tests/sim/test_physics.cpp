@@ -279,14 +279,14 @@ TEST(Physics, ABlowUpEndsTheTrialAsSimulationDivergedWithItsTime) {
   EXPECT_NE(summary.failure->find("simulation diverged"), std::string::npos) << *summary.failure;
 }
 
-// Trial workspace-0097 of `baton campaign --protocol workspace --n 200 --seed 1 --world mujoco`
-// in physics (as `--rerun workspace-0097` runs it), with the tracking loop's parameters `physics`.
-TrialSummary rerun_workspace_0097(const PhysicsParams& physics) {
+// Trial `label` of `baton campaign --protocol workspace --n 200 --seed 1 --world mujoco` in
+// physics (as `--rerun LABEL` runs it), with the world's parameters `physics`.
+TrialSummary rerun_workspace(const std::string& label, const PhysicsParams& physics = {}) {
   Protocol protocol = make_protocol("workspace", 200, 1);
   protocol.set_world(WorldKind::mujoco);
   std::size_t index = protocol.size();
   for (std::size_t i = 0; i < protocol.size(); ++i) {
-    if (protocol.offer(i).label == "workspace-0097") index = i;
+    if (protocol.offer(i).label == label) index = i;
   }
   EXPECT_LT(index, protocol.size());
   CampaignOptions options;  // as the CLI's campaign: human-to-robot
@@ -294,6 +294,23 @@ TrialSummary rerun_workspace_0097(const PhysicsParams& physics) {
   options.seed = 1;
   options.world = mujoco_world_factory(kUrdf, physics);
   return rerun_trial(*panda(), protocol, index, options, nullptr);
+}
+
+TrialSummary rerun_workspace_0097(const PhysicsParams& physics) {
+  return rerun_workspace("workspace-0097", physics);
+}
+
+// workspace-0173: the person holds the rod's lower end 5 cm below the table's plane (where the
+// rod does not touch the table). The table's contact with the rod came back when the robot's hand
+// closed on it: the rod, inside the table, was shot out along its axis at 4 m/s and the trial
+// ended `pulled from the person` with 112 N at 3.845 s (the kinematic world's ends as a passing
+// timeout). A held rod does not touch the table.
+TEST(Physics, ARodHeldBelowTheTablesPlaneIsNotShotOutWhenTheHandCloses) {
+  const TrialSummary summary = rerun_workspace("workspace-0173");
+  std::printf("[ physics  ] workspace-0173: %s, max contact force %.1f N\n",
+              summary.failure.value_or("success").c_str(), summary.max_contact_force_n);
+  EXPECT_NE(summary.outcome.kind, FailureKind::pulled_from_person) << *summary.failure;
+  EXPECT_LT(summary.max_contact_force_n, 50.0);
 }
 
 // The reach of workspace-0097 asks joint 2 for 10 rad/s² within the Panda's jerk limit: a torque
