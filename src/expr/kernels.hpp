@@ -93,7 +93,8 @@ inline Vector3 mul(const Matrix3& A, const V& x) noexcept {
 
 // B ← B · Rot(e_i, angle): only two columns change.
 inline void rotate_columns(Matrix3& B, int i, double angle) noexcept {
-  const double c = std::cos(angle), s = std::sin(angle);
+  double s, c;
+  detail::sin_cos(angle, s, c);
   const int j = (i + 1) % 3, k = (i + 2) % 3;  // Rot(e_i) maps e_j → c e_j + s e_k
   const Vector3 bj = B.col(j), bk = B.col(k);
   B.col(j) = c * bj + s * bk;
@@ -462,13 +463,14 @@ BATON_KERNEL(rot_col) {
 }
 
 BATON_KERNEL(rot_log) {
-  const Vector3 phi = detail::so3_log(r[a[0]]);
-  v[in.out] = phi;
-  if (nc > 0) {
-    const Matrix3 J = detail::so3_left_jacobian_inverse(phi);
-    for (int k = 0; k < nc; ++k)
-      MMap(o + 3 * k) = mul(J, CMap(d + c[k]));
+  if (nc == 0) {
+    v[in.out] = detail::so3_log(r[a[0]]);
+    return;
   }
+  Matrix3 J;
+  v[in.out] = detail::so3_log(r[a[0]], &J);
+  for (int k = 0; k < nc; ++k)
+    MMap(o + 3 * k) = mul(J, CMap(d + c[k]));
 }
 
 BATON_KERNEL(origin) {
@@ -513,12 +515,14 @@ BATON_KERNEL(rot_axis_const) {
 
 BATON_KERNEL(rot_exp) {
   const Vector3 phi = v[a[0]];
-  r[in.out] = detail::so3_exp(phi);
-  if (nc > 0) {
-    const Matrix3 J = detail::so3_left_jacobian(phi);
-    for (int k = 0; k < nc; ++k)
-      MMap(o + 3 * k) = mul(J, CMap(d + c[k]));
+  if (nc == 0) {
+    r[in.out] = detail::so3_exp(phi);
+    return;
   }
+  Matrix3 J;
+  detail::so3_exp_and_left_jacobian(phi, r[in.out], J);
+  for (int k = 0; k < nc; ++k)
+    MMap(o + 3 * k) = mul(J, CMap(d + c[k]));
 }
 
 BATON_KERNEL(rotation_of) {

@@ -249,9 +249,29 @@ struct Compiler {
       const Node* a = n->args[0].get();
       const Node* b = n->args[1].get();
       if (at(b).constant) {
+        // (F · C₁ · … · C_k) · C with constant leaves (a chain's fixed joints): F times their
+        // product, taken here, one instruction instead of k + 1.
+        const Node* base = a;
+        Frame product;
+        bool folded = false;
+        if (b->op == Op::constant) {
+          product = Frame{b->m, b->v};
+          while (base->op == Op::frame_mul && at(base).uses == 1 && !at(base).constant &&
+                 base->args[1]->op == Op::constant) {
+            const Node* c = base->args[1].get();
+            product = Frame{c->m * product.R, c->m * product.p + c->v};
+            base = base->args[0].get();
+            folded = true;
+          }
+        }
         in.op = code(Code::frame_mul_const_r);
-        in.aux[0] = lower(b).value;
-        ops = {a};
+        if (folded) {
+          plan.f_.push_back(product);
+          in.aux[0] = static_cast<int>(plan.f_.size()) - 1;
+        } else {
+          in.aux[0] = lower(b).value;
+        }
+        ops = {base};
       } else if (is_joint_rot(b, *this)) {
         const Node* rot = b->args[0].get();
         const Node* q = rot->args[0].get();

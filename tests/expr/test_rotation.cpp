@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -172,6 +174,42 @@ TEST(Rotation, SlerpEndpoints) {
     plan.evaluate();
     EXPECT_NEAR((plan.jacobian(out).col(0) - w).norm(), 0.0, 1e-12);
   }
+}
+
+// The joints' rotations take sine and cosine from an inlined kernel (src/expr/so3.hpp, sin_cos):
+// within 1 ulp of std::sin / std::cos up to |q| = 1e5 (random angles, and angles within 1e-9 of
+// multiples of π/2, where the reduction cancels most), std::sin / std::cos beyond, NaN kept.
+TEST(Rotation, FastSinCosIsWithinOneUlp) {
+  const std::vector<ScalarExpr> q = test::joint_variables(1);
+  PlanBuilder builder(q);
+  const Output<Matrix3> out = builder.add(rot_x(q[0]));
+  Plan plan = builder.compile();
+  const auto ulps = [](double a, double b) {
+    return std::abs(a - b) / std::max(std::nextafter(std::abs(b), HUGE_VAL) - std::abs(b), 1e-300);
+  };
+  std::mt19937_64 rng(11);
+  double worst = 0.0;
+  for (const double range : {4.0, 100.0, 1e5}) {
+    std::uniform_real_distribution<double> angle(-range, range), tiny(-1e-9, 1e-9);
+    for (int i = 0; i < 200000; ++i) {
+      double x = angle(rng);
+      if (i % 4 == 0) x = std::nearbyint(x / (kPi / 2)) * (kPi / 2) + tiny(rng);
+      plan.set_variable(0, x);
+      plan.evaluate();
+      const Matrix3& R = plan.value(out);
+      worst = std::max({worst, ulps(R(1, 1), std::cos(x)), ulps(R(2, 1), std::sin(x))});
+    }
+  }
+  EXPECT_LE(worst, 1.0);
+  for (const double x : {3e5, -1e7, 1e12}) {
+    plan.set_variable(0, x);
+    plan.evaluate();
+    EXPECT_EQ(plan.value(out)(1, 1), std::cos(x)) << x;
+    EXPECT_EQ(plan.value(out)(2, 1), std::sin(x)) << x;
+  }
+  plan.set_variable(0, std::numeric_limits<double>::quiet_NaN());
+  plan.evaluate();
+  EXPECT_TRUE(std::isnan(plan.value(out)(1, 1)));
 }
 
 }  // namespace
