@@ -1,3 +1,3 @@
 baton_add_layer(handover
-  SOURCES avoidance.cpp phases.cpp phase_benchmark.cpp parameters.cpp perception.cpp skill.cpp
+  SOURCES avoidance.cpp grasp_choice.cpp phases.cpp phase_benchmark.cpp parameters.cpp perception.cpp skill.cpp
   DEPENDS baton_control yaml-cpp)

@@ -205,6 +205,7 @@ void Parameters::validate(std::string_view source) const {
       in_range(source, key, q[i], -2.0 * pi, true, 2.0 * pi, "rad");
   };
   avoidance.validate(std::string(source));
+  grasp_choice.validate(source);
   check_q(retract_configuration, "retracting.configuration");
   check_q(rest_configuration, "idle.rest_configuration");
 }
@@ -250,6 +251,15 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
   const auto d = [&](double& field) {
     return Setter(
         [&, source](const YAML::Node& n, const std::string& k) { field = number(n, k, source); });
+  };
+  const auto whole = [&](int& field) {
+    return Setter([&, source](const YAML::Node& n, const std::string& k) {
+      const double v = number(n, k, source);
+      if (!(std::abs(v) < 1e6) || v != std::round(v)) {
+        throw Error(std::string(source) + ": '" + k + "' must be a whole number");
+      }
+      field = static_cast<int>(v);
+    });
   };
   const auto flag = [&](bool& field) {
     return Setter([&, source](const YAML::Node& n, const std::string& k) {
@@ -403,6 +413,25 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"grip_far", d(p.avoidance.grip_far)},
         {"rod_top", d(p.avoidance.rod_top)},
         {"rod_radius", d(p.avoidance.rod_radius)}}},
+      {"grasp_choice",
+       {{"enabled", flag(p.grasp_choice.enabled)},
+        {"members", whole(p.grasp_choice.members)},
+        {"spread", d(p.grasp_choice.spread)},
+        {"ik_iterations", whole(p.grasp_choice.ik_iterations)},
+        {"ik_damping", d(p.grasp_choice.ik_damping)},
+        {"limit_margin", d(p.grasp_choice.limit_margin)},
+        {"clearance", d(p.grasp_choice.clearance)},
+        {"path_clearance", d(p.grasp_choice.path_clearance)},
+        {"weight_reach", d(p.grasp_choice.weight_reach)},
+        {"weight_limit", d(p.grasp_choice.weight_limit)},
+        {"weight_person", d(p.grasp_choice.weight_person)},
+        {"weight_rod", d(p.grasp_choice.weight_rod)},
+        {"weight_path", d(p.grasp_choice.weight_path)},
+        {"weight_side", d(p.grasp_choice.weight_side)},
+        {"weight_rotation", d(p.grasp_choice.weight_rotation)},
+        {"hysteresis", d(p.grasp_choice.hysteresis)},
+        {"replan_distance", d(p.grasp_choice.replan_distance)},
+        {"replan_angle", d(p.grasp_choice.replan_angle)}}},
       {"wrench",
        {{"filter_cutoff", d(p.filter_cutoff)},
         {"hand_mass", d(p.hand_mass)},

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "baton/error.hpp"
+#include "baton/handover/grasp_choice.hpp"
 #include "baton/handover/perception.hpp"
 
 namespace baton::handover {
@@ -92,6 +93,8 @@ constexpr double kNoPreference = std::numbers::pi;  // approach cone of a presen
 // Low-pass cut-off of the tracked obstacles' velocities (the avoidance rows' feed-forward) [Hz].
 constexpr double kObstacleVelocityCutoff = 5.0;
 constexpr double kPredictionStep = 0.005;  // [s] of the time-to-contact prediction
+// The grasp is not re-chosen within the standoff plus this of the rod (the final approach) [m].
+constexpr double kRechooseDistance = 0.05;
 
 // s(x) of the trajectory's time profile and ds/dx, x the share of a segment's time.
 double profile_value(Profile profile, double x) noexcept {
@@ -211,6 +214,7 @@ class HandoverSkill::Impl {
   bool reach_shaped = false;
   expr::Vector3 reach_direction = expr::Vector3::Zero();  // preferred approach [m], in {w}
   double reach_cone = 0.0;                                // [rad]
+  std::unique_ptr<GraspChooser> chooser;  // the grasp choice (absent with grasp_choice.enabled off)
   // The sensor's bias, fixed in {tf} (it turns with the flange), from the last tare [N], [N·m].
   expr::Vector3 force_bias = expr::Vector3::Zero(), moment_bias = expr::Vector3::Zero();
   expr::Vector3 resist_reference = expr::Vector3::Zero();  // contact as the retraction started
@@ -227,6 +231,8 @@ class HandoverSkill::Impl {
   void plan_reach(double t, const expr::Frame& tool, const expr::Frame& target,
                   const expr::Matrix3& R_obj, double depth, double cone, bool shaped) noexcept;
   expr::Frame reach_goal_for(const expr::Frame& object, double depth) const noexcept;
+  bool choose_grasp(const expr::Frame& aim, const expr::Frame& tool, const TrackedArm& arm,
+                    const Eigen::Ref<const Eigen::VectorXd>& q, bool fresh) noexcept;
   double approach_time(double standoff) const noexcept;
   expr::Vector3 setpoint(double tau) const noexcept;
   double path_speed(double tau) const noexcept;
@@ -346,6 +352,9 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   retract_duration = controller->input_scalar(RetractingInputs::duration);
 
   poses.resize(static_cast<std::size_t>(r.num_links()));
+  if (params.grasp_choice.enabled) {
+    chooser = std::make_unique<GraspChooser>(r, tool_link, params.grasp_choice);
+  }
   {
     const int last = r.num_joints() - 1;
     const double lower = r.position_lower()[last], upper = r.position_upper()[last];
@@ -501,13 +510,63 @@ void HandoverSkill::Impl::enter(State to, Reason reason, double t) noexcept {
 // The end of a reach: the member of the rod's symmetric family closest to the tool's orientation
 // when the reach started whose approach direction is within the cone around the direction of
 // travel, `depth` past the rod's axis along that approach direction (x of {tf}).
+// Reaching for an offer with the grasp choice on, the chosen grasp (grasp_choice.hpp) instead.
 expr::Frame HandoverSkill::Impl::reach_goal_for(const expr::Frame& object,
                                                 double depth) const noexcept {
   expr::Frame goal{
-      closest_symmetric_rotation(object.R, reach_start_rotation, reach_direction, reach_cone),
+      chooser && chooser->has_choice() && state == State::reaching
+          ? chooser->goal_rotation(object.R)
+          : closest_symmetric_rotation(object.R, reach_start_rotation, reach_direction, reach_cone),
       object.p};
   goal.p += depth * goal.R.col(0);
   return goal;
+}
+
+// The grasp choice for the offer at `aim` (`fresh`: a new reach, no choice held) from what the
+// skill knows of the person (the tracked arm, else the rod's held end) and of the rod (its axis
+// as the avoidance rows take it). Returns whether the choice changed.
+bool HandoverSkill::Impl::choose_grasp(const expr::Frame& aim, const expr::Frame& tool,
+                                       const TrackedArm& arm,
+                                       const Eigen::Ref<const Eigen::VectorXd>& q,
+                                       bool fresh) noexcept {
+  if (!chooser) return false;
+  if (fresh) chooser->reset();
+  // Without a valid measurement of q (or of the rod), the approach-cone rule.
+  if (q.size() != robot->num_joints() || !q.allFinite() || !aim.p.allFinite() ||
+      !aim.R.allFinite()) {
+    return false;
+  }
+  const AvoidanceParameters& a = params.avoidance;
+  const expr::Vector3 axis = aim.R.col(2);
+  GraspScene scene;
+  scene.object = aim;
+  scene.tool = tool;
+  scene.depth = params.reach_contact_depth;
+  scene.standoff = params.reaching.standoff;
+  scene.rod_a = aim.p - a.grip_far * axis;
+  scene.rod_b = aim.p + a.rod_top * axis;
+  scene.rod_radius = a.rod_radius;
+  const bool arm_seen =
+      arm.valid && arm.hand.allFinite() && arm.wrist.allFinite() && arm.elbow.allFinite();
+  scene.person_direction = true;
+  if (arm_seen) {
+    scene.hand_a = arm.hand;
+    scene.hand_b = arm.wrist;
+    scene.forearm = true;
+    scene.forearm_a = arm.wrist;
+    scene.forearm_b = arm.elbow;
+    scene.forearm_radius = a.person_forearm_radius;
+    scene.towards_person = arm.elbow;
+  } else {
+    scene.hand_a = aim.p - a.grip_near * axis;
+    scene.hand_b = aim.p - a.grip_far * axis;
+    // The person stands beyond the offer, away from the robot's base axis.
+    scene.towards_person = aim.p + expr::Vector3(aim.p.x(), aim.p.y(), 0.0);
+  }
+  scene.hand_radius = a.person_hand_radius;
+  scene.preferred = closest_symmetric_rotation(aim.R, tool.R, expr::Vector3(aim.p - tool.p),
+                                               params.reaching.approach_cone);
+  return chooser->choose(scene, q);
 }
 
 // The shortest reach whose final straight approach (approach_share of the duration, over the
@@ -776,6 +835,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   const expr::Vector3& object_at = intent_filter.value();
   const expr::Frame aim{in.object.pose.R, tracker_filter.value()};
   const bool tracked = intent_filter.primed();
+  const TrackedArm arm{in.person_hand.pose.p, in.person_wrist.pose.p, in.person_elbow.pose.p,
+                       in.person_hand.valid && in.person_wrist.valid && in.person_elbow.valid};
 
   // The sensor's bias is tared (in {tf}: it turns with the flange) from the free hand's wrench,
   // less the hand's known weight, while the robot holds nothing and the hand is away from the
@@ -838,12 +899,21 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         pressing.reset();
         closing_low = closing_high = aim.p;
         drop_detector.reset();
+        choose_grasp(aim, tool, arm, in.q, true);
         plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone,
                    params.approach.shaped);
         activate(reach_group);
       }
       break;
     case State::reaching: {
+      // The grasp re-chosen once the rod has moved or turned much, before the final approach; a
+      // new choice (by more than the hysteresis) starts the reach again from the tool.
+      if (seen && chooser && chooser->due(aim) &&
+          (tool.p - aim.p).norm() > params.reaching.standoff + kRechooseDistance &&
+          choose_grasp(aim, tool, arm, in.q, false)) {
+        plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone,
+                   params.approach.shaped);
+      }
       if (seen) {
         // Re-planned whenever the object moves: the trajectory's end follows the measured pose;
         // its start and timing stay, so the set point moves continuously.
@@ -1095,8 +1165,6 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   const bool lifting = state == State::passing_receive && holding && !load_monitor.transferred();
   controller->set_input(pass_moment,
                         expr::Vector3((lifting ? params.release.lift_turn : 1.0) * contact_moment));
-  const TrackedArm arm{in.person_hand.pose.p, in.person_wrist.pose.p, in.person_elbow.pose.p,
-                       in.person_hand.valid && in.person_wrist.valid && in.person_elbow.valid};
   update_avoidance(t, dt, arm, aim, tracked);
   output.control_status = controller->update(in.q, t);
   output.joint_velocity = controller->command();

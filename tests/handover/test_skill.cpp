@@ -235,10 +235,13 @@ TEST(HandoverSkill, ARodHeldStillWithinReachIsNotAnOfferUntilItMoves) {
 
 TEST(HandoverSkill, LostTrackerReturnsToIdle) {
   Harness h;
+  h.object_.p = Vector3(0.70, 0.25, 0.40);  // the tool 0.25 m away or more 0.55 s into the reach
   h.offer();
-  ASSERT_TRUE(h.run_until(0.1, State::reaching));
+  ASSERT_TRUE(h.run_until(0.5, State::reaching));
   h.visible = false;
   ASSERT_FALSE(h.run_until(0.45, State::idle));  // short dropouts are ridden through
+  // Still farther than reaching.lost_near_distance (0.25 m) from where it was last seen.
+  ASSERT_GT((h.tool().p - h.object_.p).norm(), Parameters{}.object_lost_near_distance);
   ASSERT_TRUE(h.run_until(0.2, State::idle));
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::object_lost);
 }

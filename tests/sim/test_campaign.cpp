@@ -267,6 +267,9 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
   CampaignOptions options;
   options.seed = 1;
   options.parameters.robot_to_human = false;
+  // The approach-cone rule's grasp, which pushed these rods beside the palm (the grasp choice
+  // approaches 139 otherwise, and it does not push).
+  options.parameters.grasp_choice.enabled = false;
   for (const std::size_t index : {139u, 31u}) {
     const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
     EXPECT_NE(s.outcome.kind, FailureKind::contact_force)
@@ -281,6 +284,29 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
       return t.from == handover::State::idle && t.to == handover::State::reaching;
     });
     EXPECT_NE(again, s.transitions.end()) << index << ": the offer was not reached for again";
+  }
+}
+
+// Two `workspace` offers (seed 1) whose rod struck the back of the hand with the approach-cone rule
+// alone: workspace-0622, to the robot's left (0.30 m from the base's axis, 0.37 m high), and
+// workspace-0908, 0.22 m from the base's axis and 0.90 m high. From the ready pose the rule's
+// grasp needed joint 7 past its upper limit; the grasp choice (docs/handover.md, "Approach")
+// takes the hand turned by π about its approach axis and the rod is taken without a link or the
+// back of the hand touching it.
+TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouchingTheRod) {
+  const Protocol p = workspace_protocol(1000, 1);
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  CampaignOptions old = options;
+  old.parameters.grasp_choice.enabled = false;
+  for (const std::size_t index : {621u, 907u}) {
+    const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
+    EXPECT_TRUE(s.success) << index << ": " << s.failure.value_or("");
+    EXPECT_TRUE(s.collisions.empty()) << index;
+    const TrialSummary o = rerun_trial(panda(), p, index, old, nullptr);
+    EXPECT_EQ(o.failure.value_or("").rfind("collision: rod_", 0), 0u)
+        << index << " (the old choice): " << o.failure.value_or("");
   }
 }
 
@@ -695,13 +721,25 @@ namespace {
 
 // paper28-09: on main before the avoidance rows the robot's hand met the person's forearm at
 // 2.37 s; with the rows (the arm tracked by the world's trackers) the same trial has no contact
-// with the person, and without them it collides again (the check can fail).
+// with the person, and without them it collides again (the check can fail). Both with the
+// approach-cone rule's grasp: the grasp choice's grasp does not cross the forearm even without the
+// rows; with both on the trial has no contact with the person either.
 TEST(Campaign, Paper28Offer9NoLongerCrossesTheForearm) {
   const Protocol protocol = paper28_protocol();
+  {
+    handover::Parameters params;
+    params.robot_to_human = false;
+    Trial trial(panda(), trial_spec(protocol.offer(8), 1, 8), params);
+    const TrialSummary& s = trial.run();
+    EXPECT_TRUE(std::none_of(s.collisions.begin(), s.collisions.end(), [](const auto& c) {
+      return c.type == CollisionKind::robot_person;
+    })) << s.failure.value_or("success");
+  }
   for (const bool avoid : {true, false}) {
     handover::Parameters params;
     params.robot_to_human = false;
     params.avoidance.enabled = avoid;
+    params.grasp_choice.enabled = false;
     Trial trial(panda(), trial_spec(protocol.offer(8), 1, 8), params);
     const TrialSummary& s = trial.run();
     const bool person = std::any_of(s.collisions.begin(), s.collisions.end(), [](const auto& c) {

@@ -9,6 +9,7 @@
 
 #include "baton/expr/types.hpp"
 #include "baton/handover/avoidance.hpp"
+#include "baton/handover/grasp_choice.hpp"
 #include "baton/handover/perception.hpp"
 #include "baton/handover/phases.hpp"
 
@@ -91,6 +92,9 @@ struct Parameters {
   /// Collision avoidance: velocity-damper rows on capsule distances to the person and between the
   /// robot's own links (avoidance.hpp, docs/handover.md "Collision avoidance").
   AvoidanceParameters avoidance;
+  /// The grasp chosen per offer by a cost among the rod's symmetric family and the two hand
+  /// orientations (grasp_choice.hpp, docs/handover.md "Approach").
+  GraspChoiceParameters grasp_choice;
 
   /// Mean tool speed of a reaching trajectory [m/s] and its shortest duration [s] (presenting,
   /// and reaching for the object when the approach is not shaped).
