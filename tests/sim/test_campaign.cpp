@@ -290,9 +290,9 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
 // Two `workspace` offers (seed 1) whose rod struck the back of the hand with the approach-cone rule
 // alone: workspace-0622, to the robot's left (0.30 m from the base's axis, 0.37 m high), and
 // workspace-0908, 0.22 m from the base's axis and 0.90 m high. From the ready pose the rule's
-// grasp needed joint 7 past its upper limit; the grasp choice (docs/handover.md, "Approach")
-// takes the hand turned by π about its approach axis and the rod is taken without a link or the
-// back of the hand touching it.
+// grasp ran joint 4 into its folded limit (0622) and joint 7 into its upper limit (0908); with the
+// grasp choice (docs/handover.md, "Approach") the rod is taken without a link or the back of the
+// hand touching it.
 TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouchingTheRod) {
   const Protocol p = workspace_protocol(1000, 1);
   CampaignOptions options;
