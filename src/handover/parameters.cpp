@@ -110,9 +110,11 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "grasp.after_contact", grasp.after_contact, 0.0, true, grasp.closing_time,
            "s (and at most grasp.closing_time)");
   in_range(source, "grasp.capture_distance", grasp.capture_distance, 0.0, false, 0.2, "m");
+  in_range(source, "grasp.axial_tolerance", grasp.axial_tolerance, 0.0, true, 0.2, "m");
   in_range(source, "reaching.lost_timeout", object_lost_timeout, 0.0, false, 60.0, "s");
   in_range(source, "reaching.lost_near_distance", object_lost_near_distance, 0.0, true, 2.0, "m");
   in_range(source, "reaching.lost_near_timeout", object_lost_near_timeout, 0.0, false, 60.0, "s");
+  in_range(source, "reaching.lost_near_speed", object_lost_near_speed, 0.0, true, 10.0, "m/s");
   gain("passing.gain_translation", passing.gain_translation);
   gain("passing.gain_rotation", passing.gain_rotation);
   gain("passing.gain_force", passing.gain_force);
@@ -291,7 +293,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"contact_depth", d(p.reach_contact_depth)},
         {"lost_timeout", d(p.object_lost_timeout)},
         {"lost_near_distance", d(p.object_lost_near_distance)},
-        {"lost_near_timeout", d(p.object_lost_near_timeout)}}},
+        {"lost_near_timeout", d(p.object_lost_near_timeout)},
+        {"lost_near_speed", d(p.object_lost_near_speed)}}},
       {"approach",
        {{"shaped", flag(p.approach.shaped)},
         {"far_speed", d(p.approach.far_speed)},
@@ -306,7 +309,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
        {{"anticipate", flag(p.grasp.anticipate)},
         {"closing_time", d(p.grasp.closing_time)},
         {"after_contact", d(p.grasp.after_contact)},
-        {"capture_distance", d(p.grasp.capture_distance)}}},
+        {"capture_distance", d(p.grasp.capture_distance)},
+        {"axial_tolerance", d(p.grasp.axial_tolerance)}}},
       {"passing",
        {{"gain_translation", d(p.passing.gain_translation)},
         {"gain_rotation", d(p.passing.gain_rotation)},

@@ -146,8 +146,9 @@ class HandoverSkill::Impl {
   // Perception.
   LowPass force_filter, moment_filter;
   ToolAcceleration tool_acceleration;
-  LowPass intent_filter;   // tracked position for the intent decisions
-  LowPass tracker_filter;  // tracked position the reach aims at
+  LowPass intent_filter;    // tracked position for the intent decisions
+  LowPass tracker_filter;   // tracked position the reach aims at
+  LowPass object_velocity;  // tracker_filter's rate, low-passed; kept while the object is unseen
   // The anticipated grasp: the hand's closure as the skill's commands drive it (0 open … 1
   // closed, at 1/closing_time per second).
   double closure = 0.0;
@@ -233,7 +234,9 @@ class HandoverSkill::Impl {
   double progress_rate(double tau, double distance) const noexcept;
   void shape_reach(double t, double dt, const expr::Vector3& object,
                    const expr::Vector3& tool) noexcept;
-  double time_to_contact(const expr::Vector3& object, const expr::Vector3& tool,
+  double grasp_offset(const expr::Vector3& grasp, const expr::Vector3& object,
+                      const expr::Vector3& axis) const noexcept;
+  double time_to_contact(const expr::Frame& object, const expr::Vector3& tool,
                          double horizon) const noexcept;
   void start_passing(const expr::Frame& tool, Reason reason, double t) noexcept;
   void plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -279,6 +282,7 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
       moment_filter(p.filter_cutoff),
       intent_filter(p.intent_filter_cutoff),
       tracker_filter(p.tracker_filter_cutoff),
+      object_velocity(kObstacleVelocityCutoff),
       load_monitor(p.release, p.gravity),
       drop_detector(p.drop) {
   params.validate();
@@ -466,6 +470,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   hand_switched_at = -1.0;
   intent_filter.reset();
   tracker_filter.reset();
+  object_velocity.reset();
   drop_detector.reset();
   entering.reset();
   leaving.reset();
@@ -595,14 +600,26 @@ void HandoverSkill::Impl::shape_reach(double t, double dt, const expr::Vector3& 
   controller->set_input(reach_duration, duration);
 }
 
-// The predicted time until the palm reaches the object — the tool within capture_distance of it
-// [s] (at most a little beyond `horizon`): the set point's progress integrated as shape_reach()
-// drives it (near the person the proximity limit binds), in steps of kPredictionStep, with the
-// tool's present lag behind it (a tool held back by the avoidance rows or a joint limit lags its
-// set point, and arrives later).
-double HandoverSkill::Impl::time_to_contact(const expr::Vector3& object, const expr::Vector3& tool,
+// How far the grasp centre `grasp` is from taking the rod whose tracked grasp point is `object`
+// and axis `axis` (unit, in {w}): its distance to the axis, with the offset along the axis counted
+// only beyond grasp.axial_tolerance [m].
+double HandoverSkill::Impl::grasp_offset(const expr::Vector3& grasp, const expr::Vector3& object,
+                                         const expr::Vector3& axis) const noexcept {
+  const expr::Vector3 r = grasp - object;
+  const double along = r.dot(axis);
+  const double beyond = std::max(std::abs(along) - params.grasp.axial_tolerance, 0.0);
+  return std::hypot((r - along * axis).norm(), beyond);
+}
+
+// The predicted time until the palm reaches the object — the tool within capture_distance of its
+// axis (grasp_offset()) [s] (at most a little beyond `horizon`): the set point's progress
+// integrated as shape_reach() drives it (near the person the proximity limit binds), in steps of
+// kPredictionStep, with the tool's present lag behind it (a tool held back by the avoidance rows or
+// a joint limit lags its set point, and arrives later).
+double HandoverSkill::Impl::time_to_contact(const expr::Frame& object, const expr::Vector3& tool,
                                             double horizon) const noexcept {
-  if ((tool - object).norm() <= params.grasp.capture_distance) return 0.0;
+  const expr::Vector3 axis = object.R.col(2);
+  if (grasp_offset(tool, object.p, axis) <= params.grasp.capture_distance) return 0.0;
   // The tool's lag behind the set point: it keeps it while the set point moves, and it decays at
   // the reaching gain once the set point has stopped.
   const expr::Vector3 lag = tool - setpoint(reach_tau);
@@ -610,10 +627,11 @@ double HandoverSkill::Impl::time_to_contact(const expr::Vector3& object, const e
   double tau = reach_tau, elapsed = 0.0, share = 1.0;
   for (;;) {
     const expr::Vector3 p = setpoint(tau);
-    const double d = (p + share * lag - object).norm();
-    if (d <= params.grasp.capture_distance) break;
+    const expr::Vector3 at = p + share * lag;
+    if (grasp_offset(at, object.p, axis) <= params.grasp.capture_distance) break;
     if (elapsed > horizon) return horizon + kPredictionStep;
-    const double limiting = std::min(d, (p - object).norm());  // as shape_reach() takes it
+    // The proximity limit's distance, as shape_reach() takes it.
+    const double limiting = std::min((at - object.p).norm(), (p - object.p).norm());
     tau = std::min(tau + progress_rate(tau, limiting) * kPredictionStep, 1.0);
     if (tau >= 1.0) share *= decay;
     elapsed += kPredictionStep;
@@ -764,7 +782,14 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   if (seen) {
     if (!intent_filter.primed()) watch_since = t;
     intent_filter.update(in.object.pose.p, t - last_seen);
+    const bool aimed = tracker_filter.primed();
+    const expr::Vector3 aimed_at = tracker_filter.value();
     tracker_filter.update(in.object.pose.p, t - last_seen);
+    if (aimed && t > last_seen) {
+      object_velocity.update((tracker_filter.value() - aimed_at) / (t - last_seen), t - last_seen);
+    } else {
+      object_velocity.reset(expr::Vector3::Zero());
+    }
     last_seen = t;
   }
   drop_detector.update(t, in.object.pose.p, seen);
@@ -867,7 +892,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       // after_contact of its last change; within contact_distance it closes on the object.
       if (params.grasp.anticipate && tracked && in.hand != HandState::closed) {
         const GraspParameters& g = params.grasp;
-        const double distance = (tool.p - aim.p).norm();
+        const double distance = grasp_offset(tool.p, aim.p, aim.R.col(2));
         const double remaining = (1.0 - closure) * g.closing_time;
         const double horizon = remaining + g.after_contact;
         HandCommand command = output.hand;
@@ -877,8 +902,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
                    (remaining <= 0.5 * g.after_contact && distance > g.capture_distance)) {
           command = HandCommand::open;
         } else if (t - hand_switched_at >= g.after_contact) {
-          const double early =
-              remaining - g.after_contact - time_to_contact(aim.p, tool.p, horizon);
+          const double early = remaining - g.after_contact - time_to_contact(aim, tool.p, horizon);
           if (output.hand == HandCommand::close && early < -2.0 * g.after_contact) {
             command = HandCommand::open;
           } else if (output.hand == HandCommand::open &&
@@ -892,7 +916,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         }
       }
       const bool touching = contact_norm > params.contact_threshold && tracked;
-      const double off_centre = (tool.p - aim.p).norm();
+      const double off_centre = grasp_offset(tool.p, aim.p, aim.R.col(2));
       const bool pressed = pressing.update(touching && off_centre <= params.grasp.capture_distance,
                                            t, params.press_time);
       if (touching && (off_centre <= params.contact_distance || pressed)) {
@@ -909,7 +933,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       } else if (output.hand == HandCommand::close && in.hand == HandState::closed) {
         // Closed ahead of the contact force: on the object if it is within the capture distance
         // of the grasp centre (passing then holds it), else missed: open, and reach again.
-        if (tracked && (tool.p - aim.p).norm() <= params.grasp.capture_distance) {
+        if (tracked && off_centre <= params.grasp.capture_distance) {
           start_passing(tool, Reason::grasped, t);
         } else {
           go_idle(Reason::missed_grasp, t, in.q);
@@ -918,11 +942,14 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       } else if (leaving.update(outside, t, params.intent_leave_time)) {
         go_idle(Reason::object_left_workspace, t, in.q);
       } else if (!in.object.valid &&
-                 t - last_seen > ((tool.p - aim.p).norm() < params.object_lost_near_distance
-                                      ? params.object_lost_near_timeout
-                                      : params.object_lost_timeout)) {
+                 t - last_seen >
+                     ((tool.p - aim.p).norm() < params.object_lost_near_distance &&
+                              object_velocity.value().norm() <= params.object_lost_near_speed
+                          ? params.object_lost_near_timeout
+                          : params.object_lost_timeout)) {
         // Lost while reaching (occluded by the robot itself, a dropout): still an offer once seen
-        // again, as it was before the loss, not a rod merely held within reach.
+        // again, as it was before the loss, not a rod merely held within reach. Reached for
+        // blind only if it was held still when last seen.
         go_idle(Reason::object_lost, t, in.q);
         seen_outside = true;
       }
@@ -974,7 +1001,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         // The person took the object away (it is not in the hand): open, and start over.
         go_idle(Reason::object_withdrawn, t, in.q);
       } else if (missed.update(holding && tracked &&
-                                   (tool.p - object_at).norm() > params.grasp_check_distance,
+                                   grasp_offset(tool.p, object_at, in.object.pose.R.col(2)) >
+                                       params.grasp_check_distance,
                                t, params.withdraw_time)) {
         // The hand closed beside the object (a held object moves with the hand, within the
         // hand's capture radius of its grasp centre): open, and reach again once it is open; the

@@ -35,7 +35,10 @@ struct PassingImpedance {
 /// to its end (at the latest the passing timeout, 40 s here): the skill's contact force estimate
 /// less s·F_des (the QP's own inputs, SkillOutput) against the true tool position and its velocity
 /// (central differences over ±5 ms). A constant term absorbs the captured target and any bias. The
-/// lift and its probes are off (they change F_des while the person holds on). The drift is slow
+/// lift and its probes are off (they change F_des while the person holds on), and so is the
+/// release test (a tool that never rises min_motion = 5 cm in a window): the drifting person's
+/// load once looked transferred, and the retraction the person resisted ended the phase early.
+/// The drift is slow
 /// because eq. 13–15 describe the controller's law, J q̇ being the velocity it commands: a robot
 /// that lags its command (physics) moves at another velocity, and at 3 s periods that shows as
 /// extra stiffness (docs/physics.md, "The passing impedance").
@@ -47,6 +50,7 @@ inline PassingImpedance passing_impedance(const model::RobotModel& model,
   params.passing_timeout = 40.0;
   params.release.lift_rate = 0.0;
   params.release.probe_lift = 0.0;
+  params.release.min_motion = 0.05;
   TrialSpec spec = load_trial(models / "scenarios" / "giver_hold_forever.yaml");
   Scenario& s = spec.stages.front();
   spec.duration = 50.0;

@@ -131,9 +131,12 @@ TEST(SkillSafety, AOneKilogramRodIsEstimatedWithinTenPercentAndNotReleasedEarly)
 
 TEST(SkillSafety, ARodWithdrawnDuringPassingIsFollowed) {
   // The person withdraws while the hand closes, then offers again: the hand opens, the skill
-  // goes back to idle and reaches again, instead of waiting closed on nothing.
+  // goes back to idle and reaches again, instead of waiting closed on nothing. The hand closing
+  // on contact (the paper's): closing ahead of the contact, it has closed as passing starts.
   TrialSpec spec = offer(2);
-  Trial probe(panda(), spec, parameters());
+  handover::Parameters params = parameters();
+  params.grasp.anticipate = false;
+  Trial probe(panda(), spec, params);
   double contact = -1.0;
   while (probe.step() && contact < 0.0) {
     if (probe.skill().state() == State::passing_receive) contact = probe.time();
@@ -144,7 +147,7 @@ TEST(SkillSafety, ARodWithdrawnDuringPassingIsFollowed) {
   h.reoffer_time = contact + 2.5;
   h.reoffer_position = h.offer_position;
   h.reoffer_orientation = h.offer_orientation;
-  const TrialSummary s = run_trial(panda(), spec, parameters());
+  const TrialSummary s = run_trial(panda(), spec, params);
   EXPECT_TRUE(has(s, State::passing_receive, State::idle, Reason::object_withdrawn));
   const auto withdrawn =
       std::find_if(s.transitions.begin(), s.transitions.end(),

@@ -267,9 +267,17 @@ TEST(Trial, PersonWhoNeverLetsGoIsAPassingTimeoutNeverPulled) {
   EXPECT_NEAR(timeout->t - contact->t, handover::Parameters{}.passing_timeout, 2e-3);
 }
 
-// The time the skill commands the hand to close (enters passing) in `spec`.
+// The skill closing the hand on contact (the paper's; the anticipated grasp closes it during the
+// approach, and there is no closing in contact to let go in).
+handover::Parameters closing_on_contact() {
+  handover::Parameters p = parameters(false);
+  p.grasp.anticipate = false;
+  return p;
+}
+
+// The time the skill commands the hand to close (enters passing) in `spec`, closing on contact.
 double closing_start(const TrialSpec& spec) {
-  const TrialSummary s = run_trial(panda(), spec, parameters(false));
+  const TrialSummary s = run_trial(panda(), spec, closing_on_contact());
   for (const TransitionRecord& tr : s.transitions) {
     if (tr.to == State::passing_receive) return tr.t;
   }
@@ -282,7 +290,7 @@ TEST(Trial, APersonWhoLetsGoDuringTheClosingDropsTheRod) {
   ASSERT_GT(closing, 0.0);
   // Half-way through the hand's 1 s closing: the rod falls out of the closing hand.
   spec.stages.front().human.let_go_time = closing + 0.5;
-  const TrialSummary s = run_trial(panda(), spec, parameters(false));
+  const TrialSummary s = run_trial(panda(), spec, closing_on_contact());
   ASSERT_TRUE(s.failure);
   EXPECT_EQ(s.outcome.kind, FailureKind::dropped) << *s.failure;
   EXPECT_GT(s.outcome.time, closing + 0.5);
@@ -290,7 +298,7 @@ TEST(Trial, APersonWhoLetsGoDuringTheClosingDropsTheRod) {
   EXPECT_EQ(s.failure->rfind("dropped: the rod landed on the table", 0), 0u) << *s.failure;
   // Letting go before the robot's hand is there is the person's drop, not the robot's failure.
   spec.stages.front().human.let_go_time = spec.stages.front().human.start_time + 0.9;
-  const TrialSummary early = run_trial(panda(), spec, parameters(false));
+  const TrialSummary early = run_trial(panda(), spec, closing_on_contact());
   EXPECT_EQ(early.outcome.kind, FailureKind::dropped_by_person) << early.failure.value_or("");
   EXPECT_TRUE(excluded(early.outcome.kind));
 }
@@ -355,8 +363,16 @@ TEST(Trial, PassingHasTheStiffnessOfEquation15InTheWorld) {
   // bias-tared wrench estimate against the true tool pose, averaged over the last second before the
   // timeout. The lift's ramp and its probes (docs/handover.md) change the weight expected while
   // the person holds on, so the pose never settles: they are off here, to measure the passing
-  // phase's stiffness itself.
+  // phase's stiffness itself. The deflection is taken from where passing captured its target,
+  // which is the equilibrium's reference only for a tool at rest there: the hand closing on
+  // contact, as in the paper. With the anticipated grasp passing starts as the hand reports
+  // closed, the tool still moving at about 0.1 m/s, and the settled pose was 0.8 mm off that
+  // reference in z (183 N/m; the wrench estimate's own error on the final approach, −0.01 N,
+  // does not explain it); the per-axis fit below, whose constant term absorbs the reference,
+  // measured eq. 15 with it (170.6 N/m).
   handover::Parameters params = parameters();
+  params.approach.shaped = false;
+  params.grasp.anticipate = false;
   params.release.lift_rate = 0.0;
   params.release.probe_time = 10.0;  // longer than the passing timeout
   Trial trial(panda(), scenario("giver_hold_forever.yaml"), params);
@@ -398,6 +414,13 @@ TEST(Trial, PassingIsTheImpedanceOfEquation15PerAxis) {
   const PassingImpedance fit =
       passing_impedance(panda(), kModels, params, kinematic_world_factory());
   expect_equation15("kinematic", fit, params.passing);
+  // Passing entered as the anticipated grasp closes, the tool still moving.
+  params.approach.shaped = true;
+  params.grasp.anticipate = true;
+  params.grasp.axial_tolerance = 0.03;
+  const PassingImpedance anticipated =
+      passing_impedance(panda(), kModels, params, kinematic_world_factory());
+  expect_equation15("kinematic, anticipated", anticipated, params.passing);
 }
 
 TEST(Trial, GivingHoldsTheHandWhereTheReceiverTookIt) {
@@ -450,11 +473,19 @@ duration: 6.0
 human: {role: giver, offer_position: [0.55, 0.0, 0.40]}
 tracker: {dropout_rate: 0.0, dropouts: [[1.0, 100.0]]}
 )");
-  const TrialSummary s = run_trial(panda(), spec, parameters());
-  EXPECT_FALSE(s.success);
-  ASSERT_TRUE(s.failure);
-  EXPECT_EQ(s.failure->rfind("timeout:", 0), 0u) << *s.failure;
-  EXPECT_FALSE(s.grasped);
+  // Lost at 0.9 m/s, 13 cm short of the offer: not reached for blind, also by the faster shaped
+  // approach (it did, into the person's hand: collision at 1.84 s).
+  handover::Parameters shaped = parameters();
+  shaped.approach.shaped = true;
+  shaped.grasp.anticipate = true;
+  shaped.grasp.axial_tolerance = 0.03;
+  for (const handover::Parameters& params : {parameters(), shaped}) {
+    const TrialSummary s = run_trial(panda(), spec, params);
+    EXPECT_FALSE(s.success);
+    ASSERT_TRUE(s.failure);
+    EXPECT_EQ(s.failure->rfind("timeout:", 0), 0u) << *s.failure;
+    EXPECT_FALSE(s.grasped);
+  }
 }
 
 TEST(Trial, RecordingOffAllocatesNothingPerCycle) {

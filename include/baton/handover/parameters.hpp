@@ -40,10 +40,11 @@ struct Workspace {
 /// point (or the tool, the nearer) to the tracked object. Fast far from the person, slow near
 /// their hand, slower at contact (collaborative-robot practice: ≤ 0.25 m/s near a person's hand).
 struct ApproachParameters {
-  /// Off by default for now (docs/handover.md, "Measured: the handover time per phase": with it
-  /// and grasp.anticipate on, `workspace` gains successes but one more trial ends pulled from the
-  /// person, and tests of the passing rules fail); false: the trajectory's own timing, with the
-  /// standoff's approach time.
+  /// Off by default (docs/handover.md, "Measured: the handover time per phase": with it,
+  /// grasp.anticipate and release.lift_rise 0.016, `workspace` gains 33 successes with the same
+  /// one pulled from the person, but `random` has 5 pulled instead of 1 — heavy rods lifted by
+  /// the load ramp, a palm pushing the rod as the hand closes); false: the trajectory's own
+  /// timing, with the standoff's approach time.
   bool shaped = false;
   double far_speed = 0.95;      ///< anywhere [m/s]
   double near_speed = 0.20;     ///< within near_distance of the object [m/s]
@@ -77,6 +78,17 @@ struct GraspParameters {
   double closing_time = 1.0;       ///< the hand's open → closed time [s]
   double after_contact = 0.1;      ///< the closing is timed to end this long after contact [s]
   double capture_distance = 0.02;  ///< [m] (the soft hand captures a rod within 2 cm)
+  /// The grasp-zone distances while reaching (capture_distance, and the contact_distance and
+  /// press rules of Parameters) are taken to the tracked rod's axis: from the grasp centre to
+  /// the axis, with the offset along the axis from the tracked grasp point counted only beyond
+  /// this [m]. The palm takes a rod anywhere along its length within it (the world's capture is
+  /// decided on the axis); a point distance made a palm pressing a rod 1 cm off its axis, but
+  /// 1.4 cm below the grasp point, count as 2.2 cm away: the hand never closed, and the reach
+  /// pushed the person's hand 2.5 cm (`workspace-0262`, `-0658`, with the anticipated grasp).
+  /// 0 (the default, with the hand closing on contact): the point distance; 0.03 with
+  /// grasp.anticipate (with the hand closing on contact, 0.03 measured `random` 826 successes
+  /// and 2 pulled against 824 and 1).
+  double axial_tolerance = 0.0;
 };
 
 /// The handover skill's parameters (docs/handover.md lists every YAML key); the defaults are the
@@ -111,6 +123,11 @@ struct Parameters {
   /// who took the object away leaves nothing to touch) [m].
   double object_lost_near_distance = 0.25;
   double object_lost_near_timeout = 2.0;  ///< see object_lost_near_distance [s]
+  /// ... only if the object was moving slower than this when last seen (its tracked position,
+  /// low-passed, differenced and low-passed at 5 Hz): a rod lost while the person still brings
+  /// it is not where it was seen, and the blind reach met their hand (the test
+  /// Trial.LostObjectIsATimeout: lost at 0.9 m/s, 13 cm short of the offer) [m/s].
+  double object_lost_near_speed = 0.1;
 
   double contact_threshold = 1.0;       ///< filtered contact force that starts passing [N] (§4.2)
   double release_threshold = 2.0;       ///< hand closed and force below → retract [N] (§4.2)

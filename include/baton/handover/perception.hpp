@@ -123,7 +123,11 @@ struct ReleaseParameters {
   /// 200–800 N/m: 1.8 cm up, the robot carries 3.6–14 N of the load. The world counts a rod
   /// moved 2 cm while the person holds it as pulled from them, and the rod overshoots the limit
   /// by about 1 mm (the prediction's lag, the hand's turn): at 1.9 cm 32 of 60 people who hold
-  /// on are pulled, at 1.85 cm none (docs/handover.md, "The lift") [kg/s], [s], [m].
+  /// on are pulled, at 1.85 cm none (docs/handover.md, "The lift") [kg/s], [s], [m]. With the
+  /// anticipated grasp 1.6 cm: closing during the approach, the hand no longer pushes the rod as
+  /// it closes (the closing's spread, counted in the rise, ≈ 0), so the lift itself rose the
+  /// whole 1.8 cm, and the person's own drift (4 mm in `workspace-0027`) made it 2 cm: pulled
+  /// from the person (docs/handover.md, "Measured: the handover time per phase").
   double lift_rate = 0.3;
   double lift_lead = 0.7;    ///< [s]: see lift_rate
   double lift_rise = 0.018;  ///< [m]: see lift_rate
