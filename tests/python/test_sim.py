@@ -34,8 +34,11 @@ def test_parameters_from_a_dict_and_yaml():
 def test_a_trial_from_python_equals_the_clis(tmp_path):
     scenario = SCENARIOS / "giver_default.yaml"
     cli_out = tmp_path / "cli"
-    subprocess.run([str(CLI), "simulate", str(scenario), "--seed", "3", "--out", str(cli_out),
-                    "--no-figures"], check=True, stdout=subprocess.DEVNULL)
+    # Exit status 0: the trial succeeded, 2: it ran and failed (docs/sim.md); either way the
+    # Python trial must equal it.
+    status = subprocess.run([str(CLI), "simulate", str(scenario), "--seed", "3", "--out",
+                             str(cli_out), "--no-figures"], stdout=subprocess.DEVNULL).returncode
+    assert status in (0, 2)
     panda = baton.model.RobotModel.panda()
     spec = baton.sim.load_trial(scenario)
     baton.sim.set_seed(spec, 3)
@@ -47,6 +50,7 @@ def test_a_trial_from_python_equals_the_clis(tmp_path):
     assert filecmp.cmp(csv, cli_out / "trial.csv", shallow=False)
     d = summary.to_dict()
     assert d["success"] == summary.success and d["cycles"] == summary.cycles
+    assert summary.success == (status == 0)
 
     recording = baton.sim.read_recording(str(csv))
     assert list(recording) == baton.sim.csv_columns()

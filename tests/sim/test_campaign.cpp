@@ -270,6 +270,9 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
   // The approach-cone rule's grasp, which pushed these rods beside the palm (the grasp choice
   // approaches 139 otherwise, and it does not push).
   options.parameters.grasp_choice.enabled = false;
+  // Distances to the grasp point (measured to the rod's axis, grasp.axial_tolerance, offer 139's
+  // rod is within the palm's grasp zone and is grasped on contact).
+  options.parameters.grasp.axial_tolerance = 0.0;
   for (const std::size_t index : {139u, 31u}) {
     const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
     EXPECT_NE(s.outcome.kind, FailureKind::contact_force)
@@ -278,13 +281,7 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
     const auto pushed = std::find_if(s.transitions.begin(), s.transitions.end(), [](const auto& t) {
       return t.reason == handover::Reason::pushed;
     });
-    if (pushed == s.transitions.end()) {
-      // Taken instead: measured to the rod's axis (grasp.axial_tolerance), offer 139's rod is
-      // within the palm's grasp zone and is grasped on contact (the point distance counted it
-      // beside the palm: three pushes, then the time limit).
-      EXPECT_TRUE(s.success) << index << ": neither pushed nor taken: " << s.failure.value_or("");
-      continue;
-    }
+    ASSERT_NE(pushed, s.transitions.end()) << index;
     EXPECT_EQ(pushed->from, handover::State::reaching);
     const auto again = std::find_if(pushed, s.transitions.end(), [](const auto& t) {
       return t.from == handover::State::idle && t.to == handover::State::reaching;

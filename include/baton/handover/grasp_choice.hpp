@@ -71,18 +71,22 @@ struct GraspChoiceParameters {
 
 /// What the choice sees of the offer, in {w} [m].
 struct GraspScene {
-  expr::Frame object;                  ///< the tracked grasp {obj}: z the rod's axis
-  expr::Frame tool;                    ///< the tool {tf} now
-  double depth = 0.0;                  ///< the reach ends this far past the rod's axis [m]
-  double standoff = 0.0;               ///< the pre-grasp point this far before the goal [m]
-  expr::Vector3 rod_a, rod_b;          ///< the rod's axis segment [m]
-  double rod_radius = 0.0;             ///< [m]
-  expr::Vector3 hand_a, hand_b;        ///< the person's hand region (a segment) [m]
-  double hand_radius = 0.0;            ///< [m]
-  bool forearm = false;                ///< the forearm is tracked
-  expr::Vector3 forearm_a, forearm_b;  ///< its segment [m]
-  double forearm_radius = 0.0;         ///< [m]
-  bool person_direction = false;       ///< `towards_person` is known
+  expr::Frame object;     ///< the tracked grasp {obj}: z the rod's axis
+  expr::Frame tool;       ///< the tool {tf} now
+  double depth = 0.0;     ///< the reach ends this far past the rod's axis [m]
+  double standoff = 0.0;  ///< the pre-grasp point this far before the goal [m]
+  expr::Vector3 rod_a = expr::Vector3::Zero();  ///< the rod's axis segment: one end [m]
+  expr::Vector3 rod_b = expr::Vector3::Zero();  ///< the other end [m]
+  double rod_radius = 0.0;                      ///< [m]
+  expr::Vector3 hand_a =
+      expr::Vector3::Zero();  ///< the person's hand region (a segment): one end [m]
+  expr::Vector3 hand_b = expr::Vector3::Zero();          ///< the other end [m]
+  double hand_radius = 0.0;                              ///< [m]
+  bool forearm = false;                                  ///< the forearm is tracked
+  expr::Vector3 forearm_a = expr::Vector3::Zero();       ///< the forearm's segment: the wrist [m]
+  expr::Vector3 forearm_b = expr::Vector3::Zero();       ///< the elbow [m]
+  double forearm_radius = 0.0;                           ///< [m]
+  bool person_direction = false;                         ///< `towards_person` is known
   expr::Vector3 towards_person = expr::Vector3::Zero();  ///< a point on the person's side [m]
   /// A member the caller prefers (the approach-cone rule's): evaluated besides the sampled ones.
   expr::Matrix3 preferred = expr::Matrix3::Identity();
@@ -106,6 +110,7 @@ struct GraspCandidate {
 /// Chooses the grasp by the cost above, with hysteresis.
 class GraspChooser {
  public:
+  /// The most joints a robot may have (the solver's fixed-size storage).
   static constexpr int kMaxJoints = 12;
   /// `robot` must outlive the chooser; `tool_link` is {tf}'s link index. Throws baton::Error for a
   /// robot of more than kMaxJoints joints or a parameter out of range.
@@ -132,6 +137,7 @@ class GraspChooser {
   const GraspCandidate& chosen() const noexcept { return chosen_; }
   /// The candidates of the last evaluation.
   const std::vector<GraspCandidate>& candidates() const noexcept { return candidates_; }
+  /// The parameters it was built with.
   const GraspChoiceParameters& parameters() const noexcept { return p_; }
 
  private:
