@@ -9,6 +9,7 @@
 #include "baton/handover/grasp_choice.hpp"
 #include "baton/handover/parameters.hpp"
 #include "baton/handover/phases.hpp"
+#include "handover/offer_scene.hpp"
 #include "support/allocation_counter.hpp"
 
 namespace baton::handover {
@@ -19,36 +20,6 @@ using expr::Matrix3;
 using expr::Vector3;
 
 const std::filesystem::path kModels = std::filesystem::path(BATON_SOURCE_DIR) / "models";
-
-// An offer at `p` with the rod's axis `axis`, the person's hand at its held end, the person
-// beyond the offer from the base; the robot at q.
-GraspScene scene(const model::RobotModel& panda, const Eigen::VectorXd& q, const Vector3& p,
-                 Vector3 axis) {
-  const Parameters params;
-  const AvoidanceParameters& a = params.avoidance;
-  axis.normalize();
-  GraspScene s;
-  const Vector3 radial = Vector3(p.x(), p.y(), 0.0).normalized();
-  const Vector3 x = (radial - axis * axis.dot(radial)).normalized();
-  s.object.R.col(0) = x;
-  s.object.R.col(1) = axis.cross(x);
-  s.object.R.col(2) = axis;
-  s.object.p = p;
-  s.tool = panda.link_pose("panda_grasp_centre", q);
-  s.depth = params.reach_contact_depth;
-  s.standoff = params.reaching.standoff;
-  s.rod_a = p - a.grip_far * axis;
-  s.rod_b = p + a.rod_top * axis;
-  s.rod_radius = a.rod_radius;
-  s.hand_a = p - a.grip_near * axis;
-  s.hand_b = p - a.grip_far * axis;
-  s.hand_radius = a.person_hand_radius;
-  s.person_direction = true;
-  s.towards_person = p + Vector3(p.x(), p.y(), 0.0);
-  s.preferred = closest_symmetric_rotation(s.object.R, s.tool.R, Vector3(p - s.tool.p),
-                                           params.reaching.approach_cone);
-  return s;
-}
 
 const Vector3 kHigh(0.1911, 0.1059, 0.9026);  // workspace-0908 (seed 1): 0.22 m from the axis
 const Vector3 kHighAxis(0.6881, 0.0526, 0.7237);
@@ -74,7 +45,7 @@ TEST(GraspChoice, TheFlippedHandIsChosenWhenTheOtherIsAtAJointLimit) {
   const Chooser f;
   GraspChooser chooser = f.make();
   const double upper = f.panda.position_upper()[6];
-  chooser.choose(scene(f.panda, f.q, kHigh, kHighAxis), f.q);
+  chooser.choose(offer_scene(f.panda, f.q, kHigh, kHighAxis), f.q);
   const GraspCandidate& old = old_choice(chooser);
   ASSERT_FALSE(old.flipped);
   EXPECT_GT(old.last_joint, upper - Parameters{}.grasp_choice.limit_margin)
@@ -89,7 +60,7 @@ TEST(GraspChoice, TheFlippedHandIsChosenWhenTheOtherIsAtAJointLimit) {
   EXPECT_TRUE(twin.flipped);
   EXPECT_NEAR(std::abs(twin.last_joint - old.last_joint), std::numbers::pi, 1e-9);
   // The goal rotation: the rod's axis along −z of {tf}, the approach normal to it.
-  const Matrix3 R = chooser.goal_rotation(scene(f.panda, f.q, kHigh, kHighAxis).object.R);
+  const Matrix3 R = chooser.goal_rotation(offer_scene(f.panda, f.q, kHigh, kHighAxis).object.R);
   EXPECT_NEAR(R.col(2).dot(kHighAxis.normalized()), -1.0, 1e-9);
   EXPECT_NEAR(R.col(0).dot(kHighAxis.normalized()), 0.0, 1e-9);
 }
@@ -99,7 +70,7 @@ TEST(GraspChoice, ANominalOfferKeepsTheApproachConeRulesGrasp) {
   // limits and costs least within the hysteresis of the best.
   const Chooser f;
   GraspChooser chooser = f.make();
-  const GraspScene s = scene(f.panda, f.q, Vector3(0.55, 0.0, 0.40), Vector3::UnitZ());
+  const GraspScene s = offer_scene(f.panda, f.q, Vector3(0.55, 0.0, 0.40), Vector3::UnitZ());
   chooser.choose(s, f.q);
   const GraspCandidate& old = old_choice(chooser);
   EXPECT_DOUBLE_EQ(old.limit, 0.0);
@@ -111,8 +82,8 @@ TEST(GraspChoice, ANominalOfferKeepsTheApproachConeRulesGrasp) {
 TEST(GraspChoice, HysteresisKeepsTheChoiceUntilAnotherIsMuchCheaper) {
   const Chooser f;
   GraspChoiceParameters p;
-  const GraspScene nominal = scene(f.panda, f.q, Vector3(0.55, 0.0, 0.40), Vector3::UnitZ());
-  const GraspScene high = scene(f.panda, f.q, kHigh, kHighAxis);
+  const GraspScene nominal = offer_scene(f.panda, f.q, Vector3(0.55, 0.0, 0.40), Vector3::UnitZ());
+  const GraspScene high = offer_scene(f.panda, f.q, kHigh, kHighAxis);
   // Evaluated again on the same offer, the choice stays (no chatter).
   GraspChooser chooser = f.make(p);
   EXPECT_TRUE(chooser.choose(nominal, f.q));
@@ -140,7 +111,7 @@ TEST(GraspChoice, HysteresisKeepsTheChoiceUntilAnotherIsMuchCheaper) {
 TEST(GraspChoice, EvaluatingAllocatesNothing) {
   const Chooser f;
   GraspChooser chooser = f.make();
-  const GraspScene s = scene(f.panda, f.q, kHigh, kHighAxis);
+  const GraspScene s = offer_scene(f.panda, f.q, kHigh, kHighAxis);
   chooser.choose(s, f.q);
   baton::testing::AllocationCounter counter;
   chooser.choose(s, f.q);
