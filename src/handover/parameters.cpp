@@ -95,6 +95,11 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "reaching.min_duration", reach_min_duration, 0.0, false, 60.0, "s");
   in_range(source, "reaching.approach_speed", reach_approach_speed, 0.0, false, 1.0, "m/s");
   in_range(source, "reaching.contact_depth", reach_contact_depth, 0.0, true, 0.05, "m");
+  in_range(source, "reaching.search_time", reach_search.time, 0.0, true, 60.0, "s");
+  in_range(source, "reaching.search_speed", reach_search.speed, 0.0, true, 0.1, "m/s");
+  in_range(source, "reaching.search_depth", reach_search.depth, 0.0, true, 0.1, "m");
+  in_range(source, "reaching.slide_speed", reach_search.slide_speed, 0.0, true, 0.1, "m/s");
+  in_range(source, "reaching.slide_length", reach_search.slide_length, 0.0, true, 0.2, "m");
   in_range(source, "approach.far_speed", approach.far_speed, 0.0, false, 2.0, "m/s");
   in_range(source, "approach.near_speed", approach.near_speed, 0.0, false, approach.far_speed,
            "m/s (and at most approach.far_speed)");
@@ -301,6 +306,11 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"min_duration", d(p.reach_min_duration)},
         {"approach_speed", d(p.reach_approach_speed)},
         {"contact_depth", d(p.reach_contact_depth)},
+        {"search_time", d(p.reach_search.time)},
+        {"search_speed", d(p.reach_search.speed)},
+        {"search_depth", d(p.reach_search.depth)},
+        {"slide_speed", d(p.reach_search.slide_speed)},
+        {"slide_length", d(p.reach_search.slide_length)},
         {"lost_timeout", d(p.object_lost_timeout)},
         {"lost_near_distance", d(p.object_lost_near_distance)},
         {"lost_near_timeout", d(p.object_lost_near_timeout)},

@@ -93,6 +93,10 @@ constexpr double kNoPreference = std::numbers::pi;  // approach cone of a presen
 // Low-pass cut-off of the tracked obstacles' velocities (the avoidance rows' feed-forward) [Hz].
 constexpr double kObstacleVelocityCutoff = 5.0;
 constexpr double kPredictionStep = 0.005;  // [s] of the time-to-contact prediction
+// A reach at its goal within this (plus the search's own lag) may search deeper [m].
+constexpr double kSearchSettled = 0.003;
+// A robot–person row within this of its distance kept holds the reach back [m].
+constexpr double kBindingMargin = 0.002;
 // The grasp is not re-chosen within the standoff plus this of the rod (the final approach) [m].
 constexpr double kRechooseDistance = 0.05;
 
@@ -144,6 +148,7 @@ class HandoverSkill::Impl {
   std::array<expr::Vector3, 4> arm_previous{};
   bool arm_primed = false, rod_primed = false;
   std::vector<int> person_hand_rows, person_forearm_rows, rod_rows;  // constraint indices
+  std::vector<int> person_distance_rows;  // the rows of person_hand_rows and person_forearm_rows
   bool person_hand_on = true, person_forearm_on = true, rod_on = true;
 
   // Perception.
@@ -158,7 +163,7 @@ class HandoverSkill::Impl {
   double hand_switched_at = -1.0;  // when the anticipated grasp last changed the command [s]
   LoadMonitor load_monitor;
   DropDetector drop_detector;
-  Sustained entering, leaving, withdrawn, steady, missed, pushing, pressing;
+  Sustained entering, leaving, withdrawn, steady, missed, pushing, pressing, stalled;
 
   // State.
   State state = State::idle;
@@ -212,6 +217,10 @@ class HandoverSkill::Impl {
   // progress τ ∈ [0, 1] along it and its rate [1/s], the nominal duration [s].
   expr::Frame reach_from, reach_to;
   double reach_tau = 0.0, reach_rate = 1.0, reach_nominal = 1.0;
+  // A stalled reach's search (reaching.search_*, slide_*): the goal this much deeper along the
+  // approach than contact_depth, and the grasp point this far along the rod's axis (+z of {obj},
+  // away from the held end) from the tracked one [m].
+  double reach_search = 0.0, grasp_slide = 0.0;
   bool reach_shaped = false;
   expr::Vector3 reach_direction = expr::Vector3::Zero();  // preferred approach [m], in {w}
   double reach_cone = 0.0;                                // [rad]
@@ -242,6 +251,7 @@ class HandoverSkill::Impl {
                    const expr::Vector3& tool) noexcept;
   double grasp_offset(const expr::Vector3& grasp, const expr::Vector3& object,
                       const expr::Vector3& axis) const noexcept;
+  bool person_rows_binding() const noexcept;
   double time_to_contact(const expr::Frame& object, const expr::Vector3& tool,
                          double horizon) const noexcept;
   void start_passing(const expr::Frame& tool, Reason reason, double t) noexcept;
@@ -316,10 +326,14 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
     avoid_hand_b = controller->input_vector(AvoidanceInputs::hand_b);
     avoid_forearm_a = controller->input_vector(AvoidanceInputs::forearm_a);
     avoid_forearm_b = controller->input_vector(AvoidanceInputs::forearm_b);
-    for (const std::string& name : avoidance.person_hand)
+    for (const std::string& name : avoidance.person_hand) {
       person_hand_rows.push_back(controller->constraint(name));
-    for (const std::string& name : avoidance.person_forearm)
+      person_distance_rows.push_back(controller->row(name));
+    }
+    for (const std::string& name : avoidance.person_forearm) {
       person_forearm_rows.push_back(controller->constraint(name));
+      person_distance_rows.push_back(controller->row(name));
+    }
     avoid_rod_a = controller->input_vector(AvoidanceInputs::rod_a);
     avoid_rod_b = controller->input_vector(AvoidanceInputs::rod_b);
     const char* points[] = {AvoidanceInputs::hand_a,    AvoidanceInputs::hand_b,
@@ -594,6 +608,8 @@ void HandoverSkill::Impl::plan_reach(double t, const expr::Frame& tool, const ex
   reach_to = goal;
   reach_shaped = shaped;
   reach_tau = 0.0;
+  reach_search = grasp_slide = 0.0;
+  stalled.reset();
   // Shaped, the proximity limit replaces the standoff's approach time (shape_reach()).
   reach_nominal =
       shaped ? std::max(params.approach.min_duration, distance / params.approach.mean_speed)
@@ -668,6 +684,20 @@ double HandoverSkill::Impl::grasp_offset(const expr::Vector3& grasp, const expr:
   const double along = r.dot(axis);
   const double beyond = std::max(std::abs(along) - params.grasp.axial_tolerance, 0.0);
   return std::hypot((r - along * axis).norm(), beyond);
+}
+
+// Whether a robot–person distance row held the last cycle's motion at its distance kept: taking
+// part, within kBindingMargin of avoidance.safe_distance.
+bool HandoverSkill::Impl::person_rows_binding() const noexcept {
+  const control::Diagnostics& d = controller->diagnostics();
+  if (d.error.empty()) return false;
+  for (const int row : person_distance_rows) {
+    const auto i = static_cast<std::size_t>(row);
+    if (d.row_active[i] && d.error[i] <= params.avoidance.safe_distance + kBindingMargin) {
+      return true;
+    }
+  }
+  return false;
 }
 
 // The predicted time until the palm reaches the object — the tool within capture_distance of its
@@ -808,6 +838,8 @@ void HandoverSkill::Impl::go_idle(Reason reason, double t,
   entering.reset();
   pushing.reset();
   pressing.reset();
+  stalled.reset();
+  reach_search = grasp_slide = 0.0;
   seen_outside = false;
   anchored = false;
   watch_since = t;
@@ -939,10 +971,31 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone,
                    params.approach.shaped);
       }
+      // A stalled reach searches (the trajectory at its end, no contact felt, for search_time):
+      // held back by a person row (the grasp too close to the person's hand for the distance
+      // kept), the grasp point slides along the rod away from the held end; at its goal without
+      // touching (the tracker's calibration error puts the rod beyond it), the goal goes deeper.
+      const bool blocked = person_rows_binding();
+      const double settled =
+          kSearchSettled +
+          (reach_search > 0.0 ? params.reach_search.speed / params.reaching.gain_translation : 0.0);
+      const bool at_goal = (tool.p - reach_to.p).norm() <= settled;
+      if (stalled.update(seen && reach_tau >= 1.0 && contact_norm <= params.contact_threshold &&
+                             (blocked || at_goal),
+                         t, params.reach_search.time)) {
+        if (blocked) {
+          grasp_slide = std::min(grasp_slide + params.reach_search.slide_speed * dt,
+                                 params.reach_search.slide_length);
+        } else {
+          reach_search =
+              std::min(reach_search + params.reach_search.speed * dt, params.reach_search.depth);
+        }
+      }
+      const expr::Frame grasp_at{aim.R, aim.p + grasp_slide * aim.R.col(2)};
       if (seen) {
         // Re-planned whenever the object moves: the trajectory's end follows the measured pose;
         // its start and timing stay, so the set point moves continuously.
-        reach_to = reach_goal_for(aim, params.reach_contact_depth);
+        reach_to = reach_goal_for(grasp_at, params.reach_contact_depth + reach_search);
         controller->set_input(reach_goal, reach_to);
         controller->set_input(reach_object, aim.R);
       }
@@ -962,7 +1015,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       // after_contact of its last change; within contact_distance it closes on the object.
       if (params.grasp.anticipate && tracked && in.hand != HandState::closed) {
         const GraspParameters& g = params.grasp;
-        const double distance = grasp_offset(tool.p, aim.p, aim.R.col(2));
+        const double distance = grasp_offset(tool.p, grasp_at.p, aim.R.col(2));
         const double remaining = (1.0 - closure) * g.closing_time;
         const double horizon = remaining + g.after_contact;
         HandCommand command = output.hand;
@@ -972,7 +1025,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
                    (remaining <= 0.5 * g.after_contact && distance > g.capture_distance)) {
           command = HandCommand::open;
         } else if (t - hand_switched_at >= g.after_contact) {
-          const double early = remaining - g.after_contact - time_to_contact(aim, tool.p, horizon);
+          const double early =
+              remaining - g.after_contact - time_to_contact(grasp_at, tool.p, horizon);
           if (output.hand == HandCommand::close && early < -2.0 * g.after_contact) {
             command = HandCommand::open;
           } else if (output.hand == HandCommand::open &&
@@ -986,7 +1040,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         }
       }
       const bool touching = contact_norm > params.contact_threshold && tracked;
-      const double off_centre = grasp_offset(tool.p, aim.p, aim.R.col(2));
+      const double off_centre = grasp_offset(tool.p, grasp_at.p, aim.R.col(2));
       const bool pressed = pressing.update(touching && off_centre <= params.grasp.capture_distance,
                                            t, params.press_time);
       if (touching && (off_centre <= params.contact_distance || pressed)) {
@@ -1070,10 +1124,13 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
                                   t, params.withdraw_time)) {
         // The person took the object away (it is not in the hand): open, and start over.
         go_idle(Reason::object_withdrawn, t, in.q);
-      } else if (missed.update(holding && tracked &&
-                                   grasp_offset(tool.p, object_at, in.object.pose.R.col(2)) >
-                                       params.grasp_check_distance,
-                               t, params.withdraw_time)) {
+      } else if (missed.update(
+                     holding && tracked &&
+                         grasp_offset(
+                             tool.p,
+                             expr::Vector3(object_at + grasp_slide * in.object.pose.R.col(2)),
+                             in.object.pose.R.col(2)) > params.grasp_check_distance,
+                     t, params.withdraw_time)) {
         // The hand closed beside the object (a held object moves with the hand, within the
         // hand's capture radius of its grasp centre): open, and reach again once it is open; the
         // object is still offered.

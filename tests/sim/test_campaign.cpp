@@ -313,6 +313,29 @@ TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouch
   }
 }
 
+// `workspace` offers (seed 1) whose reach stalled without a contact until the trial's end: at
+// its goal with the rod up to 1 cm beyond it (the tracker's calibration error; workspace-0280,
+// -0704), or held back by the person's hand row 1.3–3 cm short of the grasp, which lay 9–11 cm
+// above the person's grip (-0842, -0844). The stalled reach now searches deeper, or slides the
+// grasp along the rod away from the held end.
+TEST(Campaign, AStalledReachSearchesDeeperOrAlongTheRodAwayFromThePersonsHand) {
+  const Protocol p = workspace_protocol(1000, 1);
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  CampaignOptions old = options;
+  old.parameters.reach_search.speed = 0.0;
+  old.parameters.reach_search.slide_speed = 0.0;
+  for (const std::size_t index : {279u, 703u, 841u, 843u}) {
+    const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
+    EXPECT_TRUE(s.success) << index << ": " << s.failure.value_or("");
+    EXPECT_TRUE(s.collisions.empty()) << index;
+    const TrialSummary o = rerun_trial(panda(), p, index, old, nullptr);
+    EXPECT_EQ(o.failure.value_or("").rfind("timeout: still reaching", 0), 0u)
+        << index << " (no search): " << o.failure.value_or("");
+  }
+}
+
 // Four `workspace` offers (seed 1) of heavy rods held by soft arms whose person the lift pulled:
 // the hand turned with the person's pull (the passing admittance's moment), and the person's
 // grip, 10–18 cm below the grasp, swung 2 cm from where their arm held it while the hand itself

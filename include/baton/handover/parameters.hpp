@@ -118,7 +118,21 @@ struct Parameters {
   /// The reach ends this far past the rod's axis along the approach direction (x of {tf}) [m], so
   /// the palm presses on the offered rod and the contact threshold is crossed at once.
   double reach_contact_depth = 0.01;
-  double retract_speed = 0.6;         ///< mean speed of the fastest joint when retracting [rad/s]
+  /// A reach that has stalled — its trajectory at its end, no contact felt (contact_threshold),
+  /// for `time` — searches: held back by a robot–person distance row at its distance kept (the
+  /// grasp too close to the person's hand), the grasp point slides along the rod's axis away from
+  /// the held end (+z of {obj}) at `slide_speed`, up to `slide_length`; at its goal without
+  /// touching (the tracker's calibration error puts the rod up to 2 cm beyond it), the goal goes
+  /// deeper along the approach at `speed`, up to `depth` beyond contact_depth.
+  struct ReachSearch {
+    double time = 0.3;           ///< [s]
+    double speed = 0.02;         ///< [m/s]
+    double depth = 0.03;         ///< [m]
+    double slide_speed = 0.03;   ///< [m/s]
+    double slide_length = 0.03;  ///< [m]: the shortest rod's free end above its grasp is 5.2 cm
+  };
+  ReachSearch reach_search;    ///< a stalled reach's search (YAML reaching.search_*, slide_*)
+  double retract_speed = 0.6;  ///< mean speed of the fastest joint when retracting [rad/s]
   double retract_min_duration = 1.5;  ///< [s]
   double object_lost_timeout = 0.5;   ///< tracker silent this long while reaching → idle [s]
   /// Closing in, the robot's own arm and hand hide the object from the tracker: within
