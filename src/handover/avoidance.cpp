@@ -9,7 +9,8 @@ namespace baton::handover {
 namespace {
 
 struct CapsuleExpr {
-  std::string name;  // short link name, "b" for a link's second capsule
+  std::string link;  // the link's name
+  std::string name;  // short link name, "b" for a link's second capsule, "c" its third, ...
   expr::VectorExpr a, b;
   double radius = 0.0;
   double length = 0.0;  // |b − a| [m], fixed in the link
@@ -67,6 +68,11 @@ void AvoidanceParameters::validate(const std::string& source) const {
   in_range(source, "grip_far", grip_far, grip_near, 1.0, "m");
   in_range(source, "rod_top", rod_top, 0.0, 2.0, "m");
   in_range(source, "rod_radius", rod_radius, 0.0, 0.5, "m");
+  if (!std::isfinite(table_height) || table_height < -2.0 || table_height > 2.0) {
+    throw Error(source + ": 'avoidance.table_height' must be in [-2, 2] m (got " +
+                std::to_string(table_height) + ")");
+  }
+  in_range(source, "table_safe_distance", table_safe_distance, 0.0, influence_distance, "m");
 }
 
 AvoidanceConstraints add_avoidance(task::TaskSpec& spec, const AvoidanceParameters& p) {
@@ -84,12 +90,16 @@ AvoidanceConstraints add_avoidance(
   std::vector<std::string> links;  // capsule-carrying links, in model order
   std::vector<int> rank;
   for (const model::Capsule& c : robot.collision_capsules()) {
-    const auto seen = std::find(links.begin(), links.end(), c.link);
-    const bool second = seen != links.end();
-    if (!second) links.push_back(c.link);
+    if (std::find(links.begin(), links.end(), c.link) == links.end()) links.push_back(c.link);
+    // The link's k-th capsule (k ≥ 1) gets the k-th letter after 'a': "link5b", "fingersc".
+    const auto earlier = std::count_if(capsules.begin(), capsules.end(),
+                                       [&](const CapsuleExpr& e) { return e.link == c.link; });
     const expr::FrameExpr pose = robot.pose(c.link);
-    capsules.push_back({short_link_name(c.link) + (second ? "b" : ""), pose * expr::constant(c.a),
-                        pose * expr::constant(c.b), c.radius, (c.b - c.a).norm()});
+    capsules.push_back({c.link,
+                        short_link_name(c.link) +
+                            (earlier > 0 ? std::string(1, static_cast<char>('a' + earlier)) : ""),
+                        pose * expr::constant(c.a), pose * expr::constant(c.b), c.radius,
+                        (c.b - c.a).norm()});
     rank.push_back(static_cast<int>(std::find(links.begin(), links.end(), c.link) - links.begin()));
   }
 
@@ -135,6 +145,29 @@ AvoidanceConstraints add_avoidance(
     out.person_forearm.push_back("avoid." + c.name + ".person_forearm");
     add_pair(spec, out.person_forearm.back(), c, forearm_a, forearm_b, p.person_forearm_radius,
              p.safe_distance, p.influence_distance, p);
+  }
+  // The table: each end of every capsule from link 3 on (the fingers' too) above its top plane,
+  // guarded by the capsule's lowest possible point (its centre less half its length).
+  const bool on_table_links = robot.has_description();
+  for (std::size_t i = 0; p.table && i < capsules.size(); ++i) {
+    if (rank[i] < 3) continue;
+    if (on_table_links) {
+      const auto& on = robot.description().on_table;
+      if (std::find(on.begin(), on.end(), model_capsules[i].link) != on.end()) continue;
+    }
+    const CapsuleExpr& c = capsules[i];
+    const double above = c.radius + p.table_height;
+    task::ConstraintOptions options;
+    options.gain = p.approach_speed / (p.influence_distance - p.table_safe_distance);
+    options.weight = p.weight;
+    options.hard = false;
+    options.guard = expr::z(0.5 * (c.a + c.b)) - (0.5 * c.length + above);
+    options.guard_threshold = p.influence_distance;
+    for (const auto& [end, suffix] : {std::pair{c.a, ".a"}, std::pair{c.b, ".b"}}) {
+      out.table.push_back("avoid." + c.name + ".table" + suffix);
+      spec.add_bounds(out.table.back(), expr::z(end) - above, p.table_safe_distance,
+                      task::kUnbounded, options);
+    }
   }
   // Self-collision.
   for (const auto& [first, second] : self_pairs) {

@@ -385,6 +385,8 @@ Trial::Trial(const model::RobotModel& model, TrialSpec spec, const handover::Par
       throw Error("trial '" + spec_.name + "': every stage must have the first stage's dt");
     }
   }
+  // The simulated robot knows where its table is, as a real set-up's configuration would.
+  params_.avoidance.table_height = spec_.stages.front().world.table_height;
   skill_ = std::make_unique<handover::HandoverSkill>(model_, params_, model_.description().tool,
                                                      spec_.stages.front().dt);
   collisions_.reserve(kCollisionCapacity);

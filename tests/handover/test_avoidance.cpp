@@ -76,8 +76,38 @@ TEST(Avoidance, TheFingersEnvelopeGetsNoRowsAndTheHandKeepsItsOwn) {
   EXPECT_NE(std::find(a.person_hand.begin(), a.person_hand.end(), "avoid.hand.person_hand"),
             a.person_hand.end());
   EXPECT_EQ(std::find(a.rod.begin(), a.rod.end(), "avoid.hand.rod"), a.rod.end());
-  for (const auto& c : with.constraints())
-    EXPECT_EQ(c.name.find("fingers"), std::string::npos);
+  // The fingers are kept above the table only.
+  for (const auto& c : with.constraints()) {
+    if (c.name.find("fingers") == std::string::npos) continue;
+    EXPECT_NE(std::find(a.table.begin(), a.table.end(), c.name), a.table.end()) << c.name;
+  }
+  EXPECT_NE(std::find(a.table.begin(), a.table.end(), "avoid.fingers.table.a"), a.table.end());
+}
+
+// Every capsule from link 3 on has both ends' heights above the table's top as rows (their
+// effect: Campaign.LowOffersAreReachedWithoutTouchingTheTable).
+TEST(Avoidance, TheTableRowsKeepBothEndsOfEveryCapsuleAboveTheTable) {
+  const model::RobotModel panda = model::RobotModel::panda(kModels);
+  task::TaskSpec spec(panda);
+  AvoidanceParameters p;
+  p.table_height = -0.05;
+  const AvoidanceConstraints a = add_avoidance(spec, p);
+  EXPECT_NE(std::find(a.table.begin(), a.table.end(), "avoid.link7.table.b"), a.table.end());
+  EXPECT_NE(std::find(a.table.begin(), a.table.end(), "avoid.hand.table.a"), a.table.end());
+  EXPECT_EQ(std::find(a.table.begin(), a.table.end(), "avoid.link1.table.a"), a.table.end());
+  for (const std::string& name : a.table) {
+    const auto it = std::find_if(spec.constraints().begin(), spec.constraints().end(),
+                                 [&](const task::Constraint& c) { return c.name == name; });
+    ASSERT_NE(it, spec.constraints().end()) << name;
+    EXPECT_EQ(it->form, task::RowForm::bounds) << name;
+    EXPECT_DOUBLE_EQ(spec.rows()[static_cast<std::size_t>(it->first_row)].lower,
+                     p.table_safe_distance)
+        << name;
+  }
+  AvoidanceParameters off = p;
+  off.table = false;
+  task::TaskSpec none(panda);
+  EXPECT_TRUE(add_avoidance(none, off).table.empty());
 }
 
 TEST(Avoidance, TheRowsAreVelocityDampersWithAGuard) {

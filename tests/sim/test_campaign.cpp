@@ -336,6 +336,24 @@ TEST(Campaign, AStalledReachSearchesDeeperOrAlongTheRodAwayFromThePersonsHand) {
   }
 }
 
+// Low `workspace` offers (seed 1) in which link 7 struck the table as the hand reached down for
+// the rod (workspace-0236, -0840): the table's rows keep every capsule's ends above it.
+TEST(Campaign, LowOffersAreReachedWithoutTouchingTheTable) {
+  const Protocol p = workspace_protocol(1000, 1);
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  CampaignOptions old = options;
+  old.parameters.avoidance.table = false;
+  for (const std::size_t index : {235u, 839u}) {
+    const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
+    EXPECT_TRUE(s.collisions.empty()) << index << ": " << s.failure.value_or("");
+    const TrialSummary o = rerun_trial(panda(), p, index, old, nullptr);
+    EXPECT_EQ(o.failure.value_or("").rfind("collision: robot_table", 0), 0u)
+        << index << " (no table rows): " << o.failure.value_or("");
+  }
+}
+
 // Four `workspace` offers (seed 1) of heavy rods held by soft arms whose person the lift pulled:
 // the hand turned with the person's pull (the passing admittance's moment), and the person's
 // grip, 10–18 cm below the grasp, swung 2 cm from where their arm held it while the hand itself

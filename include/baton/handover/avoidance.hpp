@@ -17,13 +17,16 @@
 //   avoid.<link>.person_forearm   person's hand and forearm, capsules given as inputs
 //   avoid.<link>.rod              the same capsules but the hand's against the offered rod (the
 //                                 palm must touch it), from the tracked rod pose
+//   avoid.<link>.table.a, .b      every robot capsule from link 3 on, the fingers' too, against
+//                                 the table's top plane: each end of its segment kept above it
 //   self.<link>.<link>            the self-collision pairs that a reach can bring together
-// The capsules of the robot description's `fingers` (enclosing the fingers) get no rows: see
-// docs/handover.md, "Collision avoidance", for what keeping them from the person measured.
+// The capsules of the robot description's `fingers` (enclosing the fingers) get no person or rod
+// rows, only the table's: see docs/handover.md, "Collision avoidance", for what keeping them from
+// the person measured.
 // <link> is the URDF link name less its robot prefix ("panda_link5" → "link5"); a link's second
-// capsule gets a "b" ("link5b"). The person is known only from the skill's inputs: a tracked arm
-// (RobotState::person_hand, person_wrist, person_elbow) or, without it, the tracked rod's held end
-// (docs/handover.md, "Collision avoidance").
+// capsule gets a "b" ("link5b"), its third a "c". The person is known only from the skill's inputs:
+// a tracked arm (RobotState::person_hand, person_wrist, person_elbow) or, without it, the tracked
+// rod's held end (docs/handover.md, "Collision avoidance").
 
 #include <string>
 #include <utility>
@@ -69,6 +72,11 @@ struct AvoidanceParameters {
   /// grasp, with radius `rod_radius` (the longest and thickest rod the skill expects) [m].
   double rod_top = 0.20;
   double rod_radius = 0.025;  ///< [m]: see rod_top
+  /// Robot–table rows (d_i and ξ as robot–person); off: none.
+  bool table = true;
+  /// The table's top plane z = table_height in {w} [m] (the simulated trials give the world's).
+  double table_height = 0.0;
+  double table_safe_distance = 0.01;  ///< the distance kept above the table's top [m]
 
   /// Throws baton::Error naming the key (`source` the file) for an out-of-range value.
   void validate(const std::string& source) const;
@@ -97,6 +105,7 @@ struct AvoidanceConstraints {
   std::vector<std::string> person_forearm;  ///< robot links vs the person's forearm
   std::vector<std::string> rod;             ///< robot links but the hand vs the rod
   std::vector<std::string> self;            ///< the self-collision pairs
+  std::vector<std::string> table;           ///< robot capsules' ends vs the table's top
 };
 
 /// Adds the avoidance rows for the robot of `spec` (its collision capsules) to `spec`, always
