@@ -31,6 +31,9 @@ namespace {
 
 constexpr double kInf = qp::kUnbounded;
 static_assert(task::kUnbounded == qp::kUnbounded, "one unbounded value across task and qp");
+// A measured position within this relative distance of the commanded-position integral is the
+// same position (round-off of the robot's own integration, FMA or not).
+constexpr double kAnchorRoundOff = 1e-12;
 
 }  // namespace
 
@@ -117,6 +120,10 @@ class Controller::Impl {
   qp::WorkingSet initial;
   // State and diagnostics.
   Eigen::VectorXd box_lo, box_hi, command, features, feature_velocity, x_braking;
+  // The commanded position q_c: the integral of the commands since the last anchoring to the
+  // measured q (NaN: anchor at the next update), and the position the box bounds this cycle.
+  Eigen::VectorXd q_commanded, q_box;
+  int anchored = 0;
   std::vector<double> error, slack;
   std::vector<std::uint8_t> row_active, at_limit;
   std::vector<double> monitor_previous;
@@ -153,6 +160,8 @@ class Controller::Impl {
   Status finish(Status status, int fault_row, const qp::Result* result,
                 std::chrono::steady_clock::time_point start) noexcept;
   void brake() noexcept;
+  void anchor(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+  void advance_commanded() noexcept;
   int source_of(const qp::Fault& fault) const noexcept;
 };
 
@@ -254,6 +263,9 @@ Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
   if (!(settings.mu >= 0.0 && settings.mu <= task::kMaxWeight)) {
     throw Error("controller: mu must be in [0, 1e9]");
   }
+  if (!(settings.anchor_tolerance >= 0.0 && std::isfinite(settings.anchor_tolerance))) {
+    throw Error("controller: anchor_tolerance must be finite and >= 0");
+  }
   if (settings.joint_weights.size() == 0) settings.joint_weights = Eigen::VectorXd::Ones(nq);
   if (settings.joint_weights.size() != nq) {
     throw Error("controller: joint_weights needs " + std::to_string(nq) + " entries (got " +
@@ -313,6 +325,8 @@ Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
   box_hi = Eigen::VectorXd::Zero(nq);
   command = Eigen::VectorXd::Zero(nq);
   x_braking = Eigen::VectorXd::Zero(nq);
+  q_commanded = Eigen::VectorXd::Zero(nq);
+  q_box = Eigen::VectorXd::Zero(nq);
   features = Eigen::VectorXd::Zero(nf);
   feature_velocity = Eigen::VectorXd::Zero(nf);
   error.assign(nr, 0.0);
@@ -411,6 +425,7 @@ void Controller::Impl::reset_state() noexcept {
     features[i] = spec.features()[static_cast<std::size_t>(i)].initial;
   feature_velocity.setZero();
   command.setZero();
+  q_commanded.setConstant(std::numeric_limits<double>::quiet_NaN());
   std::fill(monitor_previous.begin(), monitor_previous.end(),
             std::numeric_limits<double>::quiet_NaN());
   cold_start = true;
@@ -444,8 +459,34 @@ void Controller::Impl::brake() noexcept {
     x_braking[i] = std::clamp(0.0, box_lo[i], box_hi[i]);
   shaper.commit(x_braking);
   command = shaper.previous_velocity();
+  advance_commanded();
   feature_velocity.setZero();
   cold_start = true;
+}
+
+void Controller::Impl::anchor(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  // The box bounds the position the robot integrates the commands into (docs/control.md, "The
+  // commanded position"): the controller's own integral, re-anchored to the measured q where they
+  // differ by more than the tolerance (or after a reset: NaN). A measurement within round-off of
+  // the integral is the integral (a robot that measures its commanded position, e.g. the
+  // kinematic simulation): taken as it is, so that both agree bit for bit.
+  const double tolerance = settings.anchor_tolerance;
+  for (int i = 0; i < nq; ++i) {
+    const double qi = q[i];
+    if (!std::isfinite(qi)) {
+      q_box[i] = qi;  // the box brakes the joint (an invalid measurement)
+      continue;
+    }
+    const double gap = std::abs(q_commanded[i] - qi);
+    if (!(gap <= tolerance)) ++anchored;  // (NaN after a reset)
+    if (!(gap <= tolerance) || gap <= kAnchorRoundOff * (1.0 + std::abs(qi))) q_commanded[i] = qi;
+    q_box[i] = q_commanded[i];
+  }
+}
+
+void Controller::Impl::advance_commanded() noexcept {
+  for (int i = 0; i < nq; ++i)
+    q_commanded[i] += command[i] * settings.dt;
 }
 
 // Evaluates what this cycle needs and nothing else: first the guards (values only) of the rows
@@ -779,6 +820,7 @@ Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, doub
     slack[i] = 0.0;
   }
   num_cycle_rows = 0;
+  anchored = 0;
   fault_input = {};
   fault_joint = -1;
   solves = 0;
@@ -794,7 +836,8 @@ Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, doub
     if (!valid && fault_joint < 0) fault_joint = i;
   }
   // The joint-limit box first: it also gives the braking command if anything below fails.
-  const BoxStatus box_status = shaper.compute_box(q_checked, box_lo, box_hi);
+  anchor(q_checked);
+  const BoxStatus box_status = shaper.compute_box(q_box, box_lo, box_hi);
   if (box_status == BoxStatus::invalid_measurement) fault_input = "q";
   if (fault_input.empty() && !(std::abs(t) <= kMaxInputMagnitude)) fault_input = "t";
   if (fault_input.empty() && num_bad_inputs > 0) {
@@ -868,6 +911,7 @@ Status Controller::Impl::update(const Eigen::Ref<const Eigen::VectorXd>& q, doub
     x_braking[i] = result->x[static_cast<std::size_t>(i)];
   shaper.commit(x_braking);
   command = shaper.previous_velocity();
+  advance_commanded();
   for (int i = 0; i < nf; ++i) {
     feature_velocity[i] = result->x[static_cast<std::size_t>(nq + i)];
     features[i] += feature_velocity[i] * settings.dt;
@@ -897,6 +941,8 @@ Status Controller::Impl::finish(Status status, int fault_row, const qp::Result* 
   d.box_lower = {box_lo.data(), static_cast<std::size_t>(nq)};
   d.box_upper = {box_hi.data(), static_cast<std::size_t>(nq)};
   d.at_limit = at_limit;
+  d.commanded_position = {q_box.data(), static_cast<std::size_t>(nq)};
+  d.anchored_joints = anchored;
   d.events = {events.data(), events.size()};
   d.time_ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start)

@@ -403,6 +403,89 @@ TEST_F(ControllerTest, SettingsAreValidated) {
   ControllerSettings s;
   s.joint_weights = Eigen::VectorXd::Ones(3);
   EXPECT_THROW(Controller(spec, s), Error);
+  EXPECT_THROW(Controller(spec, {.anchor_tolerance = -1e-3}), Error);
+}
+
+// A servoed robot (the physics world, a Panda): the robot integrates the commands into q_d, which
+// the position limits are checked on, while the measured q lags or leads q_d through the servo.
+// Here the measured q is q_d plus a servo error of ±1.5 mrad (more than the 1 mrad margin) at 11–17
+// Hz, zero at the start, as the physics world showed at a joint limit; every joint is driven
+// against a position limit. The box bounds the controller's own integral of its commands, so q_d
+// never leaves [q_min + margin, q_max − margin]; a box on the measured q (anchor_tolerance 0, the
+// controller before the commanded position) lets q_d run past the limits by up to 0.5 mrad.
+TEST_F(ControllerTest, ServoErrorNearTheLimitsNeverTakesTheCommandBeyondThem) {
+  task::TaskSpec spec(panda);
+  const Eigen::VectorXd lo = panda.position_lower(), hi = panda.position_upper();
+  for (int i = 0; i < 7; ++i) {
+    spec.add_target("joint" + std::to_string(i),
+                    panda.joint_variables()[static_cast<std::size_t>(i)], {.gain = 20.0},
+                    i % 2 == 0 ? lo[i] - 0.2 : hi[i] + 0.2);
+  }
+  const double margin = ControllerSettings{}.position_margin;
+  const auto run = [&](double anchor_tolerance, int& violations, double& worst) {
+    Controller controller(spec, {.anchor_tolerance = anchor_tolerance});
+    controller.reset();
+    PandaChecker checker(panda, kDt);
+    Eigen::VectorXd q_d(7), q(7);
+    for (int i = 0; i < 7; ++i)
+      q_d[i] = i % 2 == 0 ? lo[i] + 0.05 : hi[i] - 0.05;
+    violations = 0;
+    worst = 0.0;  // the deepest q_d below q_min + margin or above q_max − margin [rad]
+    for (int step = 0; step < 2000; ++step) {
+      const double t = step * kDt;
+      for (int i = 0; i < 7; ++i)
+        q[i] = q_d[i] + 1.5e-3 * std::sin(2.0 * M_PI * (11.0 + i) * t);
+      ASSERT_EQ(controller.update(q, t), Status::ok) << "step " << step;
+      if (anchor_tolerance > 0.0) {
+        ASSERT_EQ(controller.diagnostics().anchored_joints, step == 0 ? 7 : 0) << "step " << step;
+      }
+      const Eigen::VectorXd v = controller.command();
+      q_d += v * kDt;
+      const std::string violation = checker.check(q_d, v);
+      if (!violation.empty()) ++violations;
+      for (int i = 0; i < 7; ++i)
+        worst = std::max({worst, lo[i] + margin - q_d[i], q_d[i] - (hi[i] - margin)});
+    }
+  };
+  int violations = 0;
+  double worst = 0.0;
+  run(ControllerSettings{}.anchor_tolerance, violations, worst);
+  EXPECT_EQ(violations, 0);
+  EXPECT_LE(worst, 1e-9);
+  run(0.0, violations, worst);
+  EXPECT_GT(violations, 0);
+  EXPECT_GT(worst, margin + 2e-4);
+}
+
+// The commanded position follows a robot that integrates the commands (to round-off), keeps its
+// integral through an offset of the measurement below the tolerance, and re-anchors the joints
+// whose measurement moved beyond it (the robot was moved by other means).
+TEST_F(ControllerTest, CommandedPositionReanchorsBeyondTheTolerance) {
+  task::TaskSpec spec(panda);
+  spec.add_target("position", expr::origin(tool) - expr::input_vector("goal"), {.gain = 2.0});
+  Controller controller(spec);
+  controller.set_input(controller.input_vector("goal"), Vector3(0.5, 0.2, 0.4));
+  const double tolerance = ControllerSettings{}.anchor_tolerance;
+  Eigen::VectorXd q = model::panda_ready_configuration();
+  controller.reset();
+  Eigen::VectorXd integral = q;
+  for (int step = 0; step < 300; ++step) {
+    Eigen::VectorXd measured = q;
+    if (step >= 100) measured[2] += 0.5 * tolerance;  // a steady servo error: not re-anchored
+    if (step == 200) q[4] += 2.0 * tolerance;         // the robot moved by other means
+    if (step >= 200) measured[4] = q[4];
+    ASSERT_EQ(controller.update(measured, step * kDt), Status::ok);
+    const Diagnostics& d = controller.diagnostics();
+    const int expected = step == 0 ? 7 : step == 200 ? 1 : 0;
+    ASSERT_EQ(d.anchored_joints, expected) << "step " << step;
+    if (step == 200) integral[4] = q[4];
+    for (int i = 0; i < 7; ++i) {
+      ASSERT_NEAR(d.commanded_position[static_cast<std::size_t>(i)], integral[i], 1e-12)
+          << "step " << step << " joint " << i;
+    }
+    q += controller.command() * kDt;
+    integral = q;
+  }
 }
 
 }  // namespace

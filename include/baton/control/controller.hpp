@@ -53,6 +53,14 @@ struct ControllerSettings {
   Eigen::VectorXd joint_weights;
   /// Distance kept from the URDF position limits [rad or m].
   double position_margin = 1e-3;
+  /// The joint-limit box bounds the position the robot integrates its commands into (a Panda's
+  /// q_d), which a servoed robot's measured q lags or leads: the controller keeps that integral
+  /// itself, q_c ← q_c + q̇·dt after every command, anchored to the measured q at the first
+  /// update() after a reset and re-anchored, per joint, when |q_c − q| exceeds this [rad or m]
+  /// (the robot did not integrate the commands it was sent: it was moved or restarted without a
+  /// reset). ≥ 0; 0 bounds the measured q itself (right for a robot whose measured position is its
+  /// commanded one). docs/control.md, "The commanded position".
+  double anchor_tolerance = 0.02;
   /// Start each cycle's QP from the last cycle's working set, matched by row identity (a row that
   /// was switched off keeps its state for when it returns). Off: every cycle solves cold.
   bool warm_start = true;
@@ -110,6 +118,13 @@ struct Diagnostics {
   std::span<const double> box_lower;
   std::span<const double> box_upper;       ///< per joint: the upper side [rad/s]
   std::span<const std::uint8_t> at_limit;  ///< per joint: the command sits at a side of the box
+  /// Per joint: the position the box bounded this cycle [rad or m], the controller's integral of
+  /// its commands since it was last anchored to the measured q (ControllerSettings::
+  /// anchor_tolerance); NaN for a joint whose measurement was invalid.
+  std::span<const double> commanded_position;
+  /// Joints re-anchored to the measured q in this cycle (all of them at the first update() after a
+  /// reset).
+  int anchored_joints = 0;
   /// Monitors (indices into TaskSpec::monitors()) that fired in this cycle.
   std::span<const int> events;
   /// Wall time of update() [ns].
