@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -290,6 +291,30 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
   }
 }
 
+// The default skill against the skill with `change` undone on `indices` of `workspace` (1000
+// offers, seed 1): with the default, no collision (and success, if `succeeds`); without it, a
+// failure whose reason starts with `old_failure`.
+void expect_fixed_by(const std::function<void(baton::handover::Parameters&)>& change,
+                     std::initializer_list<std::size_t> indices, bool succeeds,
+                     const std::string& old_failure) {
+  const Protocol p = workspace_protocol(1000, 1);
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  CampaignOptions old = options;
+  change(old.parameters);
+  for (const std::size_t index : indices) {
+    const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
+    if (succeeds) {
+      EXPECT_TRUE(s.success) << index << ": " << s.failure.value_or("");
+    }
+    EXPECT_TRUE(s.collisions.empty()) << index << ": " << s.failure.value_or("");
+    const TrialSummary o = rerun_trial(panda(), p, index, old, nullptr);
+    EXPECT_EQ(o.failure.value_or("").rfind(old_failure, 0), 0u)
+        << index << " (without the change): " << o.failure.value_or("");
+  }
+}
+
 // Two `workspace` offers (seed 1) whose rod struck the back of the hand with the approach-cone rule
 // alone: workspace-0622, to the robot's left (0.30 m from the base's axis, 0.37 m high), and
 // workspace-0908, 0.22 m from the base's axis and 0.90 m high. From the ready pose the rule's
@@ -297,20 +322,8 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
 // grasp choice (docs/handover.md, "Approach") the rod is taken without a link or the back of the
 // hand touching it.
 TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouchingTheRod) {
-  const Protocol p = workspace_protocol(1000, 1);
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
-  CampaignOptions old = options;
-  old.parameters.grasp_choice.enabled = false;
-  for (const std::size_t index : {621u, 907u}) {
-    const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
-    EXPECT_TRUE(s.success) << index << ": " << s.failure.value_or("");
-    EXPECT_TRUE(s.collisions.empty()) << index;
-    const TrialSummary o = rerun_trial(panda(), p, index, old, nullptr);
-    EXPECT_EQ(o.failure.value_or("").rfind("collision: rod_", 0), 0u)
-        << index << " (the old choice): " << o.failure.value_or("");
-  }
+  expect_fixed_by([](baton::handover::Parameters& q) { q.grasp_choice.enabled = false; },
+                  {621u, 907u}, true, "collision: rod_");
 }
 
 // `workspace` offers (seed 1) whose reach stalled without a contact until the trial's end: at
@@ -319,39 +332,19 @@ TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouch
 // above the person's grip (-0842, -0844). The stalled reach now searches deeper, or slides the
 // grasp along the rod away from the held end.
 TEST(Campaign, AStalledReachSearchesDeeperOrAlongTheRodAwayFromThePersonsHand) {
-  const Protocol p = workspace_protocol(1000, 1);
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
-  CampaignOptions old = options;
-  old.parameters.reach_search.speed = 0.0;
-  old.parameters.reach_search.slide_speed = 0.0;
-  for (const std::size_t index : {279u, 703u, 841u, 843u}) {
-    const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
-    EXPECT_TRUE(s.success) << index << ": " << s.failure.value_or("");
-    EXPECT_TRUE(s.collisions.empty()) << index;
-    const TrialSummary o = rerun_trial(panda(), p, index, old, nullptr);
-    EXPECT_EQ(o.failure.value_or("").rfind("timeout: still reaching", 0), 0u)
-        << index << " (no search): " << o.failure.value_or("");
-  }
+  expect_fixed_by(
+      [](baton::handover::Parameters& q) {
+        q.reach_search.speed = 0.0;
+        q.reach_search.slide_speed = 0.0;
+      },
+      {279u, 703u, 841u, 843u}, true, "timeout: still reaching");
 }
 
 // Low `workspace` offers (seed 1) in which link 7 struck the table as the hand reached down for
 // the rod (workspace-0236, -0840): the table's rows keep every capsule's ends above it.
 TEST(Campaign, LowOffersAreReachedWithoutTouchingTheTable) {
-  const Protocol p = workspace_protocol(1000, 1);
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
-  CampaignOptions old = options;
-  old.parameters.avoidance.table = false;
-  for (const std::size_t index : {235u, 839u}) {
-    const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
-    EXPECT_TRUE(s.collisions.empty()) << index << ": " << s.failure.value_or("");
-    const TrialSummary o = rerun_trial(panda(), p, index, old, nullptr);
-    EXPECT_EQ(o.failure.value_or("").rfind("collision: robot_table", 0), 0u)
-        << index << " (no table rows): " << o.failure.value_or("");
-  }
+  expect_fixed_by([](baton::handover::Parameters& q) { q.avoidance.table = false; }, {235u, 839u},
+                  false, "collision: robot_table");
 }
 
 // Four `workspace` offers (seed 1) of heavy rods held by soft arms whose person the lift pulled:
