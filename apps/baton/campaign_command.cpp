@@ -83,6 +83,10 @@ void print_table(const sim::CampaignSummary& s, const sim::Shard& shard) {
                         100.0 * s.success_rate, s.trials - s.excluded, 100.0 * s.success_rate_all));
   print_row("dropped by the person",
             fmt::format("{} (no robot could win them; not counted)", s.excluded));
+  print_row("release asks a pull",
+            fmt::format("{} (people whose release rule no robot meets without pulling; {} failed, "
+                        "counted)",
+                        s.release_needs_pull, s.release_needs_pull_failed));
   print_row("failures", fmt::format("{}", s.trials - s.successes));
   for (const auto& [reason, count] : s.failures_by_reason) {
     fmt::print("    {:>5}  {}\n", count, reason);

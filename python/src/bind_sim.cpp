@@ -340,6 +340,8 @@ void bind_sim(py::module_& m) {
       .def_readonly("success_rate_all", &sim::CampaignSummary::success_rate_all)
       .def_readonly("failures_by_reason", &sim::CampaignSummary::failures_by_reason)
       .def_readonly("failures_by_kind", &sim::CampaignSummary::failures_by_kind)
+      .def_readonly("release_needs_pull", &sim::CampaignSummary::release_needs_pull)
+      .def_readonly("release_needs_pull_failed", &sim::CampaignSummary::release_needs_pull_failed)
       .def(
           "to_json",
           [](const sim::CampaignSummary& s, const sim::Shard& shard) {

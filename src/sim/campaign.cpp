@@ -96,7 +96,8 @@ const std::vector<std::string>& row_columns() {
                                                    "violations_rejected",
                                                    "failed_grasps",
                                                    "collisions",
-                                                   "left_handed"};
+                                                   "left_handed",
+                                                   "hold_forever"};
   static const std::vector<std::string> all = [] {
     std::vector<std::string> c = columns;
     for (const auto& [name, member] : variation_columns())
@@ -219,6 +220,13 @@ Shard parse_shard(std::string_view text) {
   return {k, n};
 }
 
+bool release_needs_pull(const TrialVariation& v) noexcept {
+  if (v.hold_forever || v.let_go_time >= 0.0 || v.stiffness <= 0.0) return false;
+  const double weight = v.rod_mass * kGravity;
+  const double lift = (1.0 - v.release_load_fraction) * weight / v.stiffness;
+  return lift > kPullDistance && weight - v.stiffness * kPullDistance > kPullForce;
+}
+
 TrialVariation variation_of(const Scenario& s) {
   const HumanParams& h = s.human;
   TrialVariation v;
@@ -227,6 +235,7 @@ TrialVariation variation_of(const Scenario& s) {
   v.stand_x = person.stand().x();
   v.stand_y = person.stand().y();
   v.left_handed = h.handedness == Handedness::left;
+  v.hold_forever = h.hold_forever;
   v.release_load_fraction = h.release_load_fraction;
   v.release_confirm_time = h.release_confirm_time;
   v.reaction_delay = h.reaction_delay;
@@ -436,6 +445,10 @@ CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows) 
     s.violations.rejected += r.violations.rejected;
     if (r.violations.total() > 0) ++s.trials_with_violations;
     s.collisions += r.collisions;
+    if (release_needs_pull(r.variation)) {
+      ++s.release_needs_pull;
+      if (!r.success) ++s.release_needs_pull_failed;
+    }
   }
   s.success_rate = s.trials > s.excluded ? static_cast<double>(s.successes) /
                                                static_cast<double>(s.trials - s.excluded)
@@ -508,7 +521,8 @@ std::string rows_csv(std::vector<TrialRow> rows) {
         std::to_string(v.rejected),
         std::to_string(r.failed_grasps),
         std::to_string(r.collisions),
-        r.variation.left_handed ? "1" : "0"};
+        r.variation.left_handed ? "1" : "0",
+        r.variation.hold_forever ? "1" : "0"};
     for (std::size_t c = 0; c < cells.size(); ++c)
       out += (c ? "," : "") + cells[c];
     for (const auto& [name, member] : variation_columns()) {
@@ -628,6 +642,7 @@ std::vector<TrialRow> rows_from_csv(std::string_view csv, std::string_view sourc
     r.failed_grasps = integer();
     r.collisions = integer();
     r.variation.left_handed = flag();
+    r.variation.hold_forever = flag();
     for (const auto& [name, member] : variation_columns())
       r.variation.*member = real();
     rows.push_back(std::move(r));
@@ -652,6 +667,8 @@ std::string campaign_summary_json(const CampaignSummary& s, const Shard& shard) 
   j["excluded_dropped_by_person"] = s.excluded;
   j["success_rate"] = s.success_rate;
   j["success_rate_all_trials"] = s.success_rate_all;
+  j["release_needs_pull"] = {{"trials", s.release_needs_pull},
+                             {"failed", s.release_needs_pull_failed}};
   const auto counts = [](const std::map<std::string, std::size_t>& m) {
     nlohmann::ordered_json o = nlohmann::ordered_json::object();
     for (const auto& [key, count] : m)

@@ -10,7 +10,6 @@
 namespace baton::sim {
 
 namespace {
-constexpr double kGravity = 9.81;
 constexpr double kWeightRamp = 0.3;  // receiver: takes the weight over this time [s]
 
 // Minimum-jerk profile s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ on τ ∈ [0, 1].

@@ -17,7 +17,6 @@ namespace baton::sim {
 
 namespace {
 
-constexpr double kGravity = 9.81;
 constexpr double kHoldForce = 0.2;  // a finger presses the rod with more than this: touching [N]
 constexpr double kDivergedSpeed = 1e3;  // a joint or the rod faster than this: diverged [rad/s]
 // A joint of the robot faster than this many times its velocity limit has run away from the

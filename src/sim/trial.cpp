@@ -19,11 +19,6 @@ namespace {
 constexpr double kNearHand = 0.10;      // "within 10 cm of the person's hand" [m]
 constexpr double kContactSample = 0.1;  // contact counted in the mean above this [N]
 constexpr std::size_t kCollisionCapacity = 256;
-// Pulled from the person (docs/conventions.md §6): while both hold the rod, the robot moved the
-// person's hand this far from where their arm holds it (Truth::human_offset) [m], or retracted,
-// while the person held it with more than this force [N].
-constexpr double kPullDistance = 0.02;
-constexpr double kPullForce = 2.0;
 
 std::string fmt_seconds(double t) {
   char text[32];

@@ -12,7 +12,6 @@
 namespace baton::sim {
 
 namespace {
-constexpr double kGravity = 9.81;
 
 Eigen::VectorXd initial_q(const model::RobotModel& model, const Scenario& s) {
   return s.q0.size() > 0 ? s.q0 : model.description().ready;

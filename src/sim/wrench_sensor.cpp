@@ -6,7 +6,6 @@
 namespace baton::sim {
 
 namespace {
-constexpr double kGravity = 9.81;
 
 Vector3 random_direction(Random& rng) noexcept {
   Vector3 v(rng.gaussian(), rng.gaussian(), rng.gaussian());

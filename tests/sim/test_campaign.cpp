@@ -246,6 +246,50 @@ TEST(Campaign, SummaryByRegionAndExcludedDrops) {
   }
 }
 
+TEST(Campaign, APersonWhoseReleaseAsksALiftBeyondThePullLimitIsCountedStillAFailure) {
+  TrialVariation heavy;  // 1 kg, 200 N/m, lets go at 20 %: 3.9 cm up, 5.8 N at 2 cm
+  heavy.rod_mass = 1.0;
+  heavy.stiffness = 200.0;
+  heavy.release_load_fraction = 0.2;
+  EXPECT_TRUE(release_needs_pull(heavy));
+  TrialVariation v = heavy;
+  v.stiffness = 450.0;  // 1.74 cm up
+  EXPECT_FALSE(release_needs_pull(v));
+  v = heavy;
+  v.rod_mass = 0.5;  // 0.9 N at 2 cm: the world's rule does not count a pull there
+  v.release_load_fraction = 0.1;
+  EXPECT_FALSE(release_needs_pull(v));
+  v = heavy;
+  v.let_go_time = 2.0;
+  EXPECT_FALSE(release_needs_pull(v));
+  v = heavy;
+  v.hold_forever = true;
+  EXPECT_FALSE(release_needs_pull(v));
+
+  std::vector<TrialRow> rows(3);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    rows[i].index = i;
+    rows[i].variation = heavy;
+  }
+  rows[0].success = true;
+  rows[1].failure_kind = FailureKind::timeout;
+  rows[2].variation.stiffness = 800.0;
+  rows[2].failure_kind = FailureKind::timeout;
+  CampaignInfo info;
+  info.offers = 3;
+  const CampaignSummary s = summarize(info, rows);
+  EXPECT_EQ(s.release_needs_pull, 2u);
+  EXPECT_EQ(s.release_needs_pull_failed, 1u);
+  EXPECT_EQ(s.successes, 1u);
+  EXPECT_EQ(s.excluded, 0u);  // still counted against the skill
+  const std::string json = campaign_summary_json(s);
+  const std::size_t at = json.find("\"release_needs_pull\"");
+  ASSERT_NE(at, std::string::npos) << json;
+  const std::string entry = json.substr(at, json.find('}', at) - at);
+  EXPECT_NE(entry.find("\"trials\": 2"), std::string::npos) << entry;
+  EXPECT_NE(entry.find("\"failed\": 1"), std::string::npos) << entry;
+}
+
 TEST(Campaign, RerunReproducesTheCampaignsTrial) {
   Protocol p = workspace_protocol(3, 5);
   p.modifiers.push_back([](Offer& o) { o.scenario.duration = 4.0; });
@@ -473,6 +517,7 @@ std::vector<TrialRow> known_rows() {
   rows[4].failure_reason = reason(limits);
   rows[4].violations.velocity = 3;
   rows[4].variation.let_go_time = 1.0 / 3.0;
+  rows[4].variation.hold_forever = true;
   return rows;
 }
 

@@ -185,9 +185,10 @@ Shard parse_shard(std::string_view text);
 /// What a trial varied (random/workspace draw them; fixed protocols have their values): one
 /// trials.csv column each, so any trial can be reproduced and looked at.
 struct TrialVariation {
-  double stand_x = 0.0;      ///< the person's standing point, x in {w} [m]
-  double stand_y = 0.0;      ///< the person's standing point, y in {w} [m]
-  bool left_handed = false;  ///< the person offers with the left hand
+  double stand_x = 0.0;       ///< the person's standing point, x in {w} [m]
+  double stand_y = 0.0;       ///< the person's standing point, y in {w} [m]
+  bool left_handed = false;   ///< the person offers with the left hand
+  bool hold_forever = false;  ///< the person never lets go by their release rule
   /// The person releases once carrying less than this share of the rod's weight m g.
   double release_load_fraction = 0.0;
   double release_confirm_time = 0.0;  ///< [s]
@@ -220,6 +221,15 @@ struct TrialVariation {
 };
 /// What the scenario of an offer varies (its person, rod and sensor settings).
 TrialVariation variation_of(const Scenario& scenario);
+/// Whether the person's release rule asks for a lift the world counts as a pull: by their static
+/// balance (their arm's spring of `stiffness` about where it holds the rod, carrying the whole
+/// weight m g until the robot lifts), the load they carry falls to release_load_fraction · m g
+/// only once their hand is (1 − release_load_fraction) · m g / stiffness above where their arm
+/// holds it, beyond kPullDistance, while at kPullDistance they still hold with more than
+/// kPullForce (m g − stiffness · kPullDistance). No robot wins such a trial; it still counts as
+/// a failure (docs/sim.md, "Outcomes"). False for a person who lets go on their own clock or
+/// never lets go.
+bool release_needs_pull(const TrialVariation& v) noexcept;
 
 /// One trial's result: a row of trials.csv.
 struct TrialRow {
@@ -354,7 +364,10 @@ struct CampaignSummary {
   Violations violations;                   ///< summed over trials
   std::size_t trials_with_violations = 0;  ///< trials with at least one limit violation
   std::size_t collisions = 0;              ///< collision events, summed over trials
-  std::vector<std::size_t> missing;        ///< indices < info.offers without a row (partial merge)
+  /// Trials whose person's release asks for a pull (release_needs_pull), and of those, failed.
+  std::size_t release_needs_pull = 0;
+  std::size_t release_needs_pull_failed = 0;  ///< ... of those, failed
+  std::vector<std::size_t> missing;  ///< indices < info.offers without a row (partial merge)
 };
 /// Collaborative-robot comfort limits near a person: the tool speed within 10 cm of
 /// their hand and at the palm's contact with the rod they hold [m/s].

@@ -18,6 +18,9 @@ using expr::capsule_distance;
 using expr::closest_on_segment;
 using expr::closest_segments;
 using expr::SegmentClosest;
+
+inline constexpr double kGravity = 9.81;  ///< standard gravity, along −z of {w} [m/s²]
+
 /// A capsule in {w}: points within `radius` of segment a–b.
 using WorldCapsule = expr::Capsule;
 

@@ -34,6 +34,13 @@ namespace baton::sim {
 
 class Recorder;
 
+/// Pulled from the person (docs/sim.md, "Outcomes"): while both hold the rod, the robot has moved
+/// the person's hand farther than this from where their arm holds it (Truth::human_offset) [m],
+/// or retracts, ...
+inline constexpr double kPullDistance = 0.02;
+/// ... while the person holds the rod with more than this force [N].
+inline constexpr double kPullForce = 2.0;
+
 /// A trial's stages: one scenario, or a `stages:` list of scenarios (bidirectional handovers).
 struct TrialSpec {
   std::string name = "default";  ///< the trial's name (summary.json `scenario`)
