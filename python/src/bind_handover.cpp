@@ -136,6 +136,7 @@ void bind_handover(py::module_& m) {
       .def_readwrite("object_mass", &Parameters::object_mass)
       .def_readwrite("contact_distance", &Parameters::contact_distance)
       .def_readwrite("tare_distance", &Parameters::tare_distance)
+      .def_readwrite("tare_axis_distance", &Parameters::tare_axis_distance)
       .def_readwrite("withdraw_distance", &Parameters::withdraw_distance)
       .def_readwrite("withdraw_time", &Parameters::withdraw_time)
       .def_readwrite("robot_to_human", &Parameters::robot_to_human)

@@ -196,6 +196,7 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "wrench.object_mass", object_mass, 0.0, true, 10.0, "kg");
   in_range(source, "wrench.gravity", gravity, 0.0, false, 20.0, "m/s²");
   in_range(source, "wrench.tare_distance", tare_distance, 0.0, true, 1.0, "m");
+  in_range(source, "wrench.tare_axis_distance", tare_axis_distance, 0.0, true, 1.0, "m");
   in_range(source, "thresholds.contact_distance", contact_distance, 0.0, false, 0.5, "m");
   in_range(source, "thresholds.grasp_check_distance", grasp_check_distance, 0.0, false, 0.5, "m");
   in_range(source, "thresholds.push", push_force, contact_threshold, false, 100.0, "N");
@@ -455,7 +456,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"hand_com", v3(p.hand_com)},
         {"object_mass", d(p.object_mass)},
         {"gravity", d(p.gravity)},
-        {"tare_distance", d(p.tare_distance)}}},
+        {"tare_distance", d(p.tare_distance)},
+        {"tare_axis_distance", d(p.tare_axis_distance)}}},
   };
   if (!root || root.IsNull()) return;
   if (!root.IsMap()) throw Error(std::string(source) + ": expected a mapping of sections");

@@ -897,8 +897,15 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
 
   // The sensor's bias is tared (in {tf}: it turns with the flange) from the free hand's wrench,
   // less the hand's known weight, while the robot holds nothing and the hand is away from the
-  // object: in idle, and while reaching until the final approach (the bias drifts slowly).
-  const bool far = !tracked || (tool.p - object_at).norm() > params.tare_distance;
+  // object: in idle, and while reaching until the final approach (the bias drifts slowly) or a
+  // touch of the rod beside the grasp (the palm met it 8 cm along the rod in workspace-0011, and
+  // the tare took the push for the bias).
+  const expr::Vector3 rod_axis = aim.R.col(2);
+  const double along = std::clamp((tool.p - object_at).dot(rod_axis), -params.avoidance.grip_far,
+                                  params.avoidance.rod_top);
+  const bool far =
+      !tracked || ((tool.p - object_at).norm() > params.tare_distance &&
+                   (tool.p - object_at - along * rod_axis).norm() > params.tare_axis_distance);
   if (!holding && (state == State::idle || (state == State::reaching && far))) {
     tare(tool, 0.0, force_filtered, moment_filtered);
   }

@@ -195,6 +195,10 @@ struct Parameters {
   /// The free hand's wrench (its weight and the sensor's bias) is tared while the tool is farther
   /// than this from the tracked object (idle, and reaching until the final approach) [m].
   double tare_distance = 0.08;
+  /// ... and farther than this from the tracked rod's axis, from avoidance.grip_far below to
+  /// avoidance.rod_top above the grasp: a hand pressing the rod beside the grasp is not tared
+  /// on [m].
+  double tare_axis_distance = 0.05;
 
   /// Intent (the object offered, or withdrawn) is decided on the tracked position low-passed at
   /// this cut-off [Hz], and needs the object inside the workspace for `intent_enter_time` or
