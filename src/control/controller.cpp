@@ -82,8 +82,13 @@ class Controller::Impl {
   std::vector<CompiledRow> rows;  // declared before plan: compile_plan fills them
   std::vector<CompiledMonitor> monitors;
   expr::Plan plan;
-  // The outputs this cycle needs (rows taking part, active monitors) and the guards to check.
-  expr::OutputSet needed, guards;
+  // The outputs this cycle needs (rows taking part without a guard, active monitors), the guards
+  // to check and the outputs of the guarded rows whose guards let them take part.
+  expr::OutputSet needed, guards, guarded_needed;
+  // With guards, the instructions of each, kept with the selection: needed's (run with
+  // derivatives), the guards' less needed's (values only) and the passing guarded rows' less
+  // needed's (with derivatives), re-selected only when a guard's verdict changes.
+  expr::InstructionSet needed_instructions, guard_instructions, guarded_instructions;
   std::vector<int> box_group;
   std::vector<std::uint8_t> group_active;
   // Per-row switches (TaskSpec::rows() order) and the list of rows switched on (any order;
@@ -93,9 +98,18 @@ class Controller::Impl {
   std::vector<int> on_list, on_pos;
   int num_on = 0;
   // The selection (taking_part, needed) is kept from cycle to cycle until a row or group switch
-  // changes it; a guarded row taking part makes every cycle select anew (its guard's value moves).
+  // changes it. The guarded rows of the selection (switched on, group active) are checked every
+  // cycle; the instructions of those that pass are kept until a verdict changes.
   bool selection_stale = true;
-  bool selection_guarded = false;
+  bool selection_guarded = false;  // the selection has guarded rows
+  std::vector<int> guarded_rows;   // the selection's guarded rows (num_guarded of them)
+  int num_guarded = 0;
+  bool verdicts_stale = true;  // guarded_needed/_instructions to be made from this cycle's guards
+  // The rows taking part, in QP order (soft and hard targets and measurements first, then the
+  // bounds rows from part_bounds on), rebuilt after any change of the selection or a verdict.
+  std::vector<int> part_rows;
+  int num_part = 0, part_bounds = 0;
+  bool parts_stale = true;
   bool needed_all = false;  // needed holds every output: the plain sweep
   // While the selection is kept (not stale, no guarded row taking part), switching an unguarded
   // row on or off updates it in place: per output, how many rows taking part and active monitors
@@ -148,7 +162,9 @@ class Controller::Impl {
   void reset_state() noexcept;
 
  private:
+  void select() noexcept;
   void evaluate() noexcept;
+  void list_parts() noexcept;
   void assemble(int& m, int& ne, int& ni, int& me) noexcept;
   const qp::Result& solve(int m, int ne, int ni, int me) noexcept;
   void remember(const qp::Result& result, int ne, int ni, int me) noexcept;
@@ -279,6 +295,10 @@ Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
   }
   needed = plan.output_set();
   guards = plan.output_set();
+  guarded_needed = plan.output_set();
+  needed_instructions = plan.instruction_set();
+  guard_instructions = plan.instruction_set();
+  guarded_instructions = plan.instruction_set();
   output_uses.assign(static_cast<std::size_t>(plan.num_outputs()), 0);
   const qp::Dimensions dims = solver.dimensions();
   const auto nxs = static_cast<std::size_t>(nx);
@@ -315,6 +335,8 @@ Controller::Impl::Impl(const task::TaskSpec& s, const ControllerSettings& st)
   taking_part.assign(nr, 0);
   on_list.assign(nr, -1);
   on_pos.assign(nr, -1);
+  guarded_rows.assign(nr, -1);
+  part_rows.assign(nr, -1);
   for (std::size_t i = 0; i < nr; ++i)
     set_row(static_cast<int>(i), true);  // every row starts switched on
   cycle_rows.assign(nr, -1);
@@ -374,6 +396,7 @@ void Controller::Impl::set_row(int row, bool on) noexcept {
   const auto r = static_cast<std::size_t>(row);
   if ((row_switch[r] != 0) == on) return;
   row_switch[r] = on ? 1 : 0;
+  parts_stale = true;
   const CompiledRow& cr = rows[r];
   if (selection_stale || selection_guarded || cr.guarded) {
     selection_stale = true;  // selected anew by the next cycle
@@ -489,14 +512,59 @@ void Controller::Impl::advance_commanded() noexcept {
     q_commanded[i] += command[i] * settings.dt;
 }
 
-// Evaluates what this cycle needs and nothing else: first the guards (values only) of the rows
-// switched on, then the values and Jacobians of the rows taking part — switched on, group active,
-// guard at or below its threshold — and of the active monitors (Plan::evaluate(OutputSet): only
-// the instructions they depend on). A row that is off, in an inactive group or guarded away costs
-// no expression work beyond its guard. Without guards, the selection is kept from cycle to cycle
-// (a row switch updates it in place, set_row); a group switch or a guarded row selects anew.
+// Selects anew after a row or group switch: which rows take part (switched on, group active;
+// a guarded row's part is decided each cycle by evaluate()), the outputs they and the active
+// monitors need, and, with guarded rows, the instructions of those outputs and of the guards.
+void Controller::Impl::select() noexcept {
+  std::fill(output_uses.begin(), output_uses.end(), 0);
+  num_needed = 0;
+  selection_stale = false;
+  parts_stale = true;
+  guards.clear();
+  needed.clear();
+  num_guarded = 0;
+  for (int k = 0; k < num_on; ++k) {
+    const int row = on_list[static_cast<std::size_t>(k)];
+    const auto i = static_cast<std::size_t>(row);
+    const CompiledRow& r = rows[i];
+    const bool group_on = r.group < 0 || group_active[static_cast<std::size_t>(r.group)] != 0;
+    taking_part[i] = group_on && !r.guarded ? 1 : 0;
+    if (!group_on) continue;
+    if (r.guarded) {
+      guards.insert(r.guard);
+      guarded_rows[static_cast<std::size_t>(num_guarded++)] = row;
+    } else {
+      use_outputs(r, 1);
+    }
+  }
+  for (const CompiledMonitor& mon : monitors) {
+    if (mon.group < 0 || group_active[static_cast<std::size_t>(mon.group)] != 0) {
+      use_output(mon.value.slot, 1);
+    }
+  }
+  selection_guarded = num_guarded > 0;
+  // Everything needed (a spec with nothing switched off): the plain sweep, without the subset's
+  // selection (bitwise the same values and Jacobians).
+  needed_all = !selection_guarded && num_needed == plan.num_outputs();
+  if (selection_guarded) {
+    plan.select(needed, needed_instructions);
+    plan.select(guards, guard_instructions);
+    guard_instructions.subtract(needed_instructions);
+    verdicts_stale = true;
+  }
+}
+
+// Evaluates what this cycle needs and nothing else (Plan::evaluate(OutputSet): only the
+// instructions the outputs depend on). Without guards: the values and Jacobians of the rows taking
+// part and of the active monitors, the selection kept from cycle to cycle (a row switch updates it
+// in place, set_row). With guards, three passes that run no instruction twice with derivatives:
+// (1) the unguarded rows and the monitors; (2) the guards' values, less what (1) ran; (3) the
+// guarded rows whose guard is at or below its threshold, less what (1) ran. The instructions of
+// each pass are kept with the selection, those of (3) until a guard's verdict changes: a guarded
+// row kept out costs its guard's own instructions only, and no selection work.
 void Controller::Impl::evaluate() noexcept {
-  if (!selection_stale && !selection_guarded) {
+  if (selection_stale) select();
+  if (!selection_guarded) {
     if (needed_all) {
       plan.evaluate();
     } else {
@@ -504,49 +572,58 @@ void Controller::Impl::evaluate() noexcept {
     }
     return;
   }
-  std::fill(output_uses.begin(), output_uses.end(), 0);
-  num_needed = 0;
-  selection_stale = false;
-  guards.clear();
-  bool any_guard = false;
-  for (int k = 0; k < num_on; ++k) {
-    const CompiledRow& r = rows[static_cast<std::size_t>(on_list[static_cast<std::size_t>(k)])];
-    if (!r.guarded || (r.group >= 0 && group_active[static_cast<std::size_t>(r.group)] == 0)) {
-      continue;
-    }
-    guards.insert(r.guard);
-    any_guard = true;
-  }
-  selection_guarded = any_guard;
-  if (any_guard) plan.evaluate_values(guards);
-  needed.clear();
-  for (int k = 0; k < num_on; ++k) {
-    const auto i = static_cast<std::size_t>(on_list[static_cast<std::size_t>(k)]);
+  plan.evaluate(needed_instructions, needed);
+  plan.evaluate_values(guard_instructions);
+  bool changed = verdicts_stale;
+  verdicts_stale = false;
+  for (int k = 0; k < num_guarded; ++k) {
+    const auto i = static_cast<std::size_t>(guarded_rows[static_cast<std::size_t>(k)]);
     const CompiledRow& r = rows[i];
-    const bool active = (r.group < 0 || group_active[static_cast<std::size_t>(r.group)] != 0) &&
-                        (!r.guarded || plan.value(r.guard) <= r.guard_threshold);
-    taking_part[i] = active ? 1 : 0;
-    if (active) use_outputs(r, 1);
+    const auto pass = static_cast<std::uint8_t>(plan.value(r.guard) <= r.guard_threshold ? 1 : 0);
+    changed = changed || taking_part[i] != pass;
+    taking_part[i] = pass;
   }
-  for (const CompiledMonitor& mon : monitors) {
-    if (mon.group < 0 || group_active[static_cast<std::size_t>(mon.group)] != 0) {
-      use_output(mon.value.slot, 1);
+  if (changed) {
+    parts_stale = true;
+    guarded_needed.clear();
+    for (int k = 0; k < num_guarded; ++k) {
+      const auto i = static_cast<std::size_t>(guarded_rows[static_cast<std::size_t>(k)]);
+      if (taking_part[i] == 0) continue;
+      const CompiledRow& r = rows[i];
+      if (r.angular) {
+        guarded_needed.insert(r.rotation);
+      } else {
+        guarded_needed.insert(r.value);
+      }
+      if (r.form == task::RowForm::measurement) guarded_needed.insert(r.measured);
     }
+    plan.select(guarded_needed, guarded_instructions);
+    guarded_instructions.subtract(needed_instructions);
   }
-  // Everything needed (a spec with nothing switched off): the plain sweep, without the subset's
-  // selection (bitwise the same values and Jacobians).
-  needed_all = num_needed == plan.num_outputs();
-  if (needed_all) {
-    plan.evaluate();
-  } else {
-    plan.evaluate(needed);
+  plan.evaluate(guarded_instructions, guarded_needed);
+}
+
+// The rows taking part in QP order: those that are not bounds rows first, then the bounds rows,
+// each in the order of the list of rows switched on.
+void Controller::Impl::list_parts() noexcept {
+  parts_stale = false;
+  num_part = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass == 1) part_bounds = num_part;
+    for (int k = 0; k < num_on; ++k) {
+      const int row = on_list[static_cast<std::size_t>(k)];
+      const auto i = static_cast<std::size_t>(row);
+      if (taking_part[i] == 0) continue;
+      if ((rows[i].form == task::RowForm::bounds) != (pass == 1)) continue;
+      part_rows[static_cast<std::size_t>(num_part++)] = row;
+    }
   }
 }
 
 // Evaluates the task functions of the rows taking part and assembles eq. 4 into the QP buffers:
 // soft target and measurement rows into J, b, w; hard equalities first, then the hard
 // inequalities (bounds rows), into A, lA, uA; soft bounds rows into the elastic rows E, lE, uE,
-// wE. Only the rows switched on (and in an active group, or none) are visited. Non-finite values
+// wE. Only the rows taking part are visited (the list kept by list_parts()). Non-finite values
 // are left for the QP's input check, which names the row.
 void Controller::Impl::assemble(int& m, int& ne, int& ni, int& me) noexcept {
   const auto nxs = static_cast<std::size_t>(nx);
@@ -564,18 +641,18 @@ void Controller::Impl::assemble(int& m, int& ne, int& ni, int& me) noexcept {
     return jac(0, time_column);
   };
 
+  if (parts_stale) list_parts();
   m = 0;
   me = 0;
   int general = 0;
   num_cycle_rows = 0;
   for (int pass = 0; pass < 2; ++pass) {
-    for (int k = 0; k < num_on; ++k) {
-      const int row = on_list[static_cast<std::size_t>(k)];
+    const int first = pass == 0 ? 0 : part_bounds, last = pass == 0 ? part_bounds : num_part;
+    for (int k = first; k < last; ++k) {
+      const int row = part_rows[static_cast<std::size_t>(k)];
       const auto i = static_cast<std::size_t>(row);
       const CompiledRow& r = rows[i];
-      if (taking_part[i] == 0) continue;
-      const bool bounds = r.form == task::RowForm::bounds;
-      if (bounds != (pass == 1)) continue;
+      const bool bounds = pass == 1;
       row_active[i] = 1;
       cycle_rows[static_cast<std::size_t>(num_cycle_rows++)] = row;
       if (!bounds) {

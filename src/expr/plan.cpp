@@ -554,9 +554,7 @@ int Plan::select(const OutputSet& set) noexcept {
   return count;
 }
 
-void Plan::evaluate(const OutputSet& set) noexcept {
-  executed_ += static_cast<std::uint64_t>(select(set));
-  run(need_.data(), true);
+void Plan::copy_jacobians(const OutputSet& set) noexcept {
   const int n = num_variables();
   for (std::size_t w = 0; w < set.bits_.size(); ++w) {
     std::uint64_t bits = set.bits_[w];
@@ -568,9 +566,47 @@ void Plan::evaluate(const OutputSet& set) noexcept {
   }
 }
 
+void Plan::evaluate(const OutputSet& set) noexcept {
+  executed_ += static_cast<std::uint64_t>(select(set));
+  run(need_.data(), true);
+  copy_jacobians(set);
+}
+
 void Plan::evaluate_values(const OutputSet& set) noexcept {
   executed_ += static_cast<std::uint64_t>(select(set));
   run(need_.data(), false);
+}
+
+InstructionSet Plan::instruction_set() const {
+  InstructionSet set;
+  set.bits_.assign(static_cast<std::size_t>(words_), 0);
+  return set;
+}
+
+void Plan::select(const OutputSet& set, InstructionSet& into) const noexcept {
+  std::fill(into.bits_.begin(), into.bits_.end(), std::uint64_t{0});
+  const std::size_t words = static_cast<std::size_t>(words_);
+  for (std::size_t w = 0; w < set.bits_.size(); ++w) {
+    std::uint64_t bits = set.bits_[w];
+    while (bits != 0) {
+      const std::size_t o = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
+      bits &= bits - 1;
+      const std::uint64_t* m = out_mask_.data() + o * words;
+      for (std::size_t k = 0; k < words; ++k)
+        into.bits_[k] |= m[k];
+    }
+  }
+}
+
+void Plan::evaluate(const InstructionSet& instructions, const OutputSet& outputs) noexcept {
+  executed_ += static_cast<std::uint64_t>(instructions.count());
+  run(instructions.bits_.data(), true);
+  copy_jacobians(outputs);
+}
+
+void Plan::evaluate_values(const InstructionSet& instructions) noexcept {
+  executed_ += static_cast<std::uint64_t>(instructions.count());
+  run(instructions.bits_.data(), false);
 }
 
 OutputSet Plan::output_set() const {
@@ -606,6 +642,24 @@ void OutputSet::insert_all() noexcept {
 }
 
 int OutputSet::count() const noexcept {
+  int n = 0;
+  for (const std::uint64_t word : bits_)
+    n += std::popcount(word);
+  return n;
+}
+
+// --- InstructionSet -----------------------------------------------------------------------------
+
+void InstructionSet::clear() noexcept {
+  std::fill(bits_.begin(), bits_.end(), std::uint64_t{0});
+}
+
+void InstructionSet::subtract(const InstructionSet& other) noexcept {
+  for (std::size_t k = 0; k < bits_.size(); ++k)
+    bits_[k] &= ~other.bits_[k];
+}
+
+int InstructionSet::count() const noexcept {
   int n = 0;
   for (const std::uint64_t word : bits_)
     n += std::popcount(word);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "baton/control/controller.hpp"
 #include "baton/error.hpp"
@@ -369,6 +371,122 @@ TEST_F(ControllerRowsTest, RowSwitchesUpdateTheKeptSelectionInPlace) {
   }
   EXPECT_GT(switched, 800);
   EXPECT_GT(kept_total, 0u);
+}
+
+// The guarded rows' instructions are kept while no guard changes its verdict, re-selected when
+// one does: with guards that move with q and the time (a tool clearance) and guards the test flips
+// at random every few cycles, the same commands, row activity and instructions, bitwise, as a
+// controller that selects anew every cycle (a group switched off and on), and no allocation.
+TEST_F(ControllerRowsTest, GuardVerdictsKeptUntilOneChanges) {
+  task::TaskSpec spec(panda);
+  spec.add_group("g", true);
+  add_reach(spec);
+  spec.add_bounds("grouped", expr::x(p), -1.0, 1.0, {.gain = 5.0, .group = "g"});
+  for (int k = 0; k < 30; ++k) {
+    const double angle = 0.7 * k;
+    const Vector3 n = Vector3(0.3 * std::cos(angle), 0.3 * std::sin(angle), 1.0).normalized();
+    const expr::ScalarExpr e = expr::dot(expr::constant(n), p);
+    const double level = 0.28 + 0.01 * (k % 7);
+    task::ConstraintOptions o{.gain = 8.0, .weight = 50.0};
+    if (k < 15) {  // within 3 cm of the wall, the wall moving up and down with the time
+      o.guard = e - level - 0.1 * expr::sin(4.0 * spec.time());
+      o.guard_threshold = 0.03;
+    } else {  // the application's verdict
+      o.guard = expr::input_scalar("far" + std::to_string(k));
+      o.guard_threshold = 0.5;
+    }
+    spec.add_bounds("wall" + std::to_string(k), e, level, task::kUnbounded, o);
+  }
+  Controller kept(spec);
+  Controller fresh(spec);
+  const int group = kept.group("g");
+  const int n = kept.num_rows();
+  std::mt19937 rng(5);
+  Eigen::VectorXd q = model::panda_ready_configuration();
+  int changes = 0, guarded_part = 0;
+  std::uint64_t allocations = 0;
+  std::vector<std::uint8_t> last(static_cast<std::size_t>(n), 0);
+  for (int step = 0; step < 1500; ++step) {
+    if (step % 3 == 0) {
+      for (int k = 15; k < 30; ++k) {
+        const double far = rng() % 4 == 0 ? 0.0 : 1.0;
+        const std::string name = "far" + std::to_string(k);
+        kept.set_input(kept.input_scalar(name), far);
+        fresh.set_input(fresh.input_scalar(name), far);
+      }
+    }
+    fresh.set_group_active(group, false);  // forces a re-selection
+    fresh.set_group_active(group, true);
+    const std::uint64_t a0 = kept.instructions_evaluated(), b0 = fresh.instructions_evaluated();
+    const testing::AllocationCounter counter;
+    const Status s = kept.update(q, step * kDt);
+    allocations += counter.count();
+    ASSERT_EQ(s, fresh.update(q, step * kDt));
+    ASSERT_EQ(kept.instructions_evaluated() - a0, fresh.instructions_evaluated() - b0)
+        << "step " << step;
+    for (int i = 0; i < 7; ++i)
+      ASSERT_EQ(kept.command()[i], fresh.command()[i]) << "step " << step;
+    const auto active = kept.diagnostics().row_active;
+    for (int r = 0; r < n; ++r) {
+      const auto ri = static_cast<std::size_t>(r);
+      ASSERT_EQ(active[ri], fresh.diagnostics().row_active[ri]) << "step " << step << ", row " << r;
+      changes += active[ri] != last[ri] ? 1 : 0;
+      last[ri] = active[ri];
+    }
+    for (int k = 0; k < 15; ++k)
+      guarded_part += active[static_cast<std::size_t>(kept.row("wall" + std::to_string(k)))];
+    q += kept.command() * kDt;
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GT(changes, 1000);      // the verdicts do change, both kinds
+  EXPECT_GT(guarded_part, 500);  // the moving guards let their walls in
+}
+
+// A row kept out by its guard gives the answer of the same row switched off, and a row let in the
+// answer of the row switched on: guards the test sets at random every cycle against a spec
+// without guards whose rows the test switches to the same verdicts (to the QP's round-off: the
+// two list their rows in different orders).
+TEST_F(ControllerRowsTest, GuardedRowsMatchSwitchedRows) {
+  task::TaskSpec guarded(panda);
+  task::TaskSpec switched(panda);
+  add_reach(guarded);
+  add_reach(switched);
+  for (int k = 0; k < 20; ++k) {
+    const double angle = 0.7 * k;
+    const Vector3 n = Vector3(0.3 * std::cos(angle), 0.3 * std::sin(angle), 1.0).normalized();
+    const expr::ScalarExpr e = expr::dot(expr::constant(n), p);
+    const double level = 0.28 + 0.01 * (k % 7);
+    const std::string name = "wall" + std::to_string(k);
+    task::ConstraintOptions o{.gain = 8.0, .weight = 50.0};
+    switched.add_bounds(name, e, level, task::kUnbounded, o);
+    o.guard = expr::input_scalar("far" + std::to_string(k));
+    o.guard_threshold = 0.5;
+    guarded.add_bounds(name, e, level, task::kUnbounded, o);
+  }
+  Controller a(guarded);
+  Controller b(switched);
+  std::mt19937 rng(11);
+  Eigen::VectorXd q = model::panda_ready_configuration();
+  int in = 0;
+  for (int step = 0; step < 1500; ++step) {
+    if (step % 2 == 0) {
+      for (int k = 0; k < 20; ++k) {
+        const bool near = rng() % 3 == 0;
+        a.set_input(a.input_scalar("far" + std::to_string(k)), near ? 0.0 : 1.0);
+        b.set_row_active(b.row("wall" + std::to_string(k)), near);
+      }
+    }
+    ASSERT_EQ(a.update(q, step * kDt), b.update(q, step * kDt));
+    for (int i = 0; i < 7; ++i)
+      ASSERT_NEAR(a.command()[i], b.command()[i], 1e-9) << "step " << step;
+    for (int k = 0; k < 20; ++k) {
+      const auto r = static_cast<std::size_t>(a.row("wall" + std::to_string(k)));
+      ASSERT_EQ(a.diagnostics().row_active[r], b.diagnostics().row_active[r]) << "step " << step;
+      in += a.diagnostics().row_active[r];
+    }
+    q += a.command() * kDt;
+  }
+  EXPECT_GT(in, 5000);
 }
 
 // A soft bounds row is an elastic row of the QP: the problem keeps the 7 joint variables whatever

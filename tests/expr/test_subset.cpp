@@ -139,6 +139,83 @@ TEST(Subset, MatchesFullEvaluationBitwise) {
   }
 }
 
+// Kept instruction sets, one pass after the other with what an earlier pass ran taken out (a
+// controller's unguarded rows, its guards' values, its guarded rows): bitwise the values and
+// Jacobians of a full evaluation, each instruction run with derivatives at most once.
+TEST(Subset, InstructionSetsInPassesMatchFullEvaluation) {
+  const auto q = test::joint_variables(7);
+  const auto links = panda_links(q);
+  const VectorExpr obstacle = input_vector("obstacle");
+  PlanBuilder pb(q);
+  std::vector<Output<double>> rows, guards;
+  for (int i = 0; i < 80; ++i) {
+    const FrameExpr& L = links[static_cast<std::size_t>(i % 7)];
+    const VectorExpr point = L * constant(Vector3(0.01 * i, 0.0, 0.05));
+    rows.push_back(pb.add(norm(point - obstacle) + sin(q[static_cast<std::size_t>(i % 5)])));
+    guards.push_back(pb.add(norm(origin(L) - obstacle) - 0.01 * i));
+  }
+  Plan plan = pb.compile();
+  Plan full = plan;
+  const auto obstacle_in = plan.input_vector("obstacle");
+  OutputSet base = plan.output_set(), guarded = plan.output_set(), checks = plan.output_set();
+  OutputSet both = plan.output_set();
+  InstructionSet base_run = plan.instruction_set(), guard_run = plan.instruction_set();
+  InstructionSet guarded_run = plan.instruction_set();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> angle(-2.0, 2.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    Eigen::VectorXd x(7);
+    for (int j = 0; j < 7; ++j)
+      x[j] = angle(rng);
+    const Vector3 obs(angle(rng), angle(rng), angle(rng));
+    for (Plan* p : {&plan, &full}) {
+      p->set_variables(x);
+      p->set_input(obstacle_in, obs);
+    }
+    base.clear();
+    guarded.clear();
+    checks.clear();
+    both.clear();
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const unsigned kind = rng() % 4;  // 0: base, 1: guarded, else out
+      base.set(rows[i], kind == 0);
+      guarded.set(rows[i], kind == 1);
+      both.set(rows[i], kind <= 1);
+      checks.set(guards[i], kind == 1);
+    }
+    plan.select(base, base_run);
+    plan.select(checks, guard_run);
+    guard_run.subtract(base_run);
+    plan.select(guarded, guarded_run);
+    guarded_run.subtract(base_run);
+    EXPECT_EQ(base_run.count() + guarded_run.count(), plan.num_instructions(both));
+    EXPECT_LE(guard_run.count(), plan.num_instructions(checks));
+    const std::uint64_t before = plan.instructions_executed();
+    plan.evaluate(base_run, base);
+    plan.evaluate_values(guard_run);
+    plan.evaluate(guarded_run, guarded);
+    EXPECT_EQ(
+        plan.instructions_executed() - before,
+        static_cast<std::uint64_t>(base_run.count() + guard_run.count() + guarded_run.count()));
+    full.evaluate();
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (checks.contains(guards[i])) {
+        EXPECT_EQ(plan.value(guards[i]), full.value(guards[i]));
+      }
+      if (!both.contains(rows[i])) continue;
+      EXPECT_EQ(plan.value(rows[i]), full.value(rows[i])) << trial << " " << i;
+      EXPECT_EQ(Eigen::MatrixXd(plan.jacobian(rows[i])), Eigen::MatrixXd(full.jacobian(rows[i])))
+          << trial << " " << i;
+    }
+  }
+  InstructionSet empty = plan.instruction_set();
+  EXPECT_EQ(empty.count(), 0);
+  plan.select(both, empty);
+  EXPECT_GT(empty.count(), 0);
+  empty.clear();
+  EXPECT_EQ(empty.count(), 0);
+}
+
 TEST(Subset, ValuesOnlyPreCheckSkipsARow) {
   // A row: the distance of a point on link 7 to an obstacle, with a (deliberately costly) shaping;
   // its pre-check: the bounding-sphere distance of link 4's origin (radius 0.6 m covers links 5–7).

@@ -83,6 +83,27 @@ class OutputSet {
   int capacity_ = 0;
 };
 
+/// A subset of a plan's per-cycle instructions (a bit per instruction): what Plan::select() found
+/// the outputs of an OutputSet to depend on, kept by a caller whose selection did not change so
+/// that a cycle does not select anew, and combined (subtract()) so that an instruction a cycle
+/// already ran is not run twice. Made by Plan::instruction_set() at setup (allocates once); the
+/// per-cycle calls are noexcept and allocation-free.
+class InstructionSet {
+ public:
+  /// An empty set of no plan's instructions (use Plan::instruction_set()).
+  InstructionSet() = default;
+  /// Removes every instruction.
+  void clear() noexcept;
+  /// Removes the instructions of `other` (a set of the same plan).
+  void subtract(const InstructionSet& other) noexcept;
+  /// Number of instructions in the set.
+  int count() const noexcept;
+
+ private:
+  friend class Plan;
+  std::vector<std::uint64_t> bits_;
+};
+
 /// Collects the variable columns and the outputs of a plan, then compiles it.
 class PlanBuilder {
  public:
@@ -169,6 +190,8 @@ class Plan {
   OutputSet output_set() const;
   /// Per-cycle instructions that evaluate(set) runs: those the outputs in `set` depend on.
   int num_instructions(const OutputSet& set) const noexcept;
+  /// An empty set of this plan's instructions (allocates; setup time).
+  InstructionSet instruction_set() const;
 
   /// The handle of a scalar input channel; throws baton::Error if the plan has no input of that
   /// name or it has another type.
@@ -210,6 +233,18 @@ class Plan {
   /// Values only (no derivative work, Jacobians untouched) of the outputs in `set`: the pre-check
   /// of a row, e.g. a bounding-sphere distance output, before deciding which rows to evaluate.
   void evaluate_values(const OutputSet& set) noexcept;
+  /// `into` ← the per-cycle instructions the outputs in `set` depend on (what evaluate(set) runs),
+  /// to keep across cycles while `set` does not change.
+  void select(const OutputSet& set, InstructionSet& into) const noexcept;
+  /// Runs the instructions of `instructions` (made by select(), possibly less what an earlier call
+  /// of this cycle ran with derivatives) with derivatives, in the order of evaluate(), then updates
+  /// the Jacobians of the outputs in `outputs`. When `instructions` holds every instruction the
+  /// outputs depend on that this cycle has not yet run with derivatives, their values and
+  /// Jacobians are bitwise those of evaluate(). A cycle's pre-check and its rows:
+  ///   evaluate(base, base_outputs); evaluate_values(guards − base); evaluate(rows − base, rows).
+  void evaluate(const InstructionSet& instructions, const OutputSet& outputs) noexcept;
+  /// Values only of the instructions of `instructions` (no derivative work).
+  void evaluate_values(const InstructionSet& instructions) noexcept;
   /// Instructions executed by this plan's evaluations so far (a counter for tests and
   /// diagnostics; constant folding at compile is not counted).
   std::uint64_t instructions_executed() const noexcept { return executed_; }
@@ -248,6 +283,7 @@ class Plan {
   // Collects the instructions of `set` into need_; returns their number.
   int select(const OutputSet& set) noexcept;
   void copy_jacobian(const detail::OutputSlot& o) noexcept;
+  void copy_jacobians(const OutputSet& set) noexcept;
   int find_input(std::string_view name, int type, const char* what) const;
 
   std::vector<std::string> variable_names_;
