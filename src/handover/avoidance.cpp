@@ -12,6 +12,7 @@ struct CapsuleExpr {
   std::string link;  // the link's name
   std::string name;  // short link name, "b" for a link's second capsule, "c" its third, ...
   expr::VectorExpr a, b;
+  expr::VectorExpr centre;  // (a + b) / 2, one transform of a point fixed in the link
   double radius = 0.0;
   double length = 0.0;  // |b − a| [m], fixed in the link
 };
@@ -22,7 +23,7 @@ struct CapsuleExpr {
 // than bounding spheres for a long a–b (the rod, the forearm).
 expr::ScalarExpr lower_bound(const CapsuleExpr& c, const expr::VectorExpr& a,
                              const expr::VectorExpr& b, double r) {
-  return expr::point_segment_distance(0.5 * (c.a + c.b), a, b) - (0.5 * c.length + c.radius + r);
+  return expr::point_segment_distance(c.centre, a, b) - (0.5 * c.length + c.radius + r);
 }
 
 void in_range(const std::string& source, const char* key, double v, double lo, double hi,
@@ -98,8 +99,8 @@ AvoidanceConstraints add_avoidance(
     capsules.push_back({c.link,
                         short_link_name(c.link) +
                             (earlier > 0 ? std::string(1, static_cast<char>('a' + earlier)) : ""),
-                        pose * expr::constant(c.a), pose * expr::constant(c.b), c.radius,
-                        (c.b - c.a).norm()});
+                        pose * expr::constant(c.a), pose * expr::constant(c.b),
+                        pose * expr::constant(0.5 * (c.a + c.b)), c.radius, (c.b - c.a).norm()});
     rank.push_back(static_cast<int>(std::find(links.begin(), links.end(), c.link) - links.begin()));
   }
 
@@ -161,7 +162,7 @@ AvoidanceConstraints add_avoidance(
     options.gain = p.approach_speed / (p.influence_distance - p.table_safe_distance);
     options.weight = p.weight;
     options.hard = false;
-    options.guard = expr::z(0.5 * (c.a + c.b)) - (0.5 * c.length + above);
+    options.guard = expr::z(c.centre) - (0.5 * c.length + above);
     options.guard_threshold = p.influence_distance;
     for (const auto& [end, suffix] : {std::pair{c.a, ".a"}, std::pair{c.b, ".b"}}) {
       out.table.push_back("avoid." + c.name + ".table" + suffix);
