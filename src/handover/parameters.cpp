@@ -151,6 +151,10 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "release.max_side_force", release.max_side_force, 0.0, false, 50.0, "N");
   in_range(source, "release.min_mass", release.min_mass, 0.0, true, 10.0, "kg");
   in_range(source, "release.max_mass", release.max_mass, release.min_mass, false, 10.0, "kg");
+  in_range(source, "release.let_go_load", release.let_go_load, 0.0, true, 50.0, "N");
+  in_range(source, "release.let_go_sag", release.let_go_sag, 0.0, true, 0.05, "m");
+  in_range(source, "release.let_go_steady", release.let_go_steady, 0.0, true, 50.0, "N");
+  in_range(source, "release.let_go_settle", release.let_go_settle, 0.0, true, 5.0, "s");
   in_range(source, "release.confirm_time", release.confirm_time, 0.0, true, 2.0, "s");
   in_range(source, "release.pivot_lever", release.pivot_lever, 0.0, true, 1.0, "m");
   in_range(source, "release.probe_time", release.probe_time, 0.0, true, 10.0, "s");
@@ -354,6 +358,10 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"max_side_force", d(p.release.max_side_force)},
         {"min_mass", d(p.release.min_mass)},
         {"max_mass", d(p.release.max_mass)},
+        {"let_go_load", d(p.release.let_go_load)},
+        {"let_go_sag", d(p.release.let_go_sag)},
+        {"let_go_steady", d(p.release.let_go_steady)},
+        {"let_go_settle", d(p.release.let_go_settle)},
         {"confirm_time", d(p.release.confirm_time)},
         {"probe_time", d(p.release.probe_time)},
         {"probe_lift", d(p.release.probe_lift)},

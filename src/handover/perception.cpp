@@ -40,7 +40,9 @@ void LoadMonitor::start(double t, const std::array<expr::Vector3, 2>& grips) noe
   next_sample_ = t;
   mass_ = 0.0;
   stiffness_ = 0.0;
-  transferred_ = steady_ = held_ = still_ = false;
+  transferred_ = steady_ = held_ = still_ = let_go_ = false;
+  let_go_at_ = -1.0;
+  let_go_force_ = 0.0;
   sustained_.reset();
 }
 
@@ -78,8 +80,18 @@ bool LoadMonitor::update(double t, const expr::Vector3& load, const expr::Frame&
     const bool side = std::hypot(load.x(), load.y()) <= p_.max_side_force;
     const bool carried = mass_ >= p_.min_mass && mass_ <= p_.max_mass;
     condition = soft && side && carried;
+    // The person let go: their force changed (the load one way, the hand the other), then the
+    // load stayed put while it settled.
+    if (p_.let_go_load > 0.0 && std::abs(df) >= p_.let_go_load && std::abs(dz) >= p_.let_go_sag &&
+        df * dz < 0.0) {
+      let_go_at_ = t;
+      let_go_force_ = load.z();
+    } else if (let_go_at_ >= 0.0 && std::abs(load.z() - let_go_force_) > p_.let_go_steady) {
+      let_go_at_ = -1.0;
+    }
+    let_go_ = let_go_at_ >= 0.0 && t - let_go_at_ >= p_.let_go_settle - 1e-12 && side && carried;
   }
-  transferred_ = sustained_.update(condition, t, p_.confirm_time);
+  transferred_ = sustained_.update(condition, t, p_.confirm_time) || let_go_;
   return transferred_;
 }
 

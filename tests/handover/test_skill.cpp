@@ -638,6 +638,37 @@ TEST(LoadMonitor, ATurnAboutThePersonsGripIsNoMotionOfTheirHand) {
   EXPECT_EQ(run(true), std::pair(false, true));
 }
 
+// The person letting go (`workspace-0028`: 0.62 kg, the load 5.6 N before): their force vanishes
+// over 0.2 s, the robot's load rises by 1.2 N and the admittance lets the hand sag 2.8 mm, then
+// the free rod's load stays put (±0.1 N of noise) while the hand creeps up 1 mm per 0.3 s, too
+// slowly for the motion test: transferred, by the let-go. A person whose arm drifts down (the
+// load and the hand moving against each other as in a release, at up to 2 N/s over a 5 s
+// period) is never taken as letting go, nor a load that steps up and then goes on rising.
+TEST(LoadMonitor, ALoadStepAgainstTheHandsSagThenASteadyLoadIsTheLetGo) {
+  const auto run = [](const auto& load_at, double until) {
+    LoadMonitor monitor(ReleaseParameters{}, 9.81);
+    monitor.start(0.0);
+    bool transferred = false;
+    for (int k = 0; k <= static_cast<int>(until * 1e3) && !transferred; ++k) {
+      const double t = k * 1e-3;
+      const double load = load_at(t);
+      Frame tool;
+      // The admittance yields to the load's change (430 N/m), and a slow creep up.
+      tool.p = Vector3(0.5, 0.0, 0.7 - (load - 5.6) / 430.0 + 0.0033 * t);
+      transferred = monitor.update(t, Vector3(0.0, 0.0, load + 0.1 * std::sin(37.0 * t)), tool);
+    }
+    return std::pair{transferred, monitor.let_go()};
+  };
+  const auto step = [](double t) { return 5.6 + 1.2 * std::clamp((t - 1.0) / 0.2, 0.0, 1.0); };
+  EXPECT_EQ(run(step, 3.0), std::pair(true, true));
+  const auto drift = [](double t) {
+    return 5.6 + 1.6 * std::sin(2.0 * std::numbers::pi * t / 5.0);
+  };
+  EXPECT_EQ(run(drift, 10.0), std::pair(false, false));
+  const auto step_then_rise = [&](double t) { return step(t) + 1.5 * std::max(t - 1.2, 0.0); };
+  EXPECT_EQ(run(step_then_rise, 3.0), std::pair(false, false));
+}
+
 TEST(Parameters, DefaultsAreThePapers) {
   const Parameters p;
   EXPECT_DOUBLE_EQ(p.reaching.gain_translation, 2.0);

@@ -103,6 +103,20 @@ struct ReleaseParameters {
   /// The robot carries an object of plausible mass (load_z / g within these) [kg].
   double min_mass = 0.05;
   double max_mass = 3.0;  ///< [kg]: see min_mass
+  /// The person letting go: over the window the vertical load changed by at least
+  /// `let_go_load` while the grip segment moved the other way (the load up, the hand sagging, or
+  /// the load down, the hand rising: the person's force changed and the admittance yields to it;
+  /// the robot's own motion against a person's spring moves the load and the hand the same way)
+  /// by at least `let_go_sag` (a hand that cannot move, at a limit, yields nothing: in
+  /// `workspace-0912` a held rod's load rose 0.7 N with the hand still), and from then on the load
+  /// stayed within `let_go_steady` of what it was at the change's end for `let_go_settle`: a free
+  /// object's load does not change as the hand moves. A person's drift (≤ 5 mm at periods ≥ 5 s)
+  /// changes their load by less than 0.4 N over a window and goes on changing it [N], [m], [N],
+  /// [s]. 0 `let_go_load`: off.
+  double let_go_load = 0.6;
+  double let_go_sag = 0.001;   ///< [m]: see let_go_load
+  double let_go_steady = 0.4;  ///< [N]: see let_go_load
+  double let_go_settle = 0.4;  ///< [s]: see let_go_load
   /// All of the above held without a break this long [s]: longer than a person's drift can
   /// keep their load steady while the lift moves the hand (0.05 s let 14 of 1000 `workspace`
   /// retractions start against a person still holding on).
@@ -188,6 +202,9 @@ class LoadMonitor {
   bool still() const noexcept { return still_; }
   /// The tool moved and the load changed with it like a spring: something holds the object.
   bool held() const noexcept { return held_; }
+  /// The person let go: a load change against the hand's motion, then a steady load (see
+  /// ReleaseParameters::let_go_load).
+  bool let_go() const noexcept { return let_go_; }
   /// The object's mass carried now, load_z / g [kg] (the estimate once transferred()).
   double mass() const noexcept { return mass_; }
   /// ΔF_z / Δz over the window [N/m]; 0 while the tool moved less than min_motion.
@@ -206,7 +223,9 @@ class LoadMonitor {
   std::size_t count_ = 0, head_ = 0;
   double next_sample_ = 0.0;
   double mass_ = 0.0, stiffness_ = 0.0;
-  bool transferred_ = false, steady_ = false, held_ = false, still_ = false;
+  // The last cycle that saw a let-go (a load change against the motion) and the load then [s], [N].
+  double let_go_at_ = -1.0, let_go_force_ = 0.0;
+  bool transferred_ = false, steady_ = false, held_ = false, still_ = false, let_go_ = false;
   Sustained sustained_;
 };
 
