@@ -37,7 +37,10 @@ struct PassingImpedance {
 /// (central differences over ±5 ms). A constant term absorbs the captured target and any bias. The
 /// lift and its probes are off (they change F_des while the person holds on), and so is the
 /// release test (a tool that never rises min_motion = 5 cm in a window): the drifting person's
-/// load once looked transferred, and the retraction the person resisted ended the phase early.
+/// load once looked transferred, and the retraction the person resisted ended the phase early;
+/// so is the let-go (release.let_go_load 0): this drift, 4 cm, is eight times the `workspace`
+/// protocol's largest, and its load's change against the hand's motion, 2 N/s at its fastest,
+/// once settled within 0.4 N for 0.4 s near a turn of the drift and ended the phase at 12.9 s.
 /// The drift is slow
 /// because eq. 13–15 describe the controller's law, J q̇ being the velocity it commands: a robot
 /// that lags its command (physics) moves at another velocity, and at 3 s periods that shows as
@@ -51,6 +54,7 @@ inline PassingImpedance passing_impedance(const model::RobotModel& model,
   params.release.lift_rate = 0.0;
   params.release.probe_lift = 0.0;
   params.release.min_motion = 0.05;
+  params.release.let_go_load = 0.0;
   TrialSpec spec = load_trial(models / "scenarios" / "giver_hold_forever.yaml");
   Scenario& s = spec.stages.front();
   spec.duration = 50.0;
