@@ -90,6 +90,8 @@ def test_a_campaign_from_python_equals_the_clis(tmp_path, panda):
     d = result.summary.to_dict()
     assert d == json.loads((cli_out / "summary.json").read_text())
     assert d["trials"] == 12 == len(result.rows)
+    assert d["release_needs_pull"] == {"trials": result.summary.release_needs_pull,
+                                       "failed": result.summary.release_needs_pull_failed}
     # Two shards merge into the same rows.
     shards = [baton.sim.campaign(panda, "random", n=12, seed=5, shard=f"{k}/2").rows
               for k in (1, 2)]
