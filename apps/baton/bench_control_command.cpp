@@ -1,5 +1,6 @@
 // `baton bench control`: the full Controller::update() for the paper's reaching and passing specs,
-// and its scaling with many registered soft inequality rows of which a few take part.
+// the reaching spec with the skill's collision-avoidance rows near contact (reach_avoid), and its
+// scaling with many registered soft inequality rows of which a few take part.
 
 #include <fmt/format.h>
 
@@ -111,6 +112,17 @@ int bench_control(long cycles, bool json) {
   const double overhead_us = clock_read_overhead_ns() * 1e-3;
   const CycleStats reach = measure(handover::PhaseBenchmark::Phase::reaching, cycles, overhead_us);
   const CycleStats pass = measure(handover::PhaseBenchmark::Phase::passing, cycles, overhead_us);
+  handover::PhaseBenchmark avoid_workload(models_dir(),
+                                          handover::PhaseBenchmark::Phase::reaching_avoid);
+  // The avoidance rows taking part, counted between the timed cycles.
+  double avoid_active = 0.0;
+  const auto count_active = [&avoid_active](handover::PhaseBenchmark& w, long cycle) {
+    if (cycle < 0) return;
+    for (const int r : w.avoidance_rows())
+      avoid_active += w.controller().diagnostics().row_active[static_cast<std::size_t>(r)];
+  };
+  const CycleStats avoid = measure(avoid_workload, cycles, overhead_us, count_active);
+  const double avoid_rows_active = avoid_active / static_cast<double>(std::max(1L, cycles));
   std::vector<ScalingPoint> scaling;
   for (const auto& [n, a] : {std::pair{0, 0}, {50, 5}, {200, 10}, {500, 20}})
     scaling.push_back(measure_scaling(n, a, cycles, overhead_us));
@@ -132,8 +144,12 @@ int bench_control(long cycles, bool json) {
       o["active"] = s.active;
       points.push_back(o);
     }
+    nlohmann::json reach_avoid = object(avoid);
+    reach_avoid["avoidance_rows"] = avoid_workload.avoidance_rows().size();
+    reach_avoid["avoidance_rows_active"] = avoid_rows_active;
     std::cout << nlohmann::json{{"reach", object(reach)},
                                 {"pass", object(pass)},
+                                {"reach_avoid", reach_avoid},
                                 {"scaling", points},
                                 {"clock_overhead_us", overhead_us}}
                      .dump(2)
@@ -149,6 +165,8 @@ int bench_control(long cycles, bool json) {
                reach.median_us, reach.p99_us, reach.max_us, reach.allocations_per_cycle);
     fmt::print("{:<28} {:>10.3f} {:>10.3f} {:>10.1f} {:>14.1f}\n", "pass (eq. 9-12 + limits)",
                pass.median_us, pass.p99_us, pass.max_us, pass.allocations_per_cycle);
+    fmt::print("{:<28} {:>10.3f} {:>10.3f} {:>10.1f} {:>14.1f}\n", "reach_avoid (+ avoidance)",
+               avoid.median_us, avoid.p99_us, avoid.max_us, avoid.allocations_per_cycle);
     for (const ScalingPoint& s : scaling) {
       fmt::print("{:<28} {:>10.3f} {:>10.3f} {:>10.1f} {:>14.1f}\n",
                  fmt::format("reach + {} rows, {} on", s.registered, s.active), s.stats.median_us,
@@ -158,8 +176,9 @@ int bench_control(long cycles, bool json) {
         "max: the longest single cycle; on a shared, non-real-time machine it includes the times\n"
         "the thread was preempted, which is why it can be far above p99.\n");
   }
-  return reach.failed + pass.failed == 0 && reach.allocations_per_cycle == 0.0 &&
-                 pass.allocations_per_cycle == 0.0 && scaling_ok
+  return reach.failed + pass.failed + avoid.failed == 0 && reach.allocations_per_cycle == 0.0 &&
+                 pass.allocations_per_cycle == 0.0 && avoid.allocations_per_cycle == 0.0 &&
+                 scaling_ok
              ? kExitOk
              : kExitFailed;
 }

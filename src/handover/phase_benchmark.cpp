@@ -7,6 +7,8 @@
 #include <string>
 #include <utility>
 
+#include "baton/handover/avoidance.hpp"
+
 namespace baton::handover {
 namespace {
 
@@ -42,15 +44,35 @@ PhaseBenchmark::PhaseBenchmark(model::RobotModel robot, Phase phase, const Exten
   spec_ = std::make_unique<task::TaskSpec>(robot_);
   const expr::FrameExpr tool = robot_.pose(description.tool);
   spec_->add_group("phase");
-  if (phase == Phase::reaching) {
-    add_reaching(*spec_, tool, ReachingParameters{}, "phase");
-  } else {
+  if (phase == Phase::passing) {
     add_passing(*spec_, tool, PassingParameters{}, "phase");
+  } else {
+    add_reaching(*spec_, tool, ReachingParameters{}, "phase");
+  }
+  std::vector<std::string> avoidance;
+  if (phase == Phase::reaching_avoid) {
+    const AvoidanceConstraints added = add_avoidance(*spec_, AvoidanceParameters{});
+    for (const auto* names : {&added.person_hand, &added.person_forearm, &added.rod, &added.self})
+      avoidance.insert(avoidance.end(), names->begin(), names->end());
   }
   if (extend) extend(*spec_, tool);
   controller_ = std::make_unique<control::Controller>(*spec_);
   inputs_ = std::make_unique<Inputs>();
-  if (phase == Phase::reaching) {
+  if (phase == Phase::reaching_avoid) {
+    // The person's hand 10–18 cm below the rod's centre of motion (0.55, 0.15, 0.45, prepare()),
+    // the forearm going down and out towards where they stand; the rod's axis grip_far below to
+    // rod_top above that centre.
+    control::Controller& c = *controller_;
+    c.set_input(c.input_vector(AvoidanceInputs::hand_a), expr::Vector3(0.55, 0.15, 0.35));
+    c.set_input(c.input_vector(AvoidanceInputs::hand_b), expr::Vector3(0.60, 0.19, 0.29));
+    c.set_input(c.input_vector(AvoidanceInputs::forearm_a), expr::Vector3(0.60, 0.19, 0.29));
+    c.set_input(c.input_vector(AvoidanceInputs::forearm_b), expr::Vector3(0.78, 0.30, 0.16));
+    c.set_input(c.input_vector(AvoidanceInputs::rod_a), expr::Vector3(0.55, 0.15, 0.26));
+    c.set_input(c.input_vector(AvoidanceInputs::rod_b), expr::Vector3(0.55, 0.15, 0.65));
+    for (const std::string& name : avoidance)
+      avoidance_rows_.push_back(c.row(name));
+  }
+  if (phase != Phase::passing) {
     inputs_->start = controller_->input_frame(ReachingInputs::start);
     inputs_->goal = controller_->input_frame(ReachingInputs::goal);
     inputs_->object = controller_->input_rotation(ReachingInputs::object);
@@ -84,7 +106,7 @@ void PhaseBenchmark::reset() noexcept {
 
 void PhaseBenchmark::prepare() noexcept {
   const double t = static_cast<double>(step_) * kDt;
-  if (phase_ == Phase::reaching) {
+  if (phase_ != Phase::passing) {
     // A rod offered 0.55 m in front at chest height, tilted, drifting on a 5 cm circle; the
     // trajectory is re-planned from the current tool pose at the tracker's 25 Hz; every 3 s the
     // motion starts over at the ready pose.

@@ -3,13 +3,14 @@
 // the paper's reaching spec (eq. 5–8) and passing spec (eq. 9–12), each with the joint-limit box,
 // on a robot with a description (the shipped Panda by default), driven along a realistic
 // closed-loop motion (q += q̇·dt). Every link and the start configuration come from the robot's
-// description, none by name. Used by bench/bench_handover_phases.cpp, bench_handover_scaling.cpp
-// and `baton bench control`.
+// description, none by name. Used by bench/bench_handover_phases.cpp, bench_handover_scaling.cpp,
+// bench_handover_reach_avoid.cpp and `baton bench control`.
 
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "baton/control/controller.hpp"
 #include "baton/handover/phases.hpp"
@@ -17,10 +18,16 @@
 
 namespace baton::handover {
 
-/// One of the two workloads. Setup allocates; step() only writes inputs and calls update().
+/// One of the workloads. Setup allocates; step() only writes inputs and calls update().
 class PhaseBenchmark {
  public:
-  enum class Phase { reaching, passing };
+  /// `reaching_avoid` (issue 13's reach_avoid): the reaching spec with the skill's collision-
+  /// avoidance rows (add_avoidance with the default AvoidanceParameters and the description's
+  /// self pairs: every robot capsule from link 3 on against the person's hand and forearm and the
+  /// table, those but the hand's against the rod, the self-collision pairs), the person's hand
+  /// 10–18 cm below the reach's rod and their forearm going down and out towards where they
+  /// stand — near contact, so that the person rows come within their influence distance.
+  enum class Phase { reaching, passing, reaching_avoid };
   /// Adds rows to the phase's spec before it is compiled (the scaling benchmark's extra rows).
   using Extend = std::function<void(task::TaskSpec& spec, const expr::FrameExpr& tool)>;
 
@@ -55,6 +62,9 @@ class PhaseBenchmark {
   /// For switching rows between cycles.
   control::Controller& controller() noexcept { return *controller_; }
   const Eigen::VectorXd& q() const noexcept { return q_; }
+  /// reaching_avoid: the controller's indices of the person, rod and self rows (the table's are
+  /// in the spec too, far below the reach); empty otherwise.
+  const std::vector<int>& avoidance_rows() const noexcept { return avoidance_rows_; }
 
  private:
   struct Inputs;
@@ -66,6 +76,7 @@ class PhaseBenchmark {
   Eigen::VectorXd ready_;  // the description's ready configuration, where the motion starts
   Eigen::VectorXd q_;
   std::vector<expr::Frame> poses_;
+  std::vector<int> avoidance_rows_;
   int tool_link_ = 0;
   long step_ = 0;
 };

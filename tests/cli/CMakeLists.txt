@@ -92,6 +92,7 @@ baton_cli_test(model_json 0 "\"jacobian\"" COMMAND model --json)
 baton_cli_test(bench_qp 0 "reach_seq .* 0$" COMMAND bench qp ${models}/qp/reach_seq.txt.gz
   --repeats 1)
 baton_cli_test(bench_control 0 "max: the longest single cycle" COMMAND bench control --cycles 2000)
+baton_cli_test(bench_control_json 0 "\"avoidance_rows\": [1-9][0-9]*," COMMAND bench control --cycles 2000 --json)
 
 # Bad input: exit status 1, the option or key named, the range printed.
 baton_cli_test(unknown_command 1 "unknown command 'frobnicate'. the commands are: demo, simulate"
