@@ -535,9 +535,9 @@ void Plan::evaluate() noexcept {
   }
 }
 
-int Plan::select(const OutputSet& set) noexcept {
-  std::fill(need_.begin(), need_.end(), std::uint64_t{0});
+void Plan::collect(const OutputSet& set, std::uint64_t* mask) const noexcept {
   const std::size_t words = static_cast<std::size_t>(words_);
+  std::fill(mask, mask + words, std::uint64_t{0});
   for (std::size_t w = 0; w < set.bits_.size(); ++w) {
     std::uint64_t bits = set.bits_[w];
     while (bits != 0) {
@@ -545,9 +545,13 @@ int Plan::select(const OutputSet& set) noexcept {
       bits &= bits - 1;
       const std::uint64_t* m = out_mask_.data() + o * words;
       for (std::size_t k = 0; k < words; ++k)
-        need_[k] |= m[k];
+        mask[k] |= m[k];
     }
   }
+}
+
+int Plan::select(const OutputSet& set) noexcept {
+  collect(set, need_.data());
   int count = 0;
   for (const std::uint64_t word : need_)
     count += std::popcount(word);
@@ -584,18 +588,7 @@ InstructionSet Plan::instruction_set() const {
 }
 
 void Plan::select(const OutputSet& set, InstructionSet& into) const noexcept {
-  std::fill(into.bits_.begin(), into.bits_.end(), std::uint64_t{0});
-  const std::size_t words = static_cast<std::size_t>(words_);
-  for (std::size_t w = 0; w < set.bits_.size(); ++w) {
-    std::uint64_t bits = set.bits_[w];
-    while (bits != 0) {
-      const std::size_t o = 64 * w + static_cast<std::size_t>(std::countr_zero(bits));
-      bits &= bits - 1;
-      const std::uint64_t* m = out_mask_.data() + o * words;
-      for (std::size_t k = 0; k < words; ++k)
-        into.bits_[k] |= m[k];
-    }
-  }
+  collect(set, into.bits_.data());
 }
 
 void Plan::evaluate(const InstructionSet& instructions, const OutputSet& outputs) noexcept {

@@ -282,6 +282,8 @@ class Plan {
   void run(const std::uint64_t* mask, bool derivatives) noexcept;
   // Collects the instructions of `set` into need_; returns their number.
   int select(const OutputSet& set) noexcept;
+  // Sets in `mask` (words_ words) the instructions the outputs of `set` depend on.
+  void collect(const OutputSet& set, std::uint64_t* mask) const noexcept;
   void copy_jacobian(const detail::OutputSlot& o) noexcept;
   void copy_jacobians(const OutputSet& set) noexcept;
   int find_input(std::string_view name, int type, const char* what) const;
