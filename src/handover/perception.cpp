@@ -125,4 +125,12 @@ bool DropDetector::update(double t, const expr::Vector3& position, bool valid) n
   return dropped_;
 }
 
+bool away_from_rod(const expr::Vector3& tool, const expr::Vector3& grasp, const expr::Vector3& axis,
+                   double grasp_distance, double axis_distance, double below,
+                   double above) noexcept {
+  const expr::Vector3 d = tool - grasp;
+  const double along = std::clamp(d.dot(axis), -below, above);
+  return d.norm() > grasp_distance && (d - along * axis).norm() > axis_distance;
+}
+
 }  // namespace baton::handover

@@ -900,12 +900,9 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   // object: in idle, and while reaching until the final approach (the bias drifts slowly) or a
   // touch of the rod beside the grasp (the palm met it 8 cm along the rod in workspace-0011, and
   // the tare took the push for the bias).
-  const expr::Vector3 rod_axis = aim.R.col(2);
-  const double along = std::clamp((tool.p - object_at).dot(rod_axis), -params.avoidance.grip_far,
-                                  params.avoidance.rod_top);
-  const bool far =
-      !tracked || ((tool.p - object_at).norm() > params.tare_distance &&
-                   (tool.p - object_at - along * rod_axis).norm() > params.tare_axis_distance);
+  const bool far = !tracked || away_from_rod(tool.p, object_at, aim.R.col(2), params.tare_distance,
+                                             params.tare_axis_distance, params.avoidance.grip_far,
+                                             params.avoidance.rod_top);
   if (!holding && (state == State::idle || (state == State::reaching && far))) {
     tare(tool, 0.0, force_filtered, moment_filtered);
   }

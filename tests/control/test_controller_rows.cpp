@@ -445,7 +445,8 @@ TEST_F(ControllerRowsTest, GuardVerdictsKeptUntilOneChanges) {
 // A row kept out by its guard gives the answer of the same row switched off, and a row let in the
 // answer of the row switched on: guards the test sets at random every cycle against a spec
 // without guards whose rows the test switches to the same verdicts (to the QP's round-off: the
-// two list their rows in different orders).
+// two list their rows in different orders; 1.4e-9 rad/s on a 0.8 rad/s command in the sanitizer
+// build, which has no FMA).
 TEST_F(ControllerRowsTest, GuardedRowsMatchSwitchedRows) {
   task::TaskSpec guarded(panda);
   task::TaskSpec switched(panda);
@@ -478,7 +479,7 @@ TEST_F(ControllerRowsTest, GuardedRowsMatchSwitchedRows) {
     }
     ASSERT_EQ(a.update(q, step * kDt), b.update(q, step * kDt));
     for (int i = 0; i < 7; ++i)
-      ASSERT_NEAR(a.command()[i], b.command()[i], 1e-9) << "step " << step;
+      ASSERT_NEAR(a.command()[i], b.command()[i], 1e-8) << "step " << step;
     for (int k = 0; k < 20; ++k) {
       const auto r = static_cast<std::size_t>(a.row("wall" + std::to_string(k)));
       ASSERT_EQ(a.diagnostics().row_active[r], b.diagnostics().row_active[r]) << "step " << step;

@@ -559,6 +559,33 @@ TEST(HandoverSkill, BiasIsTaredAndNoiseIsFiltered) {
   EXPECT_LT(largest, 0.5);
 }
 
+// The tare's rule (skill.cpp) in `workspace-0011`'s geometry: the hand's side met the rod 8.4 cm
+// above the grasp and 4.3 cm from its axis, the tool 9.4 cm from the grasp point, beyond
+// tare_distance (8 cm), so the grasp point's distance alone let the tare take the push for the
+// sensor's bias (the skill read 1 N while the rod was pressed with 7.9 N, and the push peaked at
+// 21.3 N). Near the rod's axis, between grip_far below and rod_top above the grasp, it is no
+// longer tared; beyond the rod's ends the distance is to its end points.
+TEST(Perception, TheToolBesideTheRodAwayFromTheGraspIsNotAwayFromTheRod) {
+  const Parameters p;
+  const Vector3 grasp(0.24, -0.02, 0.40);
+  const Vector3 axis = Vector3(0.1, 0.2, 1.0).normalized();
+  const Vector3 side = axis.cross(Vector3::UnitX()).normalized();
+  const auto away = [&](const Vector3& tool, double axis_distance) {
+    return away_from_rod(tool, grasp, axis, p.tare_distance, axis_distance, p.avoidance.grip_far,
+                         p.avoidance.rod_top);
+  };
+  const Vector3 beside = grasp + 0.084 * axis + 0.043 * side;
+  EXPECT_GT((beside - grasp).norm(), p.tare_distance);
+  EXPECT_FALSE(away(beside, p.tare_axis_distance));
+  EXPECT_TRUE(away(beside, 0.0));  // the grasp point's distance alone, as before
+  EXPECT_TRUE(away(grasp + 0.084 * axis + 0.06 * side, p.tare_axis_distance));
+  EXPECT_FALSE(away(grasp + 0.05 * side, p.tare_axis_distance));                // near the grasp
+  EXPECT_FALSE(away(grasp - 0.15 * axis + 0.04 * side, p.tare_axis_distance));  // at the grip
+  // Beyond the rod's top (rod_top, 0.20 m): 0.04 m past its end point, on the axis.
+  EXPECT_TRUE(away(grasp + (p.avoidance.rod_top + 0.06) * axis, p.tare_axis_distance));
+  EXPECT_FALSE(away(grasp + (p.avoidance.rod_top + 0.04) * axis, p.tare_axis_distance));
+}
+
 TEST(HandoverSkill, StepDoesNotAllocate) {
   Harness h;
   h.offer();

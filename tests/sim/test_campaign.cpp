@@ -384,23 +384,6 @@ TEST(Campaign, AStalledReachSearchesDeeperOrAlongTheRodAwayFromThePersonsHand) {
       {279u, 703u, 841u, 843u}, true, "timeout: still reaching");
 }
 
-// `workspace-0011` (seed 1): the hand's side met the rod 8.4 cm above the grasp, 4.3 cm from its
-// axis, while the tool was still farther than tare_distance from the grasp point, so the tare
-// took the push for the sensor's bias: the skill read 1 N when the rod was pressed with 7.9 N and
-// backed off at 19 N (peak 21.3 N). Near the rod's axis the bias is no longer tared.
-TEST(Campaign, AHandPressingTheRodBesideTheGraspIsNotTaredOn) {
-  const Protocol p = workspace_protocol(1000, 1);
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
-  const TrialSummary s = rerun_trial(panda(), p, 10, options, nullptr);
-  EXPECT_LT(s.max_contact_force_n, 15.0) << s.failure.value_or("");
-  options.parameters.tare_axis_distance = 0.0;  // the grasp point's distance alone, as before
-  const TrialSummary o = rerun_trial(panda(), p, 10, options, nullptr);
-  EXPECT_GT(o.max_contact_force_n, 20.0) << o.failure.value_or("");
-  EXPECT_EQ(o.failure.value_or("").rfind("contact force above 20 N", 0), 0u) << *o.failure;
-}
-
 // Low `workspace` offers (seed 1) in which link 7 struck the table as the hand reached down for
 // the rod (workspace-0236, -0840): the table's rows keep every capsule's ends above it.
 TEST(Campaign, LowOffersAreReachedWithoutTouchingTheTable) {

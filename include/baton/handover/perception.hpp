@@ -270,4 +270,12 @@ class DropDetector {
   bool dropped_ = false;
 };
 
+/// Whether the free hand's wrench may be tared (the sensor's bias, skill.cpp): the tool point
+/// `tool` farther than `grasp_distance` from the tracked grasp point `grasp` and farther than
+/// `axis_distance` from the rod's axis (unit `axis`, in {w}) between `below` below and `above`
+/// above the grasp — a hand pressing the rod beside the grasp is not tared on [m].
+bool away_from_rod(const expr::Vector3& tool, const expr::Vector3& grasp, const expr::Vector3& axis,
+                   double grasp_distance, double axis_distance, double below,
+                   double above) noexcept;
+
 }  // namespace baton::handover
