@@ -444,9 +444,10 @@ TEST_F(ControllerRowsTest, GuardVerdictsKeptUntilOneChanges) {
 
 // A row kept out by its guard gives the answer of the same row switched off, and a row let in the
 // answer of the row switched on: guards the test sets at random every cycle against a spec
-// without guards whose rows the test switches to the same verdicts (to the QP's round-off: the
-// two list their rows in different orders; 1.4e-9 rad/s on a 0.8 rad/s command in the sanitizer
-// build, which has no FMA).
+// without guards whose rows the test switches to the same verdicts, bit for bit. The switched
+// controller switches its walls off and on again in index order every time, so that its QP lists
+// them in the guarded one's order (another order is another round-off, which the joint limit
+// shaper carries over cycles: 1e-8 rad/s by the end in the sanitizer build, docs/control.md).
 TEST_F(ControllerRowsTest, GuardedRowsMatchSwitchedRows) {
   task::TaskSpec guarded(panda);
   task::TaskSpec switched(panda);
@@ -471,6 +472,8 @@ TEST_F(ControllerRowsTest, GuardedRowsMatchSwitchedRows) {
   int in = 0;
   for (int step = 0; step < 1500; ++step) {
     if (step % 2 == 0) {
+      for (int k = 0; k < 20; ++k)
+        b.set_row_active(b.row("wall" + std::to_string(k)), false);
       for (int k = 0; k < 20; ++k) {
         const bool near = rng() % 3 == 0;
         a.set_input(a.input_scalar("far" + std::to_string(k)), near ? 0.0 : 1.0);
@@ -479,7 +482,7 @@ TEST_F(ControllerRowsTest, GuardedRowsMatchSwitchedRows) {
     }
     ASSERT_EQ(a.update(q, step * kDt), b.update(q, step * kDt));
     for (int i = 0; i < 7; ++i)
-      ASSERT_NEAR(a.command()[i], b.command()[i], 1e-8) << "step " << step;
+      ASSERT_EQ(a.command()[i], b.command()[i]) << "step " << step;
     for (int k = 0; k < 20; ++k) {
       const auto r = static_cast<std::size_t>(a.row("wall" + std::to_string(k)));
       ASSERT_EQ(a.diagnostics().row_active[r], b.diagnostics().row_active[r]) << "step " << step;
