@@ -206,6 +206,9 @@ class HandoverSkill::Impl {
   double capture_height = 0.0;   // the passing target's height [m] in {w}
   expr::Vector3 capture_position = expr::Vector3::Zero();  // the passing target [m] in {w}
   double probe_t0 = -1.0;  // when the lift's probe started [s] (< 0: none under way)
+  // The release check (release.check_*): when it started (< 0: none under way), and the vertical
+  // load and the tool's height then [s], [N], [m].
+  double check_t0 = -1.0, check_load = 0.0, check_height = 0.0;
   Eigen::VectorXd retract_target;
   // The retract configuration with the last joint turned by π (the rod upside down: the same
   // hold of a symmetric rod), when within the joint's limits; used when it is the shorter turn.
@@ -771,6 +774,7 @@ void HandoverSkill::Impl::capture_passing_target(const expr::Frame& tool) noexce
   capture_height = tool.p.z();
   capture_position = tool.p;
   probe_t0 = -1.0;
+  check_t0 = -1.0;
   controller->set_input(pass_position, tool.p);
   controller->set_input(pass_rotation, tool.R);
 }
@@ -1083,7 +1087,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       }
       break;
     }
-    case State::passing_receive:
+    case State::passing_receive: {
       if (!holding && seen) {
         closing_low = closing_low.cwiseMin(aim.p);
         closing_high = closing_high.cwiseMax(aim.p);
@@ -1104,13 +1108,36 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         load_monitor.start(t, closed_grips);
         steady.reset();
       }
-      // The load has transferred (LoadMonitor: the robot carries a plausible weight that does not
-      // change as the hand moves, nobody pushes sideways, sustained): retract with the estimate.
+      // The load looks transferred (LoadMonitor: the person let go, or the robot carries a
+      // plausible weight that does not change as the hand moves, nobody pushes sideways,
+      // sustained): the release check pushes the object down and holds it there; a free object
+      // follows with the same load, a person who still holds it is a spring whose load rises
+      // (a person whose support yielded gives up the weight without letting go, and both rules
+      // can take that for a release: docs/handover.md, "The release check"). Free: retract with
+      // the estimate; held: the lift goes on and the monitor starts again.
       if (holding) load_monitor.update(t, load, tool);
-      if (holding && !load_monitor.transferred()) {
+      if (holding && check_t0 < 0.0 && load_monitor.transferred()) {
+        check_t0 = t;
+        check_load = load.z();
+        check_height = tool.p.z();
+        mass = std::max(load.z() / params.gravity, 0.0);  // what it carries: no contact
+      }
+      if (holding && check_t0 < 0.0) {
         update_lift(t, dt, load, tool);
       }
-      if (holding && load_monitor.transferred()) {
+      bool released = false;
+      if (holding && check_t0 >= 0.0) {
+        const ReleaseParameters& r = params.release;
+        controller->set_input(pass_position, capture_position);
+        const double sink = check_height - tool.p.z();
+        if (sink >= r.check_sink || t - check_t0 >= r.check_timeout - 1e-12) {
+          released =
+              sink >= r.check_sink && std::abs(load.z() - check_load) <= r.max_stiffness * sink;
+          check_t0 = -1.0;
+          if (!released) load_monitor.start(t, closed_grips);
+        }
+      }
+      if (released) {
         transferred = true;
         mass = load_monitor.mass();
         resist_reference = load;
@@ -1151,6 +1178,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         leaving.reset();
       }
       break;
+    }
     case State::retracting_full:
       // The retraction's start is watched: a person who still holds on resists it, and the
       // contact force (the load less the estimated weight) rises: stop and hold again.
@@ -1244,11 +1272,15 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   // F_des lifts only once the hand has closed on the object, ramped in over load_time: while the
   // hand closes the palm stays where contact was made (eq. 11 with s = 0).
   double share = 0.0;
-  if (state == State::passing_receive && holding) {
+  if (state == State::passing_receive && holding && check_t0 < 0.0) {
     share = params.load_time > 0.0 ? std::clamp((t - closed_at) / params.load_time, 0.0, 1.0) : 1.0;
   }
   controller->set_input(pass_share, share);
-  controller->set_input(pass_force, contact);
+  // The release check pushes down: the admittance yields to check_push more than the contact.
+  const bool checking = state == State::passing_receive && holding && check_t0 >= 0.0;
+  controller->set_input(pass_force,
+                        expr::Vector3(contact + (checking ? params.release.check_push : 0.0) *
+                                                    expr::Vector3::UnitZ()));
   // During the lift the hand yields to only lift_turn of the moment: a held rod that turned
   // with the hand would swing the person's hand, below the grasp, farther than the lift.
   const bool lifting = state == State::passing_receive && holding && !load_monitor.transferred();

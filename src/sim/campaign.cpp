@@ -54,7 +54,8 @@ const std::vector<VariationColumn>& variation_columns() {
       {"wrench_model_error_mass", &TrialVariation::wrench_model_error_mass},
       {"wrench_model_error_damping", &TrialVariation::wrench_model_error_damping},
       {"tracker_calibration_position", &TrialVariation::tracker_calibration_position},
-      {"tracker_calibration_angle", &TrialVariation::tracker_calibration_angle}};
+      {"tracker_calibration_angle", &TrialVariation::tracker_calibration_angle},
+      {"support_yield_time", &TrialVariation::support_yield_time}};
   return columns;
 }
 
@@ -221,7 +222,9 @@ Shard parse_shard(std::string_view text) {
 }
 
 bool release_needs_pull(const TrialVariation& v) noexcept {
-  if (v.hold_forever || v.let_go_time >= 0.0 || v.stiffness <= 0.0) return false;
+  if (v.hold_forever || v.let_go_time >= 0.0 || v.support_yield_time > 0.0 ||
+      v.stiffness <= 0.0)
+    return false;
   const double weight = v.rod_mass * kGravity;
   const double lift = (1.0 - v.release_load_fraction) * weight / v.stiffness;
   return lift > kPullDistance && weight - v.stiffness * kPullDistance > kPullForce;
@@ -260,6 +263,7 @@ TrialVariation variation_of(const Scenario& s) {
   v.wrench_model_error_damping = s.wrench.model_error_damping;
   v.tracker_calibration_position = s.tracker.calibration_position.norm();
   v.tracker_calibration_angle = s.tracker.calibration_rotation.norm();
+  v.support_yield_time = h.support_yield_time;
   return v;
 }
 

@@ -247,6 +247,18 @@ void Human::step_giver(double t, double dt, const HumanPerception& in) noexcept 
       release_at_ = t + p_.reaction_delay;
     }
   }
+  // A support that yields: holding the rod with the robot, the person lets the robot have the
+  // share of the weight it took (the load they feel is below what they support), over
+  // support_yield_time; what they gave they do not take back. Yielding is not letting go: the
+  // grip stays closed until the release rule (or never, hold_forever).
+  if (holds_ && p_.support_yield_time > 0.0 && in.robot_holds &&
+      (phase_ == HumanPhase::holding || phase_ == HumanPhase::releasing)) {
+    const double felt = in.load / (grip_strength_ * rod_.mass * kGravity);
+    if (felt < weight_share_) {
+      const double rate = std::min(1.0, dt / p_.support_yield_time);
+      weight_share_ = std::max(0.0, weight_share_ - rate * (weight_share_ - felt));
+    }
+  }
   switch (phase_) {
     case HumanPhase::waiting:
       if (!break_done_ && t >= p_.start_time) {

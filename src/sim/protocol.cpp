@@ -180,6 +180,8 @@ class ProtocolReader {
         h.stiffness = number(v, full);
       } else if (key == "hold_forever") {
         h.hold_forever = boolean(v, full);
+      } else if (key == "support_yield_time") {
+        h.support_yield_time = number(v, full);
       } else if (key == "intent_break_time") {
         h.intent_break_time = number(v, full);
       } else if (key == "reoffer_time") {
@@ -311,6 +313,10 @@ void vary_person_and_rod(Offer& offer, Random& rng) {
   r.com_height = rng.uniform(0.1, 0.9) * r.length;
 }
 
+void vary_support(HumanParams& h, Random& rng) {
+  h.support_yield_time = rng.uniform(0.2, 1.0);
+}
+
 namespace {
 
 Offer random_offer(const Scenario& base, std::uint64_t seed, std::size_t i) {
@@ -334,6 +340,7 @@ Offer random_offer(const Scenario& base, std::uint64_t seed, std::size_t i) {
   vary_sensors(o.scenario, rng);
   vary_person_and_rod(o, person);
   place_start(o.scenario.human, position, person);
+  vary_support(o.scenario.human, person);
   return o;
 }
 
@@ -355,6 +362,7 @@ Offer workspace_offer(const Scenario& base, std::uint64_t seed, std::size_t i) {
   vary_sensors(o.scenario, rng);
   vary_person_and_rod(o, rng);
   place_start(o.scenario.human, position, rng);
+  vary_support(o.scenario.human, rng);
   return o;
 }
 

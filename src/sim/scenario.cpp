@@ -296,6 +296,7 @@ void parse(const YAML::Node& root, Reader& r, Scenario& s) {
                     r.num("release_load_fraction", h.release_load_fraction),
                     r.num("release_confirm_time", h.release_confirm_time),
                     r.flag("hold_forever", h.hold_forever),
+                    r.num_in("support_yield_time", h.support_yield_time, 0.0, 60.0),
                     r.num_in("release_duration", h.release_duration, 0.0, 2.0),
                     r.num_in("let_go_time", h.let_go_time, -1.0, 3600.0),
                     r.num_in("hold_time", h.hold_time, 0.0, 60.0),
@@ -474,6 +475,7 @@ void validate(const Scenario& s, std::string_view source) {
   c.range("human.release_duration", h.release_duration, 0.0, 2.0);
   c.range("human.let_go_time", h.let_go_time, -1.0, inf);
   c.range("human.hold_time", h.hold_time, 0.0, 60.0);
+  c.range("human.support_yield_time", h.support_yield_time, 0.0, 60.0);
   c.range("human.hesitation_time", h.hesitation_time, -1.0, inf);
   c.range("human.hesitation_duration", h.hesitation_duration, 0.0, 10.0);
   c.range("human.withdraw_if_closer_than", h.withdraw_if_closer_than, 0.0, 1.0);

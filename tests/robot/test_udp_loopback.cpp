@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -419,7 +420,7 @@ TEST(UdpLockstepStall, AOneCycleBatonStallIsRidden) {
 // "resistance" as the retraction with the rod started although the person had let go (twice,
 // then the passing timed out and the hand opened: the rod dropped), and a "contact" before the
 // hand reached the rod. Reproduced here by a 100 ms robot stall and a one-cycle stall 50 ms into
-// the catch-up, in the early retraction and in the final approach: the handover goes as without
+// the catch-up, in the final approach and 50 ms into the retraction: the handover goes as without
 // any stall (the same transitions within 20 ms), within the limits. Without the fix both fail
 // (tried: "the person still held on" at 9.40 s; the contact at 7.00 s instead of 7.26 s).
 TEST(UdpLockstepStall, ACycleOnAPredictionDuringTheCatchUpAfterARobotStallGivesTheSkillNoOldState) {
@@ -429,7 +430,11 @@ TEST(UdpLockstepStall, ACycleOnAPredictionDuringTheCatchUpAfterARobotStallGivesT
   f.max_missed = 100000;
   const Lockstep reference = lockstep(f, o);
   ASSERT_EQ(reference.report.cause, StopCause::sequence_done) << describe(reference);
-  for (const double at : {6.9, 9.3}) {
+  const auto retraction = std::find_if(
+      reference.transitions.begin(), reference.transitions.end(),
+      [](const handover::Transition& tr) { return tr.to == handover::State::retracting_full; });
+  ASSERT_NE(retraction, reference.transitions.end()) << describe(reference);
+  for (const double at : {6.9, retraction->t + 0.05}) {
     SCOPED_TRACE("robot stall at " + std::to_string(at) + " s");
     const Lockstep l = lockstep(f, o, {Stall{at, 100, true}, Stall{at + 0.05, 1, true}});
     expect_no_violation(l);

@@ -75,6 +75,29 @@ TEST(SkillSafety, PeopleWhoNeverLetGoEndInThePassingTimeoutNeverPulled) {
   }
 }
 
+// People who give up the weight to the robot's lift (their support yields, docs/sim.md) but never
+// let go: a 1 kg rod whose load moves to the robot as its hand sinks back looks released to both
+// the let-go and the transfer rule; the release check's push down meets the person's arm, and
+// every trial ends in the passing timeout.
+TEST(SkillSafety, PeopleWhoGiveUpTheWeightButNeverLetGoAreNeverPulled) {
+  int yielded = 0;
+  for (std::size_t i = 0; i < 10; ++i) {
+    TrialSpec spec = offer(i);
+    spec.stages.front().human.hold_forever = true;
+    spec.stages.front().human.support_yield_time = 0.3;
+    spec.stages.front().rod.mass = 1.0;
+    Trial trial(panda(), spec, parameters());
+    const TrialSummary& s = trial.run();
+    SCOPED_TRACE("offer " + std::to_string(i) + ": " + s.failure.value_or("success"));
+    EXPECT_EQ(s.outcome.kind, FailureKind::passing_timeout);
+    EXPECT_FALSE(has(s, State::passing_receive, State::retracting_full, Reason::released));
+    EXPECT_EQ(trial.world().measurements().hand, HandState::open);
+    EXPECT_LE(s.max_contact_force_n, 20.0);
+    yielded += trial.world().human().weight_share() < 0.5 ? 1 : 0;
+  }
+  EXPECT_GE(yielded, 5);  // most of them gave the robot most of the weight
+}
+
 TEST(SkillSafety, APersonWhoReleasesOnlyAtEightTenthsOfTheWeightIsNotPulled) {
   for (std::size_t i = 0; i < 5; ++i) {
     TrialSpec spec = offer(i);

@@ -908,6 +908,44 @@ TEST(World, GradualReleaseCarriesADecreasingShare) {
   EXPECT_FALSE(world.human().holds());
 }
 
+// A giver whose support yields (HumanParams::support_yield_time) gives up the share of the weight
+// a robot that lifts the rod takes, over the yield time, without being displaced further; they
+// never give up weight to a robot that pushes the rod down, and a rigid support gives up none. The
+// yield is not a release: a person who never lets go keeps holding.
+TEST(Human, ASupportThatYieldsGivesUpWhatTheRobotTakesNeverWhatItPushes) {
+  RodParams rod;
+  rod.mass = 1.0;
+  const auto share_after = [&](double yield_time, double rise) {
+    HumanParams h;
+    h.hold_forever = true;
+    h.support_yield_time = yield_time;
+    h.tremor_amplitude = h.drift_amplitude = 0.0;
+    Human person(h, rod, 0.0, 1);
+    HumanPerception in;
+    double t = 0.0;
+    const double dt = 1e-3;
+    for (; person.phase() != HumanPhase::holding; t += dt) {
+      in.rod = person.target();
+      person.step(t, dt, in);
+    }
+    in.robot_holds = true;
+    for (const double end = t + 2.0; t < end; t += dt) {
+      in.rod = person.target();
+      in.rod.p.z() += rise;  // the robot holds the rod `rise` above where the arm holds it
+      in.load = person.force_on_rod(in.rod, rod.mass).z();
+      person.step(t, dt, in);
+    }
+    EXPECT_TRUE(person.holds());
+    return person.weight_share();
+  };
+  // Lifted 1 cm against 400 N/m: 4 N less felt than supported, given up at 4 N / 0.5 s: the
+  // 9.81 N in 1.2 s.
+  EXPECT_LT(share_after(0.5, 0.01), 0.01);
+  EXPECT_NEAR(share_after(2.0, 0.01), 1.0 - 4.0 / 9.81, 0.01);  // 4 N in 2 s at 4 N / 2 s
+  EXPECT_EQ(share_after(0.5, -0.01), 1.0);  // pushed down: it feels more, gives up nothing
+  EXPECT_EQ(share_after(0.0, 0.01), 1.0);   // a rigid support
+}
+
 TEST(World, StepDoesNotAllocate) {
   for (const HumanRole role : {HumanRole::giver, HumanRole::receiver}) {
     Scenario s;

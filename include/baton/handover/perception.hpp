@@ -131,6 +131,19 @@ struct ReleaseParameters {
   double probe_lift = 0.01;     ///< [m]: see probe_time
   double probe_duration = 1.2;  ///< [s]: see probe_time
   double probe_load = 12.0;     ///< [N]: see probe_time
+  /// The release check: once the load looks transferred (let_go() or the sustained rule), the
+  /// robot expects the weight it carries then (no contact), stops lifting (F_des off, the
+  /// target where the hand closed) and pushes down with `check_push`. A free object sinks with
+  /// its load unchanged (the admittance yields at k_f C_f check_push / 2, 13 mm/s); a person who
+  /// still holds it is a spring of 200–800 N/m under it whose load changes with the sink. As
+  /// soon as the tool has sunk `check_sink` below where it was, the object is free if the
+  /// vertical load changed by at most max_stiffness times the sink; otherwise, or without that
+  /// sink within `check_timeout`, it is held: the lift goes on from the weight it carries and
+  /// the monitor starts again. A support that yields (docs/sim.md) gives up the weight as the
+  /// robot lifts, never as it pushes down [N], [m], [s].
+  double check_push = 3.0;
+  double check_sink = 0.003;   ///< [m]: see check_push
+  double check_timeout = 1.0;  ///< [s]: see check_push
   /// The lift (skill.cpp): until the load has transferred, the weight the robot expects grows
   /// at `lift_rate` while the hand's distance from where it closed, predicted `lift_lead` ahead
   /// at its current rate of rise, is below `lift_rise`. A person holding on is a spring of

@@ -154,6 +154,10 @@ Protocol workspace_protocol(std::size_t n, std::uint64_t seed,
 /// person stands (±40° around the offer's azimuth, 0.3–0.6 m out) and where their hand rests,
 /// handedness, the release rule, early release, holding on, hesitation, withdrawal, the rod.
 void vary_person_and_rod(Offer& offer, Random& rng);
+/// How fast the person's support yields to a robot that takes some of the weight
+/// (HumanParams::support_yield_time, 0.2–1.0 s), drawn last so that the draws before it are those
+/// of the world before it had the yield.
+void vary_support(HumanParams& h, Random& rng);
 /// A protocol file (YAML): `name`, an optional `world` (kinematic or mujoco), an optional `base`
 /// scenario (docs/sim.md keys) and `offers`, a list of {position, axis | rpy, label, and per-offer
 /// person keys}. Throws baton::Error naming the file, the line and the key.
@@ -216,6 +220,7 @@ struct TrialVariation {
   double wrench_model_error_damping = 0.0;    ///< [N·s/m]
   double tracker_calibration_position = 0.0;  ///< |calibration shift| [m]
   double tracker_calibration_angle = 0.0;     ///< |calibration rotation| [rad]
+  double support_yield_time = 0.0;  ///< the person's support yields with this time constant [s]
   /// Field by field.
   bool operator==(const TrialVariation&) const = default;
 };
@@ -227,8 +232,9 @@ TrialVariation variation_of(const Scenario& scenario);
 /// only once their hand is (1 − release_load_fraction) · m g / stiffness above where their arm
 /// holds it, beyond kPullDistance, while at kPullDistance they still hold with more than
 /// kPullForce (m g − stiffness · kPullDistance). No robot wins such a trial; it still counts as
-/// a failure (docs/sim.md, "Outcomes"). False for a person who lets go on their own clock or
-/// never lets go.
+/// a failure (docs/sim.md, "Outcomes"). False for a person who lets go on their own clock, never
+/// lets go, or whose support yields (support_yield_time > 0: they give the weight up without
+/// being displaced).
 bool release_needs_pull(const TrialVariation& v) noexcept;
 
 /// One trial's result: a row of trials.csv.

@@ -1,7 +1,8 @@
 #pragma once
 // The simulated person, giver or receiver (docs/conventions.md §5, defaults §5.1). The person's arm
 // is a spring (stiffness K_h) pulling the hand towards a target that moves with minimum-jerk
-// profiles, with tremor and slow drift while holding. The person is quasi-static (no mass): the
+// profiles, with tremor and slow drift while holding; a giver supports the rod's weight, and that
+// support may yield to a robot that takes some of it. The person is quasi-static (no mass): the
 // World resolves where the rod is from who holds it, and reports back what the person feels.
 
 #include <array>

@@ -158,6 +158,12 @@ struct HumanParams {
   double release_load_fraction = 0.3;  ///< releases when carrying below this share of m g
   double release_confirm_time = 0.05;  ///< ... sustained this long (then the reaction delay) [s]
   bool hold_forever = false;           ///< never releases (the giver keeps holding)
+  /// Giver: while the robot's hand holds the rod, the share of the weight the person supports
+  /// falls towards the share they feel carrying, with this time constant: a giver who feels the
+  /// robot take some of the weight lets it have it (docs/sim.md, "A giver whose support yields").
+  /// Yielding is not letting go: the grip stays closed (a person who never lets go may still
+  /// yield the weight). 0: the support stays the whole weight until the grip opens [s].
+  double support_yield_time = 0.0;
   /// The grip opens over this time once the person lets go, carrying a decreasing share of the
   /// load and the arm spring (0: at once) [s].
   double release_duration = 0.0;
