@@ -222,8 +222,7 @@ Shard parse_shard(std::string_view text) {
 }
 
 bool release_needs_pull(const TrialVariation& v) noexcept {
-  if (v.hold_forever || v.let_go_time >= 0.0 || v.support_yield_time > 0.0 ||
-      v.stiffness <= 0.0)
+  if (v.hold_forever || v.let_go_time >= 0.0 || v.support_yield_time > 0.0 || v.stiffness <= 0.0)
     return false;
   const double weight = v.rod_mass * kGravity;
   const double lift = (1.0 - v.release_load_fraction) * weight / v.stiffness;

@@ -25,7 +25,8 @@ constexpr double kMaxCalibrationShift = 0.05;    // [m]
 constexpr double kMaxCalibrationAngle = 0.175;   // [rad] (10°)
 constexpr double kMaxModelErrorMass = 5.0;       // [kg]
 constexpr double kMaxModelErrorDamping = 100.0;  // [N·s/m]
-// Positions the person's and the hand's keys can mean (an offer at 1e300 m would run a trial to a timeout).
+// Positions the person's and the hand's keys can mean (an offer at 1e300 m would run a trial to a
+// timeout).
 constexpr double kMaxPersonDistance =
     10.0;                                  // [m] from the robot's base, for the person's positions
 constexpr double kMaxHandComOffset = 0.5;  // [m] the hand's centre of mass from {tf}
