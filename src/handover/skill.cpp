@@ -1110,11 +1110,12 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       }
       // The load looks transferred (LoadMonitor: the person let go, or the robot carries a
       // plausible weight that does not change as the hand moves, nobody pushes sideways,
-      // sustained): the release check pushes the object down and holds it there; a free object
-      // follows with the same load, a person who still holds it is a spring whose load rises
-      // (a person whose support yielded gives up the weight without letting go, and both rules
-      // can take that for a release: docs/handover.md, "The release check"). Free: retract with
-      // the estimate; held: the lift goes on and the monitor starts again.
+      // sustained): the release check pushes the object down until it has sunk check_sink; a
+      // free object sinks with the same load, under a person who still holds it the load changes
+      // with the sink like a spring (a person whose support yielded gives up the weight without
+      // letting go, and both rules can take that for a release: docs/handover.md, "The release
+      // check"). Free: retract with the estimate; held: the lift goes on and the monitor starts
+      // again.
       if (holding) load_monitor.update(t, load, tool);
       if (holding && check_t0 < 0.0 && load_monitor.transferred()) {
         check_t0 = t;

@@ -251,7 +251,7 @@ void Human::step_giver(double t, double dt, const HumanPerception& in) noexcept 
   // share of the weight it took (the load they feel is below what they support), over
   // support_yield_time; what they gave they do not take back. Yielding is not letting go: the
   // grip stays closed until the release rule (or never, hold_forever).
-  if (holds_ && p_.support_yield_time > 0.0 && in.robot_holds &&
+  if (holds_ && p_.support_yield_time > 0.0 && rod_.mass > 0.0 && in.robot_holds &&
       (phase_ == HumanPhase::holding || phase_ == HumanPhase::releasing)) {
     const double felt = in.load / (grip_strength_ * rod_.mass * kGravity);
     if (felt < weight_share_) {
