@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "baton/error.hpp"
+#include "baton/expr/geometry.hpp"
 #include "baton/handover/grasp_choice.hpp"
 #include "baton/handover/perception.hpp"
 
@@ -163,7 +164,7 @@ class HandoverSkill::Impl {
   double hand_switched_at = -1.0;  // when the anticipated grasp last changed the command [s]
   LoadMonitor load_monitor;
   DropDetector drop_detector;
-  Sustained entering, leaving, withdrawn, steady, missed, pushing, pressing, stalled;
+  Sustained entering, leaving, withdrawn, steady, missed, pushing, pressing, stalled, hand_gone;
 
   // State.
   State state = State::idle;
@@ -261,6 +262,9 @@ class HandoverSkill::Impl {
   void plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                   const Eigen::VectorXd& goal) noexcept;
   void capture_passing_target(const expr::Frame& tool) noexcept;
+  // Distance of p from the segment where the person held the rod as the hand closed
+  // (closed_grips, in {tf}) [m], in {w}.
+  double grip_distance(const expr::Frame& tool, const expr::Vector3& p) const noexcept;
   void start_back_off(const expr::Frame& tool, double t) noexcept;
   void update_lift(double t, double dt, const expr::Vector3& load,
                    const expr::Frame& tool) noexcept;
@@ -749,6 +753,7 @@ void HandoverSkill::Impl::start_passing(const expr::Frame& tool, Reason reason, 
   mass = params.object_mass;
   withdrawn.reset();
   missed.reset();
+  hand_gone.reset();
   closing_spread = 0.0;
   capture_passing_target(tool);
   activate(pass_group);
@@ -768,6 +773,13 @@ void HandoverSkill::Impl::plan_joint(double t, const Eigen::Ref<const Eigen::Vec
   controller->set_input(retract_duration, duration);
   retract_target = goal;
   retract_end = t + duration;
+}
+
+double HandoverSkill::Impl::grip_distance(const expr::Frame& tool,
+                                          const expr::Vector3& p) const noexcept {
+  const expr::Vector3 a = tool.p + tool.R * closed_grips[0];
+  const expr::Vector3 b = tool.p + tool.R * closed_grips[1];
+  return (p - (a + expr::closest_on_segment(a, b, p) * (b - a))).norm();
 }
 
 void HandoverSkill::Impl::capture_passing_target(const expr::Frame& tool) noexcept {
@@ -1117,7 +1129,14 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       // check"). Free: retract with the estimate; held: the lift goes on and the monitor starts
       // again.
       if (holding) load_monitor.update(t, load, tool);
-      if (holding && check_t0 < 0.0 && load_monitor.transferred()) {
+      // The person's tracked hand gone from where they held the rod (farther than
+      // withdraw_distance from the grip segment for withdraw_time) has let go, whatever the load
+      // says: a light rod's load is within the wrench's error (0.00–0.03 kg measured of a 0.1 kg
+      // rod in workspace-0155) and neither rule fires. It starts the check like them.
+      const bool gone = hand_gone.update(
+          holding && arm.valid && grip_distance(tool, arm.hand) > params.withdraw_distance, t,
+          params.withdraw_time);
+      if (holding && check_t0 < 0.0 && (load_monitor.transferred() || gone)) {
         check_t0 = t;
         check_load = load.z();
         check_height = tool.p.z();

@@ -432,6 +432,36 @@ TEST(HandoverSkill, APersonWhoHoldsOnForThreeSecondsIsWaitedFor) {
   EXPECT_LT(h.t_ - let_go, 0.7);
 }
 
+// A rod too light for the wrench to tell (0.02 kg: below release.min_mass, within the sensor's
+// error) held by the robot alone: the load shows nothing, but the person's tracked hand has left
+// the grip: the release check runs, the free rod sinks with its load unchanged, and the robot
+// retracts. While the tracked hand stays at the grip the robot keeps waiting.
+TEST(HandoverSkill, ALightRodIsReleasedOnceThePersonsTrackedHandHasLeftTheGrip) {
+  Harness h;
+  h.object_mass = 0.02;
+  reach_and_touch(h);
+  h.person_anchor = h.tool().p;
+  h.person_stiffness = 400.0;
+  const auto arm_at = [&](const Vector3& p) {
+    for (ObjectPose* part :
+         {&h.input_.person_hand, &h.input_.person_wrist, &h.input_.person_elbow}) {
+      part->pose.p = p;
+      part->valid = true;
+    }
+  };
+  const Vector3 grip = h.object_.p - 0.12 * h.object_.R.col(2);  // the person's hand on the rod
+  arm_at(grip);
+  ASSERT_FALSE(h.run_until(1.0 + 1.0, State::retracting_full));  // closing, then held
+  h.person_stiffness = 0.0;  // the person lets go; their hand stays there
+  h.holding_object = true;
+  ASSERT_FALSE(h.run_until(2.0, State::retracting_full));
+  arm_at(grip + Vector3(0.2, 0.0, -0.1));  // and withdraws
+  const double gone = h.t_;
+  ASSERT_TRUE(h.run_until(1.5, State::retracting_full));
+  EXPECT_EQ(h.skill_.transitions().back().reason, Reason::released);
+  EXPECT_LT(h.t_ - gone, 0.6);  // withdraw_time, then the check's sink
+}
+
 TEST(HandoverSkill, TheMassIsEstimatedAfterTheLoadTransfers) {
   Harness h;
   h.object_mass = 1.0;  // five times the prior (0.2 kg)
