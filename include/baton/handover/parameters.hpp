@@ -215,10 +215,8 @@ struct Parameters {
   double intent_settle_time = 0.3;  ///< [s]: see intent_motion
   /// The reach aims at the tracked position low-passed at this cut-off [Hz].
   double tracker_filter_cutoff = 10.0;
-  /// In passing, the object this far from the hand for `withdraw_time` means the person took it
-  /// away (or re-offers it): the hand opens and the skill returns to idle; with the hand closed,
-  /// the person's tracked hand this far from where they held the rod for as long means they let
-  /// go: the release check starts (docs/handover.md, "The release check") [m], [s].
+  /// In passing, the object this far from the hand for `withdraw_time`: taken away, open, idle;
+  /// the person's tracked hand this far from their grip: let go, the release check [m], [s].
   double withdraw_distance = 0.08;
   double withdraw_time = 0.1;  ///< [s]: see withdraw_distance
 
