@@ -1140,7 +1140,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         check_t0 = t;
         check_load = load.z();
         check_height = tool.p.z();
-        mass = std::max(load.z() / params.gravity, 0.0);  // what it carries: no contact
+        mass = std::max(load.z() / params.gravity, 0.0);         // what it carries: no contact
+        controller->set_input(pass_position, capture_position);  // the lift's probe undone
       }
       if (holding && check_t0 < 0.0) {
         update_lift(t, dt, load, tool);
@@ -1148,7 +1149,6 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       bool released = false;
       if (holding && check_t0 >= 0.0) {
         const ReleaseParameters& r = params.release;
-        controller->set_input(pass_position, capture_position);
         const double sink = check_height - tool.p.z();
         if (sink >= r.check_sink || t - check_t0 >= r.check_timeout - 1e-12) {
           released =
