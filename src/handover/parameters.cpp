@@ -31,6 +31,11 @@ double ApproachParameters::limit(double d) const noexcept {
   return std::min(far_speed, near_speed + rise * std::max(d - near_distance, 0.0));
 }
 
+double GraspParameters::entry_closure(double rod_radius, double offset) const noexcept {
+  const double reach = rod_radius + std::abs(offset) + entry_clearance + finger_radius;
+  return std::clamp(1.0 - reach / finger_travel, 0.0, 1.0);
+}
+
 Parameters::Parameters() {
   constexpr double pi = std::numbers::pi;
   // Holding the rod upright close to the body, the palm facing forward ({tf} ≈ {w}, at
@@ -116,6 +121,9 @@ void Parameters::validate(std::string_view source) const {
            "s (and at most grasp.closing_time)");
   in_range(source, "grasp.capture_distance", grasp.capture_distance, 0.0, false, 0.2, "m");
   in_range(source, "grasp.axial_tolerance", grasp.axial_tolerance, 0.0, true, 0.2, "m");
+  in_range(source, "grasp.finger_travel", grasp.finger_travel, 0.0, false, 0.5, "m");
+  in_range(source, "grasp.finger_radius", grasp.finger_radius, 0.0, true, 0.1, "m");
+  in_range(source, "grasp.entry_clearance", grasp.entry_clearance, 0.0, true, 0.1, "m");
   in_range(source, "reaching.lost_timeout", object_lost_timeout, 0.0, false, 60.0, "s");
   in_range(source, "reaching.lost_near_distance", object_lost_near_distance, 0.0, true, 2.0, "m");
   in_range(source, "reaching.lost_near_timeout", object_lost_near_timeout, 0.0, false, 60.0, "s");
@@ -338,7 +346,10 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"closing_time", d(p.grasp.closing_time)},
         {"after_contact", d(p.grasp.after_contact)},
         {"capture_distance", d(p.grasp.capture_distance)},
-        {"axial_tolerance", d(p.grasp.axial_tolerance)}}},
+        {"axial_tolerance", d(p.grasp.axial_tolerance)},
+        {"finger_travel", d(p.grasp.finger_travel)},
+        {"finger_radius", d(p.grasp.finger_radius)},
+        {"entry_clearance", d(p.grasp.entry_clearance)}}},
       {"passing",
        {{"gain_translation", d(p.passing.gain_translation)},
         {"gain_rotation", d(p.passing.gain_rotation)},

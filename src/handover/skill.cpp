@@ -407,8 +407,13 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
   const bool arm_seen =
       arm.valid && arm.hand.allFinite() && arm.wrist.allFinite() && arm.elbow.allFinite();
   // The rod's held end stands for the person's hand only while the robot does not hold the rod
-  // (held, it moves with the robot's hand).
-  const bool hand_on = arm_seen || (tracked && !holding);
+  // (held, it moves with the robot's hand). While both hold it, the person's hand moves with the
+  // robot's through the rod: their distance is the grasp's, and rows fed the hand's velocity
+  // read the lift carrying it as the hand approaching — they raised the robot's hand away from
+  // it, 2.3 cm in 0.9 s with the person pulling back 8 N (`workspace-0716`; docs/handover.md,
+  // "The anticipated grasp"): off until the robot retracts.
+  const bool joined = holding && state == State::passing_receive;
+  const bool hand_on = (arm_seen && !joined) || (tracked && !holding);
   // Velocities: backward differences of the tracked points, low-passed (zero until primed).
   const auto velocity = [&](std::size_t i, const expr::Vector3& p, bool primed) {
     if (primed && dt > 0.0) arm_velocity[i].update((p - arm_previous[i]) / dt, dt);
@@ -1026,33 +1031,25 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         closing_low = closing_low.cwiseMin(aim.p);
         closing_high = closing_high.cwiseMax(aim.p);
       }
-      // Anticipating the contact, the hand closes so that it finishes after_contact after the
-      // palm's predicted arrival: it starts closing once the time it still needs to close is
-      // that much longer than the predicted time to contact (half of after_contact more when it
-      // closes again), opens again while it would finish more than twice after_contact early
-      // (the tool held back or the object drawn back) or when it is about to close (within half
-      // of after_contact) with the object not within capture_distance, never reversing within
-      // after_contact of its last change; within contact_distance it closes on the object.
+      // Anticipating the contact, the hand pre-shapes (GraspParameters): it closes so that it
+      // reaches its entry closure as the palm arrives, opens again while it would get there
+      // early (never reversing within after_contact of its last change), opens at once when it is
+      // beyond the entry closure (the rod drawn across the palm), and closes on the object once
+      // it is within contact_distance (or on the contact force: start_passing).
       if (params.grasp.anticipate && tracked && in.hand != HandState::closed) {
         const GraspParameters& g = params.grasp;
-        const double distance = grasp_offset(tool.p, grasp_at.p, aim.R.col(2));
-        const double remaining = (1.0 - closure) * g.closing_time;
-        const double horizon = remaining + g.after_contact;
+        const double entry =
+            g.entry_closure(params.avoidance.rod_radius, tool.R.col(1).dot(aim.p - tool.p));
+        const double needed = (entry - closure) * g.closing_time;
         HandCommand command = output.hand;
-        if (distance <= params.contact_distance) {
+        if (grasp_offset(tool.p, grasp_at.p, aim.R.col(2)) <= params.contact_distance) {
           command = HandCommand::close;
-        } else if (distance >= params.approach.far_speed * horizon + params.reaching.standoff ||
-                   (remaining <= 0.5 * g.after_contact && distance > g.capture_distance)) {
+        } else if (closure >= entry) {
           command = HandCommand::open;
         } else if (t - hand_switched_at >= g.after_contact) {
-          const double early =
-              remaining - g.after_contact - time_to_contact(grasp_at, tool.p, horizon);
-          if (output.hand == HandCommand::close && early < -2.0 * g.after_contact) {
-            command = HandCommand::open;
-          } else if (output.hand == HandCommand::open &&
-                     early >= (closure > 0.0 ? 0.5 * g.after_contact : 0.0)) {
-            command = HandCommand::close;
-          }
+          command = needed >= time_to_contact(grasp_at, tool.p, needed + g.after_contact)
+                        ? HandCommand::close
+                        : HandCommand::open;
         }
         if (command != output.hand) {
           output.hand = command;

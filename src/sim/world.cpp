@@ -197,6 +197,34 @@ void World::hand_side_contact(Frame& rod) noexcept {
   palm_point_ = on_rod + shift * n;
 }
 
+void World::finger_contact(Frame& rod) noexcept {
+  // A rod whose axis is still in front of the fingers' line, pressed by a finger the closure has
+  // brought in (the gap between them narrower than the rod): pushed out along the separating
+  // direction, as by the back of the hand (the MuJoCo world's finger geoms block it so too). A
+  // rod behind the line is wrapped by the closing fingers, and captured when the closing ends.
+  const RodParams& r = scenario_.rod;
+  const Frame& tf = robot_.tool();
+  const double kc = scenario_.contact.stiffness;
+  const double kh = scenario_.human.stiffness * std::max(human_.grip_strength(), 1e-3);
+  const std::array<WorldCapsule, 2> fingers =
+      finger_capsules(tf, finger_x_, FingerGeometry::travel * (1.0 - hand_.closure()));
+  for (const WorldCapsule& finger : fingers) {
+    const Vector3 bottom = rod.p - r.grasp_height * rod.R.col(2);
+    const Vector3 top = rod.p + (r.length - r.grasp_height) * rod.R.col(2);
+    const SegmentClosest c = closest_segments(finger.a, finger.b, bottom, top);
+    const double penetration = finger.radius + r.radius - c.distance;
+    if (penetration <= 0.0 || c.distance < 1e-9) continue;
+    const Vector3 on_finger = finger.a + c.s * (finger.b - finger.a);
+    const Vector3 on_rod = bottom + c.t * (top - bottom);
+    if ((tf.R.transpose() * (on_rod - tf.p)).x() <= finger_x_) continue;
+    const Vector3 n = (on_rod - on_finger) / c.distance;
+    const double shift = kc * penetration / (kc + kh);
+    rod.p += shift * n;
+    palm_force_ += kh * shift * n;
+    palm_point_ = on_rod + shift * n;
+  }
+}
+
 void World::resolve_rod() noexcept {
   const Vector3 previous = rod_.p;
   const double dt = scenario_.dt;
@@ -206,8 +234,9 @@ void World::resolve_rod() noexcept {
     rod_ = compose(robot_.tool(), rod_in_tool_);
   } else if (human_.holds()) {
     // Quasi-static: the rod sits at the person's target, pushed back along the approach axis
-    // x_tf by the palm contact, or out of the hand's capsule by its back or sides; person (K_h,
-    // weakening while the grip opens) and palm (K_c) springs in series.
+    // x_tf by the palm contact, or out of the hand's capsule by its back or sides, and out of the
+    // fingers closing in front of it; person (K_h, weakening while the grip opens) and palm (K_c)
+    // springs in series.
     rod_ = human_.target();
     const PalmContact pc = palm_contact(rod_);
     if (pc.in_region) {
@@ -224,6 +253,7 @@ void World::resolve_rod() noexcept {
     } else {
       hand_side_contact(rod_);
     }
+    finger_contact(rod_);
   } else if (!status_.rod_dropped) {
     // Nobody holds it: it falls (translation under gravity) until it lies on the table.
     rod_velocity_.z() -= kGravity * dt;

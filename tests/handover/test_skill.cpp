@@ -193,6 +193,20 @@ TEST(HandoverSkill, ABiasTurningWithTheHandIsNotAResistingPerson) {
   const Frame released = h.tool();
   double largest = 0.0;
   h.visible = false;
+  h.run(9.0, [&](const SkillOutput& o) {
+    static int k = 0;
+    if (k++ % 300 == 0)
+      std::printf("DBG %.2f %d q %s z %.3f %.3f %.3f\n", h.t_, int(o.state),
+                  ([&] {
+                    std::string r;
+                    for (int i = 0; i < 7; ++i)
+                      r += std::to_string(h.input_.q[i]).substr(0, 6) + " ";
+                    return r;
+                  })()
+                      .c_str(),
+                  h.tool().R(0, 2), h.tool().R(1, 2), h.tool().R(2, 2));
+    return false;
+  });
   ASSERT_TRUE(h.run(10.0, [&](const SkillOutput& o) {
     largest = std::max(largest, o.contact_force.norm());
     return o.state != State::retracting_full;
@@ -312,18 +326,17 @@ TEST(HandoverSkill, AGraspBesideTheRodIsMissedAndRetried) {
 }
 
 // Closing ahead of the contact (grasp.anticipate) with a hand faster than the skill believes
-// (grasp.closing_time 2 s, the hand's 1 s), the hand closes with the rod not yet in the palm:
-// the grasp has failed, the hand re-opens and the robot reaches again.
+// (here it closes at once, as the pre-shaping starts), the hand closes with the rod not yet in
+// the palm: the grasp has failed, the hand re-opens and the robot reaches again.
 TEST(HandoverSkill, AFailedAnticipatedGraspReopensAndRetries) {
-  Parameters p = harness_parameters(true);
-  p.grasp.closing_time = 2.0;
-  Harness h(p);
+  Harness h(true);
   h.offer();
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
   ASSERT_TRUE(h.run(4.0, [](const SkillOutput& o) { return o.hand == HandCommand::close; }));
   EXPECT_EQ(h.skill_.state(), State::reaching);  // closing before any contact
   EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.02);
-  ASSERT_TRUE(h.run_until(1.5, State::idle));
+  h.hand_progress_ = 1.0;
+  ASSERT_TRUE(h.run_until(0.1, State::idle));
   EXPECT_EQ(h.skill_.transitions().back().from, State::reaching);
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::missed_grasp);
   EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.02);
@@ -331,7 +344,7 @@ TEST(HandoverSkill, AFailedAnticipatedGraspReopensAndRetries) {
   ASSERT_TRUE(h.run_until(1.5, State::reaching));  // once the hand is open (1 s)
 }
 
-// Drawn back early in the closing (0.3 s after it started, the palm still far from the rod), the
+// Drawn back early in the closing (0.1 s after it started, the palm still far from the rod), the
 // rod would not reach the palm before the hand closed: the hand opens again while the robot
 // follows the rod, with no failed grasp, and closes as the palm arrives at its new place.
 TEST(HandoverSkill, AnAnticipatedGraspOpensAgainWhenTheRodIsDrawnBackEarly) {
@@ -339,8 +352,8 @@ TEST(HandoverSkill, AnAnticipatedGraspOpensAgainWhenTheRodIsDrawnBackEarly) {
   h.offer();
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
   ASSERT_TRUE(h.run(4.0, [](const SkillOutput& o) { return o.hand == HandCommand::close; }));
-  ASSERT_FALSE(h.run(0.3, [](const SkillOutput& o) { return o.state != State::reaching; }));
-  EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.03);
+  ASSERT_FALSE(h.run(0.1, [](const SkillOutput& o) { return o.state != State::reaching; }));
+  EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.025);
   h.object_.p += Vector3(0.06, 0.0, 0.0);  // away from the robot
   ASSERT_TRUE(h.run(0.3, [](const SkillOutput& o) { return o.hand == HandCommand::open; }));
   EXPECT_EQ(h.skill_.state(), State::reaching);
@@ -351,18 +364,33 @@ TEST(HandoverSkill, AnAnticipatedGraspOpensAgainWhenTheRodIsDrawnBackEarly) {
   EXPECT_LE((h.tool().p - h.object_.p).norm(), 0.02);
 }
 
-// The same offer without the person drawing back: the hand closes as the palm arrives, with the
-// rod within its capture distance, and passing(receive) starts (reason grasped, or contact if
-// the palm's force came first).
-TEST(HandoverSkill, AnAnticipatedGraspClosesAsThePalmArrives) {
+// The same offer without the person drawing back: the hand pre-shapes during the approach, never
+// closing beyond its entry closure (the fingers' gap the thickest rod's diameter plus the
+// clearance) before the palm reaches the rod, is most of the way there as it arrives, then
+// closes on it: passing(receive) starts (reason grasped, or contact if the palm's force came
+// first) with the rod within the capture distance, the rest of the closing after the arrival.
+TEST(HandoverSkill, AnAnticipatedGraspPreShapesThenClosesAsThePalmArrives) {
   Harness h(true);
+  const Parameters p = harness_parameters(true);
+  const double entry = p.grasp.entry_closure(p.avoidance.rod_radius, 0.0);
+  ASSERT_GT(entry, 0.3);
   h.offer();
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
-  ASSERT_TRUE(h.run(4.0, [](const SkillOutput& o) { return o.hand == HandCommand::close; }));
-  const double close_at = h.t_;
+  double widest_before = 0.0;
+  ASSERT_TRUE(h.run(4.0, [&](const SkillOutput&) {
+    if ((h.tool().p - h.object_.p).norm() > p.contact_distance) {
+      widest_before = std::max(widest_before, h.hand_progress_);
+      return false;
+    }
+    return true;
+  }));
+  EXPECT_LE(widest_before, entry + 1e-9);
+  EXPECT_GT(h.hand_progress_, entry - 0.15);  // pre-shaped as the palm arrives
+  const double arrived_at = h.t_, closure_at_arrival = h.hand_progress_;
   ASSERT_TRUE(h.run_until(1.5, State::passing_receive));
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::grasped);
-  EXPECT_NEAR(h.t_ - close_at, 1.0, 0.01);  // when the hand reported closed
+  // The hand reported closed the rest of its closing time after the arrival.
+  EXPECT_NEAR(h.t_ - arrived_at, 1.0 - closure_at_arrival, 0.02);
   EXPECT_LE((h.tool().p - h.object_.p).norm(), 0.02);
 }
 

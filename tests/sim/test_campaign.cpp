@@ -364,10 +364,15 @@ void expect_fixed_by(const std::function<void(baton::handover::Parameters&)>& ch
 // workspace-0908, 0.22 m from the base's axis and 0.90 m high. From the ready pose the rule's
 // grasp ran joint 4 into its folded limit (0622) and joint 7 into its upper limit (0908); with the
 // grasp choice (docs/handover.md, "Approach") the rod is taken without a link or the back of the
-// hand touching it.
+// hand touching it. Since the kinematic world's fingers block a rod (docs/sim.md, "Hand–rod
+// contact"), 0622's rod meets the open finger before the back of the hand: pushed away, the
+// reach then stalls beside it.
 TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouchingTheRod) {
-  expect_fixed_by([](baton::handover::Parameters& q) { q.grasp_choice.enabled = false; },
-                  {621u, 907u}, true, "collision: rod_");
+  const auto without_choice = [](baton::handover::Parameters& q) {
+    q.grasp_choice.enabled = false;
+  };
+  expect_fixed_by(without_choice, {621u}, true, "timeout: still reaching");
+  expect_fixed_by(without_choice, {907u}, true, "collision: rod_");
 }
 
 // `workspace` offers (seed 1) whose reach stalled without a contact until the trial's end: at

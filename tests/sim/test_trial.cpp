@@ -148,9 +148,9 @@ TEST(Trial, HandoverPhasesSplitTheHandoverTime) {
   }
 }
 
-// A nominal offer: the hand starts closing well before the palm touches the rod (timed from the
-// predicted time to contact) and has closed within 0.2 s after it; with the paper's close on
-// contact it starts at the contact and takes the hand's whole closing time.
+// A nominal offer: the hand starts pre-shaping well before the palm touches the rod (timed from
+// the predicted time to contact) and needs only the rest of its closing after it; with the
+// paper's close on contact it starts at the contact and takes the hand's whole closing time.
 struct GraspTiming {
   double close_command = -1.0, contact = -1.0, closed = -1.0;
   TrialSummary summary;
@@ -176,7 +176,7 @@ GraspTiming grasp_timing(const handover::Parameters& params) {
   return g;
 }
 
-TEST(Trial, AnticipatedClosingStartsBeforeContactAndEndsWithin0_2sAfterIt) {
+TEST(Trial, AnticipatedClosingPreShapesBeforeContactAndClosesTheRestAfterIt) {
   handover::Parameters anticipating = parameters(false);
   anticipating.approach.shaped = true;
   anticipating.grasp.anticipate = true;
@@ -184,15 +184,17 @@ TEST(Trial, AnticipatedClosingStartsBeforeContactAndEndsWithin0_2sAfterIt) {
   ASSERT_TRUE(g.summary.success) << g.summary.failure.value_or("");
   EXPECT_EQ(g.summary.failed_grasps, 0u);
   ASSERT_GE(g.close_command, 0.0);
+  ASSERT_GE(g.contact, 0.0);
   ASSERT_GE(g.closed, 0.0);
-  // The palm closes on the rod before or within 0.2 s of touching it (here before: the rod is
-  // captured without a palm contact, contact < 0).
-  if (g.contact >= 0.0) {
-    EXPECT_LT(g.close_command, g.contact - 0.5);  // most of the 1 s closing before the contact
-    EXPECT_LE(g.closed, g.contact + 0.2);
-  }
+  // The fingers stop at the entry closure until the palm has the rod (a rod 2 cm thick: the
+  // world's fingers would push it out beyond it), so the closing ends the rest of the 1 s after
+  // the palm's arrival, not before it.
+  const double entry = anticipating.grasp.entry_closure(anticipating.avoidance.rod_radius, 0.0);
+  EXPECT_LT(g.close_command, g.contact - 0.3);
+  EXPECT_GT(g.closed, g.contact);
+  EXPECT_LE(g.closed - g.contact, 1.0 - entry + 0.1);
   ASSERT_TRUE(g.summary.handover_phases);
-  EXPECT_LE(g.summary.handover_phases->closing_s, 0.2);
+  EXPECT_LE(g.summary.handover_phases->closing_s, 1.0 - entry + 0.1);
 
   handover::Parameters paper = parameters(false);
   paper.grasp.anticipate = false;

@@ -317,8 +317,9 @@ TEST(World, APersonsHandOnAnOpenFingerIsACollisionOnlyWithTheFingersEnvelope) {
     bool fingers_touch;
   };
   const Case cases[] = {
-      // Beside the open finger at +y (4 mm into it), the rod pointing away from the hand.
-      {{finger_x + 0.01, 0.115, 0.0}, Vector3::UnitY(), true},
+      // Beside the open finger at +y (4 mm into it), the rod parallel to the finger (clear of
+      // it: a rod the finger presses is pushed away, moving the hand).
+      {{finger_x + 0.01, 0.115, 0.0}, Vector3::UnitZ(), true},
       // In front of the palm between the open fingers: inside the envelope, 3 cm from a finger.
       {{finger_x + 0.045, 0.0, 0.0}, Vector3::UnitX(), false}};
   for (const Case& c : cases) {
@@ -397,6 +398,39 @@ TEST(World, HandBackStrikingTheRodIsACollisionPalmContactIsNot) {
     if (!back) {
       EXPECT_GT(peak_contact, 1.0);
     }
+  }
+}
+
+// The fingers block a rod (docs/sim.md, "Hand–rod contact"): closing on a thin rod (1.2 cm) whose
+// axis is 1.5 cm in front of the palm's centre, still in front of the fingers' line (0.9 cm), they
+// meet it and push it out of the hand — no grasp, though it lay within the 2 cm capture radius
+// where the closing began; 0.4 cm in front, behind their line, they wrap it and the hand holds it.
+TEST(World, FingersClosingOnARodInFrontOfTheirLinePushItOutBehindItTheyHoldIt) {
+  for (const double in_front : {0.015, 0.004}) {
+    SCOPED_TRACE(in_front);
+    Scenario s = quiet();
+    s.rod.radius = 0.012;
+    World world(panda(), s);
+    Scripted robot(panda());
+    const Frame grasp = offer_grasp(world.scenario());
+    const Frame at = shifted(grasp, -in_front * grasp.R.col(0));
+    run(
+        world, robot, 2.5, [&](double) { return at; }, [](double) { return HandCommand::open; });
+    ASSERT_LT(world.truth().contact_force, 1e-9);
+    double peak = 0.0, farthest = 0.0;
+    while (world.time() < 3.6) {
+      world.step(robot.qdot(world.measurements().q, at, 5.0), HandCommand::close);
+      peak = std::max(peak, world.truth().contact_force);
+      const Frame& tf = world.truth().tool;
+      farthest = std::max(farthest, (tf.R.transpose() * (world.truth().object.p - tf.p)).x());
+    }
+    EXPECT_EQ(world.measurements().hand, HandState::closed);
+    const bool pushed = in_front > 0.01;
+    EXPECT_EQ(world.status().grasps, pushed ? 0u : 1u);
+    EXPECT_EQ(world.status().failed_grasps, pushed ? 1u : 0u);
+    EXPECT_EQ(peak > 1.0, pushed) << peak;
+    EXPECT_EQ(farthest > 0.02, pushed) << farthest;
+    EXPECT_FALSE(world.status().failed);
   }
 }
 

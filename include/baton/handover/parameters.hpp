@@ -66,14 +66,19 @@ struct ApproachParameters {
 };
 
 /// When the one-actuator hand closes on an offered object. The paper closes it on
-/// contact, and it then takes the hand's whole closing time; anticipating, it closes so that it
-/// finishes after_contact after the predicted arrival of the palm (the tool within
-/// capture_distance of the object: the reach's set point as the proximity limit drives it, with
-/// the tool's lag behind it), and opens again while it would finish early (the tool held back):
-/// the closure, estimated from the commands at 1/closing_time per second, follows the approach.
-/// A hand that closes before the contact force rose with the tracked object farther than
-/// capture_distance from the grasp centre has missed it: it opens and reaches again (reason
-/// missed_grasp).
+/// contact, and it then takes the hand's whole closing time. Anticipating, the hand pre-shapes
+/// as a person's does in a reach to grasp: it closes during the approach to its entry closure —
+/// the fingers' gap still the rod's diameter plus entry_clearance a side, wider by the rod's
+/// offset across the palm (entry_closure()) — timed to get there as the palm arrives (the tool
+/// within capture_distance of the object: the reach's set point as the proximity limit drives
+/// it, with the tool's lag behind it), opens again while it would get there early (the tool held
+/// back) and never closes further before the palm reaches the rod (the tracked object within
+/// the contact distance of the grasp centre, or the contact force): fingers closed farther
+/// would meet the rod in front of their line and push it out of the hand (both worlds' fingers
+/// do; docs/handover.md, "The anticipated grasp"). The closure is estimated from the commands at
+/// 1/closing_time per second. A hand that closes before the contact force rose with the tracked
+/// object farther than capture_distance from the grasp centre has missed it: it opens and
+/// reaches again (reason missed_grasp).
 struct GraspParameters {
   bool anticipate = false;         ///< false: close on contact (the paper; the default for now)
   double closing_time = 1.0;       ///< the hand's open → closed time [s]
@@ -90,6 +95,16 @@ struct GraspParameters {
   /// grasp.anticipate (with the hand closing on contact, 0.03 measured `random` 826 successes
   /// and 2 pulled against 824 and 1).
   double axial_tolerance = 0.0;
+  /// The hand's fingers as the worlds have them (sim FingerGeometry): each travels finger_travel
+  /// across the palm from open to closed on nothing, with radius finger_radius [m].
+  double finger_travel = 0.07;
+  double finger_radius = 0.01;     ///< [m]: see finger_travel
+  double entry_clearance = 0.005;  ///< kept between each finger and the rod before the palm [m]
+
+  /// The closure (0 open … 1 closed) at which a finger is entry_clearance from a rod of radius
+  /// `rod_radius` [m] whose axis lies `offset` [m] off the palm's centre across it (along the
+  /// closing direction, y of {tf}); 0 for a rod the open hand cannot take with that clearance.
+  double entry_closure(double rod_radius, double offset) const noexcept;
 };
 
 /// The handover skill's parameters (docs/handover.md lists every YAML key); the defaults are the
@@ -172,8 +187,12 @@ struct Parameters {
 
   /// Contact while reaching counts only with the tracked object (its position low-passed at
   /// 10 Hz) within this distance of the tool's grasp centre [m]: a force felt farther away is not
-  /// the rod in the palm (the hand's inertia, the bias turning with the flange, a bump).
-  double contact_distance = 0.015;
+  /// the rod in the palm (the hand's inertia, the bias turning with the flange, a bump). Within
+  /// the fingers' line: at 1.5 cm (until 2026-12-17) the wrench's error (≈ 1 N as the approach
+  /// slows) read as contact with a thin rod 1.5 cm in front of the palm, beyond the fingers'
+  /// line, and the closing fingers pushed it out of the hand (12 of 15 `not grasped` in
+  /// `workspace`; docs/handover.md, "The anticipated grasp").
+  double contact_distance = 0.008;
   /// A contact force above this while reaching, sustained for `push_time`, with the tracked
   /// object not within contact_distance of the grasp centre, is the hand pushing the rod (and
   /// the person's hand) where it cannot grasp it — the rod against the palm's edge, the reach

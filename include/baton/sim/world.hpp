@@ -73,6 +73,7 @@ class World final : public WorldBase {
   void compute_wrench() noexcept;
   void detect_collisions() noexcept;
   void hand_side_contact(Frame& rod) noexcept;
+  void finger_contact(Frame& rod) noexcept;
 
   Robot robot_;
   // Currently in contact, per pair: (capsule, body part), (rod kind, capsule), capsule (table),
