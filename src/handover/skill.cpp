@@ -407,13 +407,15 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
   const bool arm_seen =
       arm.valid && arm.hand.allFinite() && arm.wrist.allFinite() && arm.elbow.allFinite();
   // The rod's held end stands for the person's hand only while the robot does not hold the rod
-  // (held, it moves with the robot's hand). While both hold it, the person's hand moves with the
-  // robot's through the rod: their distance is the grasp's, and rows fed the hand's velocity
-  // read the lift carrying it as the hand approaching — they raised the robot's hand away from
-  // it, 2.3 cm in 0.9 s with the person pulling back 8 N (`workspace-0716`; docs/handover.md,
-  // "The anticipated grasp"): off until the robot retracts.
+  // (held, it moves with the robot's hand). While both hold it, the person's hand and forearm
+  // move with the robot's hand through the rod: their distance is the grasp's, and rows fed
+  // their velocity read the lift carrying them as the arm approaching — they moved the robot's
+  // hand away from it, pulling the rod from the person (`workspace-0716`: the hand's rows, up
+  // 2.3 cm in 0.9 s; `random-0609`: the forearm's, 1.5 cm back along the approach; docs/
+  // handover.md, "The anticipated grasp"): both off until the robot retracts.
   const bool joined = holding && state == State::passing_receive;
   const bool hand_on = (arm_seen && !joined) || (tracked && !holding);
+  const bool forearm_on = arm_seen && !joined;
   // Velocities: backward differences of the tracked points, low-passed (zero until primed).
   const auto velocity = [&](std::size_t i, const expr::Vector3& p, bool primed) {
     if (primed && dt > 0.0) arm_velocity[i].update((p - arm_previous[i]) / dt, dt);
@@ -467,10 +469,10 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
       controller->set_constraint_active(c, hand_on);
     person_hand_on = hand_on;
   }
-  if (arm_seen != person_forearm_on) {
+  if (forearm_on != person_forearm_on) {
     for (const int c : person_forearm_rows)
-      controller->set_constraint_active(c, arm_seen);
-    person_forearm_on = arm_seen;
+      controller->set_constraint_active(c, forearm_on);
+    person_forearm_on = forearm_on;
   }
 }
 

@@ -414,6 +414,26 @@ TEST(Campaign, ALiftThatTurnsTheRodDoesNotPullThePersonsHand) {
   }
 }
 
+// Two offers (seed 1, the anticipated grasp) whose person the avoidance rows pulled once both held
+// the rod: their hand and forearm move with the robot's hand through it, and the rows, fed their
+// velocity, read the lift carrying them as the arm approaching and moved the robot's hand away —
+// up 2.3 cm (workspace-0716, the hand's rows) or 1.5 cm back along the approach (random-0609, the
+// forearm's). The person's rows are now off while both hold the rod; with either set left on,
+// its offer is pulled again.
+TEST(Campaign, ThePersonsArmRowsDoNotPullTheRodWhileBothHoldIt) {
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  options.parameters.grasp.anticipate = true;
+  options.parameters.grasp.axial_tolerance = 0.03;
+  const TrialSummary hand =
+      rerun_trial(panda(), workspace_protocol(1000, 1), 715, options, nullptr);
+  EXPECT_TRUE(hand.success) << hand.failure.value_or("");
+  const TrialSummary forearm =
+      rerun_trial(panda(), random_protocol(1000, 1), 608, options, nullptr);
+  EXPECT_TRUE(forearm.success) << forearm.failure.value_or("");
+}
+
 TEST(Campaign, TrialSeedsDependOnSeedAndIndexOnly) {
   EXPECT_EQ(trial_seed(1, 5), trial_seed(1, 5));
   EXPECT_NE(trial_seed(1, 5), trial_seed(1, 6));
