@@ -312,13 +312,13 @@ void reach_and_touch(Harness& h) {
   h.contact = Vector3::Zero();
 }
 
-// The hand closes beside the rod (contact was felt, but the rod is 5 cm from the grasp centre once
-// the hand has closed): the skill opens the hand and reaches again, without waiting for the
-// passing timeout.
+// The hand closes beside the rod (contact was felt, but the rod's axis is 5 cm from the grasp
+// centre once the hand has closed): the skill opens the hand and reaches again, without waiting
+// for the passing timeout.
 TEST(HandoverSkill, AGraspBesideTheRodIsMissedAndRetried) {
   Harness h;
   reach_and_touch(h);
-  h.object_.p += Vector3(0.0, 0.0, 0.05);
+  h.object_.p += Vector3(0.05, 0.0, 0.0);  // away from the robot, across the rod's axis
   ASSERT_TRUE(h.run_until(1.5, State::idle));
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::missed_grasp);
   EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::open);
@@ -376,9 +376,17 @@ TEST(HandoverSkill, AnAnticipatedGraspPreShapesThenClosesAsThePalmArrives) {
   ASSERT_GT(entry, 0.3);
   h.offer();
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
+  // The grasp zone's distance as the skill takes it: to the rod's axis, the offset along it
+  // counted beyond grasp.axial_tolerance.
+  const auto to_axis = [&] {
+    const Vector3 d = h.tool().p - h.object_.p;
+    const double along = d.dot(h.object_.R.col(2));
+    return std::hypot((d - along * h.object_.R.col(2)).norm(),
+                      std::max(std::abs(along) - p.grasp.axial_tolerance, 0.0));
+  };
   double widest_before = 0.0;
   ASSERT_TRUE(h.run(4.0, [&](const SkillOutput&) {
-    if ((h.tool().p - h.object_.p).norm() > p.contact_distance) {
+    if (to_axis() > p.contact_distance) {
       widest_before = std::max(widest_before, h.hand_progress_);
       return false;
     }

@@ -335,15 +335,17 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
   }
 }
 
-// The default skill against the skill with `change` undone on `indices` of `workspace` (1000
-// offers, seed 1): with the default, no collision (and success, if `succeeds`); without it, a
+// The skill (`base`: the default) against it with `change` undone on `indices` of `workspace`
+// (1000 offers, seed 1): with it, no collision (and success, if `succeeds`); without it, a
 // failure whose reason starts with `old_failure`.
 void expect_fixed_by(const std::function<void(baton::handover::Parameters&)>& change,
                      std::initializer_list<std::size_t> indices, bool succeeds,
-                     const std::string& old_failure) {
+                     const std::string& old_failure,
+                     const baton::handover::Parameters& base = baton::handover::Parameters{}) {
   const Protocol p = workspace_protocol(1000, 1);
   CampaignOptions options;
   options.seed = 1;
+  options.parameters = base;
   options.parameters.robot_to_human = false;
   CampaignOptions old = options;
   change(old.parameters);
@@ -379,14 +381,18 @@ TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouch
 // its goal with the rod up to 1 cm beyond it (the tracker's calibration error; workspace-0280,
 // -0704), or held back by the person's hand row 1.3–3 cm short of the grasp, which lay 9–11 cm
 // above the person's grip (-0842, -0844). The stalled reach now searches deeper, or slides the
-// grasp along the rod away from the held end.
+// grasp along the rod away from the held end. Traced with the hand closing on contact: the
+// pre-shaping hand takes these four without the search.
 TEST(Campaign, AStalledReachSearchesDeeperOrAlongTheRodAwayFromThePersonsHand) {
-  expect_fixed_by(
-      [](baton::handover::Parameters& q) {
-        q.reach_search.speed = 0.0;
-        q.reach_search.slide_speed = 0.0;
-      },
-      {279u, 703u, 841u, 843u}, true, "timeout: still reaching");
+  baton::handover::Parameters on_contact;
+  on_contact.grasp.anticipate = false;
+  on_contact.grasp.axial_tolerance = 0.0;
+  const auto without_search = [](baton::handover::Parameters& q) {
+    q.reach_search.speed = 0.0;
+    q.reach_search.slide_speed = 0.0;
+  };
+  expect_fixed_by(without_search, {279u, 703u, 841u, 843u}, true, "timeout: still reaching",
+                  on_contact);
 }
 
 // Low `workspace` offers (seed 1) in which link 7 struck the table as the hand reached down for

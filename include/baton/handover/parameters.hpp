@@ -80,9 +80,13 @@ struct ApproachParameters {
 /// object farther than capture_distance from the grasp centre has missed it: it opens and
 /// reaches again (reason missed_grasp).
 struct GraspParameters {
-  bool anticipate = false;         ///< false: close on contact (the paper; the default for now)
-  double closing_time = 1.0;       ///< the hand's open → closed time [s]
-  double after_contact = 0.1;      ///< the closing is timed to end this long after contact [s]
+  /// Pre-shaping (the default since 2026-12-17: docs/handover.md, "The anticipated grasp");
+  /// false: close on contact (the paper).
+  bool anticipate = true;
+  double closing_time = 1.0;  ///< the hand's open → closed time [s]
+  /// The pre-shaping never reverses within this long of its last change, and times its arrival
+  /// at the entry closure with this much to spare [s].
+  double after_contact = 0.1;
   double capture_distance = 0.02;  ///< [m] (the soft hand captures a rod within 2 cm)
   /// The grasp-zone distances while reaching (capture_distance, and the contact_distance and
   /// press rules of Parameters) are taken to the tracked rod's axis: from the grasp centre to
@@ -91,10 +95,9 @@ struct GraspParameters {
   /// decided on the axis); a point distance made a palm pressing a rod 1 cm off its axis, but
   /// 1.4 cm below the grasp point, count as 2.2 cm away: the hand never closed, and the reach
   /// pushed the person's hand 2.5 cm (`workspace-0262`, `-0658`, with the anticipated grasp).
-  /// 0 (the default, with the hand closing on contact): the point distance; 0.03 with
-  /// grasp.anticipate (with the hand closing on contact, 0.03 measured `random` 826 successes
-  /// and 2 pulled against 824 and 1).
-  double axial_tolerance = 0.0;
+  /// 0: the point distance (the default until 2026-12-17, with the hand closing on contact,
+  /// where 0.03 had measured `random` 826 successes and 2 pulled against 824 and 1).
+  double axial_tolerance = 0.03;
   /// The hand's fingers as the worlds have them (sim FingerGeometry): each travels finger_travel
   /// across the palm from open to closed on nothing, with radius finger_radius [m].
   double finger_travel = 0.07;
