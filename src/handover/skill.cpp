@@ -1033,6 +1033,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         closing_low = closing_low.cwiseMin(aim.p);
         closing_high = closing_high.cwiseMax(aim.p);
       }
+      // The grasp zone's distance: to the tracked rod's axis (GraspParameters::axial_tolerance).
+      const double off_centre = grasp_offset(tool.p, grasp_at.p, aim.R.col(2));
       // Anticipating the contact, the hand pre-shapes (GraspParameters): it closes so that it
       // reaches its entry closure as the palm arrives, opens again while it would get there
       // early (never reversing within after_contact of its last change), opens at once when it is
@@ -1044,7 +1046,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
             g.entry_closure(params.avoidance.rod_radius, tool.R.col(1).dot(aim.p - tool.p));
         const double needed = (entry - closure) * g.closing_time;
         HandCommand command = output.hand;
-        if (grasp_offset(tool.p, grasp_at.p, aim.R.col(2)) <= params.contact_distance) {
+        if (off_centre <= params.contact_distance) {
           command = HandCommand::close;
         } else if (closure >= entry) {
           command = HandCommand::open;
@@ -1059,7 +1061,6 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         }
       }
       const bool touching = contact_norm > params.contact_threshold && tracked;
-      const double off_centre = grasp_offset(tool.p, grasp_at.p, aim.R.col(2));
       const bool pressed = pressing.update(touching && off_centre <= params.grasp.capture_distance,
                                            t, params.press_time);
       if (touching && (off_centre <= params.contact_distance || pressed)) {

@@ -209,6 +209,7 @@ void World::finger_contact(Frame& rod) noexcept {
   const std::array<WorldCapsule, 2> fingers =
       finger_capsules(tf, finger_x_, FingerGeometry::travel * (1.0 - hand_.closure()));
   for (const WorldCapsule& finger : fingers) {
+    // The rod's axis as the first finger's push left it.
     const Vector3 bottom = rod.p - r.grasp_height * rod.R.col(2);
     const Vector3 top = rod.p + (r.length - r.grasp_height) * rod.R.col(2);
     const SegmentClosest c = closest_segments(finger.a, finger.b, bottom, top);
