@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "baton/error.hpp"
@@ -98,6 +99,8 @@ constexpr double kPredictionStep = 0.005;  // [s] of the time-to-contact predict
 constexpr double kSearchSettled = 0.003;
 // A robot–person row within this of its distance kept holds the reach back [m].
 constexpr double kBindingMargin = 0.002;
+// Secant steps of finger_slide().
+constexpr int kFingerSlideSteps = 3;
 // The grasp is not re-chosen within the standoff plus this of the rod (the final approach) [m].
 constexpr double kRechooseDistance = 0.05;
 
@@ -148,6 +151,13 @@ class HandoverSkill::Impl {
   std::array<LowPass, 4> arm_velocity;  // the arm's hand, wrist, elbow; the rod
   std::array<expr::Vector3, 4> arm_previous{};
   bool arm_primed = false, rod_primed = false;
+  // The arm's hand, wrist and elbow where it was last seen, in the tracked rod's frame (the hand
+  // holds the rod): carried with the rod through the arm tracker's dropouts.
+  std::array<expr::Vector3, 3> arm_on_rod{};
+  bool arm_remembered = false;
+  // The person's hand and forearm as the rows last took them (known: their rows are on).
+  std::array<expr::Capsule, 2> person_capsules{};
+  std::array<bool, 2> person_known{};
   std::vector<int> person_hand_rows, person_forearm_rows, rod_rows;  // constraint indices
   std::vector<int> person_distance_rows;  // the rows of person_hand_rows and person_forearm_rows
   bool person_hand_on = true, person_forearm_on = true, rod_on = true;
@@ -225,6 +235,9 @@ class HandoverSkill::Impl {
   // approach than contact_depth, and the grasp point this far along the rod's axis (+z of {obj},
   // away from the held end) from the tracked one [m].
   double reach_search = 0.0, grasp_slide = 0.0;
+  // The grasp's shift along the rod's axis away from its held end [m]: the stalled search's
+  // grasp_slide, or finger_slide() when it is more.
+  double grasp_shift = 0.0;
   bool reach_shaped = false;
   expr::Vector3 reach_direction = expr::Vector3::Zero();  // preferred approach [m], in {w}
   double reach_cone = 0.0;                                // [rad]
@@ -256,6 +269,8 @@ class HandoverSkill::Impl {
   double grasp_offset(const expr::Vector3& grasp, const expr::Vector3& object,
                       const expr::Vector3& axis) const noexcept;
   bool person_rows_binding() const noexcept;
+  double finger_clearance(const expr::Frame& goal, const expr::Vector3& shift) const noexcept;
+  double finger_slide(const expr::Frame& aim) const noexcept;
   double time_to_contact(const expr::Frame& object, const expr::Vector3& tool,
                          double horizon) const noexcept;
   void start_passing(const expr::Frame& tool, Reason reason, double t) noexcept;
@@ -398,7 +413,8 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
 }
 
 // The person as the avoidance rows see them: the tracked arm's hand (hand centre → wrist) and
-// forearm (wrist → elbow); without a tracked arm, the hand on the tracked rod's axis between
+// forearm (wrist → elbow); while the arm is lost after it was seen, the arm as last seen, carried
+// with the tracked rod; without a tracked arm, the hand on the tracked rod's axis between
 // grip_near and grip_far below the grasp, and no forearm; with neither, no person rows. The rod:
 // its axis from grip_far below to rod_top above the tracked grasp, while it is tracked.
 void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm& arm,
@@ -414,8 +430,21 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
   // 2.3 cm in 0.9 s; `random-0609`: the forearm's, 1.5 cm back along the approach; docs/
   // handover.md, "The anticipated grasp"): both off until the robot retracts.
   const bool joined = holding && state == State::passing_receive;
-  const bool hand_on = (arm_seen && !joined) || (tracked && !holding);
-  const bool forearm_on = arm_seen && !joined;
+  // While the arm tracker has lost the arm (a dropout of any of its three points, the robot's
+  // hand in the line of sight), the arm stays where it was last seen on the rod the person holds.
+  // The rod's held end with the generic grip (below) lies along the rod's axis, while the hand
+  // reaches across it to the wrist, and the forearm's rows went off: in `workspace-0016`, `-0337`
+  // and `-0856` the reaching hand touched the person's hand or forearm 0.06–0.25 s into such a
+  // dropout.
+  if (arm_seen && tracked) {
+    const std::array<expr::Vector3, 3> points{arm.hand, arm.wrist, arm.elbow};
+    for (std::size_t i = 0; i < points.size(); ++i)
+      arm_on_rod[i] = aim.R.transpose() * (points[i] - aim.p);
+    arm_remembered = true;
+  }
+  const bool carried = !arm_seen && tracked && arm_remembered && !holding;
+  const bool hand_on = ((arm_seen || carried) && !joined) || (tracked && !holding);
+  const bool forearm_on = (arm_seen || carried) && !joined;
   // Velocities: backward differences of the tracked points, low-passed (zero until primed).
   const auto velocity = [&](std::size_t i, const expr::Vector3& p, bool primed) {
     if (primed && dt > 0.0) arm_velocity[i].update((p - arm_previous[i]) / dt, dt);
@@ -444,12 +473,28 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
   const AvoidanceParameters& a = params.avoidance;
   const expr::Vector3 v_rod = tracked ? velocity(3, aim.p, rod_primed) : expr::Vector3::Zero();
   rod_primed = tracked;
-  if (!arm_seen && tracked) {
-    controller->set_input(avoid_hand_a, expr::Vector3(aim.p - a.grip_near * axis));
-    controller->set_input(avoid_hand_b, expr::Vector3(aim.p - a.grip_far * axis));
+  const double hand_r = a.person_hand_radius, forearm_r = a.person_forearm_radius;
+  if (arm_seen) {
+    person_capsules = {expr::Capsule{arm.hand, arm.wrist, hand_r},
+                       expr::Capsule{arm.wrist, arm.elbow, forearm_r}};
+  } else if (carried) {
+    const auto on_rod = [&](std::size_t i) { return expr::Vector3(aim.p + aim.R * arm_on_rod[i]); };
+    person_capsules = {expr::Capsule{on_rod(0), on_rod(1), hand_r},
+                       expr::Capsule{on_rod(1), on_rod(2), forearm_r}};
+    controller->set_input(avoid_hand_a, person_capsules[0].a);
+    controller->set_input(avoid_hand_b, person_capsules[0].b);
+    controller->set_input(avoid_forearm_a, person_capsules[1].a);
+    controller->set_input(avoid_forearm_b, person_capsules[1].b);
+    for (std::size_t i = 0; i < 4; ++i)
+      controller->set_input(avoid_velocity[i], v_rod);
+  } else if (tracked) {
+    person_capsules[0] = {aim.p - a.grip_near * axis, aim.p - a.grip_far * axis, hand_r};
+    controller->set_input(avoid_hand_a, person_capsules[0].a);
+    controller->set_input(avoid_hand_b, person_capsules[0].b);
     for (std::size_t i = 0; i < 2; ++i)
       controller->set_input(avoid_velocity[i], v_rod);
   }
+  person_known = {hand_on, forearm_on};
   if (tracked) {
     controller->set_input(avoid_rod_a, expr::Vector3(aim.p - a.grip_far * axis));
     controller->set_input(avoid_rod_b, expr::Vector3(aim.p + a.rod_top * axis));
@@ -515,6 +560,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   pushing.reset();
   pressing.reset();
   arm_primed = rod_primed = false;
+  arm_remembered = false;
   t_previous = t;
   phase_start = t;
   passing_since = t;
@@ -622,7 +668,7 @@ void HandoverSkill::Impl::plan_reach(double t, const expr::Frame& tool, const ex
   reach_to = goal;
   reach_shaped = shaped;
   reach_tau = 0.0;
-  reach_search = grasp_slide = 0.0;
+  reach_search = grasp_slide = grasp_shift = 0.0;
   stalled.reset();
   // Shaped, the proximity limit replaces the standoff's approach time (shape_reach()).
   reach_nominal =
@@ -712,6 +758,49 @@ bool HandoverSkill::Impl::person_rows_binding() const noexcept {
     }
   }
   return false;
+}
+
+// The smallest clearance between the fingers, pre-shaped (open when the hand closes on contact)
+// about the reach's goal `goal` moved by `shift` [m] in {w}, and the person's hand and forearm as
+// the rows take them, less safe_distance [m] (+inf with neither known).
+double HandoverSkill::Impl::finger_clearance(const expr::Frame& goal,
+                                             const expr::Vector3& shift) const noexcept {
+  const GraspParameters& g = params.grasp;
+  const double shaped = g.anticipate ? g.entry_closure(params.avoidance.rod_radius, 0.0) : 0.0;
+  const double across = g.finger_travel * (1.0 - shaped);
+  double clearance = std::numeric_limits<double>::infinity();
+  for (const double side : {-1.0, 1.0}) {
+    const expr::Vector3 c = goal.p + shift + side * across * goal.R.col(1);
+    const expr::Capsule finger{c - g.finger_half_length * goal.R.col(2),
+                               c + g.finger_half_length * goal.R.col(2), g.finger_radius};
+    for (std::size_t i = 0; i < person_capsules.size(); ++i) {
+      if (person_known[i]) {
+        clearance = std::min(clearance, expr::capsule_distance(finger, person_capsules[i]));
+      }
+    }
+  }
+  return clearance - params.avoidance.safe_distance;
+}
+
+// The shift of the grasp along the tracked rod's axis away from its held end, in [0,
+// reach_search.slide_length] [m], that keeps the fingers about the grasp safe_distance from the
+// person's hand and forearm: the robot's capsules keep it by their rows, the fingers have none
+// (docs/handover.md, "The fingers get no rows"), and they reach finger_half_length along the rod
+// towards the hand that holds it. Without it, 14 of 200 `workspace` offers in the MuJoCo world
+// ended with a finger touching the person's hand or forearm as the palm arrived, 13 of them where
+// the person held the rod less than 12.5 cm below the grasp. A few secant steps: the clearance
+// grows about one for one with the shift for a hand below the grasp.
+double HandoverSkill::Impl::finger_slide(const expr::Frame& aim) const noexcept {
+  const expr::Frame goal = reach_goal_for(aim, 0.0);
+  const expr::Vector3 axis = aim.R.col(2);
+  const double most = params.reach_search.slide_length;
+  double shift = 0.0;
+  for (int k = 0; k < kFingerSlideSteps; ++k) {
+    const double c = finger_clearance(goal, shift * axis);
+    if (c >= 0.0 || shift >= most) break;
+    shift = std::min(shift - c, most);
+  }
+  return shift;
 }
 
 // The predicted time until the palm reaches the object — the tool within capture_distance of its
@@ -862,7 +951,7 @@ void HandoverSkill::Impl::go_idle(Reason reason, double t,
   pushing.reset();
   pressing.reset();
   stalled.reset();
-  reach_search = grasp_slide = 0.0;
+  reach_search = grasp_slide = grasp_shift = 0.0;
   seen_outside = false;
   anchored = false;
   watch_since = t;
@@ -1018,7 +1107,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
               std::min(reach_search + params.reach_search.speed * dt, params.reach_search.depth);
         }
       }
-      const expr::Frame grasp_at{aim.R, aim.p + grasp_slide * aim.R.col(2)};
+      if (seen) grasp_shift = std::max(grasp_slide, finger_slide(aim));
+      const expr::Frame grasp_at{aim.R, aim.p + grasp_shift * aim.R.col(2)};
       if (seen) {
         // Re-planned whenever the object moves: the trajectory's end follows the measured pose;
         // its start and timing stay, so the set point moves continuously.
@@ -1179,7 +1269,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
                      holding && tracked &&
                          grasp_offset(
                              tool.p,
-                             expr::Vector3(object_at + grasp_slide * in.object.pose.R.col(2)),
+                             expr::Vector3(object_at + grasp_shift * in.object.pose.R.col(2)),
                              in.object.pose.R.col(2)) > params.grasp_check_distance,
                      t, params.withdraw_time)) {
         // The hand closed beside the object (a held object moves with the hand, within the

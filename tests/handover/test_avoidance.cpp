@@ -189,7 +189,9 @@ class ForearmAcrossThePath {
       input_.object.pose = object_;
       if (k < 20) input_.object.pose.p = Vector3(0.95, 0.2, 0.4);
       input_.object.valid = true;
-      track_arm(input_, arm_);
+      TrackedArm seen = arm_;
+      seen.valid = arm_.valid && !(input_.time >= lost_from_ && input_.time < lost_until_);
+      track_arm(input_, seen);
       panda_.forward_kinematics(input_.q, poses_);
       input_.wrench.force = poses_[tool_].R * rest_tool.R.transpose() * Vector3(0.0, 0.0, 5.0);
       input_.wrench.moment = Vector3::Zero();
@@ -218,6 +220,11 @@ class ForearmAcrossThePath {
 
   HandoverSkill& skill() { return skill_; }
   State state() const { return skill_.state(); }
+  // The arm tracker reports no arm from `from` until `until` [s] (a dropout, an occlusion).
+  void lose_arm(double from, double until) {
+    lost_from_ = from;
+    lost_until_ = until;
+  }
 
  private:
   model::RobotModel panda_;
@@ -228,6 +235,7 @@ class ForearmAcrossThePath {
   std::size_t tool_ = 0;
   Frame object_;
   TrackedArm arm_;
+  double lost_from_ = 0.0, lost_until_ = 0.0;
 };
 
 TEST(Avoidance, AReachAcrossTheForearmKeepsTheSafeDistance) {
@@ -249,6 +257,25 @@ TEST(Avoidance, AReachAcrossTheForearmKeepsTheSafeDistance) {
   off.avoidance.enabled = false;
   ForearmAcrossThePath without(off);
   EXPECT_LT(without.run(4.0, [](const SkillOutput&) {}), 0.0);
+}
+
+// The arm tracker loses the arm just after the offer, for the whole reach: the arm is kept where
+// it was last seen on the rod, and its rows keep the robot from it. Without it the forearm's rows
+// went off and the hand's took the rod's generic held end, and the reach went through the forearm
+// (as in `workspace-0016`, where a dropout let the searching hand touch the person's hand).
+TEST(Avoidance, AnArmLostFromViewStaysWhereItWasLastSeenOnTheRod) {
+  const Parameters p;
+  ForearmAcrossThePath with(p);
+  with.lose_arm(0.1, 10.0);
+  const int row = with.skill().controller().row("avoid.hand.person_forearm");
+  bool took_part = false, reached = false;
+  const double closest = with.run(4.0, [&](const SkillOutput& out) {
+    took_part = took_part || with.skill().controller().diagnostics().row_active[row] != 0;
+    reached = reached || out.state == State::reaching;
+  });
+  EXPECT_TRUE(reached);
+  EXPECT_TRUE(took_part) << "the forearm row was off while the arm was lost";
+  EXPECT_GE(closest, p.avoidance.safe_distance - 0.002);
 }
 
 TEST(Avoidance, ACycleWithTheRowsTakingPartAllocatesNothing) {

@@ -380,9 +380,11 @@ TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouch
 // `workspace` offers (seed 1) whose reach stalled without a contact until the trial's end: at
 // its goal with the rod up to 1 cm beyond it (the tracker's calibration error; workspace-0280,
 // -0704), or held back by the person's hand row 1.3–3 cm short of the grasp, which lay 9–11 cm
-// above the person's grip (-0842, -0844). The stalled reach now searches deeper, or slides the
+// above the person's grip (-0844). The stalled reach now searches deeper, or slides the
 // grasp along the rod away from the held end. Traced with the hand closing on contact: the
-// pre-shaping hand takes these four without the search.
+// pre-shaping hand takes these without the search. (-0842, held back 9 cm above the grip as
+// -0844, is now taken without the search: the grasp slides up the rod for the fingers to clear
+// the person's hand, finger_slide() in the skill.)
 TEST(Campaign, AStalledReachSearchesDeeperOrAlongTheRodAwayFromThePersonsHand) {
   baton::handover::Parameters on_contact;
   on_contact.grasp.anticipate = false;
@@ -391,8 +393,7 @@ TEST(Campaign, AStalledReachSearchesDeeperOrAlongTheRodAwayFromThePersonsHand) {
     q.reach_search.speed = 0.0;
     q.reach_search.slide_speed = 0.0;
   };
-  expect_fixed_by(without_search, {279u, 703u, 841u, 843u}, true, "timeout: still reaching",
-                  on_contact);
+  expect_fixed_by(without_search, {279u, 703u, 843u}, true, "timeout: still reaching", on_contact);
 }
 
 // Low `workspace` offers (seed 1) in which link 7 struck the table as the hand reached down for

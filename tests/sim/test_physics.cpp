@@ -281,7 +281,8 @@ TEST(Physics, ABlowUpEndsTheTrialAsSimulationDivergedWithItsTime) {
 
 // Trial `label` of `baton campaign --protocol workspace --n 200 --seed 1 --world mujoco` in
 // physics (as `--rerun LABEL` runs it), with the world's parameters `physics`.
-TrialSummary rerun_workspace(const std::string& label, const PhysicsParams& physics = {}) {
+TrialSummary rerun_workspace(const std::string& label, const PhysicsParams& physics = {},
+                             const handover::Parameters& parameters = handover::Parameters{}) {
   Protocol protocol = make_protocol("workspace", 200, 1);
   protocol.set_world(WorldKind::mujoco);
   std::size_t index = protocol.size();
@@ -290,6 +291,7 @@ TrialSummary rerun_workspace(const std::string& label, const PhysicsParams& phys
   }
   EXPECT_LT(index, protocol.size());
   CampaignOptions options;  // as the CLI's campaign: human-to-robot
+  options.parameters = parameters;
   options.parameters.robot_to_human = false;
   options.seed = 1;
   options.world = mujoco_world_factory(kUrdf, physics);
@@ -298,6 +300,23 @@ TrialSummary rerun_workspace(const std::string& label, const PhysicsParams& phys
 
 TrialSummary rerun_workspace_0097(const PhysicsParams& physics) {
   return rerun_workspace("workspace-0097", physics);
+}
+
+// workspace-0038 and -0108: the person holds the rod 9–11 cm below the grasp, their hand and
+// forearm beside the fingers, which have no avoidance rows (docs/handover.md, "The fingers get no
+// rows"). Reaching for the grasp itself, a finger touched the person's hand as the palm arrived;
+// the grasp now slides up the rod until the pre-shaped fingers clear them by safe_distance.
+TEST(Physics, TheGraspSlidesUpTheRodUntilTheFingersClearThePersonsHand) {
+  handover::Parameters no_slide;
+  no_slide.reach_search.slide_length = 0.0;
+  for (const char* label : {"workspace-0038", "workspace-0108"}) {
+    const TrialSummary with = rerun_workspace(label);
+    EXPECT_TRUE(with.success) << label << ": " << with.failure.value_or("");
+    EXPECT_TRUE(with.collisions.empty()) << label << ": " << with.failure.value_or("");
+    const TrialSummary without = rerun_workspace(label, PhysicsParams{}, no_slide);
+    EXPECT_EQ(without.outcome.kind, FailureKind::collision_robot_person)
+        << label << " (without the slide): " << without.failure.value_or("success");
+  }
 }
 
 // workspace-0173: the person holds the rod's lower end 5 cm below the table's plane (where the

@@ -99,10 +99,12 @@ struct GraspParameters {
   /// where 0.03 had measured `random` 826 successes and 2 pulled against 824 and 1).
   double axial_tolerance = 0.03;
   /// The hand's fingers as the worlds have them (sim FingerGeometry): each travels finger_travel
-  /// across the palm from open to closed on nothing, with radius finger_radius [m].
+  /// across the palm from open to closed on nothing, with radius finger_radius, and reaches
+  /// finger_half_length along the rod's axis each side of the grasp centre (its core) [m].
   double finger_travel = 0.07;
-  double finger_radius = 0.01;     ///< [m]: see finger_travel
-  double entry_clearance = 0.005;  ///< kept between each finger and the rod before the palm [m]
+  double finger_radius = 0.01;       ///< [m]: see finger_travel
+  double finger_half_length = 0.03;  ///< [m]: see finger_travel
+  double entry_clearance = 0.005;    ///< kept between each finger and the rod before the palm [m]
 
   /// The closure (0 open … 1 closed) at which a finger is entry_clearance from a rod of radius
   /// `rod_radius` [m] whose axis lies `offset` [m] off the palm's centre across it (along the
