@@ -124,6 +124,7 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "grasp.finger_travel", grasp.finger_travel, 0.0, false, 0.5, "m");
   in_range(source, "grasp.finger_radius", grasp.finger_radius, 0.0, true, 0.1, "m");
   in_range(source, "grasp.finger_half_length", grasp.finger_half_length, 0.0, true, 0.2, "m");
+  in_range(source, "grasp.finger_ahead", grasp.finger_ahead, -0.2, true, 0.2, "m");
   in_range(source, "grasp.entry_clearance", grasp.entry_clearance, 0.0, true, 0.1, "m");
   in_range(source, "reaching.lost_timeout", object_lost_timeout, 0.0, false, 60.0, "s");
   in_range(source, "reaching.lost_near_distance", object_lost_near_distance, 0.0, true, 2.0, "m");
@@ -351,6 +352,7 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"finger_travel", d(p.grasp.finger_travel)},
         {"finger_radius", d(p.grasp.finger_radius)},
         {"finger_half_length", d(p.grasp.finger_half_length)},
+        {"finger_ahead", d(p.grasp.finger_ahead)},
         {"entry_clearance", d(p.grasp.entry_clearance)}}},
       {"passing",
        {{"gain_translation", d(p.passing.gain_translation)},

@@ -761,8 +761,9 @@ bool HandoverSkill::Impl::person_rows_binding() const noexcept {
 }
 
 // The smallest clearance between the fingers, pre-shaped (open when the hand closes on contact)
-// about the reach's goal `goal` moved by `shift` [m] in {w}, and the person's hand and forearm as
-// the rows take them, less safe_distance [m] (+inf with neither known).
+// about the tool at the reach's goal `goal` moved by `shift` [m] in {w} (their line
+// grasp.finger_ahead in front of it), and the person's hand and forearm as the rows take them,
+// less safe_distance [m] (+inf with neither known).
 double HandoverSkill::Impl::finger_clearance(const expr::Frame& goal,
                                              const expr::Vector3& shift) const noexcept {
   const GraspParameters& g = params.grasp;
@@ -770,7 +771,8 @@ double HandoverSkill::Impl::finger_clearance(const expr::Frame& goal,
   const double across = g.finger_travel * (1.0 - shaped);
   double clearance = std::numeric_limits<double>::infinity();
   for (const double side : {-1.0, 1.0}) {
-    const expr::Vector3 c = goal.p + shift + side * across * goal.R.col(1);
+    const expr::Vector3 c =
+        goal.p + shift + g.finger_ahead * goal.R.col(0) + side * across * goal.R.col(1);
     const expr::Capsule finger{c - g.finger_half_length * goal.R.col(2),
                                c + g.finger_half_length * goal.R.col(2), g.finger_radius};
     for (std::size_t i = 0; i < person_capsules.size(); ++i) {
@@ -791,7 +793,7 @@ double HandoverSkill::Impl::finger_clearance(const expr::Frame& goal,
 // the person held the rod less than 12.5 cm below the grasp. A few secant steps: the clearance
 // grows about one for one with the shift for a hand below the grasp.
 double HandoverSkill::Impl::finger_slide(const expr::Frame& aim) const noexcept {
-  const expr::Frame goal = reach_goal_for(aim, 0.0);
+  const expr::Frame goal = reach_goal_for(aim, params.reach_contact_depth + reach_search);
   const expr::Vector3 axis = aim.R.col(2);
   const double most = params.reach_search.slide_length;
   double shift = 0.0;

@@ -104,7 +104,11 @@ struct GraspParameters {
   double finger_travel = 0.07;
   double finger_radius = 0.01;       ///< [m]: see finger_travel
   double finger_half_length = 0.03;  ///< [m]: see finger_travel
-  double entry_clearance = 0.005;    ///< kept between each finger and the rod before the palm [m]
+  /// The fingers' line in front of the grasp centre along the approach (x of {tf}) [m]. The
+  /// worlds': the palm's front (8.4 mm behind {tf} on the Panda) plus the rod's radius plus 5 mm,
+  /// 9–22 mm for the campaigns' rods (1.2–2.5 cm).
+  double finger_ahead = 0.015;
+  double entry_clearance = 0.005;  ///< kept between each finger and the rod before the palm [m]
 
   /// The closure (0 open … 1 closed) at which a finger is entry_clearance from a rod of radius
   /// `rod_radius` [m] whose axis lies `offset` [m] off the palm's centre across it (along the
