@@ -217,6 +217,8 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "thresholds.contact_distance", contact_distance, 0.0, false, 0.5, "m");
   in_range(source, "thresholds.grasp_check_distance", grasp_check_distance, 0.0, false, 0.5, "m");
   in_range(source, "thresholds.push", push_force, contact_threshold, false, 100.0, "N");
+  in_range(source, "thresholds.finger_push", finger_push_force, contact_threshold, false,
+           push_force, "N (and at most thresholds.push)");
   in_range(source, "thresholds.push_time", push_time, 0.0, true, 5.0, "s");
   in_range(source, "thresholds.press_time", press_time, 0.0, true, 5.0, "s");
   for (int i = 0; i < 3; ++i) {
@@ -442,6 +444,7 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"grasp_check_distance", d(p.grasp_check_distance)},
         {"push", d(p.push_force)},
         {"push_time", d(p.push_time)},
+        {"finger_push", d(p.finger_push_force)},
         {"press_time", d(p.press_time)}}},
       {"avoidance",
        {{"enabled", flag(p.avoidance.enabled)},

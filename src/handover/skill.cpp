@@ -99,8 +99,26 @@ constexpr double kPredictionStep = 0.005;  // [s] of the time-to-contact predict
 constexpr double kSearchSettled = 0.003;
 // A robot–person row within this of its distance kept holds the reach back [m].
 constexpr double kBindingMargin = 0.002;
+// A finger this near the tracked rod (the largest rod's capsule) stops the tare and lowers the
+// push force to finger_push_force [m].
+constexpr double kFingerNearRod = 0.01;
 // Secant steps of finger_slide().
 constexpr int kFingerSlideSteps = 3;
+
+// The fingers' capsules about the tool `tool` at `closure` (0 open … 1 closed on nothing), as
+// GraspParameters describes them, in {w}.
+std::array<expr::Capsule, 2> finger_capsules(const GraspParameters& g, const expr::Frame& tool,
+                                             double closure) noexcept {
+  const double across = g.finger_travel * (1.0 - closure);
+  std::array<expr::Capsule, 2> fingers;
+  for (std::size_t k = 0; k < fingers.size(); ++k) {
+    const double side = k == 0 ? 1.0 : -1.0;
+    const expr::Vector3 c = tool.p + g.finger_ahead * tool.R.col(0) + side * across * tool.R.col(1);
+    fingers[k] = {c - g.finger_half_length * tool.R.col(2),
+                  c + g.finger_half_length * tool.R.col(2), g.finger_radius};
+  }
+  return fingers;
+}
 // The grasp is not re-chosen within the standoff plus this of the rod (the final approach) [m].
 constexpr double kRechooseDistance = 0.05;
 
@@ -768,13 +786,8 @@ double HandoverSkill::Impl::finger_clearance(const expr::Frame& goal,
                                              const expr::Vector3& shift) const noexcept {
   const GraspParameters& g = params.grasp;
   const double shaped = g.anticipate ? g.entry_closure(params.avoidance.rod_radius, 0.0) : 0.0;
-  const double across = g.finger_travel * (1.0 - shaped);
   double clearance = std::numeric_limits<double>::infinity();
-  for (const double side : {-1.0, 1.0}) {
-    const expr::Vector3 c =
-        goal.p + shift + g.finger_ahead * goal.R.col(0) + side * across * goal.R.col(1);
-    const expr::Capsule finger{c - g.finger_half_length * goal.R.col(2),
-                               c + g.finger_half_length * goal.R.col(2), g.finger_radius};
+  for (const expr::Capsule& finger : finger_capsules(g, {goal.R, goal.p + shift}, shaped)) {
     for (std::size_t i = 0; i < person_capsules.size(); ++i) {
       if (person_known[i]) {
         clearance = std::min(clearance, expr::capsule_distance(finger, person_capsules[i]));
@@ -1013,10 +1026,23 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   // less the hand's known weight, while the robot holds nothing and the hand is away from the
   // object: in idle, and while reaching until the final approach (the bias drifts slowly) or a
   // touch of the rod beside the grasp (the palm met it 8 cm along the rod in workspace-0011, and
-  // the tare took the push for the bias).
-  const bool far = !tracked || away_from_rod(tool.p, object_at, aim.R.col(2), params.tare_distance,
-                                             params.tare_axis_distance, params.avoidance.grip_far,
-                                             params.avoidance.rod_top);
+  // the tare took the push for the bias), or a finger near the rod (the open fingers reach 8 cm
+  // across the palm: in `random-0774` a finger pushed the rod, and the person's arm with it, at up
+  // to 14 N, while the tare kept the contact read at 0).
+  const bool finger_at_rod = tracked && [&] {
+    const expr::Vector3 axis = aim.R.col(2);
+    const expr::Capsule rod{object_at - params.avoidance.grip_far * axis,
+                            object_at + params.avoidance.rod_top * axis,
+                            params.avoidance.rod_radius};
+    for (const expr::Capsule& finger : finger_capsules(params.grasp, tool, closure)) {
+      if (expr::capsule_distance(finger, rod) <= kFingerNearRod) return true;
+    }
+    return false;
+  }();
+  const bool far = !tracked || (away_from_rod(tool.p, object_at, aim.R.col(2), params.tare_distance,
+                                              params.tare_axis_distance, params.avoidance.grip_far,
+                                              params.avoidance.rod_top) &&
+                                !finger_at_rod);
   if (!holding && (state == State::idle || (state == State::reaching && far))) {
     tare(tool, 0.0, force_filtered, moment_filtered);
   }
@@ -1157,7 +1183,11 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
                                            t, params.press_time);
       if (touching && (off_centre <= params.contact_distance || pressed)) {
         start_passing(tool, Reason::contact, t);
-      } else if (pushing.update(contact_norm > params.push_force, t, params.push_time)) {
+      } else if (pushing.update(
+                     contact_norm > (finger_at_rod && off_centre > params.grasp.capture_distance
+                                         ? params.finger_push_force
+                                         : params.push_force),
+                     t, params.push_time)) {
         // Pushing the object where the palm cannot take it: back away along the approach
         // direction (the passing admittance yields to the push meanwhile), then reach again
         // from idle (the object is still offered).

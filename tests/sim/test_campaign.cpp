@@ -335,6 +335,26 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
   }
 }
 
+// random-0518 (seed 1): the avoidance rows hold the hand 4–7 cm to the side of the rod while the
+// approach goes on, and the open finger meets the rod beside the palm, pushing it and the person's
+// arm into the hand (from 1 to 11 N in 0.2 s, below thresholds.push for its push_time). With a
+// finger that near the rod the push is thresholds.finger_push: the reach backs off before it.
+TEST(Campaign, AFingerPushingTheRodBesideThePalmBacksOffAtTheLowerFingerPushForce) {
+  const Protocol p = random_protocol(1000, 1);
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  const TrialSummary s = rerun_trial(panda(), p, 517, options, nullptr);
+  EXPECT_TRUE(s.collisions.empty()) << s.failure.value_or("");
+  EXPECT_NE(std::find_if(s.transitions.begin(), s.transitions.end(),
+                         [](const auto& t) { return t.reason == handover::Reason::pushed; }),
+            s.transitions.end());
+  CampaignOptions old = options;
+  old.parameters.finger_push_force = old.parameters.push_force;
+  const TrialSummary o = rerun_trial(panda(), p, 517, old, nullptr);
+  EXPECT_EQ(o.outcome.kind, FailureKind::collision_robot_person) << o.failure.value_or("success");
+}
+
 // The skill (`base`: the default) against it with `change` undone on `indices` of `workspace`
 // (1000 offers, seed 1): with it, no collision (and success, if `succeeds`); without it, a
 // failure whose reason starts with `old_failure`.
@@ -368,13 +388,15 @@ void expect_fixed_by(const std::function<void(baton::handover::Parameters&)>& ch
 // grasp choice (docs/handover.md, "Approach") the rod is taken without a link or the back of the
 // hand touching it. Since the kinematic world's fingers block a rod (docs/sim.md, "Hand–rod
 // contact"), 0622's rod meets the open finger before the back of the hand: pushed away, the
-// reach then stalls beside it.
+// reach then stalls beside it; and since a finger's push backs off at thresholds.finger_push,
+// 0908's reach backs off before the rod reaches the back of the hand (twice), and the third
+// reach's grasp runs out of time (`timeout: still passing`).
 TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouchingTheRod) {
   const auto without_choice = [](baton::handover::Parameters& q) {
     q.grasp_choice.enabled = false;
   };
   expect_fixed_by(without_choice, {621u}, true, "timeout: still reaching");
-  expect_fixed_by(without_choice, {907u}, true, "collision: rod_");
+  expect_fixed_by(without_choice, {907u}, true, "timeout: still passing");
 }
 
 // `workspace` offers (seed 1) whose reach stalled without a contact until the trial's end: at

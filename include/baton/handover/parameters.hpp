@@ -209,6 +209,13 @@ struct Parameters {
   /// before the push reaches the world's 20 N limit [N], [s].
   double push_force = 8.0;
   double push_time = 0.05;  ///< [s]: see push_force
+  /// The same with a finger within 1 cm of the tracked rod (the largest rod's capsule, the hand's
+  /// closure as commanded) and the rod beyond the palm's capture distance: a finger pushing the
+  /// rod beside the palm [N]. push_force let a finger push the rod, and the person's arm into the
+  /// hand, from 1 to 11 N in 0.2 s (`random-0518`: `collision: robot_person`). While a finger is
+  /// that near, the sensor's bias is not tared either (it took a finger's 14 N push for the bias in
+  /// `random-0774`).
+  double finger_push_force = 3.0;
   /// A contact force above contact_threshold while reaching, sustained for `press_time`, with
   /// the tracked object within the hand's capture radius (grasp.capture_distance) though not
   /// within contact_distance, is the palm pressing the rod at the edge of its grasp zone: the
