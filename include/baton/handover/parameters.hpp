@@ -149,11 +149,14 @@ struct Parameters {
   /// touching (the tracker's calibration error puts the rod up to 2 cm beyond it), the goal goes
   /// deeper along the approach at `speed`, up to `depth` beyond contact_depth.
   struct ReachSearch {
-    double time = 0.3;           ///< [s]
-    double speed = 0.02;         ///< [m/s]
-    double depth = 0.03;         ///< [m]
-    double slide_speed = 0.03;   ///< [m/s]
-    double slide_length = 0.03;  ///< [m]: the shortest rod's free end above its grasp is 5.2 cm
+    double time = 0.3;          ///< [s]
+    double speed = 0.02;        ///< [m/s]
+    double depth = 0.03;        ///< [m]
+    double slide_speed = 0.03;  ///< [m/s]
+    /// [m]: the shortest rod's free end above its grasp is 5.2 cm. 5 cm, not 3: at 3 cm the
+    /// fingers still touched the person's forearm behind the rod in MuJoCo `paper28-04`, `-09`
+    /// (docs/handover.md, "The grasp slides up the rod").
+    double slide_length = 0.05;
   };
   ReachSearch reach_search;    ///< a stalled reach's search (YAML reaching.search_*, slide_*)
   double retract_speed = 0.6;  ///< mean speed of the fastest joint when retracting [rad/s]
