@@ -349,10 +349,13 @@ TEST(Campaign, AFingerPushingTheRodBesideThePalmBacksOffAtTheLowerFingerPushForc
   EXPECT_NE(std::find_if(s.transitions.begin(), s.transitions.end(),
                          [](const auto& t) { return t.reason == handover::Reason::pushed; }),
             s.transitions.end());
+  EXPECT_LT(s.max_contact_force_n, options.parameters.push_force);  // 7.1–7.2 N
+  // At push_force the finger pushed to 11.7 N (and, in the Release build, the person's forearm
+  // into the hand: `collision: robot_person` at 13.26 s).
   CampaignOptions old = options;
   old.parameters.finger_push_force = old.parameters.push_force;
   const TrialSummary o = rerun_trial(panda(), p, 517, old, nullptr);
-  EXPECT_EQ(o.outcome.kind, FailureKind::collision_robot_person) << o.failure.value_or("success");
+  EXPECT_GT(o.max_contact_force_n, 10.0) << o.failure.value_or("success");
 }
 
 // The skill (`base`: the default) against it with `change` undone on `indices` of `workspace`
@@ -390,13 +393,27 @@ void expect_fixed_by(const std::function<void(baton::handover::Parameters&)>& ch
 // contact"), 0622's rod meets the open finger before the back of the hand: pushed away, the
 // reach then stalls beside it; and since a finger's push backs off at thresholds.finger_push,
 // 0908's reach backs off before the rod reaches the back of the hand (twice), and the third
-// reach's grasp runs out of time (`timeout: still passing`).
+// reach fails too late to retry (`timeout: still passing` in the Release build, `not grasped` in
+// the sanitizer build: the trials part after the second back-off).
 TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouchingTheRod) {
   const auto without_choice = [](baton::handover::Parameters& q) {
     q.grasp_choice.enabled = false;
   };
   expect_fixed_by(without_choice, {621u}, true, "timeout: still reaching");
-  expect_fixed_by(without_choice, {907u}, true, "timeout: still passing");
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  const Protocol p = workspace_protocol(1000, 1);
+  const TrialSummary s = rerun_trial(panda(), p, 907, options, nullptr);
+  EXPECT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_TRUE(s.collisions.empty()) << s.failure.value_or("");
+  CampaignOptions old = options;
+  without_choice(old.parameters);
+  const TrialSummary o = rerun_trial(panda(), p, 907, old, nullptr);
+  EXPECT_FALSE(o.success);
+  EXPECT_EQ(std::count_if(o.transitions.begin(), o.transitions.end(),
+                          [](const auto& t) { return t.reason == handover::Reason::pushed; }),
+            2);
 }
 
 // `workspace` offers (seed 1) whose reach stalled without a contact until the trial's end: at
