@@ -812,7 +812,7 @@ double HandoverSkill::Impl::finger_slide(const expr::Frame& aim) const noexcept 
   double shift = 0.0;
   for (int k = 0; k < kFingerSlideSteps; ++k) {
     const double c = finger_clearance(goal, shift * axis);
-    if (c >= 0.0 || shift >= most) break;
+    if (!(c < 0.0) || shift >= most) break;  // clear, or NaN (a bad input): no further shift
     shift = std::min(shift - c, most);
   }
   return shift;

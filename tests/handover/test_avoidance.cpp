@@ -238,9 +238,10 @@ class ForearmAcrossThePath {
   double lost_from_ = 0.0, lost_until_ = 0.0;
 };
 
-TEST(Avoidance, AReachAcrossTheForearmKeepsTheSafeDistance) {
-  const Parameters p;
-  ForearmAcrossThePath with(p);
+// Runs `with` for 4 s: it reaches, the hand's forearm row takes part, and the robot keeps the
+// safe distance from the forearm (discrete time and the damper's first-order approach: within
+// 2 mm of d_s).
+void expect_forearm_kept(ForearmAcrossThePath& with, const Parameters& p) {
   const int row = with.skill().controller().row("avoid.hand.person_forearm");
   bool took_part = false, reached = false;
   const double closest = with.run(4.0, [&](const SkillOutput& out) {
@@ -249,8 +250,13 @@ TEST(Avoidance, AReachAcrossTheForearmKeepsTheSafeDistance) {
   });
   EXPECT_TRUE(reached);
   EXPECT_TRUE(took_part) << "the forearm row never took part";
-  // Discrete time and the damper's first-order approach: within 2 mm of d_s.
   EXPECT_GE(closest, p.avoidance.safe_distance - 0.002);
+}
+
+TEST(Avoidance, AReachAcrossTheForearmKeepsTheSafeDistance) {
+  const Parameters p;
+  ForearmAcrossThePath with(p);
+  expect_forearm_kept(with, p);
 
   // Without the rows the same reach goes through the forearm: the check above can fail.
   Parameters off;
@@ -267,15 +273,7 @@ TEST(Avoidance, AnArmLostFromViewStaysWhereItWasLastSeenOnTheRod) {
   const Parameters p;
   ForearmAcrossThePath with(p);
   with.lose_arm(0.1, 10.0);
-  const int row = with.skill().controller().row("avoid.hand.person_forearm");
-  bool took_part = false, reached = false;
-  const double closest = with.run(4.0, [&](const SkillOutput& out) {
-    took_part = took_part || with.skill().controller().diagnostics().row_active[row] != 0;
-    reached = reached || out.state == State::reaching;
-  });
-  EXPECT_TRUE(reached);
-  EXPECT_TRUE(took_part) << "the forearm row was off while the arm was lost";
-  EXPECT_GE(closest, p.avoidance.safe_distance - 0.002);
+  expect_forearm_kept(with, p);
 }
 
 TEST(Avoidance, ACycleWithTheRowsTakingPartAllocatesNothing) {
