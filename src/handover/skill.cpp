@@ -1029,7 +1029,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   // the tare took the push for the bias), or a finger near the rod (the open fingers reach 8 cm
   // across the palm: in `random-0774` a finger pushed the rod, and the person's arm with it, at up
   // to 14 N, while the tare kept the contact read at 0).
-  const bool finger_at_rod = tracked && [&] {
+  // Only reaching reads it (the tare's `far`, the push).
+  const bool finger_at_rod = tracked && state == State::reaching && [&] {
     const expr::Vector3 axis = aim.R.col(2);
     const expr::Capsule rod{object_at - params.avoidance.grip_far * axis,
                             object_at + params.avoidance.rod_top * axis,
