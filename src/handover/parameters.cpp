@@ -172,6 +172,7 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "release.probe_duration", release.probe_duration, 0.0, false, 10.0, "s");
   in_range(source, "release.probe_load", release.probe_load, 0.0, true, 50.0, "N");
   in_range(source, "release.check_push", release.check_push, 0.0, true, 20.0, "N");
+  in_range(source, "release.check_rise_push", release.check_rise_push, 0.0, true, 20.0, "N");
   in_range(source, "release.check_sink", release.check_sink, 0.0, false, 0.02, "m");
   in_range(source, "release.check_timeout", release.check_timeout, 0.0, false, 10.0, "s");
   in_range(source, "release.lift_rate", release.lift_rate, 0.0, true, 10.0, "kg/s");
@@ -389,6 +390,7 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"probe_duration", d(p.release.probe_duration)},
         {"probe_load", d(p.release.probe_load)},
         {"check_push", d(p.release.check_push)},
+        {"check_rise_push", d(p.release.check_rise_push)},
         {"check_sink", d(p.release.check_sink)},
         {"check_timeout", d(p.release.check_timeout)},
         {"lift_rate", d(p.release.lift_rate)},

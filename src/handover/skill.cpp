@@ -235,9 +235,10 @@ class HandoverSkill::Impl {
   double capture_height = 0.0;   // the passing target's height [m] in {w}
   expr::Vector3 capture_position = expr::Vector3::Zero();  // the passing target [m] in {w}
   double probe_t0 = -1.0;  // when the lift's probe started [s] (< 0: none under way)
-  // The release check (release.check_*): when it started (< 0: none under way), and the vertical
-  // load and the tool's height then [s], [N], [m].
+  // The release check (release.check_*): when its leg started (< 0: none under way), and the
+  // vertical load and the tool's height then [s], [N], [m]; the leg: down (sinking), then back up.
   double check_t0 = -1.0, check_load = 0.0, check_height = 0.0;
+  bool check_rising = false;
   Eigen::VectorXd retract_target;
   // The retract configuration with the last joint turned by π (the rod upside down: the same
   // hold of a symmetric rod), when within the joint's limits; used when it is the shorter turn.
@@ -1263,6 +1264,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         check_t0 = t;
         check_load = load.z();
         check_height = tool.p.z();
+        check_rising = false;
         mass = std::max(load.z() / params.gravity, 0.0);         // what it carries: no contact
         controller->set_input(pass_position, capture_position);  // the lift's probe undone
       }
@@ -1272,12 +1274,25 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       bool released = false;
       if (holding && check_t0 >= 0.0) {
         const ReleaseParameters& r = params.release;
-        const double sink = check_height - tool.p.z();
-        if (sink >= r.check_sink || t - check_t0 >= r.check_timeout - 1e-12) {
-          released =
-              sink >= r.check_sink && std::abs(load.z() - check_load) <= r.max_stiffness * sink;
-          check_t0 = -1.0;
-          if (!released) load_monitor.start(t, closed_grips);
+        const double moved = check_rising ? tool.p.z() - check_height : check_height - tool.p.z();
+        if (moved >= r.check_sink || t - check_t0 >= r.check_timeout - 1e-12) {
+          const bool free =
+              moved >= r.check_sink && std::abs(load.z() - check_load) <= r.max_stiffness * moved;
+          if (free && !check_rising) {
+            // The leg back up to where the check started (the target there, so that the passing
+            // spring helps the push): a support that yields as the lift takes the weight can
+            // offset a spring pushed down, never one pulled up.
+            check_rising = true;
+            check_t0 = t;
+            check_load = load.z();
+            controller->set_input(pass_position, expr::Vector3(capture_position.x(),
+                                                               capture_position.y(), check_height));
+            check_height = tool.p.z();
+          } else {
+            released = free;
+            check_t0 = -1.0;
+            if (!released) load_monitor.start(t, closed_grips);
+          }
         }
       }
       if (released) {
@@ -1419,11 +1434,12 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
     share = params.load_time > 0.0 ? std::clamp((t - closed_at) / params.load_time, 0.0, 1.0) : 1.0;
   }
   controller->set_input(pass_share, share);
-  // The release check pushes down: the admittance yields to check_push more than the contact.
+  // The release check pushes down, then up: the admittance yields to check_push (check_rise_push)
+  // more than the contact.
   const bool checking = state == State::passing_receive && holding && check_t0 >= 0.0;
-  controller->set_input(pass_force,
-                        expr::Vector3(contact + (checking ? params.release.check_push : 0.0) *
-                                                    expr::Vector3::UnitZ()));
+  const double check_push =
+      checking ? (check_rising ? -params.release.check_rise_push : params.release.check_push) : 0.0;
+  controller->set_input(pass_force, expr::Vector3(contact + check_push * expr::Vector3::UnitZ()));
   // During the lift the hand yields to only lift_turn of the moment: a held rod that turned
   // with the hand would swing the person's hand, below the grasp, farther than the lift.
   const bool lifting = state == State::passing_receive && holding && !load_monitor.transferred();

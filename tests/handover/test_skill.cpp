@@ -464,8 +464,8 @@ TEST(HandoverSkill, APersonWhoHoldsOnForThreeSecondsIsWaitedFor) {
   ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::released);
   // The still hand's probe (release.probe_time, then the lowering of probe_duration / 2 through
-  // the window) and the confirm time (0.15 s).
-  EXPECT_LT(h.t_ - let_go, 0.7);
+  // the window), the confirm time (0.15 s) and the release check's legs down and back up.
+  EXPECT_LT(h.t_ - let_go, 0.8);
 }
 
 // A rod too light for the wrench to tell (0.02 kg: below release.min_mass, within the sensor's

@@ -358,6 +358,30 @@ TEST(Campaign, AFingerPushingTheRodBesideThePalmBacksOffAtTheLowerFingerPushForc
   EXPECT_GT(o.max_contact_force_n, 10.0) << o.failure.value_or("success");
 }
 
+// workspace-0479 (seed 1) with the shaped approach: a 0.94 kg rod on a 218 N/m arm whose support
+// yields (0.43 s). The lift left the rod above where the arm holds it, the support went on
+// shedding weight through the release check's push down as fast as the push loaded the arm, the
+// load stayed put, and the skill retracted while the person still carried 4.8 N (`pulled from the
+// person` at 6.78 s, before the check's leg back up). Raised back, the rod unloads the arm: the
+// check sees it, the lift goes on, and the person lets go.
+TEST(Campaign, AReleaseCheckOnTheWayBackUpSeesASupportThatYieldsAsTheRodSinks) {
+  const Protocol p = workspace_protocol(1000, 1);
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  options.parameters.approach.shaped = true;
+  const TrialSummary s = rerun_trial(panda(), p, 478, options, nullptr);
+  EXPECT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_NE(s.outcome.kind, FailureKind::pulled_from_person);
+  // The first check passed on the way down (the load moved 0.1–0.3 N with the 3 mm sink); its leg
+  // up failed, so the first release is later than the down leg's 6.78 s.
+  const auto released = std::find_if(s.transitions.begin(), s.transitions.end(), [](const auto& t) {
+    return t.reason == handover::Reason::released;
+  });
+  ASSERT_NE(released, s.transitions.end());
+  EXPECT_GT(released->t, 7.0);
+}
+
 // The skill (`base`: the default) against it with `change` undone on `indices` of `workspace`
 // (1000 offers, seed 1): with it, no collision (and success, if `succeeds`); without it, a
 // failure whose reason starts with `old_failure`.

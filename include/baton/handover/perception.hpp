@@ -144,6 +144,13 @@ struct ReleaseParameters {
   double check_push = 3.0;
   double check_sink = 0.003;   ///< [m]: see check_push
   double check_timeout = 1.0;  ///< [s]: see check_push
+  /// A check passed on the way down is repeated on the way back up to where it started, pushing
+  /// up with `check_rise_push` (the passing target there): a support that yields while the rod
+  /// is above where the person's arm holds it sheds weight as fast as a spring pushed down takes
+  /// it up, and the load stays put (`workspace-0479` with the shaped approach: 4.8 N still held,
+  /// retracted), but a rod raised unloads a spring and a yielding support alike. The leg moves a
+  /// held hand back by at most `check_sink`, so it may push harder than the way down [N].
+  double check_rise_push = 6.0;
   /// The lift (skill.cpp): until the load has transferred, the weight the robot expects grows
   /// at `lift_rate` while the hand's distance from where it closed, predicted `lift_lead` ahead
   /// at its current rate of rise, is below `lift_rise`. A person holding on is a spring of
