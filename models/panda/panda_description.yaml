@@ -23,11 +23,13 @@ never_collide:
   - [panda_link7, panda_hand]
   - [panda_link1, panda_link3]
 # The pairs the skill keeps apart (avoidance rows, docs/handover.md): the wrist folding onto the
-# forearm (link 5 - hand) and the folded elbow bringing the forearm to the shoulder (link 2 -
-# link 5), the pairs a reach brought together in the `workspace` protocol.
+# forearm (link 5 - hand), the folded elbow bringing the forearm to the shoulder (link 2 -
+# link 5) and the wrist to it (link 2 - link 7, backing off from a push in `workspace-0653` with
+# the shaped approach), the pairs a reach brought together in the `workspace` protocol.
 avoid_self:
   - [panda_link5, panda_hand]
   - [panda_link2, panda_link5]
+  - [panda_link2, panda_link7]
 # q = [0, -pi/4, 0, -3 pi/4, 0, pi/2, pi/4] [rad] (docs/panda.md): the flange at
 # (0.3069, 0, 0.5903) m, pointing down. Where the simulated robot starts unless a scenario sets q0.
 ready_configuration:

@@ -54,8 +54,9 @@ TEST(RobotDescription, ThePandaCarriesItsShippedDescription) {
   EXPECT_TRUE(d.never_collides("panda_link3", "panda_link1"));
   EXPECT_TRUE(d.never_collides("panda_hand", "panda_link7"));
   EXPECT_FALSE(d.never_collides("panda_link2", "panda_link5"));
-  EXPECT_EQ(d.avoid_self,
-            (std::vector<LinkPair>{{"panda_link5", "panda_hand"}, {"panda_link2", "panda_link5"}}));
+  EXPECT_EQ(d.avoid_self, (std::vector<LinkPair>{{"panda_link5", "panda_hand"},
+                                                 {"panda_link2", "panda_link5"},
+                                                 {"panda_link2", "panda_link7"}}));
   EXPECT_TRUE(d.ready.isApprox(panda_ready_configuration(), 1e-15)) << d.ready.transpose();
   EXPECT_FALSE(bare_panda().has_description());
 }
@@ -129,8 +130,10 @@ TEST(RobotDescription, BadStructureIsNamedWithTheKey) {
                      {"key 'never_collide[0]'", "expected a pair"});
   test::expect_error(
       [] {
-        parse(edited("avoid_self:\n  - [panda_link5, panda_hand]\n  - [panda_link2, panda_link5]\n",
-                     "avoid_self: 3\n"));
+        parse(
+            edited("avoid_self:\n  - [panda_link5, panda_hand]\n  - [panda_link2, panda_link5]\n"
+                   "  - [panda_link2, panda_link7]\n",
+                   "avoid_self: 3\n"));
       },
       {"key 'avoid_self'", "expected a list"});
   test::expect_error([] { parse(shipped_description() + "hand: panda_hand\n"); },

@@ -77,11 +77,12 @@ TEST(RenamedRobot, TheAvoidanceRowsTakeTheDescriptionsNames) {
   const handover::AvoidanceConstraints a = handover::add_avoidance(panda_spec, p);
   const handover::AvoidanceConstraints b = handover::add_avoidance(arm_spec, p);
   // Link 5 carries two capsules (the second one's rows end in "b").
-  EXPECT_EQ(a.self, (std::vector<std::string>{"self.link5.hand", "self.link5b.hand",
-                                              "self.link2.link5", "self.link2.link5b"}));
-  EXPECT_EQ(b.self,
-            (std::vector<std::string>{"self.segment5.palm", "self.segment5b.palm",
-                                      "self.segment2.segment5", "self.segment2.segment5b"}));
+  EXPECT_EQ(a.self,
+            (std::vector<std::string>{"self.link5.hand", "self.link5b.hand", "self.link2.link5",
+                                      "self.link2.link5b", "self.link2.link7"}));
+  EXPECT_EQ(b.self, (std::vector<std::string>{"self.segment5.palm", "self.segment5b.palm",
+                                              "self.segment2.segment5", "self.segment2.segment5b",
+                                              "self.segment2.segment7"}));
   EXPECT_EQ(b.person_hand.size(), a.person_hand.size());
   EXPECT_EQ(b.person_forearm.size(), a.person_forearm.size());
   EXPECT_EQ(b.rod.size(), a.rod.size());

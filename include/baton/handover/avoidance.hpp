@@ -117,8 +117,8 @@ AvoidanceConstraints add_avoidance(
 
 /// The same with the self-collision pairs of the robot's description (`avoid_self`, docs/model.md;
 /// the Panda's: its wrist folding onto the forearm, link 5 – hand, and the folded elbow bringing
-/// the forearm to the shoulder, link 2 – link 5). Throws baton::Error if the robot has no
-/// description.
+/// the forearm to the shoulder, link 2 – link 5, and the wrist to it, link 2 – link 7). Throws
+/// baton::Error if the robot has no description.
 AvoidanceConstraints add_avoidance(task::TaskSpec& spec, const AvoidanceParameters& parameters);
 
 /// "panda_link5" → "link5": the link's name after its first '_' (the whole name without one).
