@@ -65,6 +65,8 @@ void AvoidanceParameters::validate(const std::string& source) const {
   in_range(source, "weight", weight, 0.0, 1e6, "");
   in_range(source, "person_hand_radius", person_hand_radius, 0.0, 0.5, "m");
   in_range(source, "person_forearm_radius", person_forearm_radius, 0.0, 0.5, "m");
+  in_range(source, "person_upper_arm_radius", person_upper_arm_radius, 0.0, 0.5, "m");
+  in_range(source, "person_torso_radius", person_torso_radius, 0.0, 0.5, "m");
   in_range(source, "grip_near", grip_near, 0.0, 1.0, "m");
   in_range(source, "grip_far", grip_far, grip_near, 1.0, "m");
   in_range(source, "rod_top", rod_top, 0.0, 2.0, "m");
@@ -115,6 +117,10 @@ AvoidanceConstraints add_avoidance(
   const expr::VectorExpr hand_b = moving(AvoidanceInputs::hand_b);
   const expr::VectorExpr forearm_a = moving(AvoidanceInputs::forearm_a);
   const expr::VectorExpr forearm_b = moving(AvoidanceInputs::forearm_b);
+  const expr::VectorExpr upper_arm_a = moving(AvoidanceInputs::upper_arm_a);
+  const expr::VectorExpr upper_arm_b = moving(AvoidanceInputs::upper_arm_b);
+  const expr::VectorExpr torso_a = moving(AvoidanceInputs::torso_a);
+  const expr::VectorExpr torso_b = moving(AvoidanceInputs::torso_b);
   const expr::VectorExpr rod_a = moving(AvoidanceInputs::rod_a);
   const expr::VectorExpr rod_b = moving(AvoidanceInputs::rod_b);
   // The links holding the rod (no rod rows): the description's hand and fingers; without a
@@ -145,6 +151,14 @@ AvoidanceConstraints add_avoidance(
              p.influence_distance, p);
     out.person_forearm.push_back("avoid." + c.name + ".person_forearm");
     add_pair(spec, out.person_forearm.back(), c, forearm_a, forearm_b, p.person_forearm_radius,
+             p.safe_distance, p.influence_distance, p);
+    if (p.upper_arm) {
+      out.person_upper_arm.push_back("avoid." + c.name + ".person_upper_arm");
+      add_pair(spec, out.person_upper_arm.back(), c, upper_arm_a, upper_arm_b,
+               p.person_upper_arm_radius, p.safe_distance, p.influence_distance, p);
+    }
+    out.person_torso.push_back("avoid." + c.name + ".person_torso");
+    add_pair(spec, out.person_torso.back(), c, torso_a, torso_b, p.person_torso_radius,
              p.safe_distance, p.influence_distance, p);
   }
   // The table: each end of every capsule from link 3 on (the fingers' too) above its top plane,

@@ -52,7 +52,8 @@ PhaseBenchmark::PhaseBenchmark(model::RobotModel robot, Phase phase, const Exten
   std::vector<std::string> avoidance;
   if (phase == Phase::reaching_avoid) {
     const AvoidanceConstraints added = add_avoidance(*spec_, AvoidanceParameters{});
-    for (const auto* names : {&added.person_hand, &added.person_forearm, &added.rod, &added.self})
+    for (const auto* names :
+         {&added.person_hand, &added.person_forearm, &added.person_torso, &added.rod, &added.self})
       avoidance.insert(avoidance.end(), names->begin(), names->end());
   }
   if (extend) extend(*spec_, tool);
@@ -60,13 +61,15 @@ PhaseBenchmark::PhaseBenchmark(model::RobotModel robot, Phase phase, const Exten
   inputs_ = std::make_unique<Inputs>();
   if (phase == Phase::reaching_avoid) {
     // The person's hand 10–18 cm below the rod's centre of motion (0.55, 0.15, 0.45, prepare()),
-    // the forearm going down and out towards where they stand; the rod's axis grip_far below to
-    // rod_top above that centre.
+    // the forearm going down and out towards where they stand, the torso upright 0.5 m beyond
+    // the rod; the rod's axis grip_far below to rod_top above that centre.
     control::Controller& c = *controller_;
     c.set_input(c.input_vector(AvoidanceInputs::hand_a), expr::Vector3(0.55, 0.15, 0.35));
     c.set_input(c.input_vector(AvoidanceInputs::hand_b), expr::Vector3(0.60, 0.19, 0.29));
     c.set_input(c.input_vector(AvoidanceInputs::forearm_a), expr::Vector3(0.60, 0.19, 0.29));
     c.set_input(c.input_vector(AvoidanceInputs::forearm_b), expr::Vector3(0.78, 0.30, 0.16));
+    c.set_input(c.input_vector(AvoidanceInputs::torso_a), expr::Vector3(1.05, 0.20, 0.18));
+    c.set_input(c.input_vector(AvoidanceInputs::torso_b), expr::Vector3(1.05, 0.20, 0.88));
     c.set_input(c.input_vector(AvoidanceInputs::rod_a), expr::Vector3(0.55, 0.15, 0.26));
     c.set_input(c.input_vector(AvoidanceInputs::rod_b), expr::Vector3(0.55, 0.15, 0.65));
     for (const std::string& name : avoidance)

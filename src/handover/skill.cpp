@@ -162,13 +162,20 @@ class HandoverSkill::Impl {
   bool avoiding = false;
   expr::Input<expr::Vector3> avoid_hand_a, avoid_hand_b, avoid_forearm_a, avoid_forearm_b;
   expr::Input<expr::Vector3> avoid_rod_a, avoid_rod_b;
-  // The points' velocities (the same order: hand a, b, forearm a, b, rod a, b) and the time of
-  // the positions; the velocities from the tracked points, differenced and low-passed.
-  std::array<expr::Input<expr::Vector3>, 6> avoid_velocity;
+  expr::Input<expr::Vector3> avoid_upper_arm_a, avoid_upper_arm_b, avoid_torso_a, avoid_torso_b;
+  // The points' velocities (the same order: hand a, b, forearm a, b, rod a, b, upper arm a, b,
+  // torso a, b) and the time of the positions; the velocities from the tracked points,
+  // differenced and low-passed.
+  std::array<expr::Input<expr::Vector3>, 10> avoid_velocity;
   expr::Input<double> avoid_t0;
-  std::array<LowPass, 4> arm_velocity;  // the arm's hand, wrist, elbow; the rod
-  std::array<expr::Vector3, 4> arm_previous{};
-  bool arm_primed = false, rod_primed = false;
+  // The arm's hand, wrist, elbow; the rod; the body's shoulder, pelvis, head.
+  std::array<LowPass, 7> arm_velocity;
+  std::array<expr::Vector3, 7> arm_previous{};
+  bool arm_primed = false, rod_primed = false, body_primed = false;
+  // The body's shoulder, pelvis and head where it was last seen, in {w} (a person's body moves
+  // little during a handover): kept through the body tracker's dropouts.
+  std::array<expr::Vector3, 3> body_last{};
+  bool body_remembered = false;
   // The arm's hand, wrist and elbow where it was last seen, in the tracked rod's frame (the hand
   // holds the rod): carried with the rod through the arm tracker's dropouts.
   std::array<expr::Vector3, 3> arm_on_rod{};
@@ -177,8 +184,10 @@ class HandoverSkill::Impl {
   std::array<expr::Capsule, 2> person_capsules{};
   std::array<bool, 2> person_known{};
   std::vector<int> person_hand_rows, person_forearm_rows, rod_rows;  // constraint indices
+  std::vector<int> person_upper_arm_rows, person_torso_rows;         // constraint indices
   std::vector<int> person_distance_rows;  // the rows of person_hand_rows and person_forearm_rows
   bool person_hand_on = true, person_forearm_on = true, rod_on = true;
+  bool person_upper_arm_on = true, person_torso_on = true;
 
   // Perception.
   LowPass force_filter, moment_filter;
@@ -303,8 +312,8 @@ class HandoverSkill::Impl {
   void update_lift(double t, double dt, const expr::Vector3& load,
                    const expr::Frame& tool) noexcept;
   void go_idle(Reason reason, double t, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
-  void update_avoidance(double t, double dt, const TrackedArm& arm, const expr::Frame& aim,
-                        bool tracked) noexcept;
+  void update_avoidance(double t, double dt, const TrackedArm& arm, const TrackedBody& body,
+                        const expr::Frame& aim, bool tracked) noexcept;
   void free_wrench(const expr::Frame& tool, double mass_held, expr::Vector3& force,
                    expr::Vector3& moment) const noexcept;
   void tare(const expr::Frame& tool, double mass_held, const expr::Vector3& force,
@@ -375,13 +384,27 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
       person_forearm_rows.push_back(controller->constraint(name));
       person_distance_rows.push_back(controller->row(name));
     }
+    for (const std::string& name : avoidance.person_upper_arm)
+      person_upper_arm_rows.push_back(controller->constraint(name));
+    for (const std::string& name : avoidance.person_torso)
+      person_torso_rows.push_back(controller->constraint(name));
     avoid_rod_a = controller->input_vector(AvoidanceInputs::rod_a);
     avoid_rod_b = controller->input_vector(AvoidanceInputs::rod_b);
-    const char* points[] = {AvoidanceInputs::hand_a,    AvoidanceInputs::hand_b,
-                            AvoidanceInputs::forearm_a, AvoidanceInputs::forearm_b,
-                            AvoidanceInputs::rod_a,     AvoidanceInputs::rod_b};
-    for (std::size_t i = 0; i < avoid_velocity.size(); ++i)
+    if (params.avoidance.upper_arm) {
+      avoid_upper_arm_a = controller->input_vector(AvoidanceInputs::upper_arm_a);
+      avoid_upper_arm_b = controller->input_vector(AvoidanceInputs::upper_arm_b);
+    }
+    avoid_torso_a = controller->input_vector(AvoidanceInputs::torso_a);
+    avoid_torso_b = controller->input_vector(AvoidanceInputs::torso_b);
+    const char* points[] = {AvoidanceInputs::hand_a,      AvoidanceInputs::hand_b,
+                            AvoidanceInputs::forearm_a,   AvoidanceInputs::forearm_b,
+                            AvoidanceInputs::rod_a,       AvoidanceInputs::rod_b,
+                            AvoidanceInputs::upper_arm_a, AvoidanceInputs::upper_arm_b,
+                            AvoidanceInputs::torso_a,     AvoidanceInputs::torso_b};
+    for (std::size_t i = 0; i < avoid_velocity.size(); ++i) {
+      if ((i == 6 || i == 7) && !params.avoidance.upper_arm) continue;  // no upper-arm rows
       avoid_velocity[i] = controller->input_vector(AvoidanceInputs::velocity(points[i]));
+    }
     avoid_t0 = controller->input_scalar(AvoidanceInputs::t0);
     for (LowPass& f : arm_velocity)
       f = LowPass(kObstacleVelocityCutoff);
@@ -428,7 +451,7 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   output.joint_velocity = Eigen::VectorXd::Zero(r.num_joints());
   controller->set_input(reach_duration, 1.0);
   controller->set_input(retract_duration, 1.0);
-  update_avoidance(0.0, 0.0, TrackedArm{}, expr::Frame{}, false);
+  update_avoidance(0.0, 0.0, TrackedArm{}, TrackedBody{}, expr::Frame{}, false);
 }
 
 // The person as the avoidance rows see them: the tracked arm's hand (hand centre → wrist) and
@@ -437,7 +460,8 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
 // grip_near and grip_far below the grasp, and no forearm; with neither, no person rows. The rod:
 // its axis from grip_far below to rod_top above the tracked grasp, while it is tracked.
 void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm& arm,
-                                           const expr::Frame& aim, bool tracked) noexcept {
+                                           const TrackedBody& body, const expr::Frame& aim,
+                                           bool tracked) noexcept {
   if (!avoiding) return;
   const bool arm_seen =
       arm.valid && arm.hand.allFinite() && arm.wrist.allFinite() && arm.elbow.allFinite();
@@ -485,6 +509,7 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
     controller->set_input(avoid_velocity[1], v_wrist);
     controller->set_input(avoid_velocity[2], v_wrist);
     controller->set_input(avoid_velocity[3], v_elbow);
+    if (params.avoidance.upper_arm) controller->set_input(avoid_velocity[6], v_elbow);
   } else {
     arm_primed = false;
   }
@@ -506,6 +531,7 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
     controller->set_input(avoid_forearm_b, person_capsules[1].b);
     for (std::size_t i = 0; i < 4; ++i)
       controller->set_input(avoid_velocity[i], v_rod);
+    if (params.avoidance.upper_arm) controller->set_input(avoid_velocity[6], v_rod);
   } else if (tracked) {
     person_capsules[0] = {aim.p - a.grip_near * axis, aim.p - a.grip_far * axis, hand_r};
     controller->set_input(avoid_hand_a, person_capsules[0].a);
@@ -537,6 +563,47 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
     for (const int c : person_forearm_rows)
       controller->set_constraint_active(c, forearm_on);
     person_forearm_on = forearm_on;
+  }
+  // The body: the upper arm from the elbow as the forearm's rows take it (off with them) to the
+  // tracked shoulder, and the torso from the pelvis to the head, each where last seen through a
+  // dropout (still). The torso stays on while both hold the rod and while the robot retracts
+  // with it: it does not move with the robot's hand (`workspace-0933` with the shaped approach,
+  // the hand retracting with the rod into the chest of a person standing 0.2 m from the base's
+  // axis, before the body was tracked).
+  const bool body_seen =
+      body.valid && body.shoulder.allFinite() && body.pelvis.allFinite() && body.head.allFinite();
+  if (body_seen) {
+    const std::array<expr::Vector3, 3> points{body.shoulder, body.pelvis, body.head};
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const expr::Vector3 v = velocity(4 + i, points[i], body_primed);
+      if (i > 0 || params.avoidance.upper_arm) controller->set_input(avoid_velocity[7 + i], v);
+      body_last[i] = points[i];
+    }
+    body_primed = body_remembered = true;
+  } else if (body_primed) {
+    body_primed = false;
+    for (std::size_t i = params.avoidance.upper_arm ? 7 : 8; i < 10; ++i)
+      controller->set_input(avoid_velocity[i], expr::Vector3::Zero());
+  }
+  const bool upper_arm_on = params.avoidance.upper_arm && body_remembered && forearm_on;
+  const bool torso_on = body_remembered;
+  if (upper_arm_on) {
+    controller->set_input(avoid_upper_arm_a, person_capsules[1].b);
+    controller->set_input(avoid_upper_arm_b, body_last[0]);
+  }
+  if (torso_on) {
+    controller->set_input(avoid_torso_a, body_last[1]);
+    controller->set_input(avoid_torso_b, body_last[2]);
+  }
+  if (upper_arm_on != person_upper_arm_on) {
+    for (const int c : person_upper_arm_rows)
+      controller->set_constraint_active(c, upper_arm_on);
+    person_upper_arm_on = upper_arm_on;
+  }
+  if (torso_on != person_torso_on) {
+    for (const int c : person_torso_rows)
+      controller->set_constraint_active(c, torso_on);
+    person_torso_on = torso_on;
   }
 }
 
@@ -578,8 +645,8 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   withdrawn.reset();
   pushing.reset();
   pressing.reset();
-  arm_primed = rod_primed = false;
-  arm_remembered = false;
+  arm_primed = rod_primed = body_primed = false;
+  arm_remembered = body_remembered = false;
   t_previous = t;
   phase_start = t;
   passing_since = t;
@@ -1445,7 +1512,10 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
   const bool lifting = state == State::passing_receive && holding && !load_monitor.transferred();
   controller->set_input(pass_moment,
                         expr::Vector3((lifting ? params.release.lift_turn : 1.0) * contact_moment));
-  update_avoidance(t, dt, arm, aim, tracked);
+  const TrackedBody body{
+      in.person_shoulder.pose.p, in.person_pelvis.pose.p, in.person_head.pose.p,
+      in.person_shoulder.valid && in.person_pelvis.valid && in.person_head.valid};
+  update_avoidance(t, dt, arm, body, aim, tracked);
   output.control_status = controller->update(in.q, t);
   output.joint_velocity = controller->command();
   output.state = state;

@@ -26,7 +26,10 @@ WorldBase::WorldBase(std::shared_ptr<const model::RobotModel> model, const Scena
       tracker_(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 2)),
       arm_trackers_{Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 4)),
                     Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 5)),
-                    Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 6))},
+                    Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 6)),
+                    Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 7)),
+                    Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 8)),
+                    Tracker(scenario_.tracker, scenario_.dt, sub_seed(scenario_.seed, 9))},
       wrench_(scenario_.wrench, scenario_.dt, sub_seed(scenario_.seed, 3)) {
   events_.resize(kEventCapacity);
 }
@@ -55,19 +58,36 @@ HumanPerception WorldBase::perception(const Frame& rod, const Vector3& rod_veloc
   return in;
 }
 
-// The person's hand centre (0), wrist (1) and elbow (2) in {w}: the ends of the body's hand and
-// forearm capsules.
+// The person's hand centre (0), wrist (1), elbow (2), shoulder (3), pelvis (4) and head (5) in
+// {w}: the ends of the body's hand, forearm and upper-arm capsules, the hip end of the torso's and
+// the head's centre.
 Vector3 WorldBase::arm_point(std::size_t i) const noexcept {
-  const WorldCapsule& hand = body_[static_cast<std::size_t>(BodyPart::hand)];
-  if (i == 0) return hand.a;
-  if (i == 1) return hand.b;
-  return body_[static_cast<std::size_t>(BodyPart::forearm)].b;
+  const auto part = [&](BodyPart p) -> const WorldCapsule& {
+    return body_[static_cast<std::size_t>(p)];
+  };
+  switch (i) {
+    case 0:
+      return part(BodyPart::hand).a;
+    case 1:
+      return part(BodyPart::hand).b;
+    case 2:
+      return part(BodyPart::forearm).b;
+    case 3:
+      return part(BodyPart::upper_arm).b;
+    case 4:
+      return part(BodyPart::torso).a;
+    default:
+      return part(BodyPart::head).a;
+  }
 }
 
 void WorldBase::track_arm() noexcept {
   meas_.person_hand = arm_trackers_[0].output();
   meas_.person_wrist = arm_trackers_[1].output();
   meas_.person_elbow = arm_trackers_[2].output();
+  meas_.person_shoulder = arm_trackers_[3].output();
+  meas_.person_pelvis = arm_trackers_[4].output();
+  meas_.person_head = arm_trackers_[5].output();
 }
 
 void WorldBase::prime_sensors(const Frame& rod, bool visible, bool again) noexcept {

@@ -29,6 +29,14 @@ void track_arm(RobotState& state, const TrackedArm& arm) {
   state.person_hand.valid = state.person_wrist.valid = state.person_elbow.valid = arm.valid;
 }
 
+// The body as a skeleton tracker reports it in the robot's state.
+void track_body(RobotState& state, const TrackedBody& body) {
+  state.person_shoulder.pose.p = body.shoulder;
+  state.person_pelvis.pose.p = body.pelvis;
+  state.person_head.pose.p = body.head;
+  state.person_shoulder.valid = state.person_pelvis.valid = state.person_head.valid = body.valid;
+}
+
 bool has_constraint(const control::Controller& c, const std::string& name) {
   const auto& cs = c.spec().constraints();
   return std::any_of(cs.begin(), cs.end(), [&](const auto& k) { return k.name == name; });
@@ -42,7 +50,8 @@ TEST(Avoidance, TheRowsAreNamedPerLinkAndObject) {
        {"avoid.hand.person_hand", "avoid.hand.person_forearm", "avoid.link7.person_hand",
         "avoid.link6.person_forearm", "avoid.link5.person_forearm", "avoid.link5b.person_hand",
         "avoid.link3.person_forearm", "avoid.link7.rod", "avoid.link5b.rod", "self.link5.hand",
-        "self.link5b.hand", "self.link2.link5", "self.link2.link5b"}) {
+        "self.link5b.hand", "self.link2.link5", "self.link2.link5b", "self.link2.link7",
+        "avoid.hand.person_torso", "avoid.link3.person_torso"}) {
     EXPECT_TRUE(has_constraint(c, name)) << name;
     EXPECT_GE(c.row(name), 0) << name;
   }
@@ -51,6 +60,13 @@ TEST(Avoidance, TheRowsAreNamedPerLinkAndObject) {
   EXPECT_FALSE(has_constraint(c, "avoid.link2.person_forearm"));
   // The palm grasps the rod: no hand–rod row.
   EXPECT_FALSE(has_constraint(c, "avoid.hand.rod"));
+  // The upper arm's rows only with avoidance.upper_arm.
+  EXPECT_FALSE(has_constraint(c, "avoid.link5.person_upper_arm"));
+  Parameters with_upper_arm;
+  with_upper_arm.avoidance.upper_arm = true;
+  const HandoverSkill upper(panda, with_upper_arm);
+  EXPECT_TRUE(has_constraint(upper.controller(), "avoid.link5.person_upper_arm"));
+  EXPECT_TRUE(has_constraint(upper.controller(), "avoid.hand.person_upper_arm"));
   // Without avoidance there are none.
   Parameters off;
   off.avoidance.enabled = false;
@@ -137,6 +153,12 @@ TEST(Avoidance, ParametersAreReadAndChecked) {
   EXPECT_DOUBLE_EQ(p.avoidance.safe_distance, 0.03);
   EXPECT_DOUBLE_EQ(p.avoidance.influence_distance, 0.2);
   EXPECT_DOUBLE_EQ(p.avoidance.weight, 50.0);
+  EXPECT_FALSE(p.avoidance.upper_arm);
+  const Parameters q = parse_parameters(
+      "avoidance: {upper_arm: true, person_torso_radius: 0.2, person_upper_arm_radius: 0.06}");
+  EXPECT_TRUE(q.avoidance.upper_arm);
+  EXPECT_DOUBLE_EQ(q.avoidance.person_torso_radius, 0.2);
+  EXPECT_DOUBLE_EQ(q.avoidance.person_upper_arm_radius, 0.06);
   try {
     parse_parameters("avoidance: {safe_distance: 0.2, influence_distance: 0.1}", "p.yaml");
     FAIL() << "an influence distance below the safe distance was accepted";
@@ -170,6 +192,21 @@ class ForearmAcrossThePath {
     arm_.elbow = mid - 0.15 * across;
     arm_.hand = arm_.wrist + 0.08 * across;
     arm_.valid = true;
+    obstacle_ = {arm_.wrist, arm_.elbow, p_.avoidance.person_forearm_radius};
+  }
+
+  // Instead of the arm, an upright torso (pelvis to head, tracked) whose axis passes `aside` [m]
+  // from the midpoint of the line from the tool to the rod, across the line; the arm untracked.
+  void torso_across(double aside) {
+    const Vector3 start = poses_[tool_].p;
+    const Vector3 mid = 0.5 * (start + object_.p);
+    const Vector3 across = (object_.p - start).cross(Vector3::UnitZ()).normalized();
+    body_.shoulder = mid + aside * across + Vector3(0.0, 0.0, 0.2);
+    body_.pelvis = mid + aside * across - Vector3(0.0, 0.0, 0.3);
+    body_.head = mid + aside * across + Vector3(0.0, 0.0, 0.4);
+    body_.valid = true;
+    arm_.valid = false;
+    obstacle_ = {body_.pelvis, body_.head, p_.avoidance.person_torso_radius};
   }
 
   static Parameters with_harness(Parameters p) {
@@ -192,6 +229,7 @@ class ForearmAcrossThePath {
       TrackedArm seen = arm_;
       seen.valid = arm_.valid && !(input_.time >= lost_from_ && input_.time < lost_until_);
       track_arm(input_, seen);
+      track_body(input_, body_);
       panda_.forward_kinematics(input_.q, poses_);
       input_.wrench.force = poses_[tool_].R * rest_tool.R.transpose() * Vector3(0.0, 0.0, 5.0);
       input_.wrench.moment = Vector3::Zero();
@@ -200,20 +238,20 @@ class ForearmAcrossThePath {
       cycle(out);
       input_.q += out.joint_velocity * kDt;
       panda_.forward_kinematics(input_.q, poses_);
-      closest = std::min(closest, forearm_distance());
+      closest = std::min(closest, obstacle_distance());
     }
     return closest;
   }
 
-  double forearm_distance() const {
+  // The distance from the robot's capsules from link 3 on to the forearm (or the torso) [m].
+  double obstacle_distance() const {
     double d = std::numeric_limits<double>::infinity();
-    const expr::Capsule forearm{arm_.wrist, arm_.elbow, p_.avoidance.person_forearm_radius};
     const std::vector<model::Capsule>& caps = panda_.collision_capsules();
     for (const model::Capsule& c : caps) {
       if (c.link == "panda_link0" || c.link == "panda_link1" || c.link == "panda_link2") continue;
       const Frame& pose = poses_[static_cast<std::size_t>(panda_.link_index(c.link))];
       const expr::Capsule robot{pose.R * c.a + pose.p, pose.R * c.b + pose.p, c.radius};
-      d = std::min(d, expr::capsule_distance(robot, forearm));
+      d = std::min(d, expr::capsule_distance(robot, obstacle_));
     }
     return d;
   }
@@ -235,6 +273,8 @@ class ForearmAcrossThePath {
   std::size_t tool_ = 0;
   Frame object_;
   TrackedArm arm_;
+  TrackedBody body_;
+  expr::Capsule obstacle_;
   double lost_from_ = 0.0, lost_until_ = 0.0;
 };
 
@@ -276,6 +316,28 @@ TEST(Avoidance, AnArmLostFromViewStaysWhereItWasLastSeenOnTheRod) {
   expect_forearm_kept(with, p);
 }
 
+// A tracked torso standing across the straight path, its axis 16 cm beside it: the torso rows take
+// part and the robot keeps the safe distance; without the rows the reach goes into the torso.
+TEST(Avoidance, AReachPastATrackedTorsoKeepsTheSafeDistance) {
+  const Parameters p;
+  ForearmAcrossThePath with(p);
+  with.torso_across(0.16);
+  const control::Controller& c = with.skill().controller();
+  bool took_part = false;
+  const double closest = with.run(4.0, [&](const SkillOutput&) {
+    for (const char* name : {"avoid.hand.person_torso", "avoid.link7.person_torso"})
+      took_part = took_part || c.diagnostics().row_active[c.row(name)] != 0;
+  });
+  EXPECT_TRUE(took_part) << "no torso row took part";
+  EXPECT_GE(closest, p.avoidance.safe_distance - 0.002);
+
+  Parameters off;
+  off.avoidance.enabled = false;
+  ForearmAcrossThePath without(off);
+  without.torso_across(0.16);
+  EXPECT_LT(without.run(4.0, [](const SkillOutput&) {}), 0.0);
+}
+
 TEST(Avoidance, ACycleWithTheRowsTakingPartAllocatesNothing) {
   ForearmAcrossThePath with{Parameters{}};
   const control::Controller& c = with.skill().controller();
@@ -291,6 +353,7 @@ TEST(Avoidance, WithoutATrackedArmThePersonsHandIsAtTheRodsHeldEnd) {
   const model::RobotModel panda = model::RobotModel::panda(kModels);
   Parameters p;
   p.hand_mass = 0.0;
+  p.avoidance.upper_arm = true;
   HandoverSkill skill(panda, p);
   const control::Controller& c = skill.controller();
   RobotState in;
@@ -319,6 +382,28 @@ TEST(Avoidance, WithoutATrackedArmThePersonsHandIsAtTheRodsHeldEnd) {
   skill.step(in);
   EXPECT_TRUE(c.row_switched_on(hand_row));
   EXPECT_TRUE(c.row_switched_on(forearm_row));
+  // The body: no upper arm or torso rows until it is tracked, then both; through a dropout the
+  // body stays where it was last seen, its rows on.
+  const int upper_arm_row = c.row("avoid.hand.person_upper_arm");
+  const int torso_row = c.row("avoid.hand.person_torso");
+  EXPECT_FALSE(c.row_switched_on(upper_arm_row));
+  EXPECT_FALSE(c.row_switched_on(torso_row));
+  track_body(in, {Vector3(0.95, 0.1, 0.5), Vector3(1.0, 0.0, 0.2), Vector3(1.0, 0.0, 0.9), true});
+  in.time = 3e-3;
+  skill.step(in);
+  EXPECT_TRUE(c.row_switched_on(upper_arm_row));
+  EXPECT_TRUE(c.row_switched_on(torso_row));
+  in.person_pelvis.valid = false;
+  in.time = 4e-3;
+  skill.step(in);
+  EXPECT_TRUE(c.row_switched_on(upper_arm_row));
+  EXPECT_TRUE(c.row_switched_on(torso_row));
+  // Reset forgets it.
+  skill.reset(in.q, 0.0);
+  track_body(in, {});
+  in.time = 0.0;
+  skill.step(in);
+  EXPECT_FALSE(c.row_switched_on(torso_row));
 }
 
 }  // namespace

@@ -714,6 +714,15 @@ TEST(World, TracksThePersonsArmWithTheRodsTracker) {
   EXPECT_LT((m.person_hand.pose.p - body[hand].a).norm(), 0.01);
   EXPECT_LT((m.person_wrist.pose.p - body[hand].b).norm(), 0.01);
   EXPECT_LT((m.person_elbow.pose.p - body[forearm].b).norm(), 0.01);
+  // The body: the holding arm's shoulder, the pelvis and the head's centre.
+  ASSERT_TRUE(m.person_shoulder.valid && m.person_pelvis.valid && m.person_head.valid);
+  const auto at = [&](BodyPart part) -> const WorldCapsule& {
+    return body[static_cast<std::size_t>(part)];
+  };
+  EXPECT_LT((m.person_shoulder.pose.p - at(BodyPart::upper_arm).b).norm(), 0.01);
+  EXPECT_LT((m.person_pelvis.pose.p - at(BodyPart::torso).a).norm(), 0.01);
+  EXPECT_LT((m.person_head.pose.p - at(BodyPart::head).a).norm(), 0.01);
+  EXPECT_GT(m.person_head.pose.p.z() - m.person_pelvis.pose.p.z(), 0.5);
 }
 
 TEST(World, HandDrivenIntoTheShoulderIsASelfCollision) {

@@ -15,6 +15,9 @@
 // The rows (constraint names):
 //   avoid.<link>.person_hand      every robot capsule from link 3 to the hand against the
 //   avoid.<link>.person_forearm   person's hand and forearm, capsules given as inputs
+//   avoid.<link>.person_torso     the same capsules against the person's torso (pelvis to head)
+//                                 and, with `upper_arm`, upper arm (elbow to shoulder), from a
+//   avoid.<link>.person_upper_arm tracked body
 //   avoid.<link>.rod              the same capsules but the hand's against the offered rod (the
 //                                 palm must touch it), from the tracked rod pose
 //   avoid.<link>.table.a, .b      every robot capsule from link 3 on, the fingers' too, against
@@ -26,7 +29,8 @@
 // <link> is the URDF link name less its robot prefix ("panda_link5" → "link5"); a link's second
 // capsule gets a "b" ("link5b"), its third a "c". The person is known only from the skill's inputs:
 // a tracked arm (RobotState::person_hand, person_wrist, person_elbow) or, without it, the tracked
-// rod's held end (docs/handover.md, "Collision avoidance").
+// rod's held end, and a tracked body (person_shoulder, person_pelvis, person_head) or, without
+// it, not at all (docs/handover.md, "Collision avoidance").
 
 #include <string>
 #include <utility>
@@ -46,6 +50,14 @@ struct TrackedArm {
   bool valid = false;                           ///< a sample is available
 };
 
+/// The rest of the person's body as a skeleton tracker reports it, in {w} [m].
+struct TrackedBody {
+  expr::Vector3 shoulder = expr::Vector3::Zero();  ///< the shoulder of the arm with the rod
+  expr::Vector3 pelvis = expr::Vector3::Zero();    ///< the pelvis (the torso's lower end)
+  expr::Vector3 head = expr::Vector3::Zero();      ///< the head's centre (the torso's upper end)
+  bool valid = false;                              ///< a sample is available
+};
+
 /// The collision avoidance rows' parameters (docs/handover.md).
 struct AvoidanceParameters {
   bool enabled = true;  ///< add the rows (off: the skill without avoidance)
@@ -63,6 +75,15 @@ struct AvoidanceParameters {
   /// (an adult's hand 4 cm, forearm 3.5 cm, with 5 mm for the tracker's error).
   double person_hand_radius = 0.045;
   double person_forearm_radius = 0.04;  ///< [m]: see person_hand_radius
+  /// Radii of the person's upper arm (elbow → shoulder) and torso capsules (pelvis → head: an
+  /// adult's chest, 15 cm, encloses the head's 10 cm about its centre), with 5–10 mm for the
+  /// tracker's error [m].
+  double person_upper_arm_radius = 0.05;
+  double person_torso_radius = 0.16;  ///< [m]: see person_upper_arm_radius
+  /// Rows against the person's upper arm too. Off by default: measured, they turned a failing
+  /// `workspace` trial into a robot–person collision, by way of the kinematic world's finger
+  /// contact (docs/handover.md, "The person's body"), and they add 7 rows to the reach's cycle.
+  bool upper_arm = false;
   /// Without a tracked arm, the person's hand is taken to lie on the rod's axis between these
   /// distances below the grasp ({obj} origin, along −z of {obj}) [m]: where a person holds a rod
   /// offered to this robot (the held end).
@@ -83,7 +104,8 @@ struct AvoidanceParameters {
 };
 
 /// Input channels of the avoidance rows: the end points of the person's hand capsule a–b, forearm
-/// capsule a–b and the rod's a–b (vectors in {w} [m]) as measured at time `t0` [s], and each
+/// capsule a–b, upper arm a–b, torso a–b and the rod's a–b (vectors in {w} [m]) as measured at
+/// time `t0` [s], and each
 /// point's velocity (the same name + ".velocity", [m/s] in {w}). A point is p + v (t − t0) in the
 /// rows, so that ∂d/∂t — the obstacle's own approach — enters the damper as eq. 3's feed-forward:
 /// J q̇ ≥ −ξ (d − d_s)/(d_i − d_s) − ∂d/∂t, and the robot gives way to a person moving towards it.
@@ -92,20 +114,26 @@ struct AvoidanceInputs {
   static constexpr const char* hand_b = "avoid.person_hand.b";        ///< hand capsule, other end
   static constexpr const char* forearm_a = "avoid.person_forearm.a";  ///< forearm, one end
   static constexpr const char* forearm_b = "avoid.person_forearm.b";  ///< forearm, other end
-  static constexpr const char* rod_a = "avoid.rod.a";                 ///< rod axis, one end
-  static constexpr const char* rod_b = "avoid.rod.b";                 ///< rod axis, other end
-  static constexpr const char* t0 = "avoid.t0";                       ///< the points' time [s]
+  static constexpr const char* upper_arm_a = "avoid.person_upper_arm.a";  ///< upper arm, one end
+  static constexpr const char* upper_arm_b = "avoid.person_upper_arm.b";  ///< upper arm, other end
+  static constexpr const char* torso_a = "avoid.person_torso.a";          ///< torso, one end
+  static constexpr const char* torso_b = "avoid.person_torso.b";          ///< torso, other end
+  static constexpr const char* rod_a = "avoid.rod.a";                     ///< rod axis, one end
+  static constexpr const char* rod_b = "avoid.rod.b";                     ///< rod axis, other end
+  static constexpr const char* t0 = "avoid.t0";                           ///< the points' time [s]
   /// The velocity input of point `point` (one of the names above).
   static std::string velocity(const char* point) { return std::string(point) + ".velocity"; }
 };
 
 /// The constraints add_avoidance added, by kind (names, as in TaskSpec::constraints()).
 struct AvoidanceConstraints {
-  std::vector<std::string> person_hand;     ///< robot links vs the person's hand
-  std::vector<std::string> person_forearm;  ///< robot links vs the person's forearm
-  std::vector<std::string> rod;             ///< robot links but the hand vs the rod
-  std::vector<std::string> self;            ///< the self-collision pairs
-  std::vector<std::string> table;           ///< robot capsules' ends vs the table's top
+  std::vector<std::string> person_hand;       ///< robot links vs the person's hand
+  std::vector<std::string> person_forearm;    ///< robot links vs the person's forearm
+  std::vector<std::string> person_upper_arm;  ///< robot links vs the upper arm (with upper_arm)
+  std::vector<std::string> person_torso;      ///< robot links vs the person's torso
+  std::vector<std::string> rod;               ///< robot links but the hand vs the rod
+  std::vector<std::string> self;              ///< the self-collision pairs
+  std::vector<std::string> table;             ///< robot capsules' ends vs the table's top
 };
 
 /// Adds the avoidance rows for the robot of `spec` (its collision capsules) to `spec`, always

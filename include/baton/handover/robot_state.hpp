@@ -47,6 +47,12 @@ struct RobotState {
   ObjectPose person_hand;
   ObjectPose person_wrist;  ///< see person_hand
   ObjectPose person_elbow;  ///< see person_hand
+  /// The rest of the person's body as a skeleton tracker reports it, in {w}: the shoulder of the
+  /// arm that holds (or takes) the rod, the pelvis and the head's centre. Invalid without body
+  /// tracking; the skill then keeps the robot from the arm (or the rod's held end) alone.
+  ObjectPose person_shoulder;
+  ObjectPose person_pelvis;  ///< see person_shoulder
+  ObjectPose person_head;    ///< see person_shoulder
 };
 
 /// What the robot is commanded, once per cycle.

@@ -76,8 +76,9 @@ class WorldBase : public WorldBackend {
   SoftHand hand_;                                   ///< the robot's hand (closing, grip)
   Human human_;                                     ///< the person
   Tracker tracker_;                                 ///< the rod's tracker
-  std::array<Tracker, 3> arm_trackers_;             ///< the person's hand centre, wrist, elbow
-  WrenchSensor wrench_;                             ///< the wrist's force/torque sensor
+  /// The person's hand centre, wrist, elbow (the arm), shoulder, pelvis and head (the body).
+  std::array<Tracker, 6> arm_trackers_;
+  WrenchSensor wrench_;                 ///< the wrist's force/torque sensor
   HandMotionEstimator hand_motion_;     ///< the flange's motion, for the sensor's inertial load
   Measurements meas_;                   ///< what the skill receives this step
   Truth truth_;                         ///< the judge's ground truth this step
