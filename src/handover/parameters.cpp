@@ -191,6 +191,7 @@ void Parameters::validate(std::string_view source) const {
   gain("retracting.gain", retracting.gain);
   weight("retracting.weight", retracting.weight, false);
   in_range(source, "retracting.speed", retract_speed, 0.0, false, 2.5, "rad/s");
+  in_range(source, "retracting.wrist_speed", retract_wrist_speed, 0.0, false, 2.5, "rad/s");
   in_range(source, "retracting.min_duration", retract_min_duration, 0.0, false, 60.0, "s");
   in_range(source, "workspace.radius", workspace.radius, 0.0, false, 2.0, "m");
   in_range(source, "workspace.min_height", workspace.min_height, -10.0, true, 10.0, "m");
@@ -420,6 +421,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"weight", d(p.retracting.weight)},
         {"profile", prof(p.retracting.profile)},
         {"speed", d(p.retract_speed)},
+        {"wrist_speed", d(p.retract_wrist_speed)},
+        {"upright", flag(p.retract_upright)},
         {"min_duration", d(p.retract_min_duration)},
         {"configuration", q7(p.retract_configuration)}}},
       {"presenting",

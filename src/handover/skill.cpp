@@ -91,6 +91,9 @@ namespace {
 constexpr std::size_t kTransitionCapacity = 1024;
 constexpr double kRetractTolerance = 2e-3;  // [rad] joint error at which a retraction is done
 constexpr double kBackOffTime = 1.5;        // [s] backing away from the rod after a timeout
+// Two retractions whose rod ends within this of each other in uprightness (the z of its axis in
+// {w}) are as upright; the shorter turn of the last joint then decides [-].
+constexpr double kUprightTie = 0.5;
 constexpr double kNoPreference = std::numbers::pi;  // approach cone of a present [rad]
 // Low-pass cut-off of the tracked obstacles' velocities (the avoidance rows' feed-forward) [Hz].
 constexpr double kObstacleVelocityCutoff = 5.0;
@@ -254,6 +257,9 @@ class HandoverSkill::Impl {
   Eigen::VectorXd retract_turned;
   bool has_retract_turned = false;
   bool retract_is_turned = false;
+  // The tool's orientation in {w} at the retract configuration and at it turned.
+  expr::Matrix3 retract_rotation = expr::Matrix3::Identity();
+  expr::Matrix3 retract_turned_rotation = expr::Matrix3::Identity();
   expr::Matrix3 reach_start_rotation = expr::Matrix3::Identity();
   // The reaching trajectory as the skill drives it (the shaped approach): its start and goal, the
   // progress τ ∈ [0, 1] along it and its rate [1/s], the nominal duration [s].
@@ -445,6 +451,10 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
     retract_turned[last] =
         q + std::numbers::pi <= upper ? q + std::numbers::pi : q - std::numbers::pi;
     has_retract_turned = retract_turned[last] >= lower && retract_turned[last] <= upper;
+    r.forward_kinematics(params.retract_configuration, poses);
+    retract_rotation = poses[static_cast<std::size_t>(tool_link)].R;
+    r.forward_kinematics(retract_turned, poses);
+    retract_turned_rotation = poses[static_cast<std::size_t>(tool_link)].R;
   }
   transitions.reserve(kTransitionCapacity);
   retract_target = Eigen::VectorXd::Zero(r.num_joints());
@@ -941,13 +951,14 @@ void HandoverSkill::Impl::start_passing(const expr::Frame& tool, Reason reason, 
 
 void HandoverSkill::Impl::plan_joint(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                                      const Eigen::VectorXd& goal) noexcept {
-  double largest = 0.0;
+  double duration = params.retract_min_duration;
+  const int last = static_cast<int>(q.size()) - 1;
   for (int i = 0; i < q.size(); ++i) {
     controller->set_input(retract_start[static_cast<std::size_t>(i)], q[i]);
     controller->set_input(retract_goal[static_cast<std::size_t>(i)], goal[i]);
-    largest = std::max(largest, std::abs(goal[i] - q[i]));
+    const double speed = i == last ? params.retract_wrist_speed : params.retract_speed;
+    duration = std::max(duration, std::abs(goal[i] - q[i]) / speed);
   }
-  const double duration = std::max(params.retract_min_duration, largest / params.retract_speed);
   controller->set_input(retract_t0, t);
   controller->set_input(retract_duration, duration);
   retract_target = goal;
@@ -1369,11 +1380,22 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         resist_reference.z() -= mass * params.gravity;
         enter(State::retracting_full, Reason::released, t);
         release_pose = tool;
-        // The shorter turn of the last joint (the rod upside down is the same hold).
+        // The retraction that ends with the rod upright (its held end down): a rod held upside
+        // down in a two-finger grip hangs from the fingers' contact line and pivots out of them
+        // under its weight's moment (the MuJoCo world's heavy rods). With the rod as upright
+        // either way (within kUprightTie), or one to present to a person next, the shorter turn
+        // of the last joint: the simulated receiver's grasp meets the fingers of a rod presented
+        // upright (the demo's give: 38.9 N).
         const int last = static_cast<int>(in.q.size()) - 1;
-        retract_is_turned =
-            has_retract_turned && std::abs(in.q[last] - retract_turned[last]) <
-                                      std::abs(in.q[last] - params.retract_configuration[last]);
+        const expr::Vector3 axis_in_tool = tool.R.transpose() * in.object.pose.R.col(2);
+        const double upright = (retract_rotation * axis_in_tool).z();
+        const double turned_upright = (retract_turned_rotation * axis_in_tool).z();
+        retract_is_turned = has_retract_turned &&
+                            (params.retract_upright && !params.robot_to_human &&
+                                     std::abs(turned_upright - upright) > kUprightTie
+                                 ? turned_upright > upright
+                                 : std::abs(in.q[last] - retract_turned[last]) <
+                                       std::abs(in.q[last] - params.retract_configuration[last]));
         plan_joint(t, in.q, retract_is_turned ? retract_turned : params.retract_configuration);
         activate(retract_group);
       } else if (withdrawn.update(tracked && (tool.p - object_at).norm() > params.withdraw_distance,

@@ -328,6 +328,22 @@ TEST(Physics, TheGraspSlidesUpTheRodUntilTheFingersClearThePersonsHand) {
   }
 }
 
+// workspace-0051 and -0081: heavy rods (0.99 and 0.68 kg) the shorter turn of joint 7 retracted
+// upside down. Hung from the fingers' contact line, they pivoted out under their weight's moment
+// and fell (`dropped` at 6.7 and 9.5 s). The retraction now ends with the rod upright; with
+// retracting.upright off, the shorter turn drops them as before.
+TEST(Physics, AHeavyRodIsRetractedUprightAndStaysInTheFingers) {
+  handover::Parameters shorter;
+  shorter.retract_upright = false;
+  for (const char* label : {"workspace-0051", "workspace-0081"}) {
+    const TrialSummary with = rerun_workspace(label);
+    EXPECT_TRUE(with.success) << label << ": " << with.failure.value_or("");
+    const TrialSummary without = rerun_workspace(label, PhysicsParams{}, shorter);
+    EXPECT_EQ(without.outcome.kind, FailureKind::dropped)
+        << label << " (the shorter turn): " << without.failure.value_or("success");
+  }
+}
+
 // workspace-0173: the person holds the rod's lower end 5 cm below the table's plane (where the
 // rod does not touch the table). The table's contact with the rod came back when the robot's hand
 // closed on it: the rod, inside the table, was shot out along its axis at 4 m/s and the trial

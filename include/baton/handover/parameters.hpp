@@ -160,6 +160,15 @@ struct Parameters {
   };
   ReachSearch reach_search;    ///< a stalled reach's search (YAML reaching.search_*, slide_*)
   double retract_speed = 0.6;  ///< mean speed of the fastest joint when retracting [rad/s]
+  /// ... and of the last joint (the hand's turn about its approach axis): the retraction that
+  /// ends with the rod upright may turn it by up to 4.5 rad, 7.4 s at retract_speed, past the end
+  /// of a trial (docs/handover.md, "The retraction keeps the rod upright") [rad/s].
+  double retract_wrist_speed = 1.2;
+  /// The retraction with the object ends with the rod upright (its held end down), of the retract
+  /// configuration and it with the last joint turned by π; off, or when the rod is presented to a
+  /// person next, the shorter turn of the last joint (docs/handover.md, "The retraction keeps the
+  /// rod upright").
+  bool retract_upright = true;
   double retract_min_duration = 1.5;  ///< [s]
   double object_lost_timeout = 0.5;   ///< tracker silent this long while reaching → idle [s]
   /// Closing in, the robot's own arm and hand hide the object from the tracker: within
