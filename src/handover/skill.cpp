@@ -320,6 +320,8 @@ class HandoverSkill::Impl {
   void go_idle(Reason reason, double t, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
   void update_avoidance(double t, double dt, const TrackedArm& arm, const TrackedBody& body,
                         const expr::Frame& aim, bool tracked) noexcept;
+  // Switches the constraints `rows` on or off when `on` differs from `current` (updated).
+  void switch_rows(const std::vector<int>& rows, bool on, bool& current) noexcept;
   void free_wrench(const expr::Frame& tool, double mass_held, expr::Vector3& force,
                    expr::Vector3& moment) const noexcept;
   void tare(const expr::Frame& tool, double mass_held, const expr::Vector3& force,
@@ -559,21 +561,9 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
   // A held rod moves with the hand; its true length is not known, and the rows would hold the
   // retraction back on the longest rod's.
   const bool rod = tracked && !holding;
-  if (rod != rod_on) {
-    for (const int c : rod_rows)
-      controller->set_constraint_active(c, rod);
-    rod_on = rod;
-  }
-  if (hand_on != person_hand_on) {
-    for (const int c : person_hand_rows)
-      controller->set_constraint_active(c, hand_on);
-    person_hand_on = hand_on;
-  }
-  if (forearm_on != person_forearm_on) {
-    for (const int c : person_forearm_rows)
-      controller->set_constraint_active(c, forearm_on);
-    person_forearm_on = forearm_on;
-  }
+  switch_rows(rod_rows, rod, rod_on);
+  switch_rows(person_hand_rows, hand_on, person_hand_on);
+  switch_rows(person_forearm_rows, forearm_on, person_forearm_on);
   // The body: the upper arm from the elbow as the forearm's rows take it (off with them) to the
   // tracked shoulder, and the torso from the pelvis to the head, each where last seen through a
   // dropout (still). The torso stays on while both hold the rod and while the robot retracts
@@ -605,16 +595,16 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
     controller->set_input(avoid_torso_a, body_last[1]);
     controller->set_input(avoid_torso_b, body_last[2]);
   }
-  if (upper_arm_on != person_upper_arm_on) {
-    for (const int c : person_upper_arm_rows)
-      controller->set_constraint_active(c, upper_arm_on);
-    person_upper_arm_on = upper_arm_on;
-  }
-  if (torso_on != person_torso_on) {
-    for (const int c : person_torso_rows)
-      controller->set_constraint_active(c, torso_on);
-    person_torso_on = torso_on;
-  }
+  switch_rows(person_upper_arm_rows, upper_arm_on, person_upper_arm_on);
+  switch_rows(person_torso_rows, torso_on, person_torso_on);
+}
+
+void HandoverSkill::Impl::switch_rows(const std::vector<int>& rows, bool on,
+                                      bool& current) noexcept {
+  if (on == current) return;
+  for (const int c : rows)
+    controller->set_constraint_active(c, on);
+  current = on;
 }
 
 void HandoverSkill::Impl::activate(int group) noexcept {

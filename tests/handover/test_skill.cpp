@@ -112,43 +112,6 @@ class Harness {
   expr::Matrix3 R_rest_;
 };
 
-// The retraction with the object ends with the rod upright (its held end down) when the robot
-// keeps it: a rod upside down in a two-finger grip pivots out of it under its weight's moment.
-// Here that is the longer turn of joint 7; a robot that presents the rod next takes the shorter
-// one, and the rod ends upside down.
-TEST(HandoverSkill, TheRetractionWithTheObjectEndsWithTheRodUpright) {
-  for (const bool presents : {false, true}) {
-    SCOPED_TRACE(presents ? "presenting next" : "keeping it");
-    Parameters p = harness_parameters();
-    p.robot_to_human = presents;
-    Harness h(p);
-    h.offer();
-    ASSERT_TRUE(h.run_until(0.1, State::reaching));
-    ASSERT_TRUE(
-        h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.015; }));
-    h.contact = Vector3(-2.0, 0.0, 0.5);
-    ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
-    h.contact = Vector3::Zero();
-    h.person_anchor = h.tool().p;
-    h.person_stiffness = 400.0;
-    ASSERT_FALSE(h.run_until(1.5, State::retracting_full));
-    h.person_stiffness = 0.0;
-    h.holding_object = true;
-    ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
-    // The rod's axis in {tf}, fixed by the grasp.
-    const Vector3 axis = h.tool().R.transpose() * h.object_.R.col(2);
-    h.visible = false;
-    ASSERT_TRUE(
-        h.run(12.0, [&](const SkillOutput& o) { return o.state != State::retracting_full; }));
-    const double up = (h.tool().R * axis).z();
-    if (presents) {
-      EXPECT_LT(up, -0.5);
-    } else {
-      EXPECT_GT(up, 0.5);
-    }
-  }
-}
-
 TEST(HandoverSkill, FullBidirectionalSequence) {
   Harness h;
   ASSERT_FALSE(h.run_until(0.5, State::reaching));  // nothing offered: stays idle
@@ -347,6 +310,37 @@ void reach_and_touch(Harness& h) {
   h.contact = Vector3(-2.0, 0.0, 0.0);
   ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
   h.contact = Vector3::Zero();
+}
+
+// The retraction with the object ends with the rod upright (its held end down) when the robot
+// keeps it: a rod upside down in a two-finger grip pivots out of it under its weight's moment.
+// Here that is the longer turn of joint 7; a robot that presents the rod next takes the shorter
+// one, and the rod ends upside down.
+TEST(HandoverSkill, TheRetractionWithTheObjectEndsWithTheRodUpright) {
+  for (const bool presents : {false, true}) {
+    SCOPED_TRACE(presents ? "presenting next" : "keeping it");
+    Parameters p = harness_parameters();
+    p.robot_to_human = presents;
+    Harness h(p);
+    reach_and_touch(h);
+    h.person_anchor = h.tool().p;
+    h.person_stiffness = 400.0;
+    ASSERT_FALSE(h.run_until(1.5, State::retracting_full));
+    h.person_stiffness = 0.0;
+    h.holding_object = true;
+    ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
+    // The rod's axis in {tf}, fixed by the grasp.
+    const Vector3 axis = h.tool().R.transpose() * h.object_.R.col(2);
+    h.visible = false;
+    ASSERT_TRUE(
+        h.run(12.0, [&](const SkillOutput& o) { return o.state != State::retracting_full; }));
+    const double up = (h.tool().R * axis).z();
+    if (presents) {
+      EXPECT_LT(up, -0.5);
+    } else {
+      EXPECT_GT(up, 0.5);
+    }
+  }
 }
 
 // The hand closes beside the rod (contact was felt, but the rod's axis is 5 cm from the grasp

@@ -23,6 +23,7 @@
 #include "support/allocation_counter.hpp"
 #include "support/fingered_panda.hpp"
 #include "support/renamed_panda.hpp"
+#include "support/tracked_person.hpp"
 #include "support/unrestartable_world.hpp"
 
 #ifdef BATON_HAVE_MUJOCO
@@ -167,8 +168,9 @@ TEST(Physics, StepDoesNotAllocate) {
 }
 
 TEST(Physics, TracksThePersonsArmAsTheKinematicWorldDoes) {
-  // The shared part of the worlds (WorldBase) tracks the person's hand centre, wrist and elbow
-  // like the rod, so the skill's avoidance rows see the arm in physics too.
+  // The shared part of the worlds (WorldBase) tracks the person's arm (hand centre, wrist,
+  // elbow) and body (shoulder, pelvis, head) like the rod, so the skill's avoidance rows see them
+  // in physics too.
   Scenario s = quiet();
   MujocoWorld world(panda(), s, kUrdf);
   const Eigen::VectorXd still = Eigen::VectorXd::Zero(7);
@@ -176,22 +178,7 @@ TEST(Physics, TracksThePersonsArmAsTheKinematicWorldDoes) {
     world.step(still, HandCommand::open);
   const Measurements& m = world.measurements();
   const Body& body = world.human_body();
-  ASSERT_TRUE(m.person_hand.valid && m.person_wrist.valid && m.person_elbow.valid);
-  const std::size_t hand = static_cast<std::size_t>(BodyPart::hand);
-  const std::size_t forearm = static_cast<std::size_t>(BodyPart::forearm);
-  EXPECT_LT((m.person_hand.pose.p - body[hand].a).norm(), 0.01);
-  EXPECT_LT((m.person_wrist.pose.p - body[hand].b).norm(), 0.01);
-  EXPECT_LT((m.person_elbow.pose.p - body[forearm].b).norm(), 0.01);
-  EXPECT_GT((m.person_elbow.pose.p - m.person_hand.pose.p).norm(), 0.1);
-  // The body: the holding arm's shoulder, the pelvis and the head's centre.
-  ASSERT_TRUE(m.person_shoulder.valid && m.person_pelvis.valid && m.person_head.valid);
-  const auto at = [&](BodyPart part) -> const WorldCapsule& {
-    return body[static_cast<std::size_t>(part)];
-  };
-  EXPECT_LT((m.person_shoulder.pose.p - at(BodyPart::upper_arm).b).norm(), 0.01);
-  EXPECT_LT((m.person_pelvis.pose.p - at(BodyPart::torso).a).norm(), 0.01);
-  EXPECT_LT((m.person_head.pose.p - at(BodyPart::head).a).norm(), 0.01);
-  EXPECT_GT(m.person_head.pose.p.z() - m.person_pelvis.pose.p.z(), 0.5);
+  test::expect_tracked_person(m, body);
 }
 
 TEST(Physics, AModelMuJoCoCannotBuildIsAClearError) {

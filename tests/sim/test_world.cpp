@@ -14,6 +14,7 @@
 #include "baton/sim/world.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/fingered_panda.hpp"
+#include "support/tracked_person.hpp"
 
 namespace baton::sim {
 namespace {
@@ -706,23 +707,8 @@ TEST(World, TracksThePersonsArmWithTheRodsTracker) {
     world.step(still, HandCommand::open);
   const Measurements& m = world.measurements();
   const Body& body = world.human_body();
-  ASSERT_TRUE(m.person_hand.valid && m.person_wrist.valid && m.person_elbow.valid);
-  const std::size_t hand = static_cast<std::size_t>(BodyPart::hand);
-  const std::size_t forearm = static_cast<std::size_t>(BodyPart::forearm);
-  // Noise off, the person holding still: the samples are the body's points (the calibration
-  // error of the default tracker is a few millimetres at most).
-  EXPECT_LT((m.person_hand.pose.p - body[hand].a).norm(), 0.01);
-  EXPECT_LT((m.person_wrist.pose.p - body[hand].b).norm(), 0.01);
-  EXPECT_LT((m.person_elbow.pose.p - body[forearm].b).norm(), 0.01);
-  // The body: the holding arm's shoulder, the pelvis and the head's centre.
-  ASSERT_TRUE(m.person_shoulder.valid && m.person_pelvis.valid && m.person_head.valid);
-  const auto at = [&](BodyPart part) -> const WorldCapsule& {
-    return body[static_cast<std::size_t>(part)];
-  };
-  EXPECT_LT((m.person_shoulder.pose.p - at(BodyPart::upper_arm).b).norm(), 0.01);
-  EXPECT_LT((m.person_pelvis.pose.p - at(BodyPart::torso).a).norm(), 0.01);
-  EXPECT_LT((m.person_head.pose.p - at(BodyPart::head).a).norm(), 0.01);
-  EXPECT_GT(m.person_head.pose.p.z() - m.person_pelvis.pose.p.z(), 0.5);
+  // Noise off, the person holding still: the samples are the body's points.
+  test::expect_tracked_person(m, body);
 }
 
 TEST(World, HandDrivenIntoTheShoulderIsASelfCollision) {
