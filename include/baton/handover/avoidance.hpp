@@ -105,9 +105,9 @@ struct AvoidanceParameters {
 
 /// Input channels of the avoidance rows: the end points of the person's hand capsule a–b, forearm
 /// capsule a–b, upper arm a–b, torso a–b and the rod's a–b (vectors in {w} [m]) as measured at
-/// time `t0` [s], and each
-/// point's velocity (the same name + ".velocity", [m/s] in {w}). A point is p + v (t − t0) in the
-/// rows, so that ∂d/∂t — the obstacle's own approach — enters the damper as eq. 3's feed-forward:
+/// time `t0` [s], and each point's velocity (the same name + ".velocity", [m/s] in {w}). A point
+/// is p + v (t − t0) in the rows, so that ∂d/∂t — the obstacle's own approach — enters the damper
+/// as eq. 3's feed-forward:
 /// J q̇ ≥ −ξ (d − d_s)/(d_i − d_s) − ∂d/∂t, and the robot gives way to a person moving towards it.
 struct AvoidanceInputs {
   static constexpr const char* hand_a = "avoid.person_hand.a";        ///< hand capsule, one end
