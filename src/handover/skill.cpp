@@ -575,9 +575,9 @@ void HandoverSkill::Impl::update_avoidance(double t, double dt, const TrackedArm
   if (body_seen) {
     const std::array<expr::Vector3, 3> points{body.shoulder, body.pelvis, body.head};
     for (std::size_t i = 0; i < points.size(); ++i) {
-      const expr::Vector3 v = velocity(4 + i, points[i], body_primed);
-      if (i > 0 || params.avoidance.upper_arm) controller->set_input(avoid_velocity[7 + i], v);
       body_last[i] = points[i];
+      if (i == 0 && !params.avoidance.upper_arm) continue;  // the shoulder: no rows read it
+      controller->set_input(avoid_velocity[7 + i], velocity(4 + i, points[i], body_primed));
     }
     body_primed = body_remembered = true;
   } else if (body_primed) {

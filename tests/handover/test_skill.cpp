@@ -112,6 +112,17 @@ class Harness {
   expr::Matrix3 R_rest_;
 };
 
+// The hand closed on the rod: the person holds on (a 400 N/m spring at the hand) while the hand
+// closes and for a while, then lets go and the robot carries the weight; the skill retracts.
+void hold_then_let_go(Harness& h) {
+  h.person_anchor = h.tool().p;
+  h.person_stiffness = 400.0;
+  ASSERT_FALSE(h.run_until(1.5, State::retracting_full));
+  h.person_stiffness = 0.0;
+  h.holding_object = true;
+  ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
+}
+
 TEST(HandoverSkill, FullBidirectionalSequence) {
   Harness h;
   ASSERT_FALSE(h.run_until(0.5, State::reaching));  // nothing offered: stays idle
@@ -126,12 +137,7 @@ TEST(HandoverSkill, FullBidirectionalSequence) {
   EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::close);
   // Hand closes (1 s); the person holds on (a spring at the hand), then lets go.
   h.contact = Vector3::Zero();
-  h.person_anchor = h.tool().p;
-  h.person_stiffness = 400.0;
-  ASSERT_FALSE(h.run_until(1.5, State::retracting_full));
-  h.person_stiffness = 0.0;
-  h.holding_object = true;
-  ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
+  ASSERT_NO_FATAL_FAILURE(hold_then_let_go(h));
   const double q7_released = h.input_.q[6];
   h.visible = false;
   ASSERT_TRUE(h.run_until(10.0, State::presenting));
@@ -323,12 +329,7 @@ TEST(HandoverSkill, TheRetractionWithTheObjectEndsWithTheRodUpright) {
     p.robot_to_human = presents;
     Harness h(p);
     reach_and_touch(h);
-    h.person_anchor = h.tool().p;
-    h.person_stiffness = 400.0;
-    ASSERT_FALSE(h.run_until(1.5, State::retracting_full));
-    h.person_stiffness = 0.0;
-    h.holding_object = true;
-    ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
+    ASSERT_NO_FATAL_FAILURE(hold_then_let_go(h));
     // The rod's axis in {tf}, fixed by the grasp.
     const Vector3 axis = h.tool().R.transpose() * h.object_.R.col(2);
     h.visible = false;
