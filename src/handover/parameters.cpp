@@ -31,6 +31,11 @@ double ApproachParameters::limit(double d) const noexcept {
   return std::min(far_speed, near_speed + rise * std::max(d - near_distance, 0.0));
 }
 
+double ApproachParameters::limit_near_hand(double d) const noexcept {
+  if (!(d > hand_distance)) return hand_speed;
+  return std::min(far_speed, hand_speed + rise * (d - hand_distance));
+}
+
 double GraspParameters::entry_closure(double rod_radius, double offset) const noexcept {
   const double reach = rod_radius + std::abs(offset) + entry_clearance + finger_radius;
   return std::clamp(1.0 - reach / finger_travel, 0.0, 1.0);
@@ -114,6 +119,9 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "approach.contact_distance", approach.contact_distance, 0.0, false,
            std::max(approach.near_distance, 1e-3), "m (and at most approach.near_distance)");
   in_range(source, "approach.rise", approach.rise, 0.0, false, 100.0, "(m/s)/m");
+  in_range(source, "approach.hand_distance", approach.hand_distance, 0.0, true, 1.0, "m");
+  in_range(source, "approach.hand_speed", approach.hand_speed, 0.0, false, approach.far_speed,
+           "m/s (and at most approach.far_speed)");
   in_range(source, "approach.mean_speed", approach.mean_speed, 0.0, false, 2.0, "m/s");
   in_range(source, "approach.min_duration", approach.min_duration, 0.0, false, 60.0, "s");
   in_range(source, "grasp.closing_time", grasp.closing_time, 0.0, false, 10.0, "s");
@@ -345,6 +353,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"near_distance", d(p.approach.near_distance)},
         {"contact_distance", d(p.approach.contact_distance)},
         {"rise", d(p.approach.rise)},
+        {"hand_distance", d(p.approach.hand_distance)},
+        {"hand_speed", d(p.approach.hand_speed)},
         {"mean_speed", d(p.approach.mean_speed)},
         {"min_duration", d(p.approach.min_duration)}}},
       {"grasp",

@@ -151,6 +151,7 @@ class HandoverSkill::Impl {
   int axis_group = -1;  // "reach.axis" (absent with weight_axis_rotation = 0)
   int tool_link = 0;
   std::vector<expr::Frame> poses;
+  std::vector<int> capsule_links;  // the link index of each of the model's collision capsules
 
   // Inputs of the phases.
   expr::Input<expr::Frame> reach_start, reach_goal;
@@ -186,6 +187,9 @@ class HandoverSkill::Impl {
   // The person's hand and forearm as the rows last took them (known: their rows are on).
   std::array<expr::Capsule, 2> person_capsules{};
   std::array<bool, 2> person_known{};
+  // The clearance of the robot's capsules and the fingers to the person's hand as last taken
+  // (+inf: not known) [m]: the shaped approach's second limit (hand_clearance()).
+  double near_hand = std::numeric_limits<double>::infinity();
   std::vector<int> person_hand_rows, person_forearm_rows, rod_rows;  // constraint indices
   std::vector<int> person_upper_arm_rows, person_torso_rows;         // constraint indices
   std::vector<int> person_distance_rows;  // the rows of person_hand_rows and person_forearm_rows
@@ -298,6 +302,7 @@ class HandoverSkill::Impl {
   expr::Vector3 setpoint(double tau) const noexcept;
   double path_speed(double tau) const noexcept;
   double progress_rate(double tau, double distance) const noexcept;
+  double hand_clearance() const noexcept;
   void shape_reach(double t, double dt, const expr::Vector3& object,
                    const expr::Vector3& tool) noexcept;
   double grasp_offset(const expr::Vector3& grasp, const expr::Vector3& object,
@@ -442,6 +447,8 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
   retract_duration = controller->input_scalar(RetractingInputs::duration);
 
   poses.resize(static_cast<std::size_t>(r.num_links()));
+  for (const model::Capsule& c : r.collision_capsules())
+    capsule_links.push_back(r.link_index(c.link));
   if (params.grasp_choice.enabled) {
     chooser = std::make_unique<GraspChooser>(r, tool_link, params.grasp_choice);
   }
@@ -797,13 +804,36 @@ double HandoverSkill::Impl::path_speed(double tau) const noexcept {
 }
 
 // dτ/dt: the nominal 1/duration, or slower where the set point would move faster than the
-// proximity limit at `distance` [m] from the object [1/s].
+// proximity limits: at `distance` [m] from the object, and at the robot's clearance to the
+// person's hand (near_hand) [1/s].
 double HandoverSkill::Impl::progress_rate(double tau, double distance) const noexcept {
   const double nominal = 1.0 / reach_nominal;
   if (!reach_shaped) return nominal;
   const double g = path_speed(tau);
-  const double v = params.approach.limit(distance);
+  const double v =
+      std::min(params.approach.limit(distance), params.approach.limit_near_hand(near_hand));
   return g * nominal > v ? v / g : nominal;
+}
+
+// The smallest clearance of the robot's collision capsules and the fingers (at the present
+// closure) to the person's hand as the rows take it, at the configuration of `poses` [m]
+// (+inf while the hand is not known).
+double HandoverSkill::Impl::hand_clearance() const noexcept {
+  if (!person_known[0]) return std::numeric_limits<double>::infinity();
+  const expr::Capsule& hand = person_capsules[0];
+  double clearance = std::numeric_limits<double>::infinity();
+  const auto& capsules = robot->collision_capsules();
+  for (std::size_t k = 0; k < capsules.size(); ++k) {
+    const expr::Frame& pose = poses[static_cast<std::size_t>(capsule_links[k])];
+    const expr::Capsule c{pose.R * capsules[k].a + pose.p, pose.R * capsules[k].b + pose.p,
+                          capsules[k].radius};
+    clearance = std::min(clearance, expr::capsule_distance(c, hand));
+  }
+  for (const expr::Capsule& finger :
+       finger_capsules(params.grasp, poses[static_cast<std::size_t>(tool_link)], closure)) {
+    clearance = std::min(clearance, expr::capsule_distance(finger, hand));
+  }
+  return clearance;
 }
 
 // The shaped approach (a bound on the reaching dynamics, docs/handover.md): the progress τ
@@ -814,6 +844,7 @@ void HandoverSkill::Impl::shape_reach(double t, double dt, const expr::Vector3& 
                                       const expr::Vector3& tool) noexcept {
   if (dt > 0.0) reach_tau = std::min(reach_tau + reach_rate * dt, 1.0);
   if (!reach_shaped) return;  // the nominal timing (the progress only followed)
+  near_hand = hand_clearance();
   const double distance = std::min((setpoint(reach_tau) - object).norm(), (tool - object).norm());
   reach_rate = std::max(progress_rate(reach_tau, distance), 1e-6);
   const double duration = 1.0 / reach_rate;

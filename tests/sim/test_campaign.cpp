@@ -370,6 +370,9 @@ TEST(Campaign, AReleaseCheckOnTheWayBackUpSeesASupportThatYieldsAsTheRodSinks) {
   options.seed = 1;
   options.parameters.robot_to_human = false;
   options.parameters.approach.shaped = true;
+  // The approach as it was when the case was found: the limit near the person's hand changes
+  // this offer's timing (released at 6.78 s with it, a success that no longer needs the leg up).
+  options.parameters.approach.hand_speed = options.parameters.approach.far_speed;
   const TrialSummary s = rerun_trial(panda(), p, 478, options, nullptr);
   EXPECT_TRUE(s.success) << s.failure.value_or("");
   EXPECT_NE(s.outcome.kind, FailureKind::pulled_from_person);
@@ -380,6 +383,23 @@ TEST(Campaign, AReleaseCheckOnTheWayBackUpSeesASupportThatYieldsAsTheRodSinks) {
   });
   ASSERT_NE(released, s.transitions.end());
   EXPECT_GT(released->t, 7.0);
+}
+
+// The shaped approach slows near the person's hand, not only near the rod: in `workspace-0512`
+// the arm passed within 10 cm of the hand at 0.82 m/s with the tool 0.2–0.4 m from the rod.
+TEST(Campaign, TheShapedApproachSlowsWhereverTheArmIsNearThePersonsHand) {
+  const Protocol p = workspace_protocol(1000, 1);
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  options.parameters.approach.shaped = true;
+  const TrialSummary s = rerun_trial(panda(), p, 511, options, nullptr);
+  EXPECT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_LE(s.peak_speed_near_hand_mps, 0.25);
+  CampaignOptions object_only = options;
+  object_only.parameters.approach.hand_speed = object_only.parameters.approach.far_speed;
+  const TrialSummary o = rerun_trial(panda(), p, 511, object_only, nullptr);
+  EXPECT_GT(o.peak_speed_near_hand_mps, 0.5);
 }
 
 // The skill (`base`: the default) against it with `change` undone on `indices` of `workspace`

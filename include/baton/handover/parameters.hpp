@@ -56,6 +56,13 @@ struct ApproachParameters {
   double near_distance = 0.18;
   double contact_distance = 0.03;  ///< from contact_speed at 0 to near_speed here [m]
   double rise = 4.0;  ///< the limit's growth beyond near_distance [(m/s)/m], up to far_speed
+  /// [m]: the limit is also hand_speed while any of the robot's capsules or the fingers is within
+  /// this distance of the tracked person's hand, and grows at `rise` beyond it (limit_near_hand()).
+  /// The distance to the object alone let the arm pass the person's hand at up to 0.82 m/s with
+  /// the tool 0.2–0.4 m from the rod (`workspace` successes above 0.25 m/s within 10 cm of the
+  /// hand: 154 → 100 with this limit; docs/handover.md, "The speed near the person's hand").
+  double hand_distance = 0.12;
+  double hand_speed = 0.20;  ///< the limit within hand_distance of the person's hand [m/s]
   /// The shaped reach's nominal timing, before the limit slows it: duration = max(min_duration,
   /// path length / mean_speed) (a minimum-jerk peak of 1.875 × mean_speed) [m/s], [s].
   double mean_speed = 0.55;
@@ -63,6 +70,9 @@ struct ApproachParameters {
 
   /// The speed limit at distance d [m] from the tracked object [m/s].
   double limit(double d) const noexcept;
+  /// The speed limit with the robot's nearest capsule at clearance d [m] from the tracked
+  /// person's hand (+inf: not known) [m/s].
+  double limit_near_hand(double d) const noexcept;
 };
 
 /// When the one-actuator hand closes on an offered object. The paper closes it on
