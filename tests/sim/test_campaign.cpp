@@ -428,6 +428,14 @@ void expect_fixed_by(const std::function<void(baton::handover::Parameters&)>& ch
   }
 }
 
+// Rods pushed out of the closing fingers, tracked between 2.5 and 3 cm from the grasp centre:
+// at the old grasp_check_distance (3 cm) the hand stayed closed on nothing until the passing
+// timeout (`not grasped`); at 2.5 cm the miss is seen, the hand opens and the rod is taken.
+TEST(Campaign, AGraspMissedByTwoAndAHalfCentimetresIsRetried) {
+  const auto old_distance = [](baton::handover::Parameters& q) { q.grasp_check_distance = 0.03; };
+  expect_fixed_by(old_distance, {3u, 881u, 967u}, true, "not grasped");
+}
+
 // Two `workspace` offers (seed 1) whose rod struck the back of the hand with the approach-cone rule
 // alone: workspace-0622, to the robot's left (0.30 m from the base's axis, 0.37 m high), and
 // workspace-0908, 0.22 m from the base's axis and 0.90 m high. From the ready pose the rule's

@@ -246,8 +246,11 @@ struct Parameters {
   double press_time = 0.2;
   /// The hand closed in passing(receive) with the tracked object (2 Hz low-passed) farther than
   /// this from the grasp centre for `withdraw_time` has missed it (the soft hand captures a rod
-  /// within 2 cm): it opens and reaches again [m].
-  double grasp_check_distance = 0.03;
+  /// within 2 cm): it opens and reaches again [m]. 2.5 cm, not 3: rods pushed out by the closing
+  /// fingers (`workspace-0004`: 3.2–3.5 cm from the grasp centre) were tracked between 2.5 and
+  /// 3 cm away and kept the hand closed on nothing until the passing timeout (-0004, -0882,
+  /// -0968).
+  double grasp_check_distance = 0.025;
 
   /// The free hand's wrench (its weight and the sensor's bias) is tared while the tool is farther
   /// than this from the tracked object (idle, and reaching until the final approach) [m].
