@@ -220,6 +220,9 @@ class HandoverSkill::Impl {
   bool dropped = false;             // the object fell; cleared once it is lifted again
   bool awaiting_new_offer = false;  // after a passing timeout: until the object leaves
   bool reach_again = false;         // after backing off a push: the object is still offered
+  // After backing off a push: the next reach's grasp slid along the rod away from the held end
+  // (reach_search.slide_length) [m].
+  double retry_slide = 0.0;
   // Intent: the object has been outside the workspace, or moved from where it was first seen.
   bool seen_outside = false;
   bool anchored = false;
@@ -634,6 +637,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   dropped = false;
   awaiting_new_offer = false;
   reach_again = false;
+  retry_slide = 0.0;
   seen_outside = false;
   anchored = false;
   watch_since = t;
@@ -1204,6 +1208,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         choose_grasp(aim, tool, arm, in.q, true);
         plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone,
                    params.approach.shaped);
+        grasp_slide = retry_slide;
+        retry_slide = 0.0;
         activate(reach_group);
       }
       break;
@@ -1297,6 +1303,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         start_back_off(tool, t);
         activate(pass_group);
         reach_again = true;
+        retry_slide = params.reach_search.slide_length;
       } else if (output.hand == HandCommand::close && in.hand == HandState::closed) {
         // Closed ahead of the contact force: on the object if it is within the capture distance
         // of the grasp centre (passing then holds it), else missed: open, and reach again.

@@ -428,6 +428,29 @@ void expect_fixed_by(const std::function<void(baton::handover::Parameters&)>& ch
   }
 }
 
+// random-0276 (seed 1): the open finger pushed the rod beside the palm and the reach backed off;
+// reaching again at the same grasp, it pushed it three more times until the trial's end. The reach
+// after a push now starts with the grasp slid along the rod (reach_search.slide_length; without
+// the slide, slide_length 0, it pushes again).
+TEST(Campaign, AReachAfterAPushTakesTheRodHigherUp) {
+  const Protocol p = random_protocol(1000, 1);
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  const auto pushes = [](const TrialSummary& s) {
+    return std::count_if(s.transitions.begin(), s.transitions.end(),
+                         [](const auto& t) { return t.reason == handover::Reason::pushed; });
+  };
+  const TrialSummary s = rerun_trial(panda(), p, 275, options, nullptr);
+  EXPECT_TRUE(s.success) << s.failure.value_or("");
+  EXPECT_EQ(pushes(s), 1);
+  CampaignOptions old = options;
+  old.parameters.reach_search.slide_length = 0.0;
+  const TrialSummary o = rerun_trial(panda(), p, 275, old, nullptr);
+  EXPECT_FALSE(o.success);
+  EXPECT_GE(pushes(o), 3);
+}
+
 // Rods pushed out of the closing fingers, tracked between 2.5 and 3 cm from the grasp centre:
 // at the old grasp_check_distance (3 cm) the hand stayed closed on nothing until the passing
 // timeout (`not grasped`); at 2.5 cm the miss is seen, the hand opens and the rod is taken.
@@ -444,9 +467,10 @@ TEST(Campaign, AGraspMissedByTwoAndAHalfCentimetresIsRetried) {
 // hand touching it. Since the kinematic world's fingers block a rod (docs/sim.md, "Hand–rod
 // contact"), 0622's rod meets the open finger before the back of the hand: pushed away, the
 // reach then stalls beside it; and since a finger's push backs off at thresholds.finger_push,
-// 0908's reach backs off before the rod reaches the back of the hand (twice), and the third
-// reach fails too late to retry (`timeout: still passing` in the Release build, `not grasped` in
-// the sanitizer build: the trials part after the second back-off).
+// 0908's reach backs off before the rod reaches the back of the hand; its re-reach (the grasp
+// slid up the rod since a reach after a push slides it) then grazes the back of the hand
+// (`collision: rod_hand_back`, 0.0 mm; before the slide: backed off twice, and the third reach
+// failed too late to retry).
 TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouchingTheRod) {
   const auto without_choice = [](baton::handover::Parameters& q) {
     q.grasp_choice.enabled = false;
@@ -463,9 +487,9 @@ TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouch
   without_choice(old.parameters);
   const TrialSummary o = rerun_trial(panda(), p, 907, old, nullptr);
   EXPECT_FALSE(o.success);
-  EXPECT_EQ(std::count_if(o.transitions.begin(), o.transitions.end(),
+  EXPECT_GE(std::count_if(o.transitions.begin(), o.transitions.end(),
                           [](const auto& t) { return t.reason == handover::Reason::pushed; }),
-            2);
+            1);
 }
 
 // `workspace` offers (seed 1) whose reach stalled without a contact until the trial's end: at

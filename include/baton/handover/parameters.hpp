@@ -157,7 +157,9 @@ struct Parameters {
   /// grasp too close to the person's hand), the grasp point slides along the rod's axis away from
   /// the held end (+z of {obj}) at `slide_speed`, up to `slide_length`; at its goal without
   /// touching (the tracker's calibration error puts the rod up to 2 cm beyond it), the goal goes
-  /// deeper along the approach at `speed`, up to `depth` beyond contact_depth.
+  /// deeper along the approach at `speed`, up to `depth` beyond contact_depth. A reach that
+  /// pushed the rod beside the palm and backed away starts again with the grasp slid the whole
+  /// `slide_length` (`random-0276`: pushed four times at the same grasp until the trial's end).
   struct ReachSearch {
     double time = 0.3;          ///< [s]
     double speed = 0.02;        ///< [m/s]
