@@ -27,6 +27,14 @@ const model::RobotModel& panda() {
   return model;
 }
 
+// The skill as the campaigns run it, receiving (human-to-robot), seed 1.
+CampaignOptions receiving_options() {
+  CampaignOptions options;
+  options.seed = 1;
+  options.parameters.robot_to_human = false;
+  return options;
+}
+
 double azimuth(const Vector3& p) {
   return std::atan2(p.y(), p.x());
 }
@@ -309,9 +317,7 @@ TEST(Campaign, RerunReproducesTheCampaignsTrial) {
 // the push and reaches again, and the force stays below the limit.
 TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
   const Protocol p = workspace_protocol(1000, 1);
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
+  CampaignOptions options = receiving_options();
   // The approach-cone rule's grasp, which pushed these rods beside the palm (the grasp choice
   // approaches 139 otherwise, and it does not push).
   options.parameters.grasp_choice.enabled = false;
@@ -341,9 +347,7 @@ TEST(Campaign, AReachPushingTheRodBesideThePalmBacksOffBeforeTheForceLimit) {
 // finger that near the rod the push is thresholds.finger_push: the reach backs off before it.
 TEST(Campaign, AFingerPushingTheRodBesideThePalmBacksOffAtTheLowerFingerPushForce) {
   const Protocol p = random_protocol(1000, 1);
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
+  CampaignOptions options = receiving_options();
   const TrialSummary s = rerun_trial(panda(), p, 517, options, nullptr);
   EXPECT_TRUE(s.collisions.empty()) << s.failure.value_or("");
   EXPECT_NE(std::find_if(s.transitions.begin(), s.transitions.end(),
@@ -366,9 +370,7 @@ TEST(Campaign, AFingerPushingTheRodBesideThePalmBacksOffAtTheLowerFingerPushForc
 // check sees it, the lift goes on, and the person lets go.
 TEST(Campaign, AReleaseCheckOnTheWayBackUpSeesASupportThatYieldsAsTheRodSinks) {
   const Protocol p = workspace_protocol(1000, 1);
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
+  CampaignOptions options = receiving_options();
   options.parameters.approach.shaped = true;
   // The approach as it was when the case was found: the limit near the person's hand changes
   // this offer's timing (released at 6.78 s with it, a success that no longer needs the leg up).
@@ -389,9 +391,7 @@ TEST(Campaign, AReleaseCheckOnTheWayBackUpSeesASupportThatYieldsAsTheRodSinks) {
 // the arm passed within 10 cm of the hand at 0.82 m/s with the tool 0.2–0.4 m from the rod.
 TEST(Campaign, TheShapedApproachSlowsWhereverTheArmIsNearThePersonsHand) {
   const Protocol p = workspace_protocol(1000, 1);
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
+  CampaignOptions options = receiving_options();
   options.parameters.approach.shaped = true;
   const TrialSummary s = rerun_trial(panda(), p, 511, options, nullptr);
   EXPECT_TRUE(s.success) << s.failure.value_or("");
@@ -434,9 +434,7 @@ void expect_fixed_by(const std::function<void(baton::handover::Parameters&)>& ch
 // the slide, slide_length 0, it pushes again).
 TEST(Campaign, AReachAfterAPushTakesTheRodHigherUp) {
   const Protocol p = random_protocol(1000, 1);
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
+  CampaignOptions options = receiving_options();
   const auto pushes = [](const TrialSummary& s) {
     return std::count_if(s.transitions.begin(), s.transitions.end(),
                          [](const auto& t) { return t.reason == handover::Reason::pushed; });
@@ -476,9 +474,7 @@ TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouch
     q.grasp_choice.enabled = false;
   };
   expect_fixed_by(without_choice, {621u}, true, "timeout: still reaching");
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
+  CampaignOptions options = receiving_options();
   const Protocol p = workspace_protocol(1000, 1);
   const TrialSummary s = rerun_trial(panda(), p, 907, options, nullptr);
   EXPECT_TRUE(s.success) << s.failure.value_or("");
@@ -526,9 +522,7 @@ TEST(Campaign, LowOffersAreReachedWithoutTouchingTheTable) {
 // less while it lifts.
 TEST(Campaign, ALiftThatTurnsTheRodDoesNotPullThePersonsHand) {
   const Protocol p = workspace_protocol(1000, 1);
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
+  CampaignOptions options = receiving_options();
   for (const std::size_t index : {116u, 542u, 791u, 915u}) {
     const TrialSummary s = rerun_trial(panda(), p, index, options, nullptr);
     EXPECT_NE(s.outcome.kind, FailureKind::pulled_from_person)
@@ -543,9 +537,7 @@ TEST(Campaign, ALiftThatTurnsTheRodDoesNotPullThePersonsHand) {
 // forearm's). The person's rows are now off while both hold the rod; with either set left on,
 // its offer is pulled again.
 TEST(Campaign, ThePersonsArmRowsDoNotPullTheRodWhileBothHoldIt) {
-  CampaignOptions options;
-  options.seed = 1;
-  options.parameters.robot_to_human = false;
+  CampaignOptions options = receiving_options();
   options.parameters.grasp.anticipate = true;
   options.parameters.grasp.axial_tolerance = 0.03;
   const TrialSummary hand =
