@@ -113,14 +113,15 @@ class Harness {
 };
 
 // The hand closed on the rod: the person holds on (a 400 N/m spring at the hand) while the hand
-// closes and for a while, then lets go and the robot carries the weight; the skill retracts.
-void hold_then_let_go(Harness& h) {
+// closes and for `hold` [s], with no retraction meanwhile, then lets go and the robot carries the
+// weight; the skill retracts within `release` [s].
+void hold_then_let_go(Harness& h, double hold = 1.5, double release = 1.0) {
   h.person_anchor = h.tool().p;
   h.person_stiffness = 400.0;
-  ASSERT_FALSE(h.run_until(1.5, State::retracting_full));
+  ASSERT_FALSE(h.run_until(hold, State::retracting_full));
   h.person_stiffness = 0.0;
   h.holding_object = true;
-  ASSERT_TRUE(h.run_until(1.0, State::retracting_full));
+  ASSERT_TRUE(h.run_until(release, State::retracting_full));
 }
 
 TEST(HandoverSkill, FullBidirectionalSequence) {
@@ -535,12 +536,7 @@ TEST(HandoverSkill, TheMassIsEstimatedAfterTheLoadTransfers) {
   h.object_mass = 1.0;  // five times the prior (0.2 kg)
   reach_and_touch(h);
   EXPECT_DOUBLE_EQ(h.skill_.object_mass(), 0.2);
-  h.person_anchor = h.tool().p;
-  h.person_stiffness = 400.0;
-  ASSERT_FALSE(h.run_until(2.0, State::retracting_full));
-  h.person_stiffness = 0.0;
-  h.holding_object = true;
-  ASSERT_TRUE(h.run_until(1.5, State::retracting_full));
+  ASSERT_NO_FATAL_FAILURE(hold_then_let_go(h, 2.0, 1.5));
   EXPECT_NEAR(h.skill_.object_mass(), 1.0, 0.1);
   // With the estimate the held rod shows no contact force on the way back: below the 1 N contact
   // threshold (with the 0.2 kg prior it would be 7.8 N; what remains is the rod's inertia the skill
