@@ -16,6 +16,40 @@ namespace {
 Eigen::VectorXd initial_q(const model::RobotModel& model, const Scenario& s) {
   return s.q0.size() > 0 ? s.q0 : model.description().ready;
 }
+
+// How a rod's axis (b–t now, bp–tp at the step before) must move to clear capsule c by
+// `clearance` (the capsule's and the rod's radii).
+struct Push {
+  double penetration = 0.0;          // [m] (≤ 0: no contact)
+  Vector3 n = Vector3::Zero();       // out of the capsule, in {w}
+  Vector3 on_rod = Vector3::Zero();  // the axis point nearest the capsule now, in {w}
+  Vector3 before = Vector3::Zero();  // ... at the step before
+};
+// Out along the side the rod was on at the step before: the quasi-static person has no inertia,
+// and a capsule that crossed the rod's axis within a step would otherwise push it out on the
+// other side, the person's hand with it, in one step (`workspace-0343`: a finger sweeping across
+// a pushed rod moved it 6 cm, into the back of the hand). Past the axis the push keeps growing.
+Push push_out(const WorldCapsule& c, double clearance, const Vector3& b, const Vector3& t,
+              const Vector3& bp, const Vector3& tp) noexcept {
+  const SegmentClosest now = closest_segments(c.a, c.b, b, t);
+  const SegmentClosest was = closest_segments(c.a, c.b, bp, tp);
+  Push p;
+  p.on_rod = b + now.t * (t - b);
+  p.before = bp + was.t * (tp - bp);
+  const Vector3 d = p.on_rod - (c.a + now.s * (c.b - c.a));
+  if (was.distance > 1e-9) {
+    const Vector3 n = (p.before - (c.a + was.s * (c.b - c.a))) / was.distance;
+    if (d.dot(n) < 0.0) {
+      p.n = n;
+      p.penetration = clearance - d.dot(n);
+      return p;
+    }
+  }
+  if (now.distance < 1e-9) return p;
+  p.n = d / now.distance;
+  p.penetration = clearance - now.distance;
+  return p;
+}
 }  // namespace
 
 std::string_view to_string(RodHolder holder) noexcept {
@@ -174,55 +208,53 @@ World::PalmContact World::palm_contact(const Frame& rod) const noexcept {
   return pc;
 }
 
-void World::hand_side_contact(Frame& rod) noexcept {
+void World::hand_side_contact(Frame& rod, const Vector3& previous) noexcept {
   // The rod (its capsule) pressing on the hand's capsule outside the palm region: pushed out along
   // the separating direction, the hand and arm springs in series (as the palm contact).
   if (hand_capsule_ < 0) return;
   const WorldCapsule& hc = robot_.capsules()[static_cast<std::size_t>(hand_capsule_)];
-  Vector3 bottom, top;
   const RodParams& r = scenario_.rod;
-  bottom = rod.p - r.grasp_height * rod.R.col(2);
-  top = rod.p + (r.length - r.grasp_height) * rod.R.col(2);
-  const SegmentClosest c = closest_segments(hc.a, hc.b, bottom, top);
-  const double penetration = hc.radius + r.radius - c.distance;
-  if (penetration <= 0.0 || c.distance < 1e-9) return;
-  const Vector3 on_hand = hc.a + c.s * (hc.b - hc.a);
-  const Vector3 on_rod = bottom + c.t * (top - bottom);
-  const Vector3 n = (on_rod - on_hand) / c.distance;
+  const Vector3 down = r.grasp_height * rod.R.col(2);
+  const Vector3 up = (r.length - r.grasp_height) * rod.R.col(2);
+  const Push push =
+      push_out(hc, hc.radius + r.radius, rod.p - down, rod.p + up, previous - down, previous + up);
+  if (push.penetration <= 0.0) return;
   const double kc = scenario_.contact.stiffness;
   const double kh = scenario_.human.stiffness * std::max(human_.grip_strength(), 1e-3);
-  const double shift = kc * penetration / (kc + kh);
-  rod.p += shift * n;
-  palm_force_ = kh * shift * n;
-  palm_point_ = on_rod + shift * n;
+  const double shift = kc * push.penetration / (kc + kh);
+  rod.p += shift * push.n;
+  palm_force_ = kh * shift * push.n;
+  palm_point_ = push.on_rod + shift * push.n;
 }
 
-void World::finger_contact(Frame& rod) noexcept {
-  // A rod whose axis is still in front of the fingers' line, pressed by a finger the closure has
-  // brought in (the gap between them narrower than the rod): pushed out along the separating
-  // direction, as by the back of the hand (the MuJoCo world's finger geoms block it so too). A
-  // rod behind the line is wrapped by the closing fingers, and captured when the closing ends.
+void World::finger_contact(Frame& rod, const Vector3& previous) noexcept {
+  // A rod pressed by a finger: pushed out along the separating direction, as by the back of the
+  // hand (the MuJoCo world's finger geoms block it so too) — in front of the fingers' line by a
+  // finger the closure has brought in (the gap between them narrower than the rod), or anywhere
+  // by an open finger. A rod whose axis was behind the line and between the open fingers at the
+  // step before is wrapped by the closing fingers, and captured when the closing ends.
   const RodParams& r = scenario_.rod;
   const Frame& tf = robot_.tool();
   const double kc = scenario_.contact.stiffness;
   const double kh = scenario_.human.stiffness * std::max(human_.grip_strength(), 1e-3);
   const std::array<WorldCapsule, 2> fingers =
       finger_capsules(tf, finger_x_, FingerGeometry::travel * (1.0 - hand_.closure()));
+  const Vector3 down = r.grasp_height * rod.R.col(2);
+  const Vector3 up = (r.length - r.grasp_height) * rod.R.col(2);
   for (const WorldCapsule& finger : fingers) {
     // The rod's axis as the first finger's push left it.
-    const Vector3 bottom = rod.p - r.grasp_height * rod.R.col(2);
-    const Vector3 top = rod.p + (r.length - r.grasp_height) * rod.R.col(2);
-    const SegmentClosest c = closest_segments(finger.a, finger.b, bottom, top);
-    const double penetration = finger.radius + r.radius - c.distance;
-    if (penetration <= 0.0 || c.distance < 1e-9) continue;
-    const Vector3 on_finger = finger.a + c.s * (finger.b - finger.a);
-    const Vector3 on_rod = bottom + c.t * (top - bottom);
-    if ((tf.R.transpose() * (on_rod - tf.p)).x() <= finger_x_) continue;
-    const Vector3 n = (on_rod - on_finger) / c.distance;
-    const double shift = kc * penetration / (kc + kh);
-    rod.p += shift * n;
-    palm_force_ += kh * shift * n;
-    palm_point_ = on_rod + shift * n;
+    const Push push = push_out(finger, finger.radius + r.radius, rod.p - down, rod.p + up,
+                               previous - down, previous + up);
+    if (push.penetration <= 0.0) continue;
+    const Vector3 before = tf.R.transpose() * (push.before - tf.p);
+    if (hand_.closure() > 0.0 && before.x() <= finger_x_ &&
+        std::abs(before.y()) < FingerGeometry::travel) {
+      continue;
+    }
+    const double shift = kc * push.penetration / (kc + kh);
+    rod.p += shift * push.n;
+    palm_force_ += kh * shift * push.n;
+    palm_point_ = push.on_rod + shift * push.n;
   }
 }
 
@@ -252,9 +284,9 @@ void World::resolve_rod() noexcept {
         palm_point_ = pc.point + shift * n;
       }
     } else {
-      hand_side_contact(rod_);
+      hand_side_contact(rod_, previous);
     }
-    finger_contact(rod_);
+    finger_contact(rod_, previous);
   } else if (!status_.rod_dropped) {
     // Nobody holds it: it falls (translation under gravity) until it lies on the table.
     rod_velocity_.z() -= kGravity * dt;

@@ -12,6 +12,7 @@
 #include "baton/handover/parameters.hpp"
 #include "baton/model/robot_model.hpp"
 #include "baton/sim/world.hpp"
+#include "sim/fingers.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/fingered_panda.hpp"
 #include "support/tracked_person.hpp"
@@ -433,6 +434,49 @@ TEST(World, FingersClosingOnARodInFrontOfTheirLinePushItOutBehindItTheyHoldIt) {
     EXPECT_EQ(farthest > 0.02, pushed) << farthest;
     EXPECT_FALSE(world.status().failed);
   }
+}
+
+// An open finger is solid wherever the rod is (docs/sim.md, "Hand–rod contact"), and the rod is
+// pushed out on the side it was on at the step before, never through the finger. Swept sideways
+// into the axis of a held rod beside the hand 4 mm behind the fingers' line, the finger used to
+// pass through it (a rod behind the line counted as wrapped, closing or not); and a finger whose
+// axis crossed a pushed rod's pushed it out on the other side, the person's hand with it, in one
+// step (`workspace-0343`: 6 cm, into the back of the robot's hand). Now the rod is pushed ahead
+// and slides round the finger.
+TEST(World, AnOpenFingerSweptIntoAHeldRodPushesItRoundNeverThroughIt) {
+  Scenario s = quiet();
+  s.rod.radius = 0.012;
+  s.human.start_time = 0.0;
+  World probe(panda(), s);
+  Frame at = probe.truth().tool;
+  // The rod upright along z_tf, its axis 4 mm in front of the palm's centre (behind the fingers'
+  // line) and 9.5 cm beside it along +y_tf: just outside the open finger.
+  s.human.offer_orientation = at.R;
+  s.human.offer_position = at.p + 0.004 * at.R.col(0) + 0.095 * at.R.col(1);
+  s.human.start_position = s.human.offer_position;
+  World world(panda(), s);
+  Scripted robot(panda());
+  run(
+      world, robot, 0.5, [&](double) { return at; }, [](double) { return HandCommand::open; });
+  ASSERT_LT(world.truth().contact_force, 1e-9);
+  const double line = finger_x(panda(), s.rod.radius);
+  ASSERT_LT(0.004, line);
+  // The rod's axis from the +y finger's, across z_tf [m].
+  const auto from_finger = [&] {
+    const Frame& tf = world.truth().tool;
+    const Vector3 l = tf.R.transpose() * (world.truth().object.p - tf.p);
+    return std::hypot(l.x() - line, l.y() - FingerGeometry::travel);
+  };
+  ASSERT_GT(from_finger(), FingerGeometry::radius + s.rod.radius);
+  double nearest = 1.0, peak = 0.0;
+  while (world.time() < 3.0) {
+    at.p += 0.02 * world.dt() * at.R.col(1);  // 2 cm/s along +y_tf: 5 cm
+    world.step(robot.qdot(world.measurements().q, at, 5.0), HandCommand::open);
+    nearest = std::min(nearest, from_finger());
+    peak = std::max(peak, world.truth().contact_force);
+  }
+  EXPECT_GT(nearest, FingerGeometry::radius);  // never through the finger
+  EXPECT_GT(peak, 1.0);                        // it pushed the rod
 }
 
 TEST(World, IntentBreakWithdrawsAndReoffers) {

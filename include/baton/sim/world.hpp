@@ -72,8 +72,10 @@ class World final : public WorldBase {
   void resolve_rod() noexcept;
   void compute_wrench() noexcept;
   void detect_collisions() noexcept;
-  void hand_side_contact(Frame& rod) noexcept;
-  void finger_contact(Frame& rod) noexcept;
+  // The rod pushed out of the hand's capsule, and of the fingers, on the side it was on at the
+  // step before (its origin then: previous, in {w}).
+  void hand_side_contact(Frame& rod, const Vector3& previous) noexcept;
+  void finger_contact(Frame& rod, const Vector3& previous) noexcept;
 
   Robot robot_;
   // Currently in contact, per pair: (capsule, body part), (rod kind, capsule), capsule (table),
