@@ -355,6 +355,7 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"rise", d(p.approach.rise)},
         {"hand_distance", d(p.approach.hand_distance)},
         {"hand_speed", d(p.approach.hand_speed)},
+        {"hand_limit", flag(p.approach.hand_limit)},
         {"mean_speed", d(p.approach.mean_speed)},
         {"min_duration", d(p.approach.min_duration)}}},
       {"grasp",

@@ -251,7 +251,6 @@ class HandoverSkill::Impl {
   double previous_height = 0.0;  // the tool's height the cycle before [m]
   double rise_rate = 0.0;        // its rate, low-passed [m/s]
   expr::Frame release_pose;      // the tool where the retraction with the object started
-  double capture_height = 0.0;   // the passing target's height [m] in {w}
   expr::Vector3 capture_position = expr::Vector3::Zero();  // the passing target [m] in {w}
   double probe_t0 = -1.0;  // when the lift's probe started [s] (< 0: none under way)
   // The release check (release.check_*): when its leg started (< 0: none under way), and the
@@ -812,10 +811,9 @@ double HandoverSkill::Impl::path_speed(double tau) const noexcept {
 // person's hand (near_hand) [1/s].
 double HandoverSkill::Impl::progress_rate(double tau, double distance) const noexcept {
   const double nominal = 1.0 / reach_nominal;
-  if (!reach_shaped) return nominal;
   const double g = path_speed(tau);
-  const double v =
-      std::min(params.approach.limit(distance), params.approach.limit_near_hand(near_hand));
+  const double hand = params.approach.limit_near_hand(near_hand);
+  const double v = reach_shaped ? std::min(params.approach.limit(distance), hand) : hand;
   return g * nominal > v ? v / g : nominal;
 }
 
@@ -847,7 +845,7 @@ double HandoverSkill::Impl::hand_clearance() const noexcept {
 void HandoverSkill::Impl::shape_reach(double t, double dt, const expr::Vector3& object,
                                       const expr::Vector3& tool) noexcept {
   if (dt > 0.0) reach_tau = std::min(reach_tau + reach_rate * dt, 1.0);
-  if (!reach_shaped) return;  // the nominal timing (the progress only followed)
+  if (!reach_shaped && !params.approach.hand_limit) return;  // the nominal timing, followed
   near_hand = hand_clearance();
   const double distance = std::min((setpoint(reach_tau) - object).norm(), (tool - object).norm());
   reach_rate = std::max(progress_rate(reach_tau, distance), 1e-6);
@@ -998,7 +996,6 @@ double HandoverSkill::Impl::grip_distance(const expr::Frame& tool,
 }
 
 void HandoverSkill::Impl::capture_passing_target(const expr::Frame& tool) noexcept {
-  capture_height = tool.p.z();
   capture_position = tool.p;
   probe_t0 = -1.0;
   check_t0 = -1.0;

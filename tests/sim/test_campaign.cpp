@@ -402,6 +402,25 @@ TEST(Campaign, TheShapedApproachSlowsWhereverTheArmIsNearThePersonsHand) {
   EXPECT_GT(o.peak_speed_near_hand_mps, 0.5);
 }
 
+// The near-hand limit on the trajectory's own timing (approach.hand_limit, off by default):
+// `workspace-0243`, -0265 and -0964, whose people withdrew from the default reach's hand coming
+// close at 0.75–0.97 m/s, are taken with the tool at most 0.25 m/s within 10 cm of their hand.
+TEST(Campaign, TheNearHandLimitOnTheDefaultTimingKeepsTheHandSlowNearThePerson) {
+  const Protocol p = workspace_protocol(1000, 1);
+  CampaignOptions options = receiving_options();
+  CampaignOptions held = options;
+  held.parameters.approach.hand_limit = true;
+  for (const std::size_t index : {242u, 264u, 963u}) {
+    const TrialSummary o = rerun_trial(panda(), p, index, options, nullptr);
+    EXPECT_EQ(o.failure.value_or("").rfind("person withdrew", 0), 0u)
+        << index << ": " << o.failure.value_or("");
+    EXPECT_GT(o.peak_speed_near_hand_mps, 0.5) << index;
+    const TrialSummary s = rerun_trial(panda(), p, index, held, nullptr);
+    EXPECT_TRUE(s.success) << index << ": " << s.failure.value_or("");
+    EXPECT_LE(s.peak_speed_near_hand_mps, 0.25) << index;
+  }
+}
+
 // The skill (`base`: the default) against it with `change` undone on `indices` of `workspace`
 // (1000 offers, seed 1): with it, no collision (and success, if `succeeds`); without it, a
 // failure whose reason starts with `old_failure`.

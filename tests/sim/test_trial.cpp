@@ -208,7 +208,8 @@ TEST(Trial, AnticipatedClosingPreShapesBeforeContactAndClosesTheRestAfterIt) {
 
 // A fast offer (the person's reach in 0.3 s): the approach is shaped by the proximity to the rod,
 // so the tool is at most 0.25 m/s within 10 cm of the person's hand and 0.15 m/s at contact; the
-// unshaped approach (the standoff's fixed time) is faster there.
+// standoff's fixed time held back near the person's hand (approach.hand_limit) keeps the first;
+// without either it is faster there.
 TEST(Trial, TheSpeedLimitsNearThePersonsHandHoldOnAFastOffer) {
   TrialSpec spec = scenario("giver_default.yaml");
   for (Scenario& stage : spec.stages)
@@ -221,6 +222,12 @@ TEST(Trial, TheSpeedLimitsNearThePersonsHandHoldOnAFastOffer) {
   EXPECT_LE(s.peak_speed_near_hand_mps, 0.25);
   EXPECT_GT(s.speed_at_contact_mps, 0.0);
   EXPECT_LE(s.speed_at_contact_mps, 0.15);
+
+  handover::Parameters held = parameters(false);
+  held.approach.hand_limit = true;
+  const TrialSummary d = run_trial(panda(), spec, held);
+  ASSERT_TRUE(d.success) << d.failure.value_or("");
+  EXPECT_LE(d.peak_speed_near_hand_mps, 0.25);
 
   handover::Parameters unshaped = parameters(false);
   unshaped.approach.shaped = false;
