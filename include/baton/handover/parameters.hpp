@@ -64,13 +64,14 @@ struct ApproachParameters {
   double hand_distance = 0.12;
   double hand_speed = 0.20;  ///< the limit within hand_distance of the person's hand [m/s]
   /// The near-hand limit also holds back the trajectory's own timing (shaped false, which keeps
-  /// its standoff and duration). Off by default (docs/handover.md, "The speed near the person's
-  /// hand"): with it `workspace` successes above 0.25 m/s within 10 cm of the hand go 525 → 83
-  /// and the person withdraws from a fast hand once instead of 8 times, but the default giver
-  /// presses the rod with 11.6 N in the physics world (7.7 N without; the test
-  /// Physics.TheDefaultGiverTrialPressesTheRodWithLessThan10N), and through a robot stall over
-  /// UDP (UdpLockstepStall.ACycleOnAPredictionDuringTheCatchUp…) the transitions come 0.6 s
-  /// from the in-process run's.
+  /// its standoff and duration). Off by default (docs/handover.md, "The near-hand limit on the
+  /// default timing"): with it `workspace` successes above 0.25 m/s within 10 cm of the hand go
+  /// 525 → 84 and the person withdraws from a fast hand once instead of 8 times, but the tool
+  /// meets the rod near the limit's speed, and the default giver presses the rod with 11.6 N in
+  /// the physics world (7.7 N without; the test
+  /// Physics.TheDefaultGiverTrialPressesTheRodWithLessThan10N); through a robot stall over UDP
+  /// (UdpLockstepStall.ACycleOnAPredictionDuringTheCatchUp…) the transitions come 0.6 s from the
+  /// in-process run's.
   bool hand_limit = false;
   /// The shaped reach's nominal timing, before the limit slows it: duration = max(min_duration,
   /// path length / mean_speed) (a minimum-jerk peak of 1.875 × mean_speed) [m/s], [s].
