@@ -188,7 +188,7 @@ class HandoverSkill::Impl {
   std::array<expr::Capsule, 2> person_capsules{};
   std::array<bool, 2> person_known{};
   // The clearance of the robot's capsules and the fingers to the person's hand as last taken
-  // (+inf: not known) [m]: the shaped approach's second limit (hand_clearance()).
+  // (+inf: not known) [m]: the near-hand limit's (hand_clearance()).
   double near_hand = std::numeric_limits<double>::infinity();
   std::vector<int> person_hand_rows, person_forearm_rows, rod_rows;  // constraint indices
   std::vector<int> person_upper_arm_rows, person_torso_rows;         // constraint indices
@@ -838,16 +838,18 @@ double HandoverSkill::Impl::hand_clearance() const noexcept {
   return clearance;
 }
 
-// The shaped approach (a bound on the reaching dynamics, docs/handover.md): the progress τ
-// advances at progress_rate(), and the trajectory's t0 and duration inputs are set so that the
-// spec's set point is at τ now and moves at dτ/dt = rate (its velocity feed-forward ∂p/∂t is the
-// slowed one).
+// The shaped approach, and the default one with approach.hand_limit (a bound on the reaching
+// dynamics, docs/handover.md): the progress τ advances at progress_rate(), and the trajectory's t0
+// and duration inputs are set so that the spec's set point is at τ now and moves at dτ/dt = rate
+// (its velocity feed-forward ∂p/∂t is the slowed one).
 void HandoverSkill::Impl::shape_reach(double t, double dt, const expr::Vector3& object,
                                       const expr::Vector3& tool) noexcept {
   if (dt > 0.0) reach_tau = std::min(reach_tau + reach_rate * dt, 1.0);
   if (!reach_shaped && !params.approach.hand_limit) return;  // the nominal timing, followed
   near_hand = hand_clearance();
-  const double distance = std::min((setpoint(reach_tau) - object).norm(), (tool - object).norm());
+  // The distance to the object limits the shaped approach only (progress_rate()).
+  const double distance =
+      reach_shaped ? std::min((setpoint(reach_tau) - object).norm(), (tool - object).norm()) : 0.0;
   reach_rate = std::max(progress_rate(reach_tau, distance), 1e-6);
   const double duration = 1.0 / reach_rate;
   controller->set_input(reach_t0, t - reach_tau * duration);

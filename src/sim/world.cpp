@@ -213,11 +213,11 @@ void World::hand_side_contact(Frame& rod, const Vector3& previous) noexcept {
   // the separating direction, the hand and arm springs in series (as the palm contact).
   if (hand_capsule_ < 0) return;
   const WorldCapsule& hc = robot_.capsules()[static_cast<std::size_t>(hand_capsule_)];
-  const RodParams& r = scenario_.rod;
-  const Vector3 down = r.grasp_height * rod.R.col(2);
-  const Vector3 up = (r.length - r.grasp_height) * rod.R.col(2);
+  Vector3 bottom, top, bottom_before, top_before;
+  WorldBase::rod_axis(rod, bottom, top);
+  WorldBase::rod_axis(Frame{rod.R, previous}, bottom_before, top_before);
   const Push push =
-      push_out(hc, hc.radius + r.radius, rod.p - down, rod.p + up, previous - down, previous + up);
+      push_out(hc, hc.radius + scenario_.rod.radius, bottom, top, bottom_before, top_before);
   if (push.penetration <= 0.0) return;
   const double kc = scenario_.contact.stiffness;
   const double kh = scenario_.human.stiffness * std::max(human_.grip_strength(), 1e-3);
@@ -239,12 +239,14 @@ void World::finger_contact(Frame& rod, const Vector3& previous) noexcept {
   const double kh = scenario_.human.stiffness * std::max(human_.grip_strength(), 1e-3);
   const std::array<WorldCapsule, 2> fingers =
       finger_capsules(tf, finger_x_, FingerGeometry::travel * (1.0 - hand_.closure()));
-  const Vector3 down = r.grasp_height * rod.R.col(2);
-  const Vector3 up = (r.length - r.grasp_height) * rod.R.col(2);
+  Vector3 bottom_before, top_before;
+  WorldBase::rod_axis(Frame{rod.R, previous}, bottom_before, top_before);
   for (const WorldCapsule& finger : fingers) {
     // The rod's axis as the first finger's push left it.
-    const Push push = push_out(finger, finger.radius + r.radius, rod.p - down, rod.p + up,
-                               previous - down, previous + up);
+    Vector3 bottom, top;
+    WorldBase::rod_axis(rod, bottom, top);
+    const Push push =
+        push_out(finger, finger.radius + r.radius, bottom, top, bottom_before, top_before);
     if (push.penetration <= 0.0) continue;
     const Vector3 before = tf.R.transpose() * (push.before - tf.p);
     if (hand_.closure() > 0.0 && before.x() <= finger_x_ &&
