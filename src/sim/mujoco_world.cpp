@@ -18,6 +18,11 @@ namespace baton::sim {
 namespace {
 
 constexpr double kHoldForce = 0.2;  // a finger presses the rod with more than this: touching [N]
+// The fingers settle on a rod within this long of the hand's closing: their actuator follows the
+// hand's closure with a lag, and the first finger to touch a rod off the palm's centre pushes it
+// across to the other (56 ms in `workspace-0154`, the one late grasp of `workspace --world mujoco
+// --n 200`; up to 0.15 s with fingers further in front of the rod, docs/physics.md) [s].
+constexpr double kGraspSettleTime = 0.3;
 constexpr double kDivergedSpeed = 1e3;  // a joint or the rod faster than this: diverged [rad/s]
 // A joint of the robot faster than this many times its velocity limit has run away from the
 // command (which the world checks against that limit): the simulated servo, not the skill, has
@@ -123,7 +128,8 @@ struct MujocoWorld::Impl {
   // transverse axes about the grip, z the rod's own): stiffness [N·m/rad], damping [N·m·s/rad].
   Eigen::Matrix<double, 3, 2> rotation_gain = Eigen::Matrix<double, 3, 2>::Zero();
   bool robot_holds = false;
-  int apart_steps = 0;  // control steps since both fingers last pressed on the rod
+  double grasp_deadline = -1.0;  // the hand closed: the grasp is decided by then [s]; −1: none
+  int apart_steps = 0;           // control steps since both fingers last pressed on the rod
   bool finger_a_touch = false, finger_b_touch = false;
   // The net force robot geoms (links, fingers) exert on the rod, |Σ f| over their contacts [N]:
   // the fingers' squeeze cancels in the sum, a push on the rod does not.
@@ -321,6 +327,7 @@ void MujocoWorld::Impl::reset(const Eigen::VectorXd& q0) noexcept {
   person_force.setZero();
   robot_holds = false;
   apart_steps = 0;
+  grasp_deadline = -1.0;
   finger_a_touch = finger_b_touch = false;
   robot_rod_force = 0.0;
   std::fill(touch.begin(), touch.end(), 0);
@@ -782,14 +789,18 @@ const Measurements& MujocoWorld::step(const Eigen::Ref<const Eigen::VectorXd>& q
   hand_motion_.update(w.actual.tool(), dt);
 
   w.read_contacts();
-  if (finished_closing) {
-    // The grasp is decided when the hand has closed (as in the kinematic world): both fingers
-    // press on the rod.
+  // The grasp is decided when the hand has closed (as in the kinematic world): both fingers press
+  // on the rod, at once or within kGraspSettleTime while the fingers, which follow the hand's
+  // closure through their actuator, settle on it.
+  if (finished_closing) w.grasp_deadline = t + kGraspSettleTime;
+  if (w.grasp_deadline >= 0.0) {
     if (w.robot_holds) {
       ++status_.grasps;
       if (status_.grasp_time < 0.0) status_.grasp_time = t;
-    } else {
+      w.grasp_deadline = -1.0;
+    } else if (t >= w.grasp_deadline - 1e-12 || hand_.state() != HandState::closed) {
       ++status_.failed_grasps;
+      w.grasp_deadline = -1.0;
     }
   }
   w.read_wrench();

@@ -331,6 +331,18 @@ TEST(Physics, AHeavyRodIsRetractedUprightAndStaysInTheFingers) {
   }
 }
 
+// workspace-0154: both fingers press on the rod 56 ms after the hand has closed (the fingers
+// follow the closure through their actuator, and the first to touch pushes the rod across the
+// palm to the other). Judged at the instant of closing, the grasp missed and the trial, which
+// then carried the rod away, ended `not grasped`; the grasp is judged once the fingers have
+// settled.
+TEST(Physics, AGraspIsJudgedOnceTheFingersHaveSettledOnTheRod) {
+  const TrialSummary summary = rerun_workspace("workspace-0154");
+  EXPECT_TRUE(summary.success) << summary.failure.value_or("");
+  EXPECT_TRUE(summary.grasped);
+  EXPECT_EQ(summary.failed_grasps, 0u);
+}
+
 // workspace-0173: the person holds the rod's lower end 5 cm below the table's plane (where the
 // rod does not touch the table). The table's contact with the rod came back when the robot's hand
 // closed on it: the rod, inside the table, was shot out along its axis at 4 m/s and the trial
