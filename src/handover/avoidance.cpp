@@ -33,6 +33,13 @@ void in_range(const std::string& source, const char* key, double v, double lo, d
               std::to_string(hi) + "] " + unit + " (got " + std::to_string(v) + ")");
 }
 
+void in_closed_range(const std::string& source, const char* key, double v, double lo, double hi,
+                     const char* unit) {
+  if (std::isfinite(v) && v >= lo && v <= hi) return;
+  throw Error(source + ": 'avoidance." + key + "' must be in [" + std::to_string(lo) + ", " +
+              std::to_string(hi) + "] " + unit + " (got " + std::to_string(v) + ")");
+}
+
 void add_pair(task::TaskSpec& spec, const std::string& name, const CapsuleExpr& robot,
               const expr::VectorExpr& a, const expr::VectorExpr& b, double radius, double safe,
               double influence, const AvoidanceParameters& p) {
@@ -70,6 +77,8 @@ void AvoidanceParameters::validate(const std::string& source) const {
   in_range(source, "grip_near", grip_near, 0.0, 1.0, "m");
   in_range(source, "grip_far", grip_far, grip_near, 1.0, "m");
   in_range(source, "rod_top", rod_top, 0.0, 2.0, "m");
+  in_closed_range(source, "held_below", held_below, 0.0, 2.0, "m");
+  in_closed_range(source, "held_above", held_above, 0.0, 2.0, "m");
   in_range(source, "rod_radius", rod_radius, 0.0, 0.5, "m");
   if (!std::isfinite(table_height) || table_height < -2.0 || table_height > 2.0) {
     throw Error(source + ": 'avoidance.table_height' must be in [-2, 2] m (got " +
@@ -184,6 +193,25 @@ AvoidanceConstraints add_avoidance(
                       task::kUnbounded, options);
     }
   }
+  // The rod the robot holds alone: its ends above the table, as the links' (switched on by the
+  // skill while it carries the rod; its axis in {tf} an input).
+  if (p.table && robot.has_description()) {
+    const expr::FrameExpr tool = robot.pose(robot.description().tool);
+    const expr::VectorExpr axis =
+        expr::rotation(tool) * expr::input_vector(AvoidanceInputs::held_axis);
+    task::ConstraintOptions options;
+    options.gain = p.approach_speed / (p.influence_distance - p.table_safe_distance);
+    options.weight = p.weight;
+    options.hard = false;
+    for (const auto& [along, suffix] :
+         {std::pair{-p.held_below, ".a"}, std::pair{p.held_above, ".b"}}) {
+      out.held_rod.push_back("avoid.held_rod.table" + std::string(suffix));
+      spec.add_bounds(out.held_rod.back(),
+                      expr::z(expr::origin(tool) + along * axis) - (p.rod_radius + p.table_height),
+                      p.table_safe_distance, task::kUnbounded, options);
+    }
+  }
+
   // Self-collision.
   for (const auto& [first, second] : self_pairs) {
     bool any = false;

@@ -477,6 +477,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"grip_near", d(p.avoidance.grip_near)},
         {"grip_far", d(p.avoidance.grip_far)},
         {"rod_top", d(p.avoidance.rod_top)},
+        {"held_below", d(p.avoidance.held_below)},
+        {"held_above", d(p.avoidance.held_above)},
         {"rod_radius", d(p.avoidance.rod_radius)},
         {"table", flag(p.avoidance.table)},
         {"upper_arm", flag(p.avoidance.upper_arm)},

@@ -50,11 +50,13 @@ PhaseBenchmark::PhaseBenchmark(model::RobotModel robot, Phase phase, const Exten
     add_reaching(*spec_, tool, ReachingParameters{}, "phase");
   }
   std::vector<std::string> avoidance;
+  std::vector<std::string> held_rod;  // off while reaching, as the skill has them
   if (phase == Phase::reaching_avoid) {
     const AvoidanceConstraints added = add_avoidance(*spec_, AvoidanceParameters{});
     for (const auto* names :
          {&added.person_hand, &added.person_forearm, &added.person_torso, &added.rod, &added.self})
       avoidance.insert(avoidance.end(), names->begin(), names->end());
+    held_rod = added.held_rod;
   }
   if (extend) extend(*spec_, tool);
   controller_ = std::make_unique<control::Controller>(*spec_);
@@ -74,6 +76,8 @@ PhaseBenchmark::PhaseBenchmark(model::RobotModel robot, Phase phase, const Exten
     c.set_input(c.input_vector(AvoidanceInputs::rod_b), expr::Vector3(0.55, 0.15, 0.65));
     for (const std::string& name : avoidance)
       avoidance_rows_.push_back(c.row(name));
+    for (const std::string& name : held_rod)
+      c.set_constraint_active(c.constraint(name), false);
   }
   if (phase != Phase::passing) {
     inputs_->start = controller_->input_frame(ReachingInputs::start);

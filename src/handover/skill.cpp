@@ -166,6 +166,9 @@ class HandoverSkill::Impl {
   bool avoiding = false;
   expr::Input<expr::Vector3> avoid_hand_a, avoid_hand_b, avoid_forearm_a, avoid_forearm_b;
   expr::Input<expr::Vector3> avoid_rod_a, avoid_rod_b;
+  // The held rod's ends above the table (avoidance.table), on while retracting with the rod.
+  expr::Input<expr::Vector3> held_axis;
+  std::vector<int> held_rod_rows;
   expr::Input<expr::Vector3> avoid_upper_arm_a, avoid_upper_arm_b, avoid_torso_a, avoid_torso_b;
   // The points' velocities (the same order: hand a, b, forearm a, b, rod a, b, upper arm a, b,
   // torso a, b) and the time of the positions; the velocities from the tracked points,
@@ -425,6 +428,14 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
       f = LowPass(kObstacleVelocityCutoff);
     for (const std::string& name : avoidance.rod)
       rod_rows.push_back(controller->constraint(name));
+    if (!avoidance.held_rod.empty()) {
+      held_axis = controller->input_vector(AvoidanceInputs::held_axis);
+      controller->set_input(held_axis, expr::Vector3::UnitZ());
+      for (const std::string& name : avoidance.held_rod) {
+        held_rod_rows.push_back(controller->constraint(name));
+        controller->set_constraint_active(held_rod_rows.back(), false);
+      }
+    }
   }
   reach_group = controller->group("reach");
   if (params.reaching.weight_axis_rotation > 0.0) axis_group = controller->group("reach.axis");
@@ -624,6 +635,8 @@ void HandoverSkill::Impl::activate(int group) noexcept {
   }
   controller->set_group_active(pass_group, group == pass_group);
   controller->set_group_active(retract_group, group == retract_group);
+  for (const int c : held_rod_rows)
+    controller->set_constraint_active(c, group == retract_group && state == State::retracting_full);
 }
 
 void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept {
@@ -1415,6 +1428,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         // upright (the demo's give: 38.9 N).
         const int last = static_cast<int>(in.q.size()) - 1;
         const expr::Vector3 axis_in_tool = tool.R.transpose() * in.object.pose.R.col(2);
+        if (!held_rod_rows.empty()) controller->set_input(held_axis, axis_in_tool);
         const double upright = (retract_rotation * axis_in_tool).z();
         const double turned_upright = (retract_turned_rotation * axis_in_tool).z();
         retract_is_turned = has_retract_turned &&
@@ -1507,6 +1521,9 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         activate(retract_group);
       } else if (t - phase_start > params.passing_timeout) {
         enter(State::retracting_full, Reason::timeout, t);  // keep it; the person did not take it
+        if (!held_rod_rows.empty()) {
+          controller->set_input(held_axis, tool.R.transpose() * in.object.pose.R.col(2));
+        }
         plan_joint(t, in.q, params.retract_configuration);
         activate(retract_group);
       }

@@ -343,6 +343,22 @@ TEST(Physics, AGraspIsJudgedOnceTheFingersHaveSettledOnTheRod) {
   EXPECT_EQ(summary.failed_grasps, 0u);
 }
 
+// workspace-0006: carried away, the rod's held end (22 cm below the grasp) struck the table
+// (36 N), which the skill took for the person holding on: it stopped the retraction and held the
+// free rod until the passing timeout opened the hand, and the rod fell. The held rod's ends are
+// kept above the table while the robot carries it; kept to the grasp point alone (held_below =
+// held_above = 0), the rod strikes the table and falls as before.
+TEST(Physics, TheHeldRodIsCarriedClearOfTheTable) {
+  const TrialSummary with = rerun_workspace("workspace-0006");
+  EXPECT_TRUE(with.success) << with.failure.value_or("");
+  handover::Parameters point;
+  point.avoidance.held_below = 0.0;
+  point.avoidance.held_above = 0.0;
+  const TrialSummary without = rerun_workspace("workspace-0006", PhysicsParams{}, point);
+  EXPECT_EQ(without.outcome.kind, FailureKind::dropped)
+      << "(the grasp point alone): " << without.failure.value_or("success");
+}
+
 // workspace-0173: the person holds the rod's lower end 5 cm below the table's plane (where the
 // rod does not touch the table). The table's contact with the rod came back when the robot's hand
 // closed on it: the rod, inside the table, was shot out along its axis at 4 m/s and the trial

@@ -22,6 +22,9 @@
 //                                 palm must touch it), from the tracked rod pose
 //   avoid.<link>.table.a, .b      every robot capsule from link 3 on, the fingers' too, against
 //                                 the table's top plane: each end of its segment kept above it
+//   avoid.held_rod.table.a, .b    the rod the robot carries alone: its two ends (held_below and
+//                                 held_above along its axis from the grasp) above the table,
+//                                 switched on by the skill while it retracts with the rod
 //   self.<link>.<link>            the self-collision pairs that a reach can bring together
 // The capsules of the robot description's `fingers` (enclosing the fingers) get no person or rod
 // rows, only the table's: see docs/handover.md, "Collision avoidance", for what keeping them from
@@ -98,6 +101,14 @@ struct AvoidanceParameters {
   /// The table's top plane z = table_height in {w} [m] (the simulated trials give the world's).
   double table_height = 0.0;
   double table_safe_distance = 0.01;  ///< the distance kept above the table's top [m]
+  /// The rod the robot holds alone (retracting with it) keeps its two ends above the table as the
+  /// links do (rows "avoid.held_rod.table.a/.b", switched on by the skill while it carries the
+  /// rod): the ends lie held_below below the grasp along the rod's axis (towards its held end)
+  /// and held_above above it [m]. The campaigns' rods reach up to 22 cm below the grasp: carried
+  /// away, `workspace-0006`'s struck the table in the physics world (36 N), which the skill took
+  /// for the person holding on (docs/handover.md, "The held rod and the table").
+  double held_below = 0.25;
+  double held_above = 0.20;  ///< [m]: see held_below
 
   /// Throws baton::Error naming the key (`source` the file) for an out-of-range value.
   void validate(const std::string& source) const;
@@ -121,6 +132,9 @@ struct AvoidanceInputs {
   static constexpr const char* rod_a = "avoid.rod.a";                     ///< rod axis, one end
   static constexpr const char* rod_b = "avoid.rod.b";                     ///< rod axis, other end
   static constexpr const char* t0 = "avoid.t0";                           ///< the points' time [s]
+  /// The held rod's axis in {tf} (vector, unit; the held end towards −axis): the rows
+  /// "avoid.held_rod.table.*".
+  static constexpr const char* held_axis = "avoid.held_rod.axis";
   /// The velocity input of point `point` (one of the names above).
   static std::string velocity(const char* point) { return std::string(point) + ".velocity"; }
 };
@@ -134,6 +148,7 @@ struct AvoidanceConstraints {
   std::vector<std::string> rod;               ///< robot links but the hand vs the rod
   std::vector<std::string> self;              ///< the self-collision pairs
   std::vector<std::string> table;             ///< robot capsules' ends vs the table's top
+  std::vector<std::string> held_rod;          ///< the held rod's ends vs the table's top
 };
 
 /// Adds the avoidance rows for the robot of `spec` (its collision capsules) to `spec`, always
