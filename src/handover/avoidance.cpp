@@ -27,17 +27,11 @@ expr::ScalarExpr lower_bound(const CapsuleExpr& c, const expr::VectorExpr& a,
 }
 
 void in_range(const std::string& source, const char* key, double v, double lo, double hi,
-              const char* unit) {
-  if (std::isfinite(v) && v > lo && v <= hi) return;
-  throw Error(source + ": 'avoidance." + key + "' must be in (" + std::to_string(lo) + ", " +
-              std::to_string(hi) + "] " + unit + " (got " + std::to_string(v) + ")");
-}
-
-void in_closed_range(const std::string& source, const char* key, double v, double lo, double hi,
-                     const char* unit) {
-  if (std::isfinite(v) && v >= lo && v <= hi) return;
-  throw Error(source + ": 'avoidance." + key + "' must be in [" + std::to_string(lo) + ", " +
-              std::to_string(hi) + "] " + unit + " (got " + std::to_string(v) + ")");
+              const char* unit, bool lower_included = false) {
+  if (std::isfinite(v) && (v > lo || (lower_included && v == lo)) && v <= hi) return;
+  throw Error(source + ": 'avoidance." + key + "' must be in " + (lower_included ? "[" : "(") +
+              std::to_string(lo) + ", " + std::to_string(hi) + "] " + unit + " (got " +
+              std::to_string(v) + ")");
 }
 
 void add_pair(task::TaskSpec& spec, const std::string& name, const CapsuleExpr& robot,
@@ -77,8 +71,8 @@ void AvoidanceParameters::validate(const std::string& source) const {
   in_range(source, "grip_near", grip_near, 0.0, 1.0, "m");
   in_range(source, "grip_far", grip_far, grip_near, 1.0, "m");
   in_range(source, "rod_top", rod_top, 0.0, 2.0, "m");
-  in_closed_range(source, "held_below", held_below, 0.0, 2.0, "m");
-  in_closed_range(source, "held_above", held_above, 0.0, 2.0, "m");
+  in_range(source, "held_below", held_below, 0.0, 2.0, "m", true);
+  in_range(source, "held_above", held_above, 0.0, 2.0, "m", true);
   in_range(source, "rod_radius", rod_radius, 0.0, 0.5, "m");
   if (!std::isfinite(table_height) || table_height < -2.0 || table_height > 2.0) {
     throw Error(source + ": 'avoidance.table_height' must be in [-2, 2] m (got " +

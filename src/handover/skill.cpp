@@ -197,6 +197,7 @@ class HandoverSkill::Impl {
   std::vector<int> person_upper_arm_rows, person_torso_rows;         // constraint indices
   std::vector<int> person_distance_rows;  // the rows of person_hand_rows and person_forearm_rows
   bool person_hand_on = true, person_forearm_on = true, rod_on = true;
+  bool held_rod_on = true;
   bool person_upper_arm_on = true, person_torso_on = true;
 
   // Perception.
@@ -431,10 +432,9 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
     if (!avoidance.held_rod.empty()) {
       held_axis = controller->input_vector(AvoidanceInputs::held_axis);
       controller->set_input(held_axis, expr::Vector3::UnitZ());
-      for (const std::string& name : avoidance.held_rod) {
+      for (const std::string& name : avoidance.held_rod)
         held_rod_rows.push_back(controller->constraint(name));
-        controller->set_constraint_active(held_rod_rows.back(), false);
-      }
+      switch_rows(held_rod_rows, false, held_rod_on);
     }
   }
   reach_group = controller->group("reach");
@@ -635,8 +635,8 @@ void HandoverSkill::Impl::activate(int group) noexcept {
   }
   controller->set_group_active(pass_group, group == pass_group);
   controller->set_group_active(retract_group, group == retract_group);
-  for (const int c : held_rod_rows)
-    controller->set_constraint_active(c, group == retract_group && state == State::retracting_full);
+  switch_rows(held_rod_rows, group == retract_group && state == State::retracting_full,
+              held_rod_on);
 }
 
 void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, double t) noexcept {
