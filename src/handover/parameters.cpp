@@ -231,6 +231,7 @@ void Parameters::validate(std::string_view source) const {
            push_force, "N (and at most thresholds.push)");
   in_range(source, "thresholds.push_time", push_time, 0.0, true, 5.0, "s");
   in_range(source, "thresholds.press_time", press_time, 0.0, true, 5.0, "s");
+  in_range(source, "thresholds.press_beside_time", press_beside_time, 0.0, true, 5.0, "s");
   for (int i = 0; i < 3; ++i) {
     in_range(source, "workspace.center", workspace.center[i], -10.0, true, 10.0, "m");
     in_range(source, "wrench.hand_com", hand_com[i], -1.0, true, 1.0, "m");
@@ -461,7 +462,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"push", d(p.push_force)},
         {"push_time", d(p.push_time)},
         {"finger_push", d(p.finger_push_force)},
-        {"press_time", d(p.press_time)}}},
+        {"press_time", d(p.press_time)},
+        {"press_beside_time", d(p.press_beside_time)}}},
       {"avoidance",
        {{"enabled", flag(p.avoidance.enabled)},
         {"safe_distance", d(p.avoidance.safe_distance)},

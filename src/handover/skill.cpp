@@ -212,7 +212,8 @@ class HandoverSkill::Impl {
   double hand_switched_at = -1.0;  // when the anticipated grasp last changed the command [s]
   LoadMonitor load_monitor;
   DropDetector drop_detector;
-  Sustained entering, leaving, withdrawn, steady, missed, pushing, pressing, stalled, hand_gone;
+  Sustained entering, leaving, withdrawn, steady, missed, pushing, pressing, pressing_beside,
+      stalled, hand_gone;
 
   // State.
   State state = State::idle;
@@ -668,6 +669,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   withdrawn.reset();
   pushing.reset();
   pressing.reset();
+  pressing_beside.reset();
   arm_primed = rod_primed = body_primed = false;
   arm_remembered = body_remembered = false;
   t_previous = t;
@@ -1081,6 +1083,7 @@ void HandoverSkill::Impl::go_idle(Reason reason, double t,
   entering.reset();
   pushing.reset();
   pressing.reset();
+  pressing_beside.reset();
   stalled.reset();
   reach_search = grasp_slide = grasp_shift = 0.0;
   seen_outside = false;
@@ -1300,16 +1303,20 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       const bool touching = contact_norm > params.contact_threshold && tracked;
       const bool pressed = pressing.update(touching && off_centre <= params.grasp.capture_distance,
                                            t, params.press_time);
+      const bool pressed_beside = pressing_beside.update(
+          touching && off_centre > params.grasp.capture_distance, t, params.press_beside_time);
       if (touching && (off_centre <= params.contact_distance || pressed)) {
         start_passing(tool, Reason::contact, t);
       } else if (pushing.update(
                      contact_norm > (finger_at_rod && off_centre > params.grasp.capture_distance
                                          ? params.finger_push_force
                                          : params.push_force),
-                     t, params.push_time)) {
-        // Pushing the object where the palm cannot take it: back away along the approach
-        // direction (the passing admittance yields to the push meanwhile), then reach again
-        // from idle (the object is still offered).
+                     t, params.push_time) ||
+                 pressed_beside) {
+        // Pushing the object where the palm cannot take it, or pressing it beside the palm's
+        // centre for press_beside_time: back away along the approach direction (the passing
+        // admittance yields to the push meanwhile), then reach again from idle (the object is
+        // still offered).
         enter(State::retracting_empty, Reason::pushed, t);
         output.hand = HandCommand::open;  // a hand closing ahead of the contact would catch it
         start_back_off(tool, t);

@@ -492,7 +492,9 @@ TEST(Campaign, OffersBehindTheBackOfTheHandAndCloseToTheBaseAreTakenWithoutTouch
   const auto without_choice = [](baton::handover::Parameters& q) {
     q.grasp_choice.enabled = false;
   };
-  expect_fixed_by(without_choice, {621u}, true, "timeout: still reaching");
+  // Without the choice the reach stalls beside the rod (since 2026-12-18 its press beside the
+  // palm backs it off, and the trial ends still passing instead of still reaching).
+  expect_fixed_by(without_choice, {621u}, true, "timeout: still");
   CampaignOptions options = receiving_options();
   const Protocol p = workspace_protocol(1000, 1);
   const TrialSummary s = rerun_trial(panda(), p, 907, options, nullptr);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -315,17 +316,26 @@ TEST(Physics, TheGraspSlidesUpTheRodUntilTheFingersClearThePersonsHand) {
   }
 }
 
+// A hand that squeezes with 10 N per finger, the physics world's until 2026-12-18 (half the
+// Franka driver's grasp force).
+PhysicsParams weak_grip() {
+  PhysicsParams p;
+  p.finger_force = 10.0;
+  return p;
+}
+
 // workspace-0051 and -0081: heavy rods (0.99 and 0.68 kg) the shorter turn of joint 7 retracted
 // upside down. Hung from the fingers' contact line, they pivoted out under their weight's moment
-// and fell (`dropped` at 6.7 and 9.5 s). The retraction now ends with the rod upright; with
-// retracting.upright off, the shorter turn drops them as before.
+// and fell (`dropped` at 6.7 and 9.5 s) from a hand squeezing with 10 N. The retraction now ends
+// with the rod upright; with retracting.upright off, the shorter turn drops them from that hand
+// as before (the driver's 20 N grip holds them either way).
 TEST(Physics, AHeavyRodIsRetractedUprightAndStaysInTheFingers) {
   handover::Parameters shorter;
   shorter.retract_upright = false;
   for (const char* label : {"workspace-0051", "workspace-0081"}) {
-    const TrialSummary with = rerun_workspace(label);
+    const TrialSummary with = rerun_workspace(label, weak_grip());
     EXPECT_TRUE(with.success) << label << ": " << with.failure.value_or("");
-    const TrialSummary without = rerun_workspace(label, PhysicsParams{}, shorter);
+    const TrialSummary without = rerun_workspace(label, weak_grip(), shorter);
     EXPECT_EQ(without.outcome.kind, FailureKind::dropped)
         << label << " (the shorter turn): " << without.failure.value_or("success");
   }
@@ -343,20 +353,53 @@ TEST(Physics, AGraspIsJudgedOnceTheFingersHaveSettledOnTheRod) {
   EXPECT_EQ(summary.failed_grasps, 0u);
 }
 
-// workspace-0006: carried away, the rod's held end (22 cm below the grasp) struck the table
-// (36 N), which the skill took for the person holding on: it stopped the retraction and held the
-// free rod until the passing timeout opened the hand, and the rod fell. The held rod's ends are
-// kept above the table while the robot carries it; kept to the grasp point alone (held_below =
-// held_above = 0), the rod strikes the table and falls as before.
+// workspace-0006, in a hand squeezing with 10 N: carried away, the rod's held end (22 cm below
+// the grasp) struck the table (36 N), which the skill took for the person holding on: it stopped
+// the retraction and held the free rod until the passing timeout opened the hand, and the rod
+// fell. The held rod's ends are kept above the table while the robot carries it; kept to the
+// grasp point alone (held_below = held_above = 0), the rod strikes the table and falls as before.
+// (With the driver's 20 N grip the rod strikes the table 40 ms into the retraction, before the
+// rows have lifted it, and the firmer grip passes the strike to the wrench: docs/physics.md.)
 TEST(Physics, TheHeldRodIsCarriedClearOfTheTable) {
-  const TrialSummary with = rerun_workspace("workspace-0006");
+  const TrialSummary with = rerun_workspace("workspace-0006", weak_grip());
   EXPECT_TRUE(with.success) << with.failure.value_or("");
   handover::Parameters point;
   point.avoidance.held_below = 0.0;
   point.avoidance.held_above = 0.0;
-  const TrialSummary without = rerun_workspace("workspace-0006", PhysicsParams{}, point);
+  const TrialSummary without = rerun_workspace("workspace-0006", weak_grip(), point);
   EXPECT_EQ(without.outcome.kind, FailureKind::dropped)
       << "(the grasp point alone): " << without.failure.value_or("success");
+}
+
+// workspace-0017 and -0025: heavy rods (0.79 and 0.92 kg) slid out of a hand squeezing with 10 N
+// as it retracted (the palm carried their weight along the axis by friction; the retraction drew
+// them to the hand's open front). The hand squeezes with the Franka driver's grasp force, 20 N per
+// finger, and holds them.
+TEST(Physics, HeavyRodsStayInTheHandAtTheDriversGraspForce) {
+  for (const char* label : {"workspace-0017", "workspace-0025"}) {
+    const TrialSummary with = rerun_workspace(label);
+    EXPECT_TRUE(with.success) << label << ": " << with.failure.value_or("");
+    const TrialSummary weak = rerun_workspace(label, weak_grip());
+    EXPECT_EQ(weak.outcome.kind, FailureKind::dropped)
+        << label << " (10 N): " << weak.failure.value_or("success");
+  }
+}
+
+// workspace-0077: the palm pressed a rod 2.3–4 cm beside its centre at 1–4 N, below the push
+// force, for 0.75 s, and moved the person's hand 2.1 cm before the hand closed; the closing then
+// dragged it past the world's 2 cm (`pulled from the person`, with the 20 N grip). A press beside
+// the palm's centre held for thresholds.press_beside_time backs off as a push does.
+TEST(Physics, APalmPressingTheRodBesideItsCentreBacksOff) {
+  const TrialSummary with = rerun_workspace("workspace-0077");
+  EXPECT_TRUE(with.success) << with.failure.value_or("");
+  EXPECT_GE(std::count_if(with.transitions.begin(), with.transitions.end(),
+                          [](const auto& t) { return t.reason == handover::Reason::pushed; }),
+            1);
+  handover::Parameters pressing;
+  pressing.press_beside_time = 5.0;
+  const TrialSummary without = rerun_workspace("workspace-0077", PhysicsParams{}, pressing);
+  EXPECT_EQ(without.outcome.kind, FailureKind::pulled_from_person)
+      << "(pressing on): " << without.failure.value_or("success");
 }
 
 // workspace-0173: the person holds the rod's lower end 5 cm below the table's plane (where the

@@ -256,6 +256,15 @@ struct Parameters {
   /// hand closes (passing starts, reason `contact`) instead of pressing the person's hand away
   /// (in the physics world 1.4 s at 3–7 N moved a person's hand 4 cm) [s].
   double press_time = 0.2;
+  /// A contact force above contact_threshold while reaching, sustained for `press_beside_time`,
+  /// with the tracked object beyond the capture radius, is the palm pressing the rod beside its
+  /// centre, and the person's hand with it, below push_force: the reach backs off as for a push
+  /// (reason `pushed`). In the physics world with the Franka driver's 20 N grasp force the palm of
+  /// `workspace-0077` pressed a rod 2.3–4 cm beside its centre at 1–4 N for 0.75 s, moving the
+  /// person's hand 2.1 cm before it closed (`pulled from the person`) [s]. 0.3 s, not 0.2: at
+  /// 0.2 s `workspace-0011`'s reach backed off, re-reached and closed on a rod 2.5 cm from the
+  /// grasp centre as tracked, which the missed-grasp check opened on, pulling.
+  double press_beside_time = 0.3;
   /// The hand closed in passing(receive) with the tracked object (2 Hz low-passed) farther than
   /// this from the grasp centre for `withdraw_time` has missed it (the soft hand captures a rod
   /// within 2 cm): it opens and reaches again [m]. 2.5 cm, not 3: rods pushed out by the closing

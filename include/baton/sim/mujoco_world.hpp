@@ -38,10 +38,14 @@ struct PhysicsParams {
   /// command a "recommended" one its trajectory processing fulfils), not a clamp inside its joint
   /// controller: a clamp there lags the stiff loop until it oscillates up (docs/physics.md).
   double torque_rate_limit = std::numeric_limits<double>::infinity();
-  double joint_damping = 0.5;      ///< viscous joint damping in the model [N·m·s/rad]
-  double joint_friction = 0.2;     ///< Coulomb joint friction (frictionloss) [N·m]
-  double joint_armature = 0.05;    ///< reflected rotor inertia [kg·m²]
-  double finger_force = 10.0;      ///< each finger's squeeze on the rod in the closed hand [N]
+  double joint_damping = 0.5;    ///< viscous joint damping in the model [N·m·s/rad]
+  double joint_friction = 0.2;   ///< Coulomb joint friction (frictionloss) [N·m]
+  double joint_armature = 0.05;  ///< reflected rotor inertia [kg·m²]
+  /// Each finger's squeeze on the rod in the closed hand [N]: the grasp force the Franka driver
+  /// commands (gripper.grasp(…, 20 N, …), src/robot/franka_driver.cpp). 10 N until 2026-12-18,
+  /// half of it: heavy rods slid out of the hand as it retracted (docs/physics.md, "Known
+  /// failures").
+  double finger_force = 20.0;
   double friction = 1.0;           ///< sliding friction coefficient of every contact
   double wrist_stiffness = 3.0;    ///< the person's rotational grip stiffness [N·m/rad]
   double arm_damping_ratio = 0.7;  ///< the person's arm spring-damper, damping ratio
