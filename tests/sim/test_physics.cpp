@@ -328,7 +328,7 @@ PhysicsParams weak_grip() {
 // upside down. Hung from the fingers' contact line, they pivoted out under their weight's moment
 // and fell (`dropped` at 6.7 and 9.5 s) from a hand squeezing with 10 N. The retraction now ends
 // with the rod upright; with retracting.upright off, the shorter turn drops them from that hand
-// as before (the driver's 20 N grip holds them either way).
+// as before (with the driver's 20 N grip it still drops -0051, and -0081 stays in the hand).
 TEST(Physics, AHeavyRodIsRetractedUprightAndStaysInTheFingers) {
   handover::Parameters shorter;
   shorter.retract_upright = false;
