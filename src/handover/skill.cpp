@@ -334,6 +334,7 @@ class HandoverSkill::Impl {
                         const expr::Frame& aim, bool tracked) noexcept;
   // Switches the constraints `rows` on or off when `on` differs from `current` (updated).
   void switch_rows(const std::vector<int>& rows, bool on, bool& current) noexcept;
+  void set_held_axis(const expr::Vector3& axis_in_tool) noexcept;
   void free_wrench(const expr::Frame& tool, double mass_held, expr::Vector3& force,
                    expr::Vector3& moment) const noexcept;
   void tare(const expr::Frame& tool, double mass_held, const expr::Vector3& force,
@@ -626,6 +627,12 @@ void HandoverSkill::Impl::switch_rows(const std::vector<int>& rows, bool on,
   for (const int c : rows)
     controller->set_constraint_active(c, on);
   current = on;
+}
+
+// The rod's axis in {tf} as the robot starts to carry it alone (the rows avoid.held_rod.table.*
+// keep its ends above the table while it retracts with it).
+void HandoverSkill::Impl::set_held_axis(const expr::Vector3& axis_in_tool) noexcept {
+  if (!held_rod_rows.empty()) controller->set_input(held_axis, axis_in_tool);
 }
 
 void HandoverSkill::Impl::activate(int group) noexcept {
@@ -1435,7 +1442,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         // upright (the demo's give: 38.9 N).
         const int last = static_cast<int>(in.q.size()) - 1;
         const expr::Vector3 axis_in_tool = tool.R.transpose() * in.object.pose.R.col(2);
-        if (!held_rod_rows.empty()) controller->set_input(held_axis, axis_in_tool);
+        set_held_axis(axis_in_tool);
         const double upright = (retract_rotation * axis_in_tool).z();
         const double turned_upright = (retract_turned_rotation * axis_in_tool).z();
         retract_is_turned = has_retract_turned &&
@@ -1528,9 +1535,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         activate(retract_group);
       } else if (t - phase_start > params.passing_timeout) {
         enter(State::retracting_full, Reason::timeout, t);  // keep it; the person did not take it
-        if (!held_rod_rows.empty()) {
-          controller->set_input(held_axis, tool.R.transpose() * in.object.pose.R.col(2));
-        }
+        set_held_axis(tool.R.transpose() * in.object.pose.R.col(2));
         plan_joint(t, in.q, params.retract_configuration);
         activate(retract_group);
       }
