@@ -215,10 +215,12 @@ void bind_handover(py::module_& m) {
       .value("open", handover::HandState::open)
       .value("closing", handover::HandState::closing)
       .value("closed", handover::HandState::closed)
-      .value("opening", handover::HandState::opening);
+      .value("opening", handover::HandState::opening)
+      .value("stopped", handover::HandState::stopped);
   py::enum_<handover::HandCommand>(m, "HandCommand")
       .value("open", handover::HandCommand::open)
-      .value("close", handover::HandCommand::close);
+      .value("close", handover::HandCommand::close)
+      .value("hold", handover::HandCommand::hold);
   py::class_<handover::Transition>(m, "Transition")
       .def_readonly("t", &handover::Transition::t)
       .def_readonly("from_state", &handover::Transition::from)

@@ -174,6 +174,7 @@ void bind_sim(py::module_& m) {
       .def_readonly("speed_at_contact_mps", &TrialSummary::speed_at_contact_mps)
       .def_readonly("both_hold_time_s", &TrialSummary::both_hold_time_s)
       .def_readonly("failed_grasps", &TrialSummary::failed_grasps)
+      .def_readonly("hand_command_changes", &TrialSummary::hand_command_changes)
       .def("to_json", &sim::summary_json, "summary.json's text (without its final newline).")
       .def(
           "to_dict", [](const TrialSummary& s) { return json_loads(sim::summary_json(s)); },
@@ -307,6 +308,7 @@ void bind_sim(py::module_& m) {
       .def_readonly("both_hold_time_s", &sim::TrialRow::both_hold_time_s)
       .def_readonly("violations", &sim::TrialRow::violations)
       .def_readonly("failed_grasps", &sim::TrialRow::failed_grasps)
+      .def_readonly("hand_command_changes", &sim::TrialRow::hand_command_changes)
       .def_readonly("collisions", &sim::TrialRow::collisions)
       .def("__eq__", [](const sim::TrialRow& a, const sim::TrialRow& b) { return a == b; });
 

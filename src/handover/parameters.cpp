@@ -134,6 +134,7 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "grasp.finger_half_length", grasp.finger_half_length, 0.0, true, 0.2, "m");
   in_range(source, "grasp.finger_ahead", grasp.finger_ahead, -0.2, true, 0.2, "m");
   in_range(source, "grasp.entry_clearance", grasp.entry_clearance, 0.0, true, 0.1, "m");
+  in_range(source, "grasp.hold_band", grasp.hold_band, 0.0, true, 1.0, "(closure 0 … 1)");
   in_range(source, "reaching.lost_timeout", object_lost_timeout, 0.0, false, 60.0, "s");
   in_range(source, "reaching.lost_near_distance", object_lost_near_distance, 0.0, true, 2.0, "m");
   in_range(source, "reaching.lost_near_timeout", object_lost_near_timeout, 0.0, false, 60.0, "s");
@@ -369,7 +370,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"finger_radius", d(p.grasp.finger_radius)},
         {"finger_half_length", d(p.grasp.finger_half_length)},
         {"finger_ahead", d(p.grasp.finger_ahead)},
-        {"entry_clearance", d(p.grasp.entry_clearance)}}},
+        {"entry_clearance", d(p.grasp.entry_clearance)},
+        {"hold_band", d(p.grasp.hold_band)}}},
       {"passing",
        {{"gain_translation", d(p.passing.gain_translation)},
         {"gain_rotation", d(p.passing.gain_rotation)},

@@ -43,12 +43,22 @@ std::string_view to_string(HandState state) noexcept {
       return "closed";
     case HandState::opening:
       return "opening";
+    case HandState::stopped:
+      return "stopped";
   }
   return "?";
 }
 
 std::string_view to_string(HandCommand command) noexcept {
-  return command == HandCommand::close ? "close" : "open";
+  switch (command) {
+    case HandCommand::open:
+      return "open";
+    case HandCommand::close:
+      return "close";
+    case HandCommand::hold:
+      return "hold";
+  }
+  return "?";
 }
 
 std::string_view to_string(Reason reason) noexcept {
@@ -1117,7 +1127,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
     closure = 0.0;
   } else if (in.hand == HandState::closed) {
     closure = 1.0;
-  } else if (dt > 0.0) {
+  } else if (dt > 0.0 && output.hand != HandCommand::hold) {
     const double rate = (output.hand == HandCommand::close ? dt : -dt) / params.grasp.closing_time;
     closure = std::clamp(closure + rate, 0.0, 1.0);
   }
@@ -1282,25 +1292,33 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       }
       // The grasp zone's distance: to the tracked rod's axis (GraspParameters::axial_tolerance).
       const double off_centre = grasp_offset(tool.p, grasp_at.p, aim.R.col(2));
-      // Anticipating the contact, the hand pre-shapes (GraspParameters): it closes so that it
-      // reaches its entry closure as the palm arrives, opens again while it would get there
-      // early (never reversing within after_contact of its last change), opens at once when it is
-      // beyond the entry closure (the rod drawn across the palm), and closes on the object once
-      // it is within contact_distance (or on the contact force: start_passing).
+      // Anticipating the contact, the hand pre-shapes (GraspParameters): it starts closing when
+      // it would reach its entry closure as the palm arrives, goes on to it and holds there (a
+      // held hand closes on only once the entry closure is hold_band beyond it, and never within
+      // after_contact of its last change), opens back to the entry closure when it is more than
+      // hold_band beyond it (the rod drawn across the palm), and closes on the object once it is
+      // within contact_distance (or on the contact force: start_passing). It never opens to wait:
+      // the fingers close and stop, as a Panda's gripper can (hold: Gripper::stop()).
       if (params.grasp.anticipate && tracked && in.hand != HandState::closed) {
         const GraspParameters& g = params.grasp;
         const double entry =
             g.entry_closure(params.avoidance.rod_radius, tool.R.col(1).dot(aim.p - tool.p));
         const double needed = (entry - closure) * g.closing_time;
+        const bool opening_back = output.hand == HandCommand::open && closure > 0.0;
         HandCommand command = output.hand;
         if (off_centre <= params.contact_distance) {
           command = HandCommand::close;
-        } else if (closure >= entry) {
+        } else if (closure > entry + (opening_back ? 0.0 : g.hold_band)) {
           command = HandCommand::open;
-        } else if (t - hand_switched_at >= g.after_contact) {
+        } else if (closure >= entry || opening_back) {
+          command = closure > 0.0 ? HandCommand::hold : HandCommand::open;
+        } else if (output.hand != HandCommand::close && t - hand_switched_at >= g.after_contact &&
+                   !(output.hand == HandCommand::hold && entry - closure < g.hold_band)) {
+          // Started on time, the closing goes on to the entry closure (it stops there, above);
+          // early, an open hand stays open and a held one stays where it is.
           command = needed >= time_to_contact(grasp_at, tool.p, needed + g.after_contact)
                         ? HandCommand::close
-                        : HandCommand::open;
+                        : (closure > 0.0 ? HandCommand::hold : HandCommand::open);
         }
         if (command != output.hand) {
           output.hand = command;

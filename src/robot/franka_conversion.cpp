@@ -19,9 +19,18 @@ void to_robot_state(const StateFields& in, handover::RobotState& state) noexcept
 
 handover::HandState hand_state(const GripperFields& g) noexcept {
   using handover::HandState;
-  if (g.busy) return g.commanded_close ? HandState::closing : HandState::opening;
-  if (g.commanded_close) return HandState::closed;  // grasped, or closed on nothing
-  return HandState::open;
+  switch (g.commanded) {
+    case handover::HandCommand::close:
+      // Closed: grasped, or closed on nothing.
+      return g.busy ? HandState::closing : HandState::closed;
+    case handover::HandCommand::open:
+      return g.busy ? HandState::opening : HandState::open;
+    case handover::HandCommand::hold:
+      if (g.is_grasped) return HandState::closed;
+      if (!g.busy && g.max_width > 0.0 && g.width >= g.max_width) return HandState::open;
+      return HandState::stopped;
+  }
+  return HandState::stopped;
 }
 
 double hand_closure(const GripperFields& g) noexcept {

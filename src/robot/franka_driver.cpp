@@ -39,10 +39,17 @@ class FrankaDriver::Impl {
   std::atomic<std::uint64_t> published{0};
   std::uint64_t consumed = 0;
   std::atomic<bool> failed{false}, running{false};
-  std::atomic<bool> hand_close{false}, hand_busy{false}, hand_grasped{false};
+  // The skill's hand command (write()), the one the hand thread runs or ran (running), and the
+  // gripper's state it read after it.
+  std::atomic<handover::HandCommand> hand_command{handover::HandCommand::open},
+      hand_running{handover::HandCommand::open};
+  std::atomic<bool> hand_busy{false}, hand_grasped{false};
+  std::atomic<std::uint64_t> hand_action{0};  // +1 per move or grasp started
   std::atomic<double> hand_width{0.0}, hand_max_width{0.08};
   std::atomic<const char*> error{""};
-  std::thread control, hand;
+  // hand runs the gripper's blocking moves and grasps; hand_stop stops a running one when the
+  // command changed under it (a hold: the pre-shape stops where it is; or the reverse).
+  std::thread control, hand, hand_stop;
 };
 
 FrankaDriver::FrankaDriver(const std::string& robot_ip) {
@@ -91,26 +98,52 @@ void FrankaDriver::start(RobotState& state) {
     m.running = false;
   });
   m.hand = std::thread([&m] {
-    bool done_close = false;
+    using handover::HandCommand;
+    HandCommand done = HandCommand::open;
     while (m.running) {
-      const bool want = m.hand_close.load();
-      if (want != done_close) {
-        m.hand_busy = true;
-        try {
-          if (want) {
-            m.gripper.grasp(0.0, 0.1, 20.0, 0.08, 0.08);
-          } else {
-            m.gripper.move(m.hand_max_width.load(), 0.1);
+      const HandCommand want = m.hand_command.load();
+      if (want != done) {
+        m.hand_running = want;
+        if (want != HandCommand::hold) {
+          m.hand_action.fetch_add(1);
+          m.hand_busy = true;
+          try {
+            // Each returns when it finishes, or early when hand_stop stops it.
+            if (want == HandCommand::close) {
+              m.gripper.grasp(0.0, 0.1, 20.0, 0.08, 0.08);
+            } else {
+              m.gripper.move(m.hand_max_width.load(), 0.1);
+            }
+          } catch (const ::franka::Exception&) {
+            // The grasp found nothing within epsilon (closed on nothing), or it was stopped.
           }
+        }
+        try {
           const ::franka::GripperState g = m.gripper.readOnce();
           m.hand_width = g.width;
           m.hand_max_width = g.max_width;
           m.hand_grasped = g.is_grasped;
         } catch (const ::franka::Exception&) {
-          // The grasp found nothing within epsilon: the hand is closed on nothing.
+          // The last state read stays.
         }
-        done_close = want;
+        done = want;
         m.hand_busy = false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  m.hand_stop = std::thread([&m] {
+    std::uint64_t stopped = 0;  // the move or grasp last stopped (hand_action)
+    while (m.running) {
+      const std::uint64_t action = m.hand_action.load();
+      if (m.hand_busy.load() && action != stopped &&
+          m.hand_command.load() != m.hand_running.load()) {
+        try {
+          m.gripper.stop();
+        } catch (const ::franka::Exception&) {
+          // Nothing was running any more.
+        }
+        stopped = action;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
@@ -142,7 +175,7 @@ DriverStatus FrankaDriver::read(RobotState& state) noexcept {
   m.answer = m.latest.cycle + 1;
   franka::to_robot_state(m.latest, state);
   franka::GripperFields g;
-  g.commanded_close = m.hand_close;
+  g.commanded = m.hand_running;
   g.busy = m.hand_busy;
   g.is_grasped = m.hand_grasped;
   g.width = m.hand_width;
@@ -158,7 +191,7 @@ DriverStatus FrankaDriver::write(const RobotCommand& command) noexcept {
   franka::CycleCommand c;
   c.cycle = m.answer;
   c.qdot = franka::joint_velocities(command);
-  m.hand_close = command.hand == handover::HandCommand::close;
+  m.hand_command = command.hand;
   return m.commands.push(c) ? DriverStatus::ok : DriverStatus::error;
 }
 
@@ -192,6 +225,7 @@ void FrankaDriver::stop() noexcept {
   if (m.control.joinable()) m.control.join();
   m.running = false;
   if (m.hand.joinable()) m.hand.join();
+  if (m.hand_stop.joinable()) m.hand_stop.join();
 }
 
 std::string_view FrankaDriver::error() const noexcept {

@@ -40,6 +40,8 @@ handover::HandState hand_state(std::uint8_t v) noexcept {
       return handover::HandState::closed;
     case 3:
       return handover::HandState::opening;
+    case 4:
+      return handover::HandState::stopped;
     default:
       return handover::HandState::open;
   }
@@ -210,7 +212,7 @@ DriverStatus UdpDriver::write(const RobotCommand& command) noexcept {
   m.state_time = latest_.time;
   for (Eigen::Index i = 0; i < 7 && i < command.joint_velocity.size(); ++i)
     m.qdot[static_cast<std::size_t>(i)] = command.joint_velocity[i];
-  m.hand = command.hand == handover::HandCommand::close ? 1 : 0;
+  m.hand = static_cast<std::uint8_t>(command.hand);
   std::array<std::byte, udp::kCommandSize> buffer;
   const std::size_t n = udp::encode(m, buffer);
   if (!socket_.send(std::span<const std::byte>(buffer.data(), n))) {

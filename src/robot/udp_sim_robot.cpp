@@ -199,7 +199,9 @@ bool UdpSimRobot::apply_cycle(bool fresh) noexcept {
       qddot_[k] = (m.qdot[i] - qdot_[k]) / dt;
       qdot_[k] = m.qdot[i];
     }
-    hand_ = m.hand ? handover::HandCommand::close : handover::HandCommand::open;
+    if (m.hand <= static_cast<std::uint8_t>(handover::HandCommand::hold)) {
+      hand_ = static_cast<handover::HandCommand>(m.hand);
+    }
   } else if (applied_any_) {
     // A missed cycle: the motion goes on at constant acceleration (a Panda's FCI on a lost
     // command), the hand command is held.

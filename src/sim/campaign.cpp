@@ -96,6 +96,7 @@ const std::vector<std::string>& row_columns() {
                                                    "violations_jerk",
                                                    "violations_rejected",
                                                    "failed_grasps",
+                                                   "hand_command_changes",
                                                    "collisions",
                                                    "left_handed",
                                                    "hold_forever"};
@@ -201,7 +202,7 @@ bool operator==(const TrialRow& a, const TrialRow& b) noexcept {
          a.both_hold_time_s == b.both_hold_time_s && va.position == vb.position &&
          va.velocity == vb.velocity && va.acceleration == vb.acceleration && va.jerk == vb.jerk &&
          va.rejected == vb.rejected && a.failed_grasps == b.failed_grasps &&
-         a.collisions == b.collisions;
+         a.hand_command_changes == b.hand_command_changes && a.collisions == b.collisions;
 }
 
 Shard parse_shard(std::string_view text) {
@@ -304,6 +305,7 @@ TrialRow make_row(std::size_t index, const Offer& offer, const TrialSummary& s) 
   r.both_hold_time_s = ns(s.both_hold_time_s);
   r.violations = s.violations;
   r.failed_grasps = s.failed_grasps;
+  r.hand_command_changes = s.hand_command_changes;
   r.collisions = s.collisions.size();
   return r;
 }
@@ -401,7 +403,7 @@ CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows) 
   CampaignSummary s;
   s.info = info;
   s.trials = rows.size();
-  std::vector<double> handover, max_force, mean_force, approach, near, contact, both;
+  std::vector<double> handover, max_force, mean_force, approach, near, contact, both, hand;
   std::vector<double> reach, closing, holding, release, give;
   std::set<std::size_t> present;
   for (const TrialRow& r : rows) {
@@ -441,6 +443,7 @@ CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows) 
       }
       if (excluded(r.failure_kind)) ++s.excluded;
     }
+    hand.push_back(static_cast<double>(r.hand_command_changes));
     s.violations.position += r.violations.position;
     s.violations.velocity += r.violations.velocity;
     s.violations.acceleration += r.violations.acceleration;
@@ -464,6 +467,7 @@ CampaignSummary summarize(const CampaignInfo& info, std::vector<TrialRow> rows) 
   s.peak_approach_speed_mps = statistics(std::move(approach));
   s.peak_speed_near_hand_mps = statistics(std::move(near));
   s.speed_at_contact_mps = statistics(std::move(contact));
+  s.hand_command_changes = statistics(std::move(hand));
   s.reach_time_s = statistics(std::move(reach));
   s.closing_time_s = statistics(std::move(closing));
   s.holding_time_s = statistics(std::move(holding));
@@ -523,6 +527,7 @@ std::string rows_csv(std::vector<TrialRow> rows) {
         std::to_string(v.jerk),
         std::to_string(v.rejected),
         std::to_string(r.failed_grasps),
+        std::to_string(r.hand_command_changes),
         std::to_string(r.collisions),
         r.variation.left_handed ? "1" : "0",
         r.variation.hold_forever ? "1" : "0"};
@@ -643,6 +648,7 @@ std::vector<TrialRow> rows_from_csv(std::string_view csv, std::string_view sourc
     r.violations.jerk = integer();
     r.violations.rejected = integer();
     r.failed_grasps = integer();
+    r.hand_command_changes = integer();
     r.collisions = integer();
     r.variation.left_handed = flag();
     r.variation.hold_forever = flag();
@@ -719,6 +725,7 @@ std::string campaign_summary_json(const CampaignSummary& s, const Shard& shard) 
                        {"successes_over_near_hand", s.over_speed_near_hand},
                        {"successes_over_at_contact", s.over_speed_at_contact}};
   j["both_hold_time_s"] = stats_json(s.both_hold_time_s);
+  j["hand_command_changes"] = stats_json(s.hand_command_changes);
   j["violations"] = {
       {"position", s.violations.position},         {"velocity", s.violations.velocity},
       {"acceleration", s.violations.acceleration}, {"jerk", s.violations.jerk},

@@ -148,7 +148,7 @@ void Recorder::record(const Trial& trial, const char* events) noexcept {
   row.number(out.contact_force.norm(), 4);
   row.number(tr.contact_force, 4);
   row.text(to_string(m.hand));
-  row.text(out.hand == handover::HandCommand::close ? "close" : "open");
+  row.text(to_string(out.hand));
   row.number(m.hand_closure, 4);
   row.text(to_string(tr.holder));
   row.text(to_string(tr.human_phase));
@@ -253,6 +253,7 @@ std::string summary_json(const TrialSummary& s) {
   j["speed_at_contact_mps"] = round6(s.speed_at_contact_mps);
   j["both_hold_time_s"] = round6(s.both_hold_time_s);
   j["failed_grasps"] = s.failed_grasps;
+  j["hand_command_changes"] = s.hand_command_changes;
   return j.dump(2);
 }
 

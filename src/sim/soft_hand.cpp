@@ -5,6 +5,11 @@
 namespace baton::sim {
 
 bool SoftHand::step(HandCommand command, double dt) noexcept {
+  if (command == HandCommand::hold) {
+    // The actuator stopped: the fingers stay; a hand already open or closed stays so.
+    if (closure_ > 0.0 && closure_ < 1.0) state_ = HandState::stopped;
+    return false;
+  }
   if (command == HandCommand::close) {
     if (closure_ >= 1.0) {
       state_ = HandState::closed;

@@ -450,6 +450,8 @@ bool Trial::step(Recorder* recorder) {
 bool Trial::apply(const handover::RobotCommand& command, Recorder* recorder) {
   if (done_) return false;
   world_->step(command.joint_velocity, command.hand);
+  if (cycles_ > 0 && command.hand != last_hand_) ++hand_command_changes_;
+  last_hand_ = command.hand;
   ++cycles_;
   accumulate();
 
@@ -623,6 +625,7 @@ const TrialSummary& Trial::finish() {
   s.peak_speed_near_hand_mps = peak_near_;
   s.speed_at_contact_mps = contact_speed_;
   s.both_hold_time_s = both_hold_;
+  s.hand_command_changes = hand_command_changes_;
   s.grasped = grasped_;
 
   // The paper's handover time: the last transition into reaching before the retraction with the

@@ -60,13 +60,16 @@ class Harness {
                             (holding_object ? Vector3(0, 0, object_mass * 9.81) : Vector3::Zero()) +
                             spring();
       input_.wrench.moment = Vector3::Zero();
-      // The hand follows its command within a second.
+      // The hand follows its command within a second, and stays where it is under hold.
       const SkillOutput& out = skill_.step(input_);
-      hand_progress_ += (out.hand == HandCommand::close ? kDt : -kDt);
+      if (out.hand != HandCommand::hold) {
+        hand_progress_ += (out.hand == HandCommand::close ? kDt : -kDt);
+      }
       hand_progress_ = std::clamp(hand_progress_, 0.0, 1.0);
       input_.hand = hand_progress_ >= 1.0            ? HandState::closed
                     : hand_progress_ <= 0.0          ? HandState::open
                     : out.hand == HandCommand::close ? HandState::closing
+                    : out.hand == HandCommand::hold  ? HandState::stopped
                                                      : HandState::opening;
       input_.q += out.joint_velocity * kDt;
       t_ += kDt;
@@ -377,21 +380,29 @@ TEST(HandoverSkill, AFailedAnticipatedGraspReopensAndRetries) {
   ASSERT_TRUE(h.run_until(1.5, State::reaching));  // once the hand is open (1 s)
 }
 
-// Drawn back early in the closing (0.1 s after it started, the palm still far from the rod), the
-// rod would not reach the palm before the hand closed: the hand opens again while the robot
-// follows the rod, with no failed grasp, and closes as the palm arrives at its new place.
-TEST(HandoverSkill, AnAnticipatedGraspOpensAgainWhenTheRodIsDrawnBackEarly) {
+// Drawn back early in the closing (0.1 s after it started, the palm still far from the rod) along
+// the approach, the rod would not reach the palm before the hand closed: the fingers stop where
+// they are (hold, not open: a Panda's gripper stops its grasp) while the robot follows the rod,
+// with no failed grasp, and close as the palm arrives at its new place.
+TEST(HandoverSkill, AnAnticipatedGraspHoldsWhenTheRodIsDrawnBackEarly) {
   Harness h(true);
   h.offer();
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
   ASSERT_TRUE(h.run(4.0, [](const SkillOutput& o) { return o.hand == HandCommand::close; }));
   ASSERT_FALSE(h.run(0.1, [](const SkillOutput& o) { return o.state != State::reaching; }));
   EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.025);
-  h.object_.p += Vector3(0.06, 0.0, 0.0);  // away from the robot
-  ASSERT_TRUE(h.run(0.3, [](const SkillOutput& o) { return o.hand == HandCommand::open; }));
+  h.object_.p += 0.06 * h.tool().R.col(0);  // along the approach, away from the palm
+  ASSERT_TRUE(h.run(0.3, [](const SkillOutput& o) { return o.hand == HandCommand::hold; }));
   EXPECT_EQ(h.skill_.state(), State::reaching);
-  EXPECT_NE(h.input_.hand, HandState::closed);
-  ASSERT_TRUE(h.run_until(4.0, State::passing_receive));
+  const double held_at = h.hand_progress_;
+  EXPECT_GT(held_at, 0.0);
+  EXPECT_LT(held_at, 1.0);
+  bool opened = false;
+  ASSERT_TRUE(h.run(4.0, [&](const SkillOutput& o) {
+    opened = opened || o.hand == HandCommand::open;
+    return o.state == State::passing_receive;
+  }));
+  EXPECT_FALSE(opened);
   for (const Transition& tr : h.skill_.transitions())
     EXPECT_NE(tr.reason, Reason::missed_grasp);
   EXPECT_LE((h.tool().p - h.object_.p).norm(), 0.02);
@@ -418,7 +429,14 @@ TEST(HandoverSkill, AnAnticipatedGraspPreShapesThenClosesAsThePalmArrives) {
                       std::max(std::abs(along) - p.grasp.axial_tolerance, 0.0));
   };
   double widest_before = 0.0;
-  ASSERT_TRUE(h.run(4.0, [&](const SkillOutput&) {
+  int command_changes = 0;
+  HandCommand last = HandCommand::open;
+  ASSERT_TRUE(h.run(4.0, [&](const SkillOutput& o) {
+    if (o.hand != last) {
+      ++command_changes;
+      EXPECT_NE(o.hand, HandCommand::open) << "opened before the palm arrived, at " << h.t_;
+    }
+    last = o.hand;
     if (to_axis() > p.contact_distance) {
       widest_before = std::max(widest_before, h.hand_progress_);
       return false;
@@ -427,6 +445,7 @@ TEST(HandoverSkill, AnAnticipatedGraspPreShapesThenClosesAsThePalmArrives) {
   }));
   EXPECT_LE(widest_before, entry + 1e-9);
   EXPECT_GT(h.hand_progress_, entry - 0.15);  // pre-shaped as the palm arrives
+  EXPECT_LE(command_changes, 2);              // close, then at most one hold: no open-close chatter
   const double arrived_at = h.t_, closure_at_arrival = h.hand_progress_;
   ASSERT_TRUE(h.run_until(1.5, State::passing_receive));
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::grasped);

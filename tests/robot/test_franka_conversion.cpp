@@ -29,14 +29,25 @@ TEST(FrankaConversion, StateIsCopiedAndTheWrenchNegated) {
 TEST(FrankaConversion, GripperStates) {
   GripperFields g;
   EXPECT_EQ(hand_state(g), handover::HandState::open);
-  g.commanded_close = true;
+  g.commanded = handover::HandCommand::close;
   g.busy = true;
   EXPECT_EQ(hand_state(g), handover::HandState::closing);
   g.busy = false;
   EXPECT_EQ(hand_state(g), handover::HandState::closed);
-  g.commanded_close = false;
+  g.commanded = handover::HandCommand::open;
   g.busy = true;
   EXPECT_EQ(hand_state(g), handover::HandState::opening);
+  // Held: a pre-shape stopped between open and closed, a grasp that holds, the open width.
+  g.commanded = handover::HandCommand::hold;
+  g.busy = false;
+  g.width = 0.05;
+  g.max_width = 0.08;
+  EXPECT_EQ(hand_state(g), handover::HandState::stopped);
+  g.width = 0.08;
+  EXPECT_EQ(hand_state(g), handover::HandState::open);
+  g.is_grasped = true;
+  g.width = 0.03;
+  EXPECT_EQ(hand_state(g), handover::HandState::closed);
   g.width = 0.02;
   g.max_width = 0.08;
   EXPECT_DOUBLE_EQ(hand_closure(g), 0.75);

@@ -461,17 +461,22 @@ TEST(UdpLockstep, TheReferenceRobotRecordsEveryCycle) {
   ASSERT_EQ(l.report.cause, StopCause::sequence_done) << describe(l);
   ASSERT_FALSE(l.records.empty());
   EXPECT_EQ(l.records.size(), l.robot.cycles - 1);  // the last cycle ends on the final command
-  std::uint64_t fresh = 0;
+  std::uint64_t fresh = 0, held = 0;
   std::vector<sim::RodHolder> holders{l.records.front().holder};
   for (std::size_t i = 0; i < l.records.size(); ++i) {
     const UdpSimRobotRecord& r = l.records[i];
     if (r.fresh) ++fresh;
+    // The pre-shape's hold crosses the bridge (command 2) and stops the robot's hand.
+    if (r.hand == handover::HandCommand::hold && r.hand_state == handover::HandState::stopped) {
+      ++held;
+    }
     if (r.holder != holders.back()) holders.push_back(r.holder);
     if (i > 0) {
       EXPECT_EQ(r.state, l.records[i - 1].state + 1);
     }
   }
   EXPECT_EQ(fresh, l.robot.commands - 1);  // the final command is applied by no step
+  EXPECT_GT(held, 100u);
   const std::vector<sim::RodHolder> expected{sim::RodHolder::human, sim::RodHolder::both,
                                              sim::RodHolder::robot};
   EXPECT_TRUE(holders == expected) << holders.size();

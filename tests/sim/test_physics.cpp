@@ -374,15 +374,16 @@ TEST(Physics, TheHeldRodIsCarriedClearOfTheTable) {
 // workspace-0017 and -0025: heavy rods (0.79 and 0.92 kg) slid out of a hand squeezing with 10 N
 // as it retracted (the palm carried their weight along the axis by friction; the retraction drew
 // them to the hand's open front). The hand squeezes with the Franka driver's grasp force, 20 N per
-// finger, and holds them.
+// finger, and holds them. (-0025 is held by the 10 N hand too since the pre-shape holds its
+// closure instead of opening and closing: the grasp closes elsewhere on the rod.)
 TEST(Physics, HeavyRodsStayInTheHandAtTheDriversGraspForce) {
   for (const char* label : {"workspace-0017", "workspace-0025"}) {
     const TrialSummary with = rerun_workspace(label);
     EXPECT_TRUE(with.success) << label << ": " << with.failure.value_or("");
-    const TrialSummary weak = rerun_workspace(label, weak_grip());
-    EXPECT_EQ(weak.outcome.kind, FailureKind::dropped)
-        << label << " (10 N): " << weak.failure.value_or("success");
   }
+  const TrialSummary weak = rerun_workspace("workspace-0017", weak_grip());
+  EXPECT_EQ(weak.outcome.kind, FailureKind::dropped)
+      << "workspace-0017 (10 N): " << weak.failure.value_or("success");
 }
 
 // workspace-0077: the palm pressed a rod 2.3–4 cm beside its centre at 1–4 N, below the push
@@ -529,24 +530,49 @@ double passing_start(Trial& trial) {
   return start;
 }
 
-TEST(Physics, APersonWhoLetsGoWhileTheHandIsStillOpenDropsTheRod) {
-  // The first run finds when the hand reaches the rod (passing starts: the hand begins to close);
-  // the second, the same trial, has the person let go 0.2 s later: the hand is 20 % closed, the
-  // rod falls through it onto the table.
+// giver_default with the person letting go 0.2 s after the palm's contact: a first run with
+// `params` finds when the hand reaches the rod (passing starts, `contact`); the scenario returned
+// is the same trial with the early release.
+TrialSpec let_go_after_contact(const handover::Parameters& params, double& contact) {
   const TrialSpec spec = load_trial(kModels / "scenarios" / "giver_default.yaml");
-  handover::Parameters params;
   Trial first(*panda(), spec, params, mujoco_world_factory(kUrdf));
-  const double contact = passing_start(first);
-  ASSERT_GT(contact, 0.0) << first.summary().failure.value_or("success");
+  contact = passing_start(first);
+  EXPECT_GT(contact, 0.0) << first.summary().failure.value_or("success");
   TrialSpec early = spec;
   early.stages.front().human.let_go_time = contact + 0.2;
+  return early;
+}
+
+// Closing on contact (the paper's grasp), the hand is 20 % closed 0.2 s after it: the rod falls
+// through it onto the table.
+TEST(Physics, APersonWhoLetsGoWhileTheHandIsStillOpenDropsTheRod) {
+  handover::Parameters params;
+  params.grasp.anticipate = false;
+  double contact = -1.0;
+  const TrialSpec early = let_go_after_contact(params, contact);
+  ASSERT_GT(contact, 0.0);
   Trial trial(*panda(), early, params, mujoco_world_factory(kUrdf));
   const TrialSummary& summary = trial.run();
   EXPECT_EQ(summary.outcome.kind, FailureKind::dropped) << summary.failure.value_or("success");
   EXPECT_TRUE(trial.world().status().rod_dropped);
   EXPECT_GT(trial.world().status().drop_time, contact + 0.2);
-  EXPECT_LT(trial.world().truth().object.p.z(), spec.stages.front().world.table_height + 0.3);
+  EXPECT_LT(trial.world().truth().object.p.z(), early.stages.front().world.table_height + 0.3);
   EXPECT_EQ(trial.world().truth().holder, RodHolder::none);
+}
+
+// The same early release against the anticipated grasp (the default): the hand arrives pre-shaped
+// at its entry closure and holds it there, so 0.2 s after the palm's contact it is most of the way
+// closed, and the falling rod is caught.
+TEST(Physics, APreShapedHandCatchesARodLetGoJustAfterContact) {
+  const handover::Parameters params;
+  ASSERT_TRUE(params.grasp.anticipate);
+  double contact = -1.0;
+  const TrialSpec early = let_go_after_contact(params, contact);
+  ASSERT_GT(contact, 0.0);
+  Trial trial(*panda(), early, params, mujoco_world_factory(kUrdf));
+  const TrialSummary& summary = trial.run();
+  EXPECT_TRUE(summary.grasped) << summary.failure.value_or("success");
+  EXPECT_FALSE(trial.world().status().rod_dropped);
 }
 
 TEST(Physics, PassingIsTheImpedanceOfEquation15PerAxis) {

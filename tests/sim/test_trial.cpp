@@ -153,6 +153,7 @@ TEST(Trial, HandoverPhasesSplitTheHandoverTime) {
 // paper's close on contact it starts at the contact and takes the hand's whole closing time.
 struct GraspTiming {
   double close_command = -1.0, contact = -1.0, closed = -1.0;
+  bool opened_before_contact = false;  // an open command after the first close, before contact
   TrialSummary summary;
 };
 GraspTiming grasp_timing(const handover::Parameters& params) {
@@ -165,6 +166,9 @@ GraspTiming grasp_timing(const handover::Parameters& params) {
     if (g.close_command < 0.0 && trial.output().hand == handover::HandCommand::close) {
       g.close_command = t;
     }
+    g.opened_before_contact =
+        g.opened_before_contact || (g.close_command >= 0.0 && g.contact < 0.0 &&
+                                    trial.output().hand == handover::HandCommand::open);
     if (g.contact < 0.0 && truth.holder == RodHolder::human && truth.contact_force > 0.1) {
       g.contact = t;
     }
@@ -183,6 +187,9 @@ TEST(Trial, AnticipatedClosingPreShapesBeforeContactAndClosesTheRestAfterIt) {
   const GraspTiming g = grasp_timing(anticipating);
   ASSERT_TRUE(g.summary.success) << g.summary.failure.value_or("");
   EXPECT_EQ(g.summary.failed_grasps, 0u);
+  // Close, hold at the entry closure, close on the rod: the fingers never open to wait.
+  EXPECT_FALSE(g.opened_before_contact);
+  EXPECT_EQ(g.summary.hand_command_changes, 3u);
   ASSERT_GE(g.close_command, 0.0);
   ASSERT_GE(g.contact, 0.0);
   ASSERT_GE(g.closed, 0.0);

@@ -237,6 +237,31 @@ TEST(World, ClosingFarFromTheRodDoesNotGrasp) {
   EXPECT_FALSE(world.status().failed);
 }
 
+// The one actuator under hold stops where it is (the pre-shape), reported stopped; an open or
+// closed hand stays so; close then finishes from there.
+TEST(SoftHand, HoldStopsTheFingersWhereTheyAre) {
+  HandParams params;
+  SoftHand hand(params);
+  const double dt = 1e-3;
+  EXPECT_FALSE(hand.step(HandCommand::hold, dt));
+  EXPECT_EQ(hand.state(), HandState::open);
+  for (int i = 0; i < 400; ++i)
+    hand.step(HandCommand::close, dt);
+  const double shaped = hand.closure();
+  EXPECT_NEAR(shaped, 0.4, 1e-9);
+  for (int i = 0; i < 1000; ++i)
+    EXPECT_FALSE(hand.step(HandCommand::hold, dt));
+  EXPECT_EQ(hand.state(), HandState::stopped);
+  EXPECT_EQ(hand.closure(), shaped);
+  int steps = 0;
+  while (!hand.step(HandCommand::close, dt) && steps < 2000)
+    ++steps;
+  EXPECT_NEAR(steps + 1, 600, 1);  // the remaining 0.6 of the 1 s closing time
+  EXPECT_EQ(hand.state(), HandState::closed);
+  hand.step(HandCommand::hold, dt);
+  EXPECT_EQ(hand.state(), HandState::closed);
+}
+
 TEST(World, ReceiverReachesPullsAndTakesTheRod) {
   Scenario s = quiet(HumanRole::receiver);
   World world(panda(), s);

@@ -6,14 +6,17 @@
 
 namespace baton::handover {
 
-/// The hand's command: open or close (the one actuator).
-enum class HandCommand : std::uint8_t { open, close };
-/// The hand's state as reported by the hand (a world or a driver).
-enum class HandState : std::uint8_t { open, closing, closed, opening };
+/// The hand's command: open, close, or hold the fingers where they are (the one actuator
+/// stopped: the anticipated grasp's pre-shape, docs/handover.md; a Panda's gripper stops its
+/// running move or grasp).
+enum class HandCommand : std::uint8_t { open, close, hold };
+/// The hand's state as reported by the hand (a world or a driver): `stopped` is still between
+/// open and closed (held there).
+enum class HandState : std::uint8_t { open, closing, closed, opening, stopped };
 
-/// "open", "closing", "closed" or "opening".
+/// "open", "closing", "closed", "opening" or "stopped".
 std::string_view to_string(HandState state) noexcept;
-/// "open" or "close".
+/// "open", "close" or "hold".
 std::string_view to_string(HandCommand command) noexcept;
 
 }  // namespace baton::handover

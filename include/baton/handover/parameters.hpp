@@ -91,14 +91,15 @@ struct ApproachParameters {
 /// the fingers' gap still the rod's diameter plus entry_clearance a side, wider by the rod's
 /// offset across the palm (entry_closure()) — timed to get there as the palm arrives (the tool
 /// within capture_distance of the object: the reach's set point as the proximity limit drives
-/// it, with the tool's lag behind it), opens again while it would get there early (the tool held
-/// back) and never closes further before the palm reaches the rod (the tracked object within
-/// the contact distance of the grasp centre, or the contact force): fingers closed farther
-/// would meet the rod in front of their line and push it out of the hand (both worlds' fingers
-/// do; docs/handover.md, "The anticipated grasp"). The closure is estimated from the commands at
-/// 1/closing_time per second. A hand that closes before the contact force rose with the tracked
-/// object farther than capture_distance from the grasp centre has missed it: it opens and
-/// reaches again (reason missed_grasp).
+/// it, with the tool's lag behind it), holds its closure (HandCommand::hold) while it would get
+/// there early (the tool held back) and never closes further before the palm reaches the rod
+/// (the tracked object within the contact distance of the grasp centre, or the contact force):
+/// fingers closed farther would meet the rod in front of their line and push it out of the hand
+/// (both worlds' fingers do; docs/handover.md, "The anticipated grasp"). Closing and stopping,
+/// never opening to wait, is what a Panda's gripper can do (Gripper::stop() of a running grasp).
+/// The closure is estimated from the commands at 1/closing_time per second. A hand that closes
+/// before the contact force rose with the tracked object farther than capture_distance from the
+/// grasp centre has missed it: it opens and reaches again (reason missed_grasp).
 struct GraspParameters {
   /// Pre-shaping (the default since 2026-12-17: docs/handover.md, "The anticipated grasp");
   /// false: close on contact (the paper).
@@ -129,6 +130,13 @@ struct GraspParameters {
   /// 9–22 mm for the campaigns' rods (1.2–2.5 cm).
   double finger_ahead = 0.015;
   double entry_clearance = 0.005;  ///< kept between each finger and the rod before the palm [m]
+  /// The pre-shape holds its closure while the entry closure lies within this of it: up to this
+  /// far beyond the entry closure before it opens back to it (the rod moving across the palm),
+  /// and this far short of it before it closes on (the entry closure growing as the palm centres
+  /// on the rod), so that a held hand does not stop and start every after_contact as the entry
+  /// closure wavers with the tracker and the approach (0 … 1 closure; 0.05: 3.5 mm of each
+  /// finger's travel, of the 5 mm entry clearance).
+  double hold_band = 0.05;
 
   /// The closure (0 open … 1 closed) at which a finger is entry_clearance from a rod of radius
   /// `rod_radius` [m] whose axis lies `offset` [m] off the palm's centre across it (along the

@@ -69,17 +69,20 @@ class CommandStream {
 
 /// The gripper as the adapter's gripper thread reports it.
 struct GripperFields {
-  bool commanded_close = false;  ///< the last command the thread executes or executed
-  bool busy = false;             ///< a move/grasp is running
-  bool is_grasped = false;       ///< franka::GripperState::is_grasped
-  double width = 0.0;            ///< franka::GripperState::width [m]
-  double max_width = 0.08;       ///< franka::GripperState::max_width [m]
+  /// The last command the hand thread executes or executed (hold: a running move or grasp
+  /// stopped, the fingers where they stopped).
+  handover::HandCommand commanded = handover::HandCommand::open;
+  bool busy = false;        ///< a move/grasp is running
+  bool is_grasped = false;  ///< franka::GripperState::is_grasped
+  double width = 0.0;       ///< franka::GripperState::width [m]
+  double max_width = 0.08;  ///< franka::GripperState::max_width [m]
 };
 
 /// Fills `state` (q and qdot already sized 7): the wrench the robot exerts = −O_F_ext_hat_K.
 void to_robot_state(const StateFields& in, handover::RobotState& state) noexcept;
 /// The hand's state from the gripper's: closing/opening while busy, closed when grasped or the
-/// close finished, open when the open finished.
+/// close finished, open when the open finished; held, stopped (closed when it holds a grasp,
+/// open at the open width).
 handover::HandState hand_state(const GripperFields& gripper) noexcept;
 /// The closure 0 … 1 from the width.
 double hand_closure(const GripperFields& gripper) noexcept;

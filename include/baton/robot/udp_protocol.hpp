@@ -35,9 +35,10 @@ struct StateMessage {
   std::array<double, 7> q{};       ///< [rad]
   std::array<double, 7> dq{};      ///< [rad/s]
   std::array<double, 6> wrench{};  ///< force [N], moment [N·m] the robot exerts, {w}, about {tf}
-  std::uint8_t hand = 0;           ///< handover::HandState (0 open, 1 closing, 2 closed, 3 opening)
-  double hand_closure = 0.0;       ///< 0 open … 1 closed
-  std::uint8_t flags = 0;          ///< bit 0: the robot stopped with an error
+  /// handover::HandState (0 open, 1 closing, 2 closed, 3 opening, 4 stopped)
+  std::uint8_t hand = 0;
+  double hand_closure = 0.0;  ///< 0 open … 1 closed
+  std::uint8_t flags = 0;     ///< bit 0: the robot stopped with an error
   /// The joint velocity [rad/s] the robot commanded itself in its previous cycle: baton's
   /// command for that cycle as applied, or the robot's own extrapolation when none came in time
   /// (a Panda's dq_d).
@@ -58,8 +59,10 @@ struct CommandMessage {
   std::uint32_t state_sequence = 0;
   double state_time = 0.0;       ///< the last received state's time [s]
   std::array<double, 7> qdot{};  ///< joint velocities [rad/s]
-  std::uint8_t hand = 0;         ///< handover::HandCommand (0 open, 1 close)
-  std::uint8_t flags = 0;        ///< bit 0: a controlled stop is running; bit 1: the last one
+  /// handover::HandCommand (0 open, 1 close, 2 hold; a robot keeps its last command for any
+  /// other value)
+  std::uint8_t hand = 0;
+  std::uint8_t flags = 0;  ///< bit 0: a controlled stop is running; bit 1: the last one
 };
 /// A command datagram's size [bytes].
 inline constexpr std::size_t kCommandSize = kHeaderSize + 4 + 8 + 56 + 1 + 1;  // 82

@@ -267,8 +267,9 @@ struct TrialRow {
   double both_hold_time_s = 0.0;          ///< [s]
   Violations violations;                  ///< joint limit violations (TrialSummary::violations)
   std::uint64_t failed_grasps = 0;        ///< grasps missed and retried
-  std::size_t collisions = 0;             ///< collision events recorded
-  TrialVariation variation;               ///< what the trial varied
+  std::uint64_t hand_command_changes = 0;  ///< TrialSummary::hand_command_changes
+  std::size_t collisions = 0;              ///< collision events recorded
+  TrialVariation variation;                ///< what the trial varied
 };
 /// Field by field, doubles exactly.
 bool operator==(const TrialRow& a, const TrialRow& b) noexcept;
@@ -365,8 +366,10 @@ struct CampaignSummary {
   Statistics give_time_s;     ///< robot-to-human, successful trials
   /// Successful trials faster than kSpeedNearHand within 10 cm of the person's hand.
   std::size_t over_speed_near_hand = 0;
-  std::size_t over_speed_at_contact = 0;   ///< ... faster than kSpeedAtContact at contact
-  Statistics both_hold_time_s;             ///< successful trials
+  std::size_t over_speed_at_contact = 0;  ///< ... faster than kSpeedAtContact at contact
+  Statistics both_hold_time_s;            ///< successful trials
+  /// Hand command changes per trial (TrialSummary::hand_command_changes), every trial.
+  Statistics hand_command_changes;
   Violations violations;                   ///< summed over trials
   std::size_t trials_with_violations = 0;  ///< trials with at least one limit violation
   std::size_t collisions = 0;              ///< collision events, summed over trials

@@ -1,6 +1,7 @@
 #pragma once
-// The one-actuator soft hand: one command (open / close), a closure that moves linearly between 0
-// (open) and 1 (closed) in the configured closing/opening times.
+// The one-actuator soft hand: one command (open / close / hold), a closure that moves linearly
+// between 0 (open) and 1 (closed) in the configured closing/opening times, and stays where it is
+// under hold.
 
 #include "baton/handover/hand.hpp"
 #include "baton/sim/scenario.hpp"
@@ -20,7 +21,7 @@ class SoftHand {
   /// hand finishes closing (the moment the grasp is decided).
   bool step(HandCommand command, double dt) noexcept;
 
-  /// open, closing, closed or opening.
+  /// open, closing, closed, opening or stopped (held between open and closed).
   HandState state() const noexcept { return state_; }
   /// Closure 0 (open) … 1 (closed).
   double closure() const noexcept { return closure_; }

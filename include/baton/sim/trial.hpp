@@ -190,6 +190,10 @@ struct TrialSummary {
   double speed_at_contact_mps = 0.0;
   double both_hold_time_s = 0.0;    ///< time both hold the rod [s]
   std::uint64_t failed_grasps = 0;  ///< grasps that missed the rod (and were retried)
+  /// How often the hand command changed (open / close / hold): a pre-shaped grasp is close, hold,
+  /// close; more is the hand stopping and starting, which a Panda's gripper does with a
+  /// latency per command.
+  std::uint64_t hand_command_changes = 0;
 };
 
 /// One simulated handover: the skill (handover::HandoverSkill) driving a simulated world stage by
@@ -274,6 +278,8 @@ class Trial {
   double pulled_time_ = -1.0, pulled_force_ = 0.0;
   bool pulled_retracting_ = false;
   std::uint64_t failed_grasps_ = 0;
+  std::uint64_t hand_command_changes_ = 0;
+  handover::HandCommand last_hand_ = handover::HandCommand::open;
   Violations violations_;
   std::vector<CollisionRecord> collisions_;  // reserved
   double max_force_ = 0.0, force_sum_ = 0.0;
