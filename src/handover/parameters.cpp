@@ -193,6 +193,7 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "release.lift_turn", release.lift_turn, 0.0, true, 1.0, "");
   in_range(source, "release.watch_distance", release.watch_distance, 0.0, true, 0.5, "m");
   in_range(source, "release.resist_force", release.resist_force, 0.0, false, 50.0, "N");
+  in_range(source, "release.resist_time", release.resist_time, 0.0, true, 1.0, "s");
   in_range(source, "drop.fall", drop.fall, 0.0, false, 1.0, "m");
   in_range(source, "drop.window", drop.window, 0.01, true, 2.0, "s");
   in_range(source, "drop.filter_cutoff", drop.filter_cutoff, 0.0, false, 250.0, "Hz");
@@ -415,7 +416,8 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"closing_watch_distance", d(p.release.closing_watch_distance)},
         {"lift_turn", d(p.release.lift_turn)},
         {"watch_distance", d(p.release.watch_distance)},
-        {"resist_force", d(p.release.resist_force)}}},
+        {"resist_force", d(p.release.resist_force)},
+        {"resist_time", d(p.release.resist_time)}}},
       {"drop",
        {{"fall", d(p.drop.fall)},
         {"window", d(p.drop.window)},

@@ -223,7 +223,7 @@ class HandoverSkill::Impl {
   LoadMonitor load_monitor;
   DropDetector drop_detector;
   Sustained entering, leaving, withdrawn, steady, missed, pushing, pressing, pressing_beside,
-      stalled, hand_gone;
+      stalled, hand_gone, resisting;
 
   // State.
   State state = State::idle;
@@ -1450,6 +1450,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         mass = load_monitor.mass();
         resist_reference = load;
         resist_reference.z() -= mass * params.gravity;
+        resisting.reset();
         enter(State::retracting_full, Reason::released, t);
         release_pose = tool;
         // The retraction that ends with the rod upright (its held end down): a rod held upside
@@ -1503,9 +1504,11 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       // The retraction's start is watched: a person who still holds on resists it, and the
       // contact force (the load less the estimated weight) rises: stop and hold again.
       // The contact is compared with what it was as the retraction started (the wrench model's
-      // residual error then cancels).
-      if ((tool.p - release_pose.p).norm() < params.release.watch_distance &&
-          (contact - resist_reference).norm() > params.release.resist_force) {
+      // residual error then cancels), the change sustained for resist_time (a transient is not
+      // a person holding on).
+      if (resisting.update((tool.p - release_pose.p).norm() < params.release.watch_distance &&
+                               (contact - resist_reference).norm() > params.release.resist_force,
+                           t, params.release.resist_time)) {
         enter(State::passing_receive, Reason::resisted, t);
         capture_passing_target(release_pose);
         activate(pass_group);

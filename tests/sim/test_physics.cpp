@@ -358,8 +358,8 @@ TEST(Physics, AGraspIsJudgedOnceTheFingersHaveSettledOnTheRod) {
 // the retraction and held the free rod until the passing timeout opened the hand, and the rod
 // fell. The held rod's ends are kept above the table while the robot carries it; kept to the
 // grasp point alone (held_below = held_above = 0), the rod strikes the table and falls as before.
-// (With the driver's 20 N grip the rod strikes the table 40 ms into the retraction, before the
-// rows have lifted it, and the firmer grip passes the strike to the wrench: docs/physics.md.)
+// (With the driver's 20 N grip the rod's end, resting on the table, loads the hand as it leaves it
+// 40 ms into the retraction: ARodLiftedOffTheTableIsNotAPersonHoldingOn.)
 TEST(Physics, TheHeldRodIsCarriedClearOfTheTable) {
   const TrialSummary with = rerun_workspace("workspace-0006", weak_grip());
   EXPECT_TRUE(with.success) << with.failure.value_or("");
@@ -369,6 +369,22 @@ TEST(Physics, TheHeldRodIsCarriedClearOfTheTable) {
   const TrialSummary without = rerun_workspace("workspace-0006", weak_grip(), point);
   EXPECT_EQ(without.outcome.kind, FailureKind::dropped)
       << "(the grasp point alone): " << without.failure.value_or("success");
+}
+
+// workspace-0006 with the driver's 20 N grip: the rod's held end rested on the table as the
+// person let go; lifted off it 40 ms into the retraction, the support's going loaded the hand by
+// 3.1–4.3 N over the 3 N of the retraction's watch for 25 ms, which read as the person holding on:
+// passing again, the free rod held until the passing timeout opened the hand, and it fell. The
+// watch needs the change sustained for release.resist_time (50 ms); at 0 the rod is dropped as
+// before.
+TEST(Physics, ARodLiftedOffTheTableIsNotAPersonHoldingOn) {
+  const TrialSummary with = rerun_workspace("workspace-0006");
+  EXPECT_TRUE(with.success) << with.failure.value_or("");
+  handover::Parameters instant;
+  instant.release.resist_time = 0.0;
+  const TrialSummary without = rerun_workspace("workspace-0006", {}, instant);
+  EXPECT_EQ(without.outcome.kind, FailureKind::dropped)
+      << "(resist_time 0): " << without.failure.value_or("success");
 }
 
 // workspace-0017 and -0025: heavy rods (0.79 and 0.92 kg) slid out of a hand squeezing with 10 N

@@ -184,6 +184,10 @@ struct ReleaseParameters {
   /// hold again [m]. A hand of 200 N/m or stiffer pulls with 10 N before the end of the watch.
   double watch_distance = 0.05;
   double resist_force = 3.0;  ///< [N]
+  /// ... sustained this long [s]: a rod end lifted off the table it rested on loads the hand in
+  /// a transient (MuJoCo `workspace-0006`: 3.1–4.3 N over 3 N for 25 ms as the support went),
+  /// which the person who holds on does not — their pull grows with the tool's travel.
+  double resist_time = 0.05;
 };
 
 /// Whether the load has transferred to the robot, from the load it carries (the filtered wrench
