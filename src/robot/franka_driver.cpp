@@ -44,7 +44,8 @@ class FrankaDriver::Impl {
   std::atomic<handover::HandCommand> hand_command{handover::HandCommand::open},
       hand_running{handover::HandCommand::open};
   std::atomic<bool> hand_busy{false}, hand_grasped{false};
-  std::atomic<std::uint64_t> hand_action{0};  // +1 per move or grasp started
+  std::atomic<std::uint64_t> hand_action{0};   // +1 per move or grasp started
+  std::atomic<std::uint64_t> hand_stopped{0};  // the last one hand_stop stopped
   std::atomic<double> hand_width{0.0}, hand_max_width{0.08};
   std::atomic<const char*> error{""};
   // hand runs the gripper's blocking moves and grasps; hand_stop stops a running one when the
@@ -104,8 +105,9 @@ void FrankaDriver::start(RobotState& state) {
       const HandCommand want = m.hand_command.load();
       if (want != done) {
         m.hand_running = want;
+        std::uint64_t action = 0;
         if (want != HandCommand::hold) {
-          m.hand_action.fetch_add(1);
+          action = m.hand_action.fetch_add(1) + 1;
           m.hand_busy = true;
           try {
             // Each returns when it finishes, or early when hand_stop stops it.
@@ -126,24 +128,26 @@ void FrankaDriver::start(RobotState& state) {
         } catch (const ::franka::Exception&) {
           // The last state read stays.
         }
-        done = want;
+        // A stopped move or grasp left the fingers where they stopped: held, so that a command
+        // that came back to it meanwhile (close, hold, close) runs again.
+        done = action != 0 && m.hand_stopped.load() == action ? HandCommand::hold : want;
+        m.hand_running = done;
         m.hand_busy = false;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   });
   m.hand_stop = std::thread([&m] {
-    std::uint64_t stopped = 0;  // the move or grasp last stopped (hand_action)
     while (m.running) {
       const std::uint64_t action = m.hand_action.load();
-      if (m.hand_busy.load() && action != stopped &&
+      if (m.hand_busy.load() && action != m.hand_stopped.load() &&
           m.hand_command.load() != m.hand_running.load()) {
+        m.hand_stopped = action;
         try {
           m.gripper.stop();
         } catch (const ::franka::Exception&) {
           // Nothing was running any more.
         }
-        stopped = action;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
