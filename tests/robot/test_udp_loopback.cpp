@@ -454,6 +454,43 @@ TEST(UdpLockstepStall, ACycleOnAPredictionDuringTheCatchUpAfterARobotStallGivesT
 // The reference robot records every cycle (baton_udp_robot --record): what it applied and the
 // world's truth. Over the handover: one record per stepped cycle, fresh exactly when a command
 // was applied, the rod going from the person to both to the robot, and the CSV written.
+// A command datagram's hand byte beyond 2 (hold) is not a command: the robot keeps its last one.
+TEST(UdpLockstep, AnUnknownHandCommandKeepsTheLastOne) {
+  UdpDriver driver(0, UdpEndpoint{"127.0.0.1", 1}, kWait);
+  UdpObjectSource source(0);
+  UdpSimRobotOptions o;
+  o.baton = {"127.0.0.1", driver.port()};
+  o.tracker = {"127.0.0.1", source.port()};
+  o.command_port = 0;
+  o.realtime = false;
+  o.record_cycles = 10;
+  const sim::TrialSpec spec = sim::load_trial(kModels / "scenarios" / "demo_fig7.yaml");
+  UdpSimRobot robot(panda(), spec.stages.front(), o);
+  driver.set_robot({"127.0.0.1", robot.command_port()});
+  handover::RobotState state;
+  state.q = Eigen::VectorXd::Zero(7);
+  state.qdot = Eigen::VectorXd::Zero(7);
+  handover::RobotCommand command;
+  command.joint_velocity = Eigen::VectorXd::Zero(7);
+  using handover::HandCommand;
+  const HandCommand sent[] = {HandCommand::close, static_cast<HandCommand>(7), HandCommand::hold,
+                              static_cast<HandCommand>(200), HandCommand::open};
+  for (const HandCommand hand : sent) {
+    robot.send_cycle();
+    driver.wait_for_state(kWait);
+    ASSERT_EQ(driver.read(state), DriverStatus::ok);
+    command.hand = hand;
+    ASSERT_EQ(driver.write(command), DriverStatus::ok);
+    ASSERT_TRUE(robot.wait_command(kWait));
+    ASSERT_TRUE(robot.apply_cycle(true));
+  }
+  ASSERT_EQ(robot.records().size(), 5u);
+  const HandCommand applied[] = {HandCommand::close, HandCommand::close, HandCommand::hold,
+                                 HandCommand::hold, HandCommand::open};
+  for (std::size_t i = 0; i < 5; ++i)
+    EXPECT_EQ(robot.records()[i].hand, applied[i]) << "cycle " << i;
+}
+
 TEST(UdpLockstep, TheReferenceRobotRecordsEveryCycle) {
   UdpSimRobotOptions f;
   f.record_cycles = 30000;
