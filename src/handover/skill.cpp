@@ -1305,20 +1305,22 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
             g.entry_closure(params.avoidance.rod_radius, tool.R.col(1).dot(aim.p - tool.p));
         const double needed = (entry - closure) * g.closing_time;
         const bool opening_back = output.hand == HandCommand::open && closure > 0.0;
+        // Staying where it is: held, or open (the same for an open hand).
+        const HandCommand stay = closure > 0.0 ? HandCommand::hold : HandCommand::open;
         HandCommand command = output.hand;
         if (off_centre <= params.contact_distance) {
           command = HandCommand::close;
         } else if (closure > entry + (opening_back ? 0.0 : g.hold_band)) {
           command = HandCommand::open;
         } else if (closure >= entry || opening_back) {
-          command = closure > 0.0 ? HandCommand::hold : HandCommand::open;
+          command = stay;
         } else if (output.hand != HandCommand::close && t - hand_switched_at >= g.after_contact &&
                    !(output.hand == HandCommand::hold && entry - closure < g.hold_band)) {
           // Started on time, the closing goes on to the entry closure (it stops there, above);
           // early, an open hand stays open and a held one stays where it is.
           command = needed >= time_to_contact(grasp_at, tool.p, needed + g.after_contact)
                         ? HandCommand::close
-                        : (closure > 0.0 ? HandCommand::hold : HandCommand::open);
+                        : stay;
         }
         if (command != output.hand) {
           output.hand = command;
