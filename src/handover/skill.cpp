@@ -92,7 +92,7 @@ std::string_view to_string(Reason reason) noexcept {
     case Reason::pushed:
       return "the hand pushed the object beside the grasp";
     case Reason::backed_off:
-      return "backed away from the push: reaching again";
+      return "backed away from the rod: reaching again";
   }
   return "unknown";
 }
@@ -234,7 +234,8 @@ class HandoverSkill::Impl {
   bool awaiting_open = false;       // retracting(empty) waits for the hand to open
   bool dropped = false;             // the object fell; cleared once it is lifted again
   bool awaiting_new_offer = false;  // after a passing timeout: until the object leaves
-  bool reach_again = false;         // after backing off a push: the object is still offered
+  bool reach_again = false;         // after backing off a push or a missed grasp: still offered
+  bool missed_again = false;        // ... a missed grasp: the back-off ends once the hand is clear
   // After backing off a push: the next reach's grasp slid along the rod away from the held end
   // (reach_search.slide_length) [m].
   double retry_slide = 0.0;
@@ -337,6 +338,7 @@ class HandoverSkill::Impl {
   // (closed_grips, in {tf}) [m], in {w}.
   double grip_distance(const expr::Frame& tool, const expr::Vector3& p) const noexcept;
   void start_back_off(const expr::Frame& tool, double t) noexcept;
+  void miss_grasp(const expr::Frame& tool, double t) noexcept;
   void update_lift(double t, double dt, const expr::Vector3& load,
                    const expr::Frame& tool) noexcept;
   void go_idle(Reason reason, double t, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
@@ -666,7 +668,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   backing_off = false;
   dropped = false;
   awaiting_new_offer = false;
-  reach_again = false;
+  reach_again = missed_again = false;
   retry_slide = 0.0;
   seen_outside = false;
   anchored = false;
@@ -989,6 +991,21 @@ void HandoverSkill::Impl::start_back_off(const expr::Frame& tool, double t) noex
   expr::Frame away = tool;
   away.p -= 2.0 * params.reaching.standoff * tool.R.col(0);
   capture_passing_target(away);
+}
+
+// The hand closed without the object in its palm: it opens where it is (closed beside the rod,
+// its fingers may hold the rod the person holds: moving away at once pulled the person's hand
+// 2 cm with 14.5 N in the physics world, `workspace-0011` with the shaped approach), backs away
+// along the approach once it is open, and reaches again from idle (the object is still offered).
+void HandoverSkill::Impl::miss_grasp(const expr::Frame& tool, double t) noexcept {
+  enter(State::retracting_empty, Reason::missed_grasp, t);
+  output.hand = HandCommand::open;
+  holding = false;
+  capture_passing_target(tool);
+  activate(pass_group);
+  awaiting_open = true;
+  reach_again = missed_again = true;
+  retry_slide = params.reach_search.slide_length;
 }
 
 // Contact (or a grasp closed ahead of it): passing(receive) holds the tool where it is.
@@ -1356,8 +1373,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         if (tracked && off_centre <= params.grasp.capture_distance) {
           start_passing(tool, Reason::grasped, t);
         } else {
-          go_idle(Reason::missed_grasp, t, in.q);
-          seen_outside = true;
+          miss_grasp(tool, t);
         }
       } else if (leaving.update(outside, t, params.intent_leave_time)) {
         go_idle(Reason::object_left_workspace, t, in.q);
@@ -1488,8 +1504,7 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         // The hand closed beside the object (a held object moves with the hand, within the
         // hand's capture radius of its grasp centre): open, and reach again once it is open; the
         // object is still offered.
-        go_idle(Reason::missed_grasp, t, in.q);
-        seen_outside = true;
+        miss_grasp(tool, t);
       } else if (t - passing_since > params.passing_timeout) {
         // Open the hand where it is (the lift released, so the pull relaxes), and retract only
         // once it is open: never move away while the hand may still hold the object.
@@ -1572,10 +1587,13 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
           start_back_off(tool, t);
         }
       } else if (backing_off) {
-        if (t >= back_off_until && reach_again) {
-          // Backed away from a push: idle (towards rest) and reach again for the offer.
+        if (reach_again && (t >= back_off_until || (missed_again && far))) {
+          // Backed away from a push (for kBackOffTime), or from a missed grasp until the hand is
+          // clear of the rod (as far from it as the free hand is tared; a push's shorter back-off
+          // brought the rod against the back of the hand on the next reach): idle (towards rest)
+          // and reach again for the offer.
           backing_off = false;
-          reach_again = false;
+          reach_again = missed_again = false;
           go_idle(Reason::backed_off, t, in.q);
           seen_outside = true;
         } else if (t >= back_off_until) {

@@ -348,17 +348,37 @@ TEST(HandoverSkill, TheRetractionWithTheObjectEndsWithTheRodUpright) {
   }
 }
 
+// After a missed grasp: the hand opens where it is — the tool stays within 5 mm until the hand
+// reports open (1 s) — then the robot backs away until the hand is clear of the rod (farther than
+// the tare distance, 8 cm, from the grasp point) and reaches again for the offer.
+void expect_opens_in_place_then_reaches_again(Harness& h) {
+  const Vector3 at = h.tool().p;
+  const double from_rod = (at - h.object_.p).norm();
+  EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::open);
+  double drift = 0.0;
+  ASSERT_TRUE(h.run(1.5, [&](const SkillOutput&) {
+    if (h.input_.hand != HandState::open) drift = std::max(drift, (h.tool().p - at).norm());
+    return h.input_.hand == HandState::open;
+  }));
+  EXPECT_LT(drift, 0.005);
+  ASSERT_TRUE(h.run_until(2.0, State::idle));  // backing off for 1.5 s
+  EXPECT_EQ(h.skill_.transitions().back().reason, Reason::backed_off);
+  EXPECT_GT((h.tool().p - h.object_.p).norm(), std::max(from_rod, 0.08));
+  ASSERT_TRUE(h.run_until(1.5, State::reaching));
+}
+
 // The hand closes beside the rod (contact was felt, but the rod's axis is 5 cm from the grasp
-// centre once the hand has closed): the skill opens the hand and reaches again, without waiting
-// for the passing timeout.
+// centre once the hand has closed): the skill opens the hand where it is (its fingers may hold
+// the rod the person holds), backs away once it is open and reaches again, without waiting for
+// the passing timeout.
 TEST(HandoverSkill, AGraspBesideTheRodIsMissedAndRetried) {
   Harness h;
   reach_and_touch(h);
   h.object_.p += Vector3(0.05, 0.0, 0.0);  // away from the robot, across the rod's axis
-  ASSERT_TRUE(h.run_until(1.5, State::idle));
+  ASSERT_TRUE(h.run_until(1.5, State::retracting_empty));
+  EXPECT_EQ(h.skill_.transitions().back().from, State::passing_receive);
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::missed_grasp);
-  EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::open);
-  ASSERT_TRUE(h.run_until(1.5, State::reaching));  // once the hand is open (1 s)
+  expect_opens_in_place_then_reaches_again(h);
 }
 
 // Closing ahead of the contact (grasp.anticipate) with a hand faster than the skill believes
@@ -372,12 +392,11 @@ TEST(HandoverSkill, AFailedAnticipatedGraspReopensAndRetries) {
   EXPECT_EQ(h.skill_.state(), State::reaching);  // closing before any contact
   EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.02);
   h.hand_progress_ = 1.0;
-  ASSERT_TRUE(h.run_until(0.1, State::idle));
+  ASSERT_TRUE(h.run_until(0.1, State::retracting_empty));
   EXPECT_EQ(h.skill_.transitions().back().from, State::reaching);
   EXPECT_EQ(h.skill_.transitions().back().reason, Reason::missed_grasp);
   EXPECT_GT((h.tool().p - h.object_.p).norm(), 0.02);
-  EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::open);
-  ASSERT_TRUE(h.run_until(1.5, State::reaching));  // once the hand is open (1 s)
+  expect_opens_in_place_then_reaches_again(h);
 }
 
 // Drawn back early in the closing (0.1 s after it started, the palm still far from the rod) along

@@ -387,6 +387,26 @@ TEST(Physics, ARodLiftedOffTheTableIsNotAPersonHoldingOn) {
       << "(resist_time 0): " << without.failure.value_or("success");
 }
 
+// workspace-0011 with the shaped approach: the hand touched the rod 5 cm beside its grasp centre,
+// passing started and the hand closed beside the rod, its fingers around the rod the person held.
+// Going idle at once (towards rest while the hand opened) pulled the person's hand 2 cm with
+// 14.5 N. A missed grasp now opens where it is and backs away only once the hand is open: the
+// person is not pulled, through every retry (the trial still fails: each reach meets the rod
+// 5 cm beside the grasp centre).
+TEST(Physics, AMissedGraspOpensBeforeTheRobotMovesAway) {
+  handover::Parameters shaped;
+  shaped.approach.shaped = true;
+  const TrialSummary s = rerun_workspace("workspace-0011", PhysicsParams{}, shaped);
+  EXPECT_NE(s.outcome.kind, FailureKind::pulled_from_person) << s.failure.value_or("success");
+  int missed = 0;
+  for (std::size_t i = 0; i < s.transitions.size(); ++i) {
+    if (s.transitions[i].reason != handover::Reason::missed_grasp) continue;
+    ++missed;
+    EXPECT_EQ(s.transitions[i].to, handover::State::retracting_empty);
+  }
+  EXPECT_GE(missed, 1);
+}
+
 // workspace-0017 and -0025: heavy rods (0.79 and 0.92 kg) slid out of a hand squeezing with 10 N
 // as it retracted (the palm carried their weight along the axis by friction; the retraction drew
 // them to the hand's open front). The hand squeezes with the Franka driver's grasp force, 20 N per
