@@ -134,14 +134,16 @@ struct ReleaseParameters {
   /// The release check: once the load looks transferred (let_go() or the sustained rule), the
   /// robot expects the weight it carries then (no contact), stops lifting (F_des off, the
   /// target where the hand closed) and pushes down with `check_push`. A free object sinks with
-  /// its load unchanged (the admittance yields at k_f C_f check_push / 2, 13 mm/s); a person who
+  /// its load unchanged (the admittance yields at k_f C_f check_push / 2, 26 mm/s); a person who
   /// still holds it is a spring of 200–800 N/m under it whose load changes with the sink. As
   /// soon as the tool has sunk `check_sink` below where it was, the object is free if the
   /// vertical load changed by at most max_stiffness times the sink; otherwise, or without that
   /// sink within `check_timeout`, it is held: the lift goes on from the weight it carries and
   /// the monitor starts again. A support that yields (docs/sim.md) gives up the weight as the
-  /// robot lifts, never as it pushes down [N], [m], [s].
-  double check_push = 3.0;
+  /// robot lifts, never as it pushes down [N], [m], [s]. 6 N, not 3: the check takes half as
+  /// long (the release phase 0.68 → 0.57 s median in `workspace`) and sinks a held hand no
+  /// farther (check_sink), with the same outcomes (docs/handover.md, "The release check").
+  double check_push = 6.0;
   double check_sink = 0.003;   ///< [m]: see check_push
   double check_timeout = 1.0;  ///< [s]: see check_push
   /// A check passed on the way down is repeated on the way back up to where it started, pushing
@@ -150,7 +152,7 @@ struct ReleaseParameters {
   /// it up, and the load stays put (`workspace-0479` with the shaped approach: 4.8 N still held,
   /// retracted), but a rod raised unloads a spring and a yielding support alike. The leg moves a
   /// held hand back by at most `check_sink`, so it may push harder than the way down [N].
-  double check_rise_push = 6.0;
+  double check_rise_push = 9.0;
   /// The lift (skill.cpp): until the load has transferred, the weight the robot expects grows
   /// at `lift_rate` while the hand's distance from where it closed, predicted `lift_lead` ahead
   /// at its current rate of rise, is below `lift_rise`. A person holding on is a spring of
