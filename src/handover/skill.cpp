@@ -236,8 +236,8 @@ class HandoverSkill::Impl {
   bool awaiting_new_offer = false;  // after a passing timeout: until the object leaves
   bool reach_again = false;         // after backing off a push or a missed grasp: still offered
   bool missed_again = false;        // ... a missed grasp: the back-off ends once the hand is clear
-  // After backing off a push: the next reach's grasp slid along the rod away from the held end
-  // (reach_search.slide_length) [m].
+  // After backing off a push or a missed grasp: the next reach's grasp slid along the rod away
+  // from the held end (reach_search.slide_length) [m].
   double retry_slide = 0.0;
   // Intent: the object has been outside the workspace, or moved from where it was first seen.
   bool seen_outside = false;
@@ -996,7 +996,9 @@ void HandoverSkill::Impl::start_back_off(const expr::Frame& tool, double t) noex
 // The hand closed without the object in its palm: it opens where it is (closed beside the rod,
 // its fingers may hold the rod the person holds: moving away at once pulled the person's hand
 // 2 cm with 14.5 N in the physics world, `workspace-0011` with the shaped approach), backs away
-// along the approach once it is open, and reaches again from idle (the object is still offered).
+// along the approach once it is open until it is clear of the rod, and reaches again from idle
+// (the object is still offered) with the grasp slid along the rod, as after a push: a retry from
+// where the miss happened repeated it (`workspace-0462`: three misses alike).
 void HandoverSkill::Impl::miss_grasp(const expr::Frame& tool, double t) noexcept {
   enter(State::retracting_empty, Reason::missed_grasp, t);
   output.hand = HandCommand::open;

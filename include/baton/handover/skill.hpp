@@ -53,10 +53,10 @@ enum class Reason : std::uint8_t {
   resisted,          ///< the force rose as the retraction started: the person still holds
   object_withdrawn,  ///< in passing, the object went away from the hand
   object_dropped,    ///< the object fell before the hand held it
-  missed_grasp,      ///< the hand closed beside the object: open it and reach again
+  missed_grasp,      ///< the hand closed beside the object: open it where it is, reach again
   grasped,           ///< the hand, closing ahead of the contact, closed with the object in the palm
   pushed,            ///< reaching, the hand pushed the object beside the grasp: back off
-  backed_off,        ///< backed away from a push: idle, and the object is reached for again
+  backed_off,        ///< backed off a push or a missed grasp: idle, then reach again
 };
 /// Readable message ("contact force above threshold", "the object fell", ...).
 std::string_view to_string(Reason reason) noexcept;
