@@ -1466,12 +1466,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         }
       }
       if (released) {
-        // The estimate: the weight carried as the check started (the load steady, the hand
-        // nearly still), not at the end of its leg up, where the push's acceleration and the
-        // filter's lag bias the load (HandoverSkill.TheMassIsEstimatedAfterTheLoadTransfers, a
-        // 1 kg rod: the retraction's largest contact force 1.04 N from the leg's end at
-        // check_rise_push 9 N, 0.91 N from the check's start).
         transferred = true;
+        mass = load_monitor.mass();
         resist_reference = load;
         resist_reference.z() -= mass * params.gravity;
         resisting.reset();

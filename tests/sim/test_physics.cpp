@@ -353,26 +353,23 @@ TEST(Physics, AGraspIsJudgedOnceTheFingersHaveSettledOnTheRod) {
   EXPECT_EQ(summary.failed_grasps, 0u);
 }
 
-// workspace-0006 (first in a hand squeezing with 10 N) and -0025: carried away, the rod's held end
-// (22 cm below the grasp) struck the table (36 N in -0006), which the skill took for the person
-// holding on: it stopped the retraction and held the free rod until the passing timeout opened the
-// hand, and the rod fell. The held rod's ends are kept above the table while the robot carries
-// it; kept to the grasp point alone (held_below = held_above = 0), the rod strikes the table and
-// falls as before. (The 10 N hand's -0006 succeeds without the rows too since the release check
-// pushes with 6 N, 2026-12-18. With the driver's 20 N grip the rod's end, resting on the table,
-// loads the hand as it leaves it 40 ms into the retraction:
-// ARodLiftedOffTheTableIsNotAPersonHoldingOn.)
+// workspace-0025 (workspace-0006 until the release check pushed down with 6 N, 2026-12-18, in a
+// hand squeezing with 10 N): carried away, the rod's held end (up to 22 cm below the grasp)
+// struck the table (36 N in -0006), which the skill took for the person holding on: it stopped
+// the retraction and held the free rod until the passing timeout opened the hand, and the rod
+// fell. The held rod's ends are kept above the table while the robot carries it; kept to the
+// grasp point alone (held_below = held_above = 0), the rod strikes the table and falls as before.
+// (With the driver's 20 N grip -0006's rod end, resting on the table, loads the hand as it leaves
+// it 40 ms into the retraction: ARodLiftedOffTheTableIsNotAPersonHoldingOn.)
 TEST(Physics, TheHeldRodIsCarriedClearOfTheTable) {
+  const TrialSummary with = rerun_workspace("workspace-0025");
+  EXPECT_TRUE(with.success) << with.failure.value_or("");
   handover::Parameters point;
   point.avoidance.held_below = 0.0;
   point.avoidance.held_above = 0.0;
-  for (const char* label : {"workspace-0006", "workspace-0025"}) {
-    const TrialSummary with = rerun_workspace(label);
-    EXPECT_TRUE(with.success) << label << ": " << with.failure.value_or("");
-    const TrialSummary without = rerun_workspace(label, PhysicsParams{}, point);
-    EXPECT_EQ(without.outcome.kind, FailureKind::dropped)
-        << label << " (the grasp point alone): " << without.failure.value_or("success");
-  }
+  const TrialSummary without = rerun_workspace("workspace-0025", PhysicsParams{}, point);
+  EXPECT_EQ(without.outcome.kind, FailureKind::dropped)
+      << "(the grasp point alone): " << without.failure.value_or("success");
 }
 
 // workspace-0006 with the driver's 20 N grip: the rod's held end rested on the table as the

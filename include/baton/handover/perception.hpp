@@ -140,9 +140,10 @@ struct ReleaseParameters {
   /// vertical load changed by at most max_stiffness times the sink; otherwise, or without that
   /// sink within `check_timeout`, it is held: the lift goes on from the weight it carries and
   /// the monitor starts again. A support that yields (docs/sim.md) gives up the weight as the
-  /// robot lifts, never as it pushes down [N], [m], [s]. 6 N, not 3: the check takes half as
-  /// long (the release phase 0.68 → 0.57 s median in `workspace`) and sinks a held hand no
-  /// farther (check_sink), with the same outcomes (docs/handover.md, "The release check").
+  /// robot lifts, never as it pushes down [N], [m], [s]. 6 N, not 3: the leg takes half as
+  /// long (the release phase 0.68 → 0.61 s median in `workspace`) and sinks a held hand no
+  /// farther (check_sink), with the same outcomes (docs/handover.md, "The check pushes down
+  /// harder").
   double check_push = 6.0;
   double check_sink = 0.003;   ///< [m]: see check_push
   double check_timeout = 1.0;  ///< [s]: see check_push
@@ -152,7 +153,7 @@ struct ReleaseParameters {
   /// it up, and the load stays put (`workspace-0479` with the shaped approach: 4.8 N still held,
   /// retracted), but a rod raised unloads a spring and a yielding support alike. The leg moves a
   /// held hand back by at most `check_sink`, so it may push harder than the way down [N].
-  double check_rise_push = 9.0;
+  double check_rise_push = 6.0;
   /// The lift (skill.cpp): until the load has transferred, the weight the robot expects grows
   /// at `lift_rate` while the hand's distance from where it closed, predicted `lift_lead` ahead
   /// at its current rate of rise, is below `lift_rise`. A person holding on is a spring of
