@@ -235,7 +235,8 @@ class HandoverSkill::Impl {
   bool dropped = false;             // the object fell; cleared once it is lifted again
   bool awaiting_new_offer = false;  // after a passing timeout: until the object leaves
   bool reach_again = false;         // after backing off a push or a missed grasp: still offered
-  bool missed_again = false;        // ... a missed grasp: the back-off ends once the hand is clear
+  // After a missed grasp: the back-off ends once the hand is clear of the rod.
+  bool clear_ends_back_off = false;
   // After backing off a push or a missed grasp: the next reach's grasp slid along the rod away
   // from the held end (reach_search.slide_length) [m].
   double retry_slide = 0.0;
@@ -668,7 +669,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   backing_off = false;
   dropped = false;
   awaiting_new_offer = false;
-  reach_again = missed_again = false;
+  reach_again = clear_ends_back_off = false;
   retry_slide = 0.0;
   seen_outside = false;
   anchored = false;
@@ -1006,7 +1007,7 @@ void HandoverSkill::Impl::miss_grasp(const expr::Frame& tool, double t) noexcept
   capture_passing_target(tool);
   activate(pass_group);
   awaiting_open = true;
-  reach_again = missed_again = true;
+  reach_again = clear_ends_back_off = true;
   retry_slide = params.reach_search.slide_length;
 }
 
@@ -1589,13 +1590,13 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
           start_back_off(tool, t);
         }
       } else if (backing_off) {
-        if (reach_again && (t >= back_off_until || (missed_again && far))) {
+        if (reach_again && (t >= back_off_until || (clear_ends_back_off && far))) {
           // Backed away from a push (for kBackOffTime), or from a missed grasp until the hand is
           // clear of the rod (as far from it as the free hand is tared; a push's shorter back-off
           // brought the rod against the back of the hand on the next reach): idle (towards rest)
           // and reach again for the offer.
           backing_off = false;
-          reach_again = missed_again = false;
+          reach_again = clear_ends_back_off = false;
           go_idle(Reason::backed_off, t, in.q);
           seen_outside = true;
         } else if (t >= back_off_until) {
