@@ -1283,9 +1283,17 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
           kSearchSettled +
           (reach_search > 0.0 ? params.reach_search.speed / params.reaching.gain_translation : 0.0);
       const bool at_goal = (tool.p - reach_to.p).norm() <= settled;
-      if (stalled.update(seen && reach_tau >= 1.0 && contact_norm <= params.contact_threshold &&
-                             (blocked || at_goal),
-                         t, params.reach_search.time)) {
+      // A rod the palm meets resists the approach: the force the robot exerts does not point
+      // back along it (its component along x of {tf} is not negative). A reading of the
+      // wrench's error (the hand's model, the bias turning with the flange) past the threshold
+      // against the approach is not a contact: it closed the fingers on a rod still in front of
+      // their line and pushed it out of the hand with up to 23 N (`workspace-0555`, `-0856`:
+      // −1.1 to −1.3 N along x, the true force 0). A narrower cone (60° about x) delayed real
+      // contacts in the physics world, read mostly along z of {tf}, by up to 0.27 s.
+      const bool in_palm =
+          contact_norm > params.contact_threshold && tracked && contact.dot(tool.R.col(0)) >= 0.0;
+      if (stalled.update(seen && reach_tau >= 1.0 && !in_palm && (blocked || at_goal), t,
+                         params.reach_search.time)) {
         if (blocked) {
           grasp_slide = std::min(grasp_slide + params.reach_search.slide_speed * dt,
                                  params.reach_search.slide_length);
@@ -1348,11 +1356,11 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         }
       }
       const bool touching = contact_norm > params.contact_threshold && tracked;
-      const bool pressed = pressing.update(touching && off_centre <= params.grasp.capture_distance,
+      const bool pressed = pressing.update(in_palm && off_centre <= params.grasp.capture_distance,
                                            t, params.press_time);
       const bool pressed_beside = pressing_beside.update(
           touching && off_centre > params.grasp.capture_distance, t, params.press_beside_time);
-      if (touching && (off_centre <= params.contact_distance || pressed)) {
+      if (in_palm && (off_centre <= params.contact_distance || pressed)) {
         start_passing(tool, Reason::contact, t);
       } else if (pushing.update(
                      contact_norm > (finger_at_rod && off_centre > params.grasp.capture_distance

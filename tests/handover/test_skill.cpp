@@ -95,6 +95,9 @@ class Harness {
                                   : Vector3::Zero();
   }
   Frame tool() const { return panda_.link_pose("panda_grasp_centre", input_.q); }
+  // The force the robot exerts on a rod its palm presses, `force` along the approach (x of {tf})
+  // [N] (tool() allocates).
+  Vector3 palm(double force) const { return force * tool().R.col(0); }
 
   model::RobotModel panda_;
   HandoverSkill skill_;
@@ -136,7 +139,7 @@ TEST(HandoverSkill, FullBidirectionalSequence) {
   // gives a contact force.
   ASSERT_TRUE(
       h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.015; }));
-  h.contact = Vector3(-2.0, 0.0, 0.5);
+  h.contact = h.palm(2.0) + Vector3(0.0, 0.0, 0.5);
   ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
   EXPECT_EQ(h.skill_.step(h.input_).hand, HandCommand::close);
   // Hand closes (1 s); the person holds on (a spring at the hand), then lets go.
@@ -195,7 +198,7 @@ TEST(HandoverSkill, ABiasTurningWithTheHandIsNotAResistingPerson) {
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
   ASSERT_TRUE(
       h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.015; }));
-  h.contact = Vector3(-2.0, 0.0, 0.5);
+  h.contact = h.palm(2.0) + Vector3(0.0, 0.0, 0.5);
   ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
   h.contact = Vector3::Zero();
   h.holding_object = true;  // nobody holds it: the robot carries its weight once closed
@@ -287,7 +290,7 @@ TEST(HandoverSkill, AnObjectHiddenByTheHandClosingInIsStillReachedAndTouched) {
     return (h.tool().p - h.object_.p).norm() < 0.015;
   }));
   EXPECT_FALSE(idle);
-  h.contact = Vector3(-2.0, 0.0, 0.5);
+  h.contact = h.palm(2.0) + Vector3(0.0, 0.0, 0.5);
   EXPECT_TRUE(h.run_until(0.5, State::passing_receive));
 }
 
@@ -317,9 +320,26 @@ void reach_and_touch(Harness& h) {
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
   ASSERT_TRUE(
       h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.015; }));
-  h.contact = Vector3(-2.0, 0.0, 0.0);
+  h.contact = h.palm(2.0);
   ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
   h.contact = Vector3::Zero();
+}
+
+// A reading of the wrench's error past the contact threshold that points back against the
+// approach (the robot pulling, not pressing) is not the rod in the palm: the fingers closed on it
+// pushed the rod out of the hand with up to 23 N (`workspace-0555`, `-0856`: −1.1 to −1.3 N along
+// x of {tf}, the true force 0). The same force along the approach is.
+TEST(HandoverSkill, AForceAgainstTheApproachIsNotAContact) {
+  Harness h;
+  h.offer();
+  ASSERT_TRUE(h.run_until(0.2, State::reaching));
+  ASSERT_TRUE(
+      h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.015; }));
+  h.contact = h.palm(-1.5) + Vector3(0.0, 0.0, 0.3);
+  EXPECT_FALSE(h.run(0.5, [](const SkillOutput& o) { return o.state != State::reaching; }));
+  h.contact = h.palm(1.5) + Vector3(0.0, 0.0, 0.3);
+  ASSERT_TRUE(h.run_until(0.1, State::passing_receive));
+  EXPECT_EQ(h.skill_.transitions().back().reason, Reason::contact);
 }
 
 // The retraction with the object ends with the rod upright (its held end down) when the robot
@@ -724,7 +744,7 @@ TEST(HandoverSkill, StepDoesNotAllocate) {
   h.run(0.05, [](const SkillOutput&) { return false; });
   std::uint64_t allocations = 0;
   for (int i = 0; i < 3000; ++i) {
-    if (i == 1500) h.contact = Vector3(-3, 0, 0);  // through a transition
+    if (i == 1500) h.contact = h.palm(3.0);  // through a transition
     testing::AllocationCounter counter;
     h.run(kDt, [](const SkillOutput&) { return false; });
     allocations += counter.count();

@@ -471,9 +471,11 @@ TEST(Campaign, AReachAfterAPushTakesTheRodHigherUp) {
 // Rods pushed out of the closing fingers, tracked between 2.5 and 3 cm from the grasp centre:
 // at the old grasp_check_distance (3 cm) the hand stayed closed on nothing until the passing
 // timeout (`not grasped`); at 2.5 cm the miss is seen, the hand opens and the rod is taken.
+// (`workspace-0968`, the third such, closed on a wrench error against the approach, which is no
+// longer a contact: AForceAgainstTheApproachIsNotAContact.)
 TEST(Campaign, AGraspMissedByTwoAndAHalfCentimetresIsRetried) {
   const auto old_distance = [](baton::handover::Parameters& q) { q.grasp_check_distance = 0.03; };
-  expect_fixed_by(old_distance, {3u, 881u, 967u}, true, "not grasped");
+  expect_fixed_by(old_distance, {3u, 881u}, true, "not grasped");
 }
 
 // Two `workspace` offers (seed 1) whose rod struck the back of the hand with the approach-cone rule
