@@ -198,6 +198,17 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "drop.window", drop.window, 0.01, true, 2.0, "s");
   in_range(source, "drop.filter_cutoff", drop.filter_cutoff, 0.0, false, 250.0, "Hz");
   in_range(source, "drop.max_side_share", drop.max_side_share, 0.0, true, 10.0, "");
+  const TransferPredictionParameters& tp = prediction;
+  in_range(source, "prediction.position_cutoff", tp.position_cutoff, 0.0, false, 250.0, "Hz");
+  in_range(source, "prediction.velocity_cutoff", tp.velocity_cutoff, 0.0, false, 250.0, "Hz");
+  in_range(source, "prediction.onset_speed", tp.onset_speed, 0.0, false, 1.0, "m/s");
+  in_range(source, "prediction.min_peak_speed", tp.min_peak_speed, 0.0, true, 5.0, "m/s");
+  in_range(source, "prediction.min_distance", tp.min_distance, 0.0, true, 1.0, "m");
+  in_range(source, "prediction.peak_drop", tp.peak_drop, 0.0, false, 1.0, "");
+  in_range(source, "prediction.tolerance", tp.tolerance, 0.0, false, 1.0, "");
+  in_range(source, "prediction.max_lead", tp.max_lead, 0.0, true, 1.0, "m");
+  in_range(source, "prediction.full_weight_share", tp.full_weight_share, 0.0, false, 1.0, "");
+  in_range(source, "prediction.lead_cutoff", tp.lead_cutoff, 0.0, false, 250.0, "Hz");
   gain("retracting.gain", retracting.gain);
   weight("retracting.weight", retracting.weight, false);
   in_range(source, "retracting.speed", retract_speed, 0.0, false, 2.5, "rad/s");
@@ -423,6 +434,18 @@ void apply(const YAML::Node& root, Parameters& p, std::string_view source) {
         {"window", d(p.drop.window)},
         {"filter_cutoff", d(p.drop.filter_cutoff)},
         {"max_side_share", d(p.drop.max_side_share)}}},
+      {"prediction",
+       {{"enabled", flag(p.prediction.enabled)},
+        {"position_cutoff", d(p.prediction.position_cutoff)},
+        {"velocity_cutoff", d(p.prediction.velocity_cutoff)},
+        {"onset_speed", d(p.prediction.onset_speed)},
+        {"min_peak_speed", d(p.prediction.min_peak_speed)},
+        {"min_distance", d(p.prediction.min_distance)},
+        {"peak_drop", d(p.prediction.peak_drop)},
+        {"tolerance", d(p.prediction.tolerance)},
+        {"max_lead", d(p.prediction.max_lead)},
+        {"full_weight_share", d(p.prediction.full_weight_share)},
+        {"lead_cutoff", d(p.prediction.lead_cutoff)}}},
       {"intent",
        {{"filter_cutoff", d(p.intent_filter_cutoff)},
         {"enter_time", d(p.intent_enter_time)},

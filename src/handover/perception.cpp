@@ -125,6 +125,107 @@ bool DropDetector::update(double t, const expr::Vector3& position, bool valid) n
   return dropped_;
 }
 
+void TransferPointPredictor::reset() noexcept {
+  grip_.reset();
+  object_.reset();
+  velocity_.reset();
+  lead_.reset(expr::Vector3::Zero());
+  count_ = head_ = 0;
+  t_last_ = next_slot_ = 0.0;
+  primed_ = false;
+  phase_ = Phase::rest;
+}
+
+const TransferPointPredictor::Sample& TransferPointPredictor::sample_at(double at) const noexcept {
+  std::size_t i = (head_ + kSlots - 1) % kSlots;  // newest first
+  for (std::size_t k = 1; k < count_ && ring_[i].t > at; ++k)
+    i = (i + kSlots - 1) % kSlots;
+  return ring_[i];
+}
+
+const expr::Vector3& TransferPointPredictor::update(double t, const expr::Frame& object,
+                                                    const expr::Vector3& grip,
+                                                    bool valid) noexcept {
+  const double dt = primed_ ? t - t_last_ : 0.0;
+  if (!valid || !object.p.allFinite() || !object.R.allFinite() || !grip.allFinite() ||
+      (primed_ && !(dt > 0.0))) {
+    return lead_.value();  // unseen: the motion and the lead as they were
+  }
+  const bool had = grip_.primed();
+  const expr::Vector3 before = grip_.value();
+  const expr::Vector3& g = grip_.update(grip, dt);
+  const expr::Vector3& at = object_.update(object.p, dt);
+  if (had) {
+    velocity_.update((g - before) / dt, dt);
+  } else {
+    velocity_.reset(expr::Vector3::Zero());
+  }
+  t_last_ = t;
+  primed_ = true;
+  if (count_ == 0 || t >= next_slot_) {
+    ring_[head_] = {t, g, object.R};
+    head_ = (head_ + 1) % kSlots;
+    count_ = std::min(count_ + 1, kSlots);
+    next_slot_ = t + kSlotTime;
+  }
+  const double speed = velocity_.value().norm();
+  // The rate's lag behind the grip it differences (a first-order filter's, 1/(2π f_c)) [s].
+  const double lag = 1.0 / (2.0 * std::numbers::pi * p_.velocity_cutoff);
+  switch (phase_) {
+    case Phase::ended:
+      if (speed < p_.onset_speed) phase_ = Phase::rest;
+      break;
+    case Phase::rest:
+      if (speed > p_.onset_speed) {
+        phase_ = Phase::moving;
+        start_ = peak_ = sample_at(t - lag);
+        peak_speed_ = speed;
+      }
+      break;
+    case Phase::moving:
+      if (speed > peak_speed_) {
+        peak_speed_ = speed;
+        peak_ = sample_at(t - lag);
+      } else if (speed < p_.onset_speed) {
+        phase_ = Phase::rest;  // a small motion, over
+      } else if (speed < p_.peak_drop * peak_speed_ && peak_speed_ >= p_.min_peak_speed &&
+                 (peak_.grip - start_.grip).norm() >= p_.min_distance && peak_.t > start_.t) {
+        grip_end_ = start_.grip + 2.0 * (peak_.grip - start_.grip);
+        R_end_ = peak_.R * start_.R.transpose() * peak_.R;
+        arrival_ = start_.t + 2.0 * (peak_.t - start_.t);
+        phase_ = Phase::predicted;
+      }
+      break;
+    case Phase::predicted: {
+      // The model's speed at the grip's time, and the grip's distance from its line.
+      const double tau = (t - lag - start_.t) / (arrival_ - start_.t);
+      const double model =
+          tau > 0.0 && tau < 1.0 ? 16.0 * peak_speed_ * tau * tau * (1 - tau) * (1 - tau) : 0.0;
+      const expr::Vector3 path = grip_end_ - start_.grip;
+      const double length = path.norm();
+      const expr::Vector3 r = g - start_.grip;
+      const double along = r.dot(path) / length;
+      const double off_line = (r - along * path / length).norm();
+      if (std::abs(speed - model) > p_.tolerance * peak_speed_ ||
+          off_line > p_.tolerance * 0.5 * length || along > (1.0 + p_.tolerance) * length ||
+          speed < p_.onset_speed) {
+        phase_ = Phase::ended;
+      }
+      break;
+    }
+  }
+  expr::Vector3 target = expr::Vector3::Zero();
+  if (phase_ == Phase::predicted) {
+    // The grasp point where it is now relative to the grip, carried to the predicted grip.
+    predicted_ = grip_end_ + R_end_ * (object.R.transpose() * (object.p - grip));
+    const double weight = std::min(speed / (p_.full_weight_share * peak_speed_), 1.0);
+    target = weight * (predicted_ - at);
+    const double ahead = target.norm();
+    if (ahead > p_.max_lead) target *= p_.max_lead / ahead;
+  }
+  return lead_.update(target, dt);
+}
+
 bool away_from_rod(const expr::Vector3& tool, const expr::Vector3& grasp, const expr::Vector3& axis,
                    double grasp_distance, double axis_distance, double below,
                    double above) noexcept {

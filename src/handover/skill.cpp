@@ -216,6 +216,7 @@ class HandoverSkill::Impl {
   LowPass intent_filter;    // tracked position for the intent decisions
   LowPass tracker_filter;   // tracked position the reach aims at
   LowPass object_velocity;  // tracker_filter's rate, low-passed; kept while the object is unseen
+  TransferPointPredictor predictor;  // where the person's reach brings the object
   // The anticipated grasp: the hand's closure as the skill's commands drive it (0 open … 1
   // closed, at 1/closing_time per second).
   double closure = 0.0;
@@ -383,6 +384,7 @@ HandoverSkill::Impl::Impl(const model::RobotModel& r, const Parameters& p,
       intent_filter(p.intent_filter_cutoff),
       tracker_filter(p.tracker_filter_cutoff),
       object_velocity(kObstacleVelocityCutoff),
+      predictor(p.prediction),
       load_monitor(p.release, p.gravity),
       drop_detector(p.drop) {
   params.validate();
@@ -683,6 +685,7 @@ void HandoverSkill::Impl::reset(const Eigen::Ref<const Eigen::VectorXd>& q, doub
   intent_filter.reset();
   tracker_filter.reset();
   object_velocity.reset();
+  predictor.reset();
   drop_detector.reset();
   entering.reset();
   leaving.reset();
@@ -1167,6 +1170,16 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
     last_seen = t;
   }
   drop_detector.update(t, in.object.pose.p, seen);
+  // The reach's aim leads the tracked object towards where the person's reach brings it.
+  // The grip: the person's tracked hand, else the middle of the rod's held end.
+  const double held_end = 0.5 * (params.avoidance.grip_near + params.avoidance.grip_far);
+  const expr::Vector3 grip =
+      in.person_hand.valid ? in.person_hand.pose.p
+                           : expr::Vector3(in.object.pose.p - held_end * in.object.pose.R.col(2));
+  const expr::Vector3 lead = params.prediction.enabled
+                                 ? predictor.update(t, in.object.pose, grip, seen)
+                                 : expr::Vector3::Zero();
+  output.aim_lead = lead;
   t_previous = t;
   const expr::Vector3& force_filtered = force_filter.value();
   const expr::Vector3& moment_filtered = moment_filter.value();
@@ -1258,8 +1271,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
         closing_low = closing_high = aim.p;
         drop_detector.reset();
         choose_grasp(aim, tool, arm, in.q, true);
-        plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone,
-                   params.approach.shaped);
+        plan_reach(t, tool, expr::Frame{aim.R, aim.p + lead}, aim.R, params.reach_contact_depth,
+                   params.reaching.approach_cone, params.approach.shaped);
         grasp_slide = retry_slide;
         retry_slide = 0.0;
         activate(reach_group);
@@ -1271,8 +1284,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       if (seen && chooser && chooser->due(aim) &&
           (tool.p - aim.p).norm() > params.reaching.standoff + kRechooseDistance &&
           choose_grasp(aim, tool, arm, in.q, false)) {
-        plan_reach(t, tool, aim, aim.R, params.reach_contact_depth, params.reaching.approach_cone,
-                   params.approach.shaped);
+        plan_reach(t, tool, expr::Frame{aim.R, aim.p + lead}, aim.R, params.reach_contact_depth,
+                   params.reaching.approach_cone, params.approach.shaped);
       }
       // A stalled reach searches (the trajectory at its end, no contact felt, for search_time):
       // held back by a person row (the grasp too close to the person's hand for the distance
@@ -1307,7 +1320,8 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
       if (seen) {
         // Re-planned whenever the object moves: the trajectory's end follows the measured pose;
         // its start and timing stay, so the set point moves continuously.
-        reach_to = reach_goal_for(grasp_at, params.reach_contact_depth + reach_search);
+        reach_to = reach_goal_for(expr::Frame{grasp_at.R, grasp_at.p + lead},
+                                  params.reach_contact_depth + reach_search);
         controller->set_input(reach_goal, reach_to);
         controller->set_input(reach_object, aim.R);
       }

@@ -848,6 +848,95 @@ TEST(LoadMonitor, ALoadStepAgainstTheHandsSagThenASteadyLoadIsTheLetGo) {
   EXPECT_EQ(run(step_then_rise, 3.0), std::pair(false, false));
 }
 
+// A person's reach as the world moves it: the hand from `from` to `to` by a minimum-jerk
+// profile over `duration`, turning by `turn` about x, the rod's grasp point `above` along the
+// rod's axis (z of the hand) above the grip; stopped at `stop` (share of the duration, 1: none).
+struct Reach {
+  Vector3 from = Vector3(1.0, 0.35, 0.15), to = Vector3(0.55, 0.10, 0.40);
+  double t0 = 0.2, duration = 0.9, turn = 0.6, above = 0.14, stop = 1.0;
+  double share(double t) const {
+    const double x = std::clamp((t - t0) / duration, 0.0, stop);
+    return x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
+  }
+  Vector3 grip(double t) const { return from + share(t) * (to - from); }
+  Frame object(double t) const {
+    const expr::Matrix3 R = Eigen::AngleAxisd(turn * share(t), Vector3::UnitX()).toRotationMatrix();
+    return Frame{R, grip(t) + above * R.col(2)};
+  }
+};
+
+// Fed a reach (tracker noise 0.15 mm a sample), the prediction holds only after the reach's speed
+// has peaked, and then puts the grasp point within 1.5 cm of where the reach ends (the rod turning
+// by 0.6 rad as it comes: mirrored about the grip, not the tracked point) and the stop within
+// 0.1 s of its time; at rest it ends and the lead fades.
+TEST(TransferPointPredictor, PredictsWhereAMinimumJerkReachEndsOnceItsSpeedHasPeaked) {
+  TransferPointPredictor predictor{TransferPredictionParameters{}};
+  const Reach reach;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.5e-4);
+  bool before_peak = false, predicted = false;
+  double worst = 0.0;
+  for (double t = 0.0; t < 2.0; t += kDt) {
+    Frame object = reach.object(t);
+    object.p += Vector3(noise(rng), noise(rng), noise(rng));
+    predictor.update(t, object, reach.grip(t), true);
+    const double tau = (t - reach.t0) / reach.duration;
+    if (tau < 0.5) before_peak = before_peak || predictor.valid();
+    if (predictor.valid()) {
+      predicted = true;
+      worst = std::max(worst, (predictor.point() - reach.object(10.0).p).norm());
+      EXPECT_NEAR(predictor.arrival(), reach.t0 + reach.duration, 0.1) << "t = " << t;
+    }
+  }
+  EXPECT_FALSE(before_peak);
+  EXPECT_TRUE(predicted);
+  EXPECT_LT(worst, 0.015);
+  EXPECT_FALSE(predictor.valid());
+  EXPECT_LT(predictor.lead().norm(), 1e-3);
+}
+
+// A person who stops short (at 70 % of the reach's time): the prediction ends within 0.15 s and
+// the lead is below 5 mm 0.5 s after the stop.
+TEST(TransferPointPredictor, APersonWhoStopsShortEndsThePrediction) {
+  TransferPointPredictor predictor{TransferPredictionParameters{}};
+  Reach reach;
+  reach.stop = 0.7;
+  const double stopped = reach.t0 + reach.stop * reach.duration;
+  bool predicted = false;
+  for (double t = 0.0; t < stopped + 0.5; t += kDt) {
+    predictor.update(t, reach.object(t), reach.grip(t), true);
+    predicted = predicted || predictor.valid();
+    if (t > stopped + 0.15) {
+      EXPECT_FALSE(predictor.valid()) << "t = " << t;
+    }
+  }
+  EXPECT_TRUE(predicted);
+  EXPECT_LT(predictor.lead().norm(), 0.005);
+}
+
+// The skill aims ahead of a rod the person still brings (the prediction's lead, over 2 cm during
+// the reach), and a person who stops short of the predicted point (at 70 % of their reach's time,
+// 8 cm short) is still reached and touched where the rod is: the lead has faded (below 5 mm) by
+// the contact, and passing starts with the tool within 1.5 cm of the rod.
+TEST(HandoverSkill, APersonWhoStopsShortOfThePredictedPointIsStillGrasped) {
+  Harness h;
+  Reach reach;
+  reach.stop = 0.7;
+  ASSERT_GT((reach.object(10.0).p - Reach{}.object(10.0).p).norm(), 0.07);
+  h.visible = true;
+  h.object_ = reach.object(0.0);
+  double most_lead = 0.0;
+  ASSERT_TRUE(h.run(6.0, [&](const SkillOutput& o) {
+    h.object_ = reach.object(h.t_);
+    if (o.state == State::reaching) most_lead = std::max(most_lead, o.aim_lead.norm());
+    if (h.t_ > 1.5 && (h.tool().p - h.object_.p).norm() < 0.015) h.contact = h.palm(2.0);
+    return o.state == State::passing_receive;
+  }));
+  EXPECT_GT(most_lead, 0.02);
+  EXPECT_LT(h.skill_.step(h.input_).aim_lead.norm(), 0.005);
+  EXPECT_LT((h.tool().p - reach.object(10.0).p).norm(), 0.015);
+}
+
 TEST(Parameters, DefaultsAreThePapers) {
   const Parameters p;
   EXPECT_DOUBLE_EQ(p.reaching.gain_translation, 2.0);
@@ -908,6 +997,8 @@ TEST(Parameters, YamlOverridesAndErrorsNameTheKey) {
   EXPECT_NE(error("passing: {timeout: 1e9}").find("'passing.timeout'"), std::string::npos);
   EXPECT_NE(error("thresholds: {contact: 1e6}").find("'thresholds.contact'"), std::string::npos);
   EXPECT_NE(error("release: {window: 0}").find("'release.window'"), std::string::npos);
+  EXPECT_NE(error("prediction: {tolerance: 2}").find("'prediction.tolerance'"), std::string::npos);
+  EXPECT_FALSE(parse_parameters("prediction: {enabled: false}").prediction.enabled);
 }
 
 TEST(Workspace, InFrontOfTheShoulderAndAboveTheFloor) {

@@ -295,8 +295,12 @@ TrialSummary rerun_workspace(const std::string& label, const PhysicsParams& phys
   return rerun_trial(*panda(), protocol, index, options, nullptr);
 }
 
+// The reach as it was measured: with the transfer point prediction the reach leads the rod
+// sooner and the clamped loop below no longer runs away.
 TrialSummary rerun_workspace_0097(const PhysicsParams& physics) {
-  return rerun_workspace("workspace-0097", physics);
+  handover::Parameters parameters;
+  parameters.prediction.enabled = false;
+  return rerun_workspace("workspace-0097", physics, parameters);
 }
 
 // workspace-0038 and -0108: the person holds the rod 9–11 cm below the grasp, their hand and

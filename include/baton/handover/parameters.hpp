@@ -224,6 +224,9 @@ struct Parameters {
   /// and the watch over the retraction's start (perception.hpp, docs/handover.md).
   ReleaseParameters release;
   DropParameters drop;  ///< a dropped object
+  /// Where the person's reach brings the object: the reach aims ahead of the tracked object
+  /// while the person still brings it (perception.hpp, docs/handover.md "The transfer point").
+  TransferPredictionParameters prediction;
   /// The hand's mass [kg]: its inertial force m·a is removed from the wrench (its weight is
   /// tared).
   double hand_mass = 0.5;

@@ -297,6 +297,95 @@ class DropDetector {
   bool dropped_ = false;
 };
 
+/// The object transfer point prediction's parameters (YAML section `prediction`).
+struct TransferPredictionParameters {
+  /// Off: the reach aims at the tracked object as it is (the paper).
+  bool enabled = true;
+  double position_cutoff = 10.0;  ///< low-pass of the tracked position [Hz]
+  double velocity_cutoff = 5.0;   ///< low-pass of its rate [Hz]
+  double onset_speed = 0.05;      ///< a motion starts above this speed [m/s]
+  double min_peak_speed = 0.2;    ///< a reach's peak speed is at least this [m/s]
+  double min_distance = 0.05;     ///< ... and it has come this far by its peak [m]
+  double peak_drop = 0.9;         ///< the peak is past once the speed is below this share of it
+  /// The prediction holds while the speed keeps within this share of the peak speed of the
+  /// model's, and the motion within `tolerance` · (the path so far) of the predicted line.
+  double tolerance = 0.35;
+  double max_lead = 0.3;  ///< the predicted point at most this far ahead of the object [m]
+  /// The aim's lead over the tracked object: weight · (predicted − tracked), the weight the
+  /// object's speed as a share of `full_weight_share` of the peak speed (≤ 1), low-passed at
+  /// `lead_cutoff` [Hz].
+  double full_weight_share = 0.5;
+  double lead_cutoff = 5.0;  ///< [Hz]: see full_weight_share
+};
+
+/// Where a person's reach brings the object (the object transfer point; not in the paper): the
+/// person's hand as a minimum-jerk motion (Flash & Hogan 1985) from where it started to where it
+/// stops, its position along a line and its turn about a fixed axis, whose speed is bell-shaped
+/// and symmetric about its peak, so that the hand goes on after its peak as far (and turns as
+/// much) as before it. The hand is the person's grip on the rod (tracked, or the rod's held end),
+/// the object's grasp point fixed to it. From the grip low-passed and its rate: the motion starts
+/// when the speed exceeds `onset_speed` (grip g_0 and object rotation R_0); its peak (g_p, R_p,
+/// taken 1/(2π velocity_cutoff) before the speed's peak, the rate filter's lag) is known once the
+/// speed has fallen to `peak_drop` of it; the prediction is the grip at g_0 + 2 (g_p − g_0), the
+/// object turned to R_p R_0ᵀ R_p, and the grasp point where it is now relative to the grip, due
+/// at t_0 + 2 (t_p − t_0). It holds while the grip's speed follows the model's, 16 τ²(1 − τ)² of
+/// the peak speed (τ the share of that duration), and the grip keeps to its line, both within
+/// `tolerance`; a person who stops short, hesitates or turns away ends it, and the aim is the
+/// tracked object again. Per-cycle calls: no allocation.
+class TransferPointPredictor {
+ public:
+  static constexpr std::size_t kSlots = 32;   ///< the filtered grips kept, every kSlotTime
+  static constexpr double kSlotTime = 0.004;  ///< [s]
+
+  /// A predictor with the default parameters.
+  TransferPointPredictor() = default;
+  /// A predictor with `parameters`.
+  explicit TransferPointPredictor(const TransferPredictionParameters& parameters) noexcept
+      : p_(parameters),
+        grip_(parameters.position_cutoff),
+        object_(parameters.position_cutoff),
+        velocity_(parameters.velocity_cutoff),
+        lead_(parameters.lead_cutoff) {}
+  /// Forgets the motion and the samples.
+  void reset() noexcept;
+  /// Feeds a tracker sample at t [s] (`valid` false: none this cycle): the object's pose
+  /// (its grasp frame) and the person's grip on it, {w} [m]. Returns the lead (below).
+  const expr::Vector3& update(double t, const expr::Frame& object, const expr::Vector3& grip,
+                              bool valid) noexcept;
+  /// Whether a prediction holds.
+  bool valid() const noexcept { return phase_ == Phase::predicted; }
+  /// The predicted grasp point, {w} [m] (meaningful while valid()).
+  const expr::Vector3& point() const noexcept { return predicted_; }
+  /// When the motion is predicted to stop [s] (while valid()).
+  double arrival() const noexcept { return arrival_; }
+  /// The aim's lead over the tracked object (its position low-passed at position_cutoff), {w}
+  /// [m]: zero without a prediction.
+  const expr::Vector3& lead() const noexcept { return lead_.value(); }
+
+ private:
+  enum class Phase { rest, moving, predicted, ended };
+  struct Sample {
+    double t = 0.0;
+    expr::Vector3 grip = expr::Vector3::Zero();
+    expr::Matrix3 R = expr::Matrix3::Identity();
+  };
+  // The newest slot not after `at` (the oldest if all are).
+  const Sample& sample_at(double at) const noexcept;
+
+  TransferPredictionParameters p_;
+  LowPass grip_, object_, velocity_, lead_;
+  std::array<Sample, kSlots> ring_{};
+  std::size_t count_ = 0, head_ = 0;
+  double t_last_ = 0.0, next_slot_ = 0.0;
+  bool primed_ = false;
+  Phase phase_ = Phase::rest;
+  Sample start_, peak_;
+  expr::Vector3 grip_end_ = expr::Vector3::Zero();
+  expr::Matrix3 R_end_ = expr::Matrix3::Identity();
+  expr::Vector3 predicted_ = expr::Vector3::Zero();
+  double peak_speed_ = 0.0, arrival_ = 0.0;
+};
+
 /// Whether the free hand's wrench may be tared (the sensor's bias, skill.cpp): the tool point
 /// `tool` farther than `grasp_distance` from the tracked grasp point `grasp` and farther than
 /// `axis_distance` from the rod's axis (unit `axis`, in {w}) between `below` below and `above`

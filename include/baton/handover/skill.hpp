@@ -79,6 +79,9 @@ struct SkillOutput : RobotCommand {
   /// The F_des the passing admittance aims the contact force at this cycle, s·F_des with s the
   /// lift's share (0 outside passing(receive), ramped in once closed, less while probing) [N].
   expr::Vector3 desired_force = expr::Vector3::Zero();
+  /// The reach's aim ahead of the tracked object, towards where the person's reach brings it
+  /// (TransferPointPredictor::lead()), in {w} [m]: zero without a prediction.
+  expr::Vector3 aim_lead = expr::Vector3::Zero();
 };
 
 /// The handover skill (§3): the phases as task specifications compiled into one controller, the
