@@ -203,7 +203,7 @@ void Parameters::validate(std::string_view source) const {
   in_range(source, "prediction.velocity_cutoff", tp.velocity_cutoff, 0.0, false, 250.0, "Hz");
   in_range(source, "prediction.onset_speed", tp.onset_speed, 0.0, false, 1.0, "m/s");
   in_range(source, "prediction.min_peak_speed", tp.min_peak_speed, 0.0, true, 5.0, "m/s");
-  in_range(source, "prediction.min_distance", tp.min_distance, 0.0, true, 1.0, "m");
+  in_range(source, "prediction.min_distance", tp.min_distance, 0.0, false, 1.0, "m");
   in_range(source, "prediction.peak_drop", tp.peak_drop, 0.0, false, 1.0, "");
   in_range(source, "prediction.tolerance", tp.tolerance, 0.0, false, 1.0, "");
   in_range(source, "prediction.max_lead", tp.max_lead, 0.0, true, 1.0, "m");

@@ -200,7 +200,7 @@ const expr::Vector3& TransferPointPredictor::update(double t, const expr::Frame&
       // The model's speed at the grip's time, and the grip's distance from its line.
       const double tau = (t - lag - start_.t) / (arrival_ - start_.t);
       const double model =
-          tau > 0.0 && tau < 1.0 ? 16.0 * peak_speed_ * tau * tau * (1 - tau) * (1 - tau) : 0.0;
+          tau > 0.0 && tau < 1.0 ? 16.0 * peak_speed_ * tau * tau * (1.0 - tau) * (1.0 - tau) : 0.0;
       const expr::Vector3 path = grip_end_ - start_.grip;
       const double length = path.norm();
       const expr::Vector3 r = g - start_.grip;

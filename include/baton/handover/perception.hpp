@@ -308,9 +308,10 @@ struct TransferPredictionParameters {
   double min_distance = 0.05;     ///< ... and it has come this far by its peak [m]
   double peak_drop = 0.9;         ///< the peak is past once the speed is below this share of it
   /// The prediction holds while the speed keeps within this share of the peak speed of the
-  /// model's, and the motion within `tolerance` · (the path so far) of the predicted line.
+  /// model's, and the grip within `tolerance` · (half the predicted path) of its line and short
+  /// of 1 + `tolerance` of its length.
   double tolerance = 0.35;
-  double max_lead = 0.3;  ///< the predicted point at most this far ahead of the object [m]
+  double max_lead = 0.3;  ///< the aim at most this far ahead of the tracked object [m]
   /// The aim's lead over the tracked object: weight · (predicted − tracked), the weight the
   /// object's speed as a share of `full_weight_share` of the peak speed (≤ 1), low-passed at
   /// `lead_cutoff` [Hz].
