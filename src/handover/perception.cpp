@@ -1,5 +1,6 @@
 #include "baton/handover/perception.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -171,6 +172,20 @@ const expr::Vector3& TransferPointPredictor::update(double t, const expr::Frame&
   const double speed = velocity_.value().norm();
   // The rate's lag behind the grip it differences (a first-order filter's, 1/(2π f_c)) [s].
   const double lag = 1.0 / (2.0 * std::numbers::pi * p_.velocity_cutoff);
+  // The prediction from the grip's speed now as a share r of its peak: past the peak, the
+  // model's 16 τ²(1 − τ)² = r gives the share τ of the motion's time, its path share s(τ) the
+  // share of the way (and of the turn) come: the end lies 1/s(τ) of the way from the start.
+  // Near the end s(τ) → 1 and the prediction converges onto where the grip is.
+  const auto predict = [&] {
+    const double r = std::clamp(speed / peak_speed_, 0.0, 1.0);
+    const double tau = 0.5 * (1.0 + std::sqrt(std::max(0.0, 1.0 - std::sqrt(r))));
+    const double share = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
+    const Sample& now = sample_at(t - lag);
+    grip_end_ = start_.grip + (now.grip - start_.grip) / share;
+    const Eigen::AngleAxisd turn(expr::Matrix3(start_.R.transpose() * now.R));
+    R_end_ = start_.R * Eigen::AngleAxisd(turn.angle() / share, turn.axis()).toRotationMatrix();
+    arrival_ = start_.t + (now.t - start_.t) / tau;
+  };
   switch (phase_) {
     case Phase::ended:
       if (speed < p_.onset_speed) phase_ = Phase::rest;
@@ -189,25 +204,20 @@ const expr::Vector3& TransferPointPredictor::update(double t, const expr::Frame&
       } else if (speed < p_.onset_speed) {
         phase_ = Phase::rest;  // a small motion, over
       } else if (speed < p_.peak_drop * peak_speed_ && peak_speed_ >= p_.min_peak_speed &&
-                 (peak_.grip - start_.grip).norm() >= p_.min_distance && peak_.t > start_.t) {
-        grip_end_ = start_.grip + 2.0 * (peak_.grip - start_.grip);
-        R_end_ = peak_.R * start_.R.transpose() * peak_.R;
-        arrival_ = start_.t + 2.0 * (peak_.t - start_.t);
+                 (peak_.grip - start_.grip).norm() >= p_.min_distance) {
+        predict();
         phase_ = Phase::predicted;
       }
       break;
     case Phase::predicted: {
-      // The model's speed at the grip's time, and the grip's distance from its line.
-      const double tau = (t - lag - start_.t) / (arrival_ - start_.t);
-      const double model =
-          tau > 0.0 && tau < 1.0 ? 16.0 * peak_speed_ * tau * tau * (1.0 - tau) * (1.0 - tau) : 0.0;
+      predict();
+      // The grip's distance from the line it keeps to, and how far along it.
       const expr::Vector3 path = grip_end_ - start_.grip;
       const double length = path.norm();
       const expr::Vector3 r = g - start_.grip;
       const double along = r.dot(path) / length;
       const double off_line = (r - along * path / length).norm();
-      if (std::abs(speed - model) > p_.tolerance * peak_speed_ ||
-          off_line > p_.tolerance * 0.5 * length || along > (1.0 + p_.tolerance) * length ||
+      if (off_line > p_.tolerance * 0.5 * length || along > (1.0 + p_.tolerance) * length ||
           speed < p_.onset_speed) {
         phase_ = Phase::ended;
       }

@@ -307,9 +307,8 @@ struct TransferPredictionParameters {
   double min_peak_speed = 0.2;    ///< a reach's peak speed is at least this [m/s]
   double min_distance = 0.05;     ///< ... and it has come this far by its peak [m]
   double peak_drop = 0.9;         ///< the peak is past once the speed is below this share of it
-  /// The prediction holds while the speed keeps within this share of the peak speed of the
-  /// model's, and the grip within `tolerance` · (half the predicted path) of its line and short
-  /// of 1 + `tolerance` of its length.
+  /// The prediction holds while the grip keeps within `tolerance` · (half the predicted path)
+  /// of its line and short of 1 + `tolerance` of its length.
   double tolerance = 0.35;
   double max_lead = 0.3;  ///< the aim at most this far ahead of the tracked object [m]
   /// The aim's lead over the tracked object: weight · (predicted − tracked), the weight the
@@ -321,18 +320,20 @@ struct TransferPredictionParameters {
 
 /// Where a person's reach brings the object (the object transfer point; not in the paper): the
 /// person's hand as a minimum-jerk motion (Flash & Hogan 1985) from where it started to where it
-/// stops, its position along a line and its turn about a fixed axis, whose speed is bell-shaped
-/// and symmetric about its peak, so that the hand goes on after its peak as far (and turns as
-/// much) as before it. The hand is the person's grip on the rod (tracked, or the rod's held end),
-/// the object's grasp point fixed to it. From the grip low-passed and its rate: the motion starts
-/// when the speed exceeds `onset_speed` (grip g_0 and object rotation R_0); its peak (g_p, R_p,
-/// taken 1/(2π velocity_cutoff) before the speed's peak, the rate filter's lag) is known once the
-/// speed has fallen to `peak_drop` of it; the prediction is the grip at g_0 + 2 (g_p − g_0), the
-/// object turned to R_p R_0ᵀ R_p, and the grasp point where it is now relative to the grip, due
-/// at t_0 + 2 (t_p − t_0). It holds while the grip's speed follows the model's, 16 τ²(1 − τ)² of
-/// the peak speed (τ the share of that duration), and the grip keeps to its line, both within
-/// `tolerance`; a person who stops short, hesitates or turns away ends it, and the aim is the
-/// tracked object again. Per-cycle calls: no allocation.
+/// stops, its position along a line and its turn about a fixed axis, whose speed is
+/// 16 τ²(1 − τ)² of its peak at the share τ of the motion's time. The hand is the person's grip
+/// on the rod (tracked, or the rod's held end), the object's grasp point fixed to it. From the
+/// grip low-passed and its rate: the motion starts when the speed exceeds `onset_speed` (grip
+/// g_0, object rotation R_0, time t_0); once the speed has fallen to `peak_drop` of its peak (at
+/// least `min_peak_speed`, the grip `min_distance` from g_0 at the peak), every cycle the speed's
+/// share r of the peak gives τ (the root past the peak), the path's share s(τ) the share of the
+/// way and of the turn come, and the prediction is the grip at g_0 + (g − g_0)/s(τ), the object
+/// turned by 1/s(τ) of its turn from R_0, the grasp point where it is now relative to the grip,
+/// the stop at t_0 + (t − t_0)/τ (g, R and t the grip's, taken 1/(2π velocity_cutoff) earlier
+/// than the speed, the rate filter's lag). Near the end s(τ) → 1 and the prediction converges onto
+/// the grip. It holds while the grip keeps to its line within `tolerance`; a person who stops,
+/// hesitates or turns away ends it, and the aim is the tracked object again. Per-cycle calls: no
+/// allocation.
 class TransferPointPredictor {
  public:
   static constexpr std::size_t kSlots = 32;   ///< the filtered grips kept, every kSlotTime
