@@ -431,13 +431,16 @@ TEST(Physics, HeavyRodsStayInTheHandAtTheDriversGraspForce) {
 // force, for 0.75 s, and moved the person's hand 2.1 cm before the hand closed; the closing then
 // dragged it past the world's 2 cm (`pulled from the person`, with the 20 N grip). A press beside
 // the palm's centre held for thresholds.press_beside_time backs off as a push does.
+// (The transfer point prediction off: the reach as measured, whose press it was.)
 TEST(Physics, APalmPressingTheRodBesideItsCentreBacksOff) {
-  const TrialSummary with = rerun_workspace("workspace-0077");
+  handover::Parameters measured;
+  measured.prediction.enabled = false;
+  const TrialSummary with = rerun_workspace("workspace-0077", PhysicsParams{}, measured);
   EXPECT_TRUE(with.success) << with.failure.value_or("");
   EXPECT_GE(std::count_if(with.transitions.begin(), with.transitions.end(),
                           [](const auto& t) { return t.reason == handover::Reason::pushed; }),
             1);
-  handover::Parameters pressing;
+  handover::Parameters pressing = measured;
   pressing.press_beside_time = 5.0;
   const TrialSummary without = rerun_workspace("workspace-0077", PhysicsParams{}, pressing);
   EXPECT_EQ(without.outcome.kind, FailureKind::pulled_from_person)
