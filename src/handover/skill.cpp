@@ -1170,15 +1170,17 @@ const SkillOutput& HandoverSkill::Impl::step(const RobotState& in) noexcept {
     last_seen = t;
   }
   drop_detector.update(t, in.object.pose.p, seen);
-  // The reach's aim leads the tracked object towards where the person's reach brings it.
-  // The grip: the person's tracked hand, else the middle of the rod's held end.
-  const double held_end = 0.5 * (params.avoidance.grip_near + params.avoidance.grip_far);
-  const expr::Vector3 grip =
-      in.person_hand.valid ? in.person_hand.pose.p
-                           : expr::Vector3(in.object.pose.p - held_end * in.object.pose.R.col(2));
-  const expr::Vector3 lead = params.prediction.enabled
-                                 ? predictor.update(t, in.object.pose, grip, seen)
-                                 : expr::Vector3::Zero();
+  // The reach's aim leads the tracked object towards where the person's reach brings it; the
+  // grip is the person's tracked hand, else the middle of the rod's held end.
+  expr::Vector3 lead = expr::Vector3::Zero();
+  if (params.prediction.enabled) {
+    const double held_end = 0.5 * (params.avoidance.grip_near + params.avoidance.grip_far);
+    lead = predictor.update(
+        t, in.object.pose,
+        in.person_hand.valid ? in.person_hand.pose.p
+                             : expr::Vector3(in.object.pose.p - held_end * in.object.pose.R.col(2)),
+        seen);
+  }
   output.aim_lead = lead;
   t_previous = t;
   const expr::Vector3& force_filtered = force_filter.value();

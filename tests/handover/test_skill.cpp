@@ -314,12 +314,17 @@ TEST(HandoverSkill, AnObjectHiddenForTooLongIsGivenUpOnceAndReachedWhenSeenAgain
   EXPECT_TRUE(h.run_until(0.5, State::reaching));
 }
 
-// Reaches the offered object and touches it: passing(receive) starts, the hand closes.
-void reach_and_touch(Harness& h) {
+// Offers the object and reaches until the tool is within 1.5 cm of it.
+void reach_to_the_rod(Harness& h) {
   h.offer();
   ASSERT_TRUE(h.run_until(0.2, State::reaching));
   ASSERT_TRUE(
       h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.015; }));
+}
+
+// Reaches the offered object and touches it: passing(receive) starts, the hand closes.
+void reach_and_touch(Harness& h) {
+  ASSERT_NO_FATAL_FAILURE(reach_to_the_rod(h));
   h.contact = h.palm(2.0);
   ASSERT_TRUE(h.run_until(0.5, State::passing_receive));
   h.contact = Vector3::Zero();
@@ -331,10 +336,7 @@ void reach_and_touch(Harness& h) {
 // x of {tf}, the true force 0). The same force along the approach is.
 TEST(HandoverSkill, AForceAgainstTheApproachIsNotAContact) {
   Harness h;
-  h.offer();
-  ASSERT_TRUE(h.run_until(0.2, State::reaching));
-  ASSERT_TRUE(
-      h.run(4.0, [&](const SkillOutput&) { return (h.tool().p - h.object_.p).norm() < 0.015; }));
+  ASSERT_NO_FATAL_FAILURE(reach_to_the_rod(h));
   h.contact = h.palm(-1.5) + Vector3(0.0, 0.0, 0.3);
   EXPECT_FALSE(h.run(0.5, [](const SkillOutput& o) { return o.state != State::reaching; }));
   h.contact = h.palm(1.5) + Vector3(0.0, 0.0, 0.3);

@@ -307,8 +307,9 @@ struct TransferPredictionParameters {
   double min_peak_speed = 0.2;    ///< a reach's peak speed is at least this [m/s]
   double min_distance = 0.05;     ///< ... and it has come this far by its peak [m]
   double peak_drop = 0.9;         ///< the peak is past once the speed is below this share of it
-  /// The prediction holds while the grip keeps within `tolerance` · (half the predicted path)
-  /// of its line and short of 1 + `tolerance` of its length.
+  /// The prediction ends when the grip strays from the line it is drawn along (from the start
+  /// through the grip a rate lag earlier) by more than `tolerance` · (half the predicted path),
+  /// or passes its end by more than `tolerance` of its length.
   double tolerance = 0.35;
   double max_lead = 0.3;  ///< the aim at most this far ahead of the tracked object [m]
   /// The aim's lead over the tracked object: weight · (predicted − tracked), the weight the
@@ -331,8 +332,9 @@ struct TransferPredictionParameters {
 /// turned by 1/s(τ) of its turn from R_0, the grasp point where it is now relative to the grip,
 /// the stop at t_0 + (t − t_0)/τ (g, R and t the grip's, taken 1/(2π velocity_cutoff) earlier
 /// than the speed, the rate filter's lag). Near the end s(τ) → 1 and the prediction converges onto
-/// the grip. It holds while the grip keeps to its line within `tolerance`; a person who stops,
-/// hesitates or turns away ends it, and the aim is the tracked object again. Per-cycle calls: no
+/// the grip, and a person who stops short brings it back with them. It ends when the grip turns
+/// off that line within the lag (a sharp turn, by `tolerance`) or comes to rest; the aim is then
+/// the tracked object again. Per-cycle calls: no
 /// allocation.
 class TransferPointPredictor {
  public:
